@@ -1,0 +1,121 @@
+//! The internal force Q = -lambda n of eq. 4: moving commanded tensions t_r along the null vector n of J^T
+//! changes no wrench, so lambda is chosen to keep every cable within [t_min, t_max].
+
+use nalgebra::SVector;
+
+use crate::error::{require_non_negative, ModelError};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensionBounds {
+    pub min: f64,
+    /// May be infinite (no upper limit).
+    pub max: f64,
+}
+
+impl TensionBounds {
+    pub fn validate(&self) -> Result<(), ModelError> {
+        require_non_negative("tmin", self.min)?;
+        if self.max.is_nan() || self.max <= self.min {
+            return Err(ModelError::InvalidParameter {
+                name: "tmax",
+                value: self.max,
+                requirement: "greater than tmin (or infinite)",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// How lambda is picked inside the feasible interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DistributionRule {
+    /// The feasible lambda nearest to zero: internal force only when a cable would otherwise leave the bounds
+    /// (for n > 0 and t_max = inf this is lambda = max(0, max_i (t_min - t_r,i) / n_i), the paper's use of Q).
+    MinLift,
+    /// The midpoint of the feasible interval (needs a finite t_max).
+    Centre,
+}
+
+/// The lambdas for which t_min <= t_r + lambda n <= t_max holds for every cable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensionInterval {
+    pub lower: f64,
+    pub upper: f64,
+}
+
+impl TensionInterval {
+    pub fn of<const N: usize>(commanded: &SVector<f64, N>, null: &SVector<f64, N>, bounds: &TensionBounds) -> Self {
+        let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..N {
+            let (t, n) = (commanded[i], null[i]);
+            if n.abs() <= 1e-12 {
+                // lambda cannot move this cable: the interval is empty unless it already is within bounds.
+                if t < bounds.min || t > bounds.max {
+                    return TensionInterval { lower: f64::INFINITY, upper: f64::NEG_INFINITY };
+                }
+                continue;
+            }
+            let (a, b) = ((bounds.min - t) / n, (bounds.max - t) / n);
+            let (lo, hi) = if n > 0.0 { (a, b) } else { (b, a) };
+            lower = lower.max(lo);
+            upper = upper.min(hi);
+        }
+        TensionInterval { lower, upper }
+    }
+
+    pub fn is_feasible(&self) -> bool {
+        self.lower <= self.upper
+    }
+
+    /// lambda by `rule`, or an error when no lambda satisfies the bounds.
+    pub fn choose(&self, rule: DistributionRule) -> Result<f64, ModelError> {
+        if !self.is_feasible() {
+            return Err(ModelError::InfeasibleTensions { lower: self.lower, upper: self.upper });
+        }
+        Ok(match rule {
+            DistributionRule::MinLift => 0.0f64.clamp(self.lower, self.upper),
+            DistributionRule::Centre if self.lower.is_finite() && self.upper.is_finite() => 0.5 * (self.lower + self.upper),
+            // An unbounded side has no midpoint: fall back to the nearest finite bound.
+            DistributionRule::Centre => {
+                if self.lower.is_finite() {
+                    self.lower
+                } else if self.upper.is_finite() {
+                    self.upper
+                } else {
+                    0.0
+                }
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector4;
+
+    #[test]
+    fn min_lift_lifts_only_when_a_cable_is_below_tmin() {
+        let n = Vector4::new(0.5, 0.5, 0.5, 0.5);
+        let b = TensionBounds { min: 1.0, max: f64::INFINITY };
+        let taut = TensionInterval::of(&Vector4::new(2.0, 3.0, 4.0, 5.0), &n, &b);
+        assert_eq!(taut.choose(DistributionRule::MinLift).unwrap(), 0.0);
+        let slack = TensionInterval::of(&Vector4::new(-1.0, 3.0, 4.0, 0.5), &n, &b);
+        let lambda = slack.choose(DistributionRule::MinLift).unwrap();
+        assert!((lambda - 4.0).abs() < 1e-15);
+        assert!((-1.0 + lambda * 0.5 - 1.0).abs() < 1e-15, "the lowest cable lands on tmin");
+    }
+
+    #[test]
+    fn centre_is_midpoint_and_infeasible_is_reported() {
+        let n = Vector4::new(0.5, 0.5, 0.5, 0.5);
+        let b = TensionBounds { min: 1.0, max: 11.0 };
+        let i = TensionInterval::of(&Vector4::new(0.0, 2.0, 2.0, 2.0), &n, &b);
+        assert_eq!((i.lower, i.upper), (2.0, 18.0));
+        assert_eq!(i.choose(DistributionRule::Centre).unwrap(), 10.0);
+        let spread = TensionInterval::of(&Vector4::new(0.0, 20.0, 2.0, 2.0), &n, &b);
+        assert!(!spread.is_feasible());
+        let err = spread.choose(DistributionRule::MinLift).unwrap_err();
+        assert!(err.to_string().contains("infeasible"), "{err}");
+    }
+}

@@ -1,0 +1,265 @@
+//! The core library against independent facts: finite differences, conservation of energy, static
+//! equilibrium, the rigid limit K -> infinity, and the paper's figures 2-4.
+
+use cablerobot::control::{CompositeController, ControllerParams, Reference};
+use cablerobot::geometry::Geometry;
+use cablerobot::integrate::{Solver, SolverMemory};
+use cablerobot::kinematics::Kinematics;
+use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams, RigidPlant, RigidState};
+use cablerobot::scenario::{self, paper_controller_params, paper_geometry, paper_plant_params, run_closed_loop};
+use cablerobot::ModelError;
+use nalgebra::{SVector, Vector2, Vector3};
+
+/// xorshift64*: a fixed, dependency-free sequence of poses.
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        lo + (hi - lo) * (bits as f64 / (1u64 << 53) as f64)
+    }
+}
+
+#[test]
+fn jacobian_and_its_derivative_match_central_finite_differences() {
+    let geometry = paper_geometry();
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let h = 1e-6;
+    for _ in 0..20 {
+        let pose = Vector3::new(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.5, 0.5));
+        let rate = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-2.0, 2.0));
+        let kin = Kinematics::at(&geometry, &pose).unwrap();
+        for j in 0..3 {
+            let mut dx = Vector3::zeros();
+            dx[j] = h;
+            let plus = Kinematics::at(&geometry, &(pose + dx)).unwrap().cable_lengths;
+            let minus = Kinematics::at(&geometry, &(pose - dx)).unwrap().cable_lengths;
+            let column = (plus - minus) / (2.0 * h);
+            let diff = (column - kin.jacobian.column(j)).amax();
+            assert!(diff < 1e-6, "dL1/dx_{j} at {pose:?}: off by {diff}");
+        }
+        let ahead = Kinematics::at(&geometry, &(pose + rate * h)).unwrap().jacobian;
+        let behind = Kinematics::at(&geometry, &(pose - rate * h)).unwrap().jacobian;
+        let jdot_fd = (ahead - behind) / (2.0 * h);
+        let diff = (jdot_fd - kin.jacobian_dot(&rate)).amax();
+        assert!(diff < 1e-6, "Jdot at {pose:?} along {rate:?}: off by {diff}");
+    }
+}
+
+#[test]
+fn null_vector_spans_the_null_space_of_j_transpose_and_is_positive_at_home() {
+    let kin = Kinematics::at(&paper_geometry(), &Vector3::zeros()).unwrap();
+    let n = kin.null_vector().unwrap();
+    assert!((kin.jacobian.transpose() * n).amax() < 1e-12);
+    assert!((n.norm() - 1.0).abs() < 1e-12);
+    assert!(n.iter().all(|&v| v > 0.0), "{n:?}");
+    let pinv = kin.pseudo_inverse().unwrap();
+    assert!((kin.jacobian.transpose() * pinv - nalgebra::Matrix3::identity()).amax() < 1e-12);
+}
+
+fn conservative_params() -> PlantParams<4> {
+    PlantParams { gravity: 0.0, cable_model: CableModel::Bilateral, ..paper_plant_params() }
+}
+
+#[test]
+fn energy_is_conserved_without_gravity_friction_or_input() {
+    let plant = ElasticPlant::new(conservative_params()).unwrap();
+    let mut state = ElasticState {
+        pose: Vector3::new(0.05, -0.03, 0.1),
+        pose_rate: Vector3::new(0.1, 0.0, -0.2),
+        motor_angles: SVector::from([0.2, -0.1, 0.0, 0.3]),
+        motor_rates: SVector::from([0.0, 0.5, 0.0, 0.0]),
+    };
+    let e0 = plant.energy(&state).unwrap();
+    let input = PlantInput::torques(SVector::zeros());
+    let solver = Solver::DormandPrince { rtol: 1e-12, atol: 1e-12, max_step: 0.01 };
+    let mut memory = SolverMemory::default();
+    let mut worst: f64 = 0.0;
+    let mut moved: f64 = 0.0;
+    for k in 0..1000 {
+        let t = k as f64 * 0.01;
+        plant.advance(&mut state, &input, t, t + 0.01, &solver, &mut memory).unwrap();
+        worst = worst.max(((plant.energy(&state).unwrap() - e0) / e0).abs());
+        moved = moved.max((state.pose - Vector3::new(0.05, -0.03, 0.1)).norm());
+    }
+    assert!(moved > 0.01, "the test must start off equilibrium (moved {moved})");
+    assert!(worst < 1e-8, "relative energy drift {worst:e}");
+}
+
+#[test]
+fn initial_state_is_a_static_equilibrium_under_the_holding_torques() {
+    for pose in [Vector3::zeros(), Vector3::new(0.2, -0.1, 0.1)] {
+        let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+        let eq = plant.initial_state(pose, 10.0).unwrap();
+        assert!((eq.tensions.min() - 10.0).abs() < 1e-9, "smallest tension {}", eq.tensions.min());
+        let out = plant.outputs(&eq.state, &PlantInput::torques(eq.holding_torques)).unwrap();
+        assert!((out.tensions - eq.tensions).amax() < 1e-9);
+        let mut state = eq.state;
+        let mut memory = SolverMemory::default();
+        let input = PlantInput::torques(eq.holding_torques);
+        let mut drift: f64 = 0.0;
+        for k in 0..10_000 {
+            let t = k as f64 * 1e-3;
+            plant.advance(&mut state, &input, t, t + 1e-3, &scenario::PAPER_SOLVER, &mut memory).unwrap();
+            drift = drift.max((state.pose - pose).amax());
+        }
+        assert!(drift < 1e-9, "platform drifted {drift:e} from {pose:?}");
+    }
+}
+
+#[test]
+fn paper_fig2_rigid_law_alone_destabilises_the_elastic_robot() {
+    let summary = scenario::run_paper(false, |_| {}).unwrap();
+    let t = summary.diverged_at.expect("the rigid law alone must lose the robot");
+    assert!(t < 10.0, "diverged only at {t}");
+}
+
+#[test]
+fn paper_figs3_and_4_composite_law_tracks_with_all_cables_taut() {
+    let mut min_tension = f64::INFINITY;
+    let mut max_err = Vector3::<f64>::zeros();
+    let summary = scenario::run_paper(true, |s| {
+        min_tension = min_tension.min(s.plant.tensions.min());
+        if s.time >= 5.0 {
+            max_err = max_err.sup(&s.control.error.abs());
+        }
+    })
+    .unwrap();
+    assert_eq!(summary.end_time, 20.0);
+    assert!(summary.diverged_at.is_none());
+    assert_eq!(max_err, summary.max_error_after_settle);
+    assert!(max_err.x <= 2e-3, "|e_x| = {}", max_err.x);
+    assert!(max_err.y <= 5e-3, "|e_y| = {}", max_err.y);
+    assert!(max_err.z <= 5e-3, "|e_phi| = {}", max_err.z);
+    assert!(min_tension > 1.0, "a cable tension fell to {min_tension}");
+}
+
+#[test]
+fn adaptive_and_fixed_step_solvers_agree_on_the_paper_run() {
+    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+    let run = |solver: Solver| {
+        let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+        let mut controller = CompositeController::new(paper_controller_params()).unwrap();
+        let mut ys = vec![];
+        run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 5.0, 1e-3, &solver, 0.0, |s| {
+            ys.push(s.plant.pose)
+        })
+        .unwrap();
+        ys
+    };
+    let rk4 = run(scenario::PAPER_SOLVER);
+    let dp = run(Solver::DormandPrince { rtol: 1e-10, atol: 1e-12, max_step: 1e-3 });
+    let diff = rk4.iter().zip(&dp).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
+    assert!(diff < 1e-7, "RK4 (h = 1e-4) and Dormand-Prince differ by {diff:e}");
+}
+
+/// Largest |y_elastic - y_rigid| over 10 s, elastic plant under the composite law with K_d = 350 sqrt(K / 1000).
+fn rigid_limit_deviation(stiffness: f64) -> f64 {
+    let params = PlantParams { stiffness, ..paper_plant_params() };
+    let solver = Solver::Rk4 { step: 1e-4 };
+    let rigid = RigidPlant::new(params).unwrap();
+    let mut rigid_state = RigidState { pose: Vector3::zeros(), pose_rate: Vector3::zeros() };
+    let mut rigid_controller = CompositeController::new(ControllerParams { corrective: false, ..paper_controller_params() }).unwrap();
+    let mut rigid_y = vec![];
+    run_closed_loop(&rigid, &mut rigid_state, &mut rigid_controller, &Reference::Paper, 10.0, 1e-3, &solver, 0.0, |s| {
+        rigid_y.push(s.plant.pose.y)
+    })
+    .unwrap();
+
+    let elastic = ElasticPlant::new(params).unwrap();
+    let mut state = elastic.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+    let kd = 350.0 * (stiffness / 1000.0).sqrt();
+    let mut controller = CompositeController::new(ControllerParams { kd, ..paper_controller_params() }).unwrap();
+    let mut deviation: f64 = 0.0;
+    let mut k = 0;
+    run_closed_loop(&elastic, &mut state, &mut controller, &Reference::Paper, 10.0, 1e-3, &solver, 0.0, |s| {
+        deviation = deviation.max((s.plant.pose.y - rigid_y[k]).abs());
+        k += 1;
+    })
+    .unwrap();
+    assert_eq!(k, rigid_y.len());
+    deviation
+}
+
+#[test]
+fn stiff_cables_approach_the_rigid_model() {
+    let deviations: Vec<f64> = [1e3, 1e4, 1e5].iter().map(|&k| rigid_limit_deviation(k)).collect();
+    assert!(deviations[0] > deviations[1] && deviations[1] > deviations[2], "max |y_elastic - y_rigid|: {deviations:?}");
+}
+
+fn message(e: ModelError) -> String {
+    e.to_string()
+}
+
+#[test]
+fn invalid_parameters_and_geometry_are_named() {
+    let p = paper_plant_params();
+    let cases: [(PlantParams<4>, &str); 4] = [
+        (PlantParams { mass: 0.0, ..p }, "mass"),
+        (PlantParams { mass: -2.0, ..p }, "mass"),
+        (PlantParams { stiffness: 0.0, ..p }, "stiffness K"),
+        (PlantParams { pulley_radius: -0.01, ..p }, "pulley radius r"),
+    ];
+    for (params, name) in cases {
+        let err = message(ElasticPlant::new(params).unwrap_err());
+        assert!(err.contains(name), "{err}");
+        let err = message(RigidPlant::new(params).unwrap_err());
+        assert!(err.contains(name), "{err}");
+    }
+    let c = paper_controller_params();
+    let err = message(CompositeController::new(ControllerParams { pulley_radius: 0.0, ..c }).unwrap_err());
+    assert!(err.contains("pulley radius r"), "{err}");
+    let err = message(CompositeController::new(ControllerParams { kp: Vector3::repeat(f64::NAN), ..c }).unwrap_err());
+    assert!(err.contains("KP"), "{err}");
+
+    let three = Geometry::new(
+        [Vector2::new(-1.0, -1.0), Vector2::new(-1.0, 1.0), Vector2::new(1.0, 0.0)],
+        [Vector2::zeros(); 3],
+    );
+    let err = message(three.unwrap_err());
+    assert!(err.contains("at least 4 cables"), "{err}");
+
+    // All cables horizontal: J^T has rank 2, no vertical force.
+    let collinear = Geometry::new(
+        [Vector2::new(-1.0, 0.0), Vector2::new(-2.0, 0.0), Vector2::new(1.0, 0.0), Vector2::new(2.0, 0.0)],
+        [Vector2::zeros(); 4],
+    );
+    let err = message(collinear.unwrap_err());
+    assert!(err.contains("singular"), "{err}");
+
+    // Full rank, but all four anchors on the left: the cables cannot pull right, so n has mixed signs.
+    let one_sided = Geometry::new(
+        [Vector2::new(-1.0, -1.0), Vector2::new(-1.0, 1.0), Vector2::new(-1.5, -1.0), Vector2::new(-1.5, 1.0)],
+        [Vector2::new(-0.2, 0.0), Vector2::new(-0.2, 0.0), Vector2::new(0.2, 0.0), Vector2::new(0.2, 0.0)],
+    );
+    let err = message(one_sided.unwrap_err());
+    assert!(err.contains("not fully constrained"), "{err}");
+
+    let nan = Geometry::new([Vector2::new(f64::NAN, 0.0); 4], [Vector2::zeros(); 4]);
+    assert!(message(nan.unwrap_err()).contains("not finite"));
+
+    let plant = ElasticPlant::new(p).unwrap();
+    let err = message(plant.initial_state(Vector3::zeros(), -1.0).unwrap_err());
+    assert!(err.contains("pretension"), "{err}");
+}
+
+#[test]
+fn nan_torque_is_an_error_not_a_silent_nan() {
+    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+    let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+    let input = PlantInput::torques(SVector::from([f64::NAN, 0.0, 0.0, 0.0]));
+    let err = plant.advance(&mut state, &input, 0.0, 1e-3, &scenario::PAPER_SOLVER, &mut SolverMemory::default());
+    assert!(message(err.unwrap_err()).contains("not finite"));
+}
+#[test]
+fn caspr_bar_is_not_stabilised_by_the_paper_gains() {
+    // Why the paper preset widens the bar: on CASPR's own 0.30 m bar the same gains lose the robot.
+    let geometry = scenario::caspr_geometry();
+    let plant = ElasticPlant::new(PlantParams { geometry, ..paper_plant_params() }).unwrap();
+    let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+    let mut controller = CompositeController::new(ControllerParams { geometry, ..paper_controller_params() }).unwrap();
+    let summary = run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, 1e-3, &scenario::PAPER_SOLVER, 5.0, |_| {}).unwrap();
+    assert!(summary.diverged_at.is_some(), "{summary:?}");
+}
