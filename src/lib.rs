@@ -15,6 +15,8 @@
 
 pub mod control;
 pub mod error;
+pub mod fmi2;
+pub mod fmu_models;
 pub mod geometry;
 pub mod integrate;
 pub mod kinematics;

@@ -1,0 +1,105 @@
+"""A ctypes harness over an FMU's binary that records every log message, for the state-machine and error
+tests: every call returns its raw fmi2Status instead of raising.
+
+fmpy's logger proxy (which formats the variadic message natively) forwards to the Python logger registered
+last, so a test that reads the log of two harnesses creates the one it reads last."""
+
+import ctypes
+import pathlib
+import zipfile
+from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+
+from fmpy import read_model_description
+from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.logging import addLoggerProxy
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+CO_SIMULATION, MODEL_EXCHANGE = 1, 0
+
+
+class RawFMU:
+    def __init__(self, fmu_path, directory):
+        self.md = read_model_description(fmu_path)
+        ident = self.md.coSimulation.modelIdentifier
+        with zipfile.ZipFile(fmu_path) as z:
+            z.extractall(directory)
+        self.directory = pathlib.Path(directory)
+        self.lib = ctypes.CDLL(str(self.directory / "binaries" / "linux64" / f"{ident}.so"))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.messages = []
+        self.environments = []
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = self._logger
+        self.callbacks.componentEnvironment = c_void_p(0xC0FFEE)
+        addLoggerProxy(byref(self.callbacks))
+        for name, restype, argtypes in [
+            ("fmi2GetTypesPlatform", c_char_p, []),
+            ("fmi2GetVersion", c_char_p, []),
+            ("fmi2Instantiate", c_void_p, [c_char_p, c_int, c_char_p, c_char_p, POINTER(fmi2CallbackFunctions), c_int, c_int]),
+            ("fmi2FreeInstance", None, [c_void_p]),
+            ("fmi2SetupExperiment", c_int, [c_void_p, c_int, c_double, c_double, c_int, c_double]),
+            ("fmi2EnterInitializationMode", c_int, [c_void_p]),
+            ("fmi2ExitInitializationMode", c_int, [c_void_p]),
+            ("fmi2Terminate", c_int, [c_void_p]),
+            ("fmi2Reset", c_int, [c_void_p]),
+            ("fmi2DoStep", c_int, [c_void_p, c_double, c_double, c_int]),
+            ("fmi2CancelStep", c_int, [c_void_p]),
+            ("fmi2GetReal", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_double)]),
+            ("fmi2SetReal", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_double)]),
+            ("fmi2GetInteger", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int)]),
+            ("fmi2SetInteger", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int)]),
+            ("fmi2GetBoolean", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int)]),
+            ("fmi2SetBoolean", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int)]),
+            ("fmi2GetString", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_char_p)]),
+            ("fmi2SetString", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_char_p)]),
+            ("fmi2SetDebugLogging", c_int, [c_void_p, c_int, c_size_t, POINTER(c_char_p)]),
+            ("fmi2GetFMUstate", c_int, [c_void_p, POINTER(c_void_p)]),
+            ("fmi2SetFMUstate", c_int, [c_void_p, c_void_p]),
+            ("fmi2FreeFMUstate", c_int, [c_void_p, POINTER(c_void_p)]),
+            ("fmi2SerializedFMUstateSize", c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
+            ("fmi2SerializeFMUstate", c_int, [c_void_p, c_void_p, ctypes.c_char_p, c_size_t]),
+            ("fmi2DeSerializeFMUstate", c_int, [c_void_p, ctypes.c_char_p, c_size_t, POINTER(c_void_p)]),
+            ("fmi2GetRealStatus", c_int, [c_void_p, c_int, POINTER(c_double)]),
+            ("fmi2GetBooleanStatus", c_int, [c_void_p, c_int, POINTER(c_int)]),
+            ("fmi2GetStatus", c_int, [c_void_p, c_int, POINTER(c_int)]),
+            ("fmi2GetDirectionalDerivative", c_int, [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t, c_void_p, c_void_p]),
+        ]:
+            f = getattr(self.lib, name)
+            f.restype, f.argtypes = restype, argtypes
+            setattr(self, name[4:], f)
+
+    def _log(self, env, instance_name, status, category, message):
+        self.environments.append(env)
+        self.messages.append((instance_name.decode(), status, category.decode(), message.decode()))
+
+    def text(self):
+        return "\n".join(m[3] for m in self.messages)
+
+    def instantiate(self, name=b"inst", guid=None, kind=CO_SIMULATION, resources=None, logging_on=0):
+        guid = self.md.guid.encode() if guid is None else guid
+        if resources is None:
+            resources = (self.directory / "resources").as_uri().encode()
+        return self.Instantiate(name, kind, guid, resources, byref(self.callbacks), 0, logging_on)
+
+    def ready(self, stop=None, **parameters):
+        """Instantiated, parameters set, initialized: in step-complete state at t = 0."""
+        c = self.instantiate()
+        assert c
+        assert self.SetupExperiment(c, 0, 0.0, 0.0, stop is not None, stop or 0.0) == OK
+        for name, value in parameters.items():
+            assert self.set_real(c, [name], [value]) == OK
+        assert self.EnterInitializationMode(c) == OK
+        assert self.ExitInitializationMode(c) == OK
+        return c
+
+    def refs(self, names):
+        return (c_uint * len(names))(*[self.vr[n] for n in names])
+
+    def get_real(self, c, names):
+        out = (c_double * len(names))()
+        status = self.GetReal(c, self.refs(names), len(names), out)
+        return status, list(out)
+
+    def set_real(self, c, names, values):
+        return self.SetReal(c, self.refs(names), len(names), (c_double * len(values))(*values))

@@ -1,0 +1,274 @@
+"""The FMI 2.0 state machine and error behaviour, through ctypes on the real binaries."""
+
+import ctypes
+import math
+from ctypes import byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+
+import pytest
+
+from fmi_raw import DISCARD, ERROR, MODEL_EXCHANGE, OK, RawFMU
+
+
+@pytest.fixture
+def plant(plant_fmu, tmp_path):
+    return RawFMU(plant_fmu, tmp_path / "plant")
+
+
+@pytest.fixture
+def controller(controller_fmu, tmp_path):
+    return RawFMU(controller_fmu, tmp_path / "controller")
+
+
+def test_platform_and_version(plant):
+    assert plant.GetTypesPlatform() == b"default"
+    assert plant.GetVersion() == b"2.0"
+
+
+def test_instantiate_refuses_wrong_guid_and_type_with_a_logged_reason(plant):
+    assert not plant.instantiate(guid=b"{00000000-0000-0000-0000-000000000000}")
+    assert "GUID" in plant.text()
+    assert not plant.instantiate(kind=MODEL_EXCHANGE)
+    assert "co-simulation" in plant.text()
+    assert not plant.instantiate(name=b"")
+    assert "instanceName" in plant.text()
+    # The logger gets the environment pointer unchanged.
+    assert set(plant.environments) == {0xC0FFEE}
+
+
+def test_instantiate_accepts_null_and_percent_encoded_resource_locations(plant):
+    for resources in (None, b"file:/tmp/some%20dir/resources", b"file:///tmp/x"):
+        c = plant.Instantiate(b"r", 1, plant.md.guid.encode(), resources, byref(plant.callbacks), 0, 0)
+        assert c, plant.text()
+        plant.FreeInstance(c)
+
+
+def test_logger_receives_a_copy_of_the_instance_name(plant):
+    name = ctypes.create_string_buffer(b"original")
+    c = plant.Instantiate(name, 1, plant.md.guid.encode(), None, byref(plant.callbacks), 0, 1)
+    name.value = b"changed!"
+    plant.DoStep(c, 0.0, 1e-3, 1)  # illegal in state instantiated: logs an error
+    assert plant.messages[-1][0] == "original"
+    assert "fmi2DoStep: Illegal call sequence." in plant.messages[-1][3]
+    assert plant.messages[-1][2] == "logStatusError"
+    plant.FreeInstance(c)
+
+
+def test_illegal_call_sequences_are_errors(plant):
+    c = plant.instantiate()
+    assert plant.ExitInitializationMode(c) == ERROR
+    assert plant.Terminate(c) == ERROR
+    status, _ = plant.get_real(c, ["x"])
+    assert status == ERROR  # no Get before initialization mode
+    assert "Illegal call sequence" in plant.text()
+    assert plant.EnterInitializationMode(c) == OK
+    assert plant.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == ERROR
+    assert plant.ExitInitializationMode(c) == OK
+    assert plant.EnterInitializationMode(c) == ERROR
+    assert plant.DoStep(c, 0.0, 1e-3, 1) == OK
+    assert plant.Terminate(c) == OK
+    assert plant.DoStep(c, 1e-3, 1e-3, 1) == ERROR
+    assert plant.get_real(c, ["x"])[0] == OK  # Get after Terminate is fine
+    assert plant.Reset(c) == OK
+    assert plant.EnterInitializationMode(c) == OK
+    plant.FreeInstance(c)
+
+
+def test_get_in_initialization_mode_reflects_parameters(plant):
+    c = plant.instantiate()
+    assert plant.set_real(c, ["x0", "y0"], [0.1, -0.2]) == OK
+    assert plant.EnterInitializationMode(c) == OK
+    assert plant.get_real(c, ["x", "y"]) == (OK, [0.1, -0.2])
+    assert plant.set_real(c, ["x0"], [0.2]) == OK  # libcosim sets parameters in initialization mode
+    assert plant.get_real(c, ["x"]) == (OK, [0.2])
+    plant.FreeInstance(c)
+
+
+def test_bad_value_references_and_null_arrays(plant):
+    c = plant.ready()
+    out = (c_double * 1)()
+    assert plant.GetReal(c, (c_uint * 1)(100000), 1, out) == ERROR
+    assert "unknown value reference 100000" in plant.text()
+    c = plant.ready()
+    assert plant.GetReal(c, None, 1, out) == ERROR
+    assert "NULL" in plant.text()
+    c = plant.ready()
+    assert plant.GetReal(c, None, 0, None) == OK
+    ints = (c_int * 1)()
+    assert plant.GetInteger(c, plant.refs(["x"]), 1, ints) == ERROR
+    assert "is Real, not Integer" in plant.text()
+
+
+def test_set_rules(plant):
+    c = plant.ready()
+    assert plant.set_real(c, ["tension[1]"], [1.0]) == ERROR
+    assert "calculated output" in plant.text()
+    c = plant.ready()
+    assert plant.set_real(c, ["m"], [3.0]) == ERROR
+    assert "fixed parameter" in plant.text()
+    c = plant.ready()
+    ints = (c_int * 1)(7)
+    assert plant.SetInteger(c, plant.refs(["solver"]), 1, ints) == ERROR
+
+
+def test_invalid_parameter_is_named_at_initialization(plant):
+    c = plant.instantiate()
+    assert plant.set_real(c, ["m"], [-1.0]) == OK
+    assert plant.EnterInitializationMode(c) == OK
+    assert plant.ExitInitializationMode(c) == ERROR
+    assert "mass m" in plant.text() and "-1" in plant.text()
+
+
+def test_nan_input_is_a_clear_error_and_get_still_answers(plant):
+    c = plant.ready()
+    assert plant.set_real(c, ["u[2]"], [math.nan]) == ERROR
+    assert "u[2] = NaN is not finite" in plant.text() or "u[2] = nan is not finite" in plant.text()
+    status, values = plant.get_real(c, ["x", "y", "tension[1]"])
+    assert status == OK and all(math.isfinite(v) for v in values)
+    assert plant.DoStep(c, 0.0, 1e-3, 1) == ERROR  # the error state allows no stepping
+    assert plant.Reset(c) == OK
+
+
+def test_do_step_checks_time_step_and_stop_time(plant):
+    c = plant.ready(stop=0.002)
+    assert plant.DoStep(c, 0.0, 0.0, 1) == ERROR
+    assert "must be > 0" in plant.text()
+    c = plant.ready(stop=0.002)
+    assert plant.DoStep(c, 0.5, 1e-3, 1) == ERROR
+    assert "does not match" in plant.text()
+    c = plant.ready(stop=0.002)
+    assert plant.DoStep(c, 0.0, 1e-3, 1) == OK
+    assert plant.DoStep(c, 0.0009999999999, 1e-3, 1) == OK  # accumulated master time is tolerated
+    assert plant.DoStep(c, 0.002, 1e-3, 1) == ERROR
+    assert "stop time" in plant.text()
+    c = plant.ready()  # stopTimeDefined = 0: no limit
+    assert plant.DoStep(c, 0.0, 25.0, 1) in (OK, DISCARD)
+
+
+def test_status_queries(plant):
+    c = plant.ready()
+    assert plant.DoStep(c, 0.0, 1e-3, 1) == OK
+    t = c_double()
+    assert plant.GetRealStatus(c, 2, byref(t)) == OK and t.value == pytest.approx(1e-3)
+    b = c_int(7)
+    assert plant.GetBooleanStatus(c, 3, byref(b)) == OK and b.value == 0
+    s = c_int()
+    assert plant.GetStatus(c, 0, byref(s)) == DISCARD
+    assert plant.CancelStep(c) == ERROR
+    assert plant.GetDirectionalDerivative(c, None, 0, None, 0, None, None) == ERROR
+
+
+def test_set_debug_logging(plant):
+    c = plant.ready()
+    assert plant.SetDebugLogging(c, 1, 0, None) == OK
+    cats = (c_char_p * 1)(b"logEvents")
+    assert plant.SetDebugLogging(c, 0, 1, cats) == OK
+    bad = (c_char_p * 1)(b"logNoSuchThing")
+    assert plant.SetDebugLogging(c, 1, 1, bad) == ERROR
+    assert "unknown log category" in plant.text()
+
+
+def test_diverging_plant_discards_the_step_and_keeps_the_last_good_state(plant):
+    # Very stiff cables with a coarse RK4 step: the integration is unstable and blows up.
+    c = plant.ready(K=1e9, solver_step=1e-3)
+    t, status = 0.0, OK
+    while status == OK and t < 10.0:
+        status = plant.DoStep(c, t, 0.01, 1)
+        if status == OK:
+            t += 0.01
+    assert status == DISCARD, plant.text()
+    assert "discarded" in plant.text()
+    last = c_double()
+    assert plant.GetRealStatus(c, 2, byref(last)) == OK and last.value == pytest.approx(t)
+    status, values = plant.get_real(c, ["x", "y", "phi"])
+    assert status == OK and all(math.isfinite(v) for v in values)
+    assert plant.DoStep(c, t, 0.01, 1) == ERROR  # step failed: only Terminate, Get, Reset, ...
+    assert plant.Terminate(c) == OK
+
+
+def _serialize(fmu, c, state):
+    size = c_size_t()
+    assert fmu.SerializedFMUstateSize(c, state, byref(size)) == OK
+    buf = ctypes.create_string_buffer(size.value)
+    assert fmu.SerializeFMUstate(c, state, buf, size.value) == OK
+    return buf.raw
+
+
+def _run(fmu, c, t0, steps, u):
+    fmu.set_real(c, ["u[1]", "u[2]", "u[3]", "u[4]"], u)
+    for k in range(steps):
+        assert fmu.DoStep(c, t0 + k * 1e-3, 1e-3, 0) == OK
+    return fmu.get_real(c, ["x", "y", "phi", "q[1]", "qdot[3]"])[1]
+
+
+def test_fmu_state_round_trips_bit_identically(plant):
+    u = [-0.3, -0.9, -0.3, -0.9]
+    c = plant.ready()
+    _run(plant, c, 0.0, 50, u)
+    state = c_void_p()
+    assert plant.GetFMUstate(c, byref(state)) == OK
+    expected = _run(plant, c, 0.05, 50, u)
+    assert plant.SetFMUstate(c, state) == OK
+    assert _run(plant, c, 0.05, 50, u) == expected
+    blob = _serialize(plant, c, state)
+    assert plant.FreeFMUstate(c, byref(state)) == OK and not state.value
+    # Into a fresh instance: continues bit-identically.
+    fresh = plant.ready()
+    restored = c_void_p()
+    assert plant.DeSerializeFMUstate(fresh, blob, len(blob), byref(restored)) == OK
+    assert plant.SetFMUstate(fresh, restored) == OK
+    assert _run(plant, fresh, 0.05, 50, u) == expected
+    # Truncated and corrupted buffers are rejected.
+    for bad in (blob[:-1], blob[:10], blob[:40] + bytes([blob[40] ^ 1]) + blob[41:]):
+        other = c_void_p()
+        assert plant.DeSerializeFMUstate(fresh, bad, len(bad), byref(other)) == ERROR
+    assert "corrupt" in plant.text() or "truncated" in plant.text()
+    size = c_size_t()
+    buf = ctypes.create_string_buffer(len(blob) - 1)
+    assert plant.SerializeFMUstate(fresh, restored, buf, len(blob) - 1) == ERROR
+
+
+def test_state_of_another_fmu_is_rejected(plant_fmu, controller, tmp_path):
+    c = controller.ready()
+    state = c_void_p()
+    assert controller.GetFMUstate(c, byref(state)) == OK
+    blob = _serialize(controller, c, state)
+    plant = RawFMU(plant_fmu, tmp_path / "plant")  # created last: fmpy's logger proxy serves the newest harness
+    p = plant.ready()
+    other = c_void_p()
+    assert plant.DeSerializeFMUstate(p, blob, len(blob), byref(other)) == ERROR
+    assert "another FMU" in plant.text()
+
+
+def test_instances_are_independent(plant):
+    a, b = plant.ready(), plant.ready()
+    assert plant.set_real(a, ["u[1]"], [-5.0]) == OK
+    for k in range(20):
+        assert plant.DoStep(a, k * 1e-3, 1e-3, 1) == OK
+    assert plant.DoStep(b, 0.0, 1e-3, 1) == OK
+    assert plant.get_real(a, ["q[1]"])[1] != plant.get_real(b, ["q[1]"])[1]
+
+
+def test_controller_output_follows_set_inputs_without_a_step(controller):
+    c = controller.ready()
+    _, before = controller.get_real(c, ["u[1]"])
+    assert controller.set_real(c, ["y"], [-0.01]) == OK
+    _, after = controller.get_real(c, ["u[1]"])
+    assert before != after
+
+
+def test_controller_string_and_integer_parameters(controller):
+    c = controller.instantiate()
+    s = (c_char_p * 1)()
+    vr = controller.refs(["distribution"])
+    assert controller.SetString(c, vr, 1, (c_char_p * 1)(b"centre")) == OK
+    assert controller.SetInteger(c, controller.refs(["reference"]), 1, (c_int * 1)(2)) == OK
+    assert controller.EnterInitializationMode(c) == OK
+    assert controller.GetString(c, vr, 1, s) == OK and s[0] == b"centre"
+    assert controller.ExitInitializationMode(c) == OK
+    c = controller.instantiate()
+    assert controller.SetString(c, vr, 1, (c_char_p * 1)(b"uniform")) == OK
+    assert controller.EnterInitializationMode(c) == OK
+    assert controller.ExitInitializationMode(c) == ERROR
+    assert "distribution" in controller.text()
+    flag = (c_int * 1)()
+    assert controller.GetBoolean(c, controller.refs(["tensions_feasible"]), 1, flag) == OK

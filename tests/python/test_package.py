@@ -1,0 +1,75 @@
+"""The packaged FMUs: fmpy finds no problem, all 34 functions are exported, the binary needs nothing beyond
+the C library, and the archive has the layout the standard requires."""
+
+import subprocess
+import tempfile
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
+EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean GetString SetReal
+SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize SerializeFMUstate
+DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives GetRealOutputDerivatives DoStep CancelStep
+GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus GetStringStatus""".split()
+
+
+@pytest.fixture(params=["plant_fmu", "controller_fmu"])
+def fmu(request):
+    return request.getfixturevalue(request.param)
+
+
+def test_fmpy_validation_finds_no_problem(fmu):
+    assert validate_fmu(fmu) == []
+
+
+def test_archive_layout(fmu):
+    md = read_model_description(fmu)
+    ident = md.coSimulation.modelIdentifier
+    with zipfile.ZipFile(fmu) as z:
+        names = z.namelist()
+        assert "modelDescription.xml" in names
+        assert f"binaries/linux64/{ident}.so" in names
+        assert "documentation/index.html" in names
+        for info in z.infolist():
+            assert "\\" not in info.filename
+            assert info.compress_type in (zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED)
+            assert info.file_size < 2**32  # no zip64
+        html = z.read("documentation/index.html").decode()
+        assert ident in html and "Khosravi" in html and "u[1]" in html
+
+
+def _binary(fmu, tmp_path):
+    ident = read_model_description(fmu).coSimulation.modelIdentifier
+    with zipfile.ZipFile(fmu) as z:
+        return z.extract(f"binaries/linux64/{ident}.so", tmp_path)
+
+
+def test_all_34_functions_exported_and_nothing_else(fmu, tmp_path):
+    so = _binary(fmu, tmp_path)
+    out = subprocess.run(["nm", "-D", "--defined-only", so], capture_output=True, text=True, check=True).stdout
+    exported = {line.split()[-1] for line in out.splitlines() if line.strip()}
+    assert exported == {f"fmi2{f}" for f in FUNCTIONS}
+
+
+def test_binary_needs_only_the_c_library(fmu, tmp_path):
+    so = _binary(fmu, tmp_path)
+    out = subprocess.run(["ldd", so], capture_output=True, text=True, check=True).stdout
+    libs = {line.split()[0] for line in out.splitlines() if line.strip()}
+    allowed = {"linux-vdso.so.1", "libc.so.6", "libm.so.6", "/lib64/ld-linux-x86-64.so.2"}
+    assert libs <= allowed, f"unexpected dynamic dependencies: {libs - allowed}"
+
+
+def test_default_experiment_and_capabilities(fmu):
+    md = read_model_description(fmu)
+    de = md.defaultExperiment
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 0.001)
+    cs = md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert cs.canNotUseMemoryManagementFunctions
+    assert md.variableNamingConvention == "structured"
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    assert [u.variable for u in md.outputs] == outputs
+    assert [u.variable for u in md.initialUnknowns] == outputs
