@@ -9,6 +9,11 @@ use std::process::{Command, ExitCode};
 use cablerobot::fmi2::{Causality, Definition, Model, Value};
 use cablerobot::fmu_models::{ControllerFmu, PlantFmu};
 
+const USAGE: &str = "usage: cargo xtask <command>
+  fmu           build both FMUs into target/fmu/
+  test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
+  descriptions  rewrite modelDescription/*.xml from the variable tables";
+
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("build/ is inside the workspace").to_path_buf()
 }
@@ -128,6 +133,43 @@ fn build_fmus() -> Result<Vec<PathBuf>, String> {
     Ok(vec![package::<PlantFmu>(&release, &out_dir)?, package::<ControllerFmu>(&release, &out_dir)?])
 }
 
+fn run(program: &Path, args: &[&str], what: &str) -> Result<(), String> {
+    let status = Command::new(program)
+        .args(args)
+        .current_dir(workspace_root())
+        .status()
+        .map_err(|e| format!("{what}: cannot run {}: {e}", program.display()))?;
+    match status.code() {
+        Some(0) => Ok(()),
+        // pytest's "no tests were collected" must not pass for success.
+        Some(5) if what.contains("pytest") => Err(format!("{what}: no tests were collected")),
+        _ => Err(format!("{what} failed ({status})")),
+    }
+}
+
+/// The Python virtual environment of the tests (.venv at the workspace root), created on first use.
+fn python_venv() -> Result<PathBuf, String> {
+    let root = workspace_root();
+    let python = root.join(".venv/bin/python");
+    if !python.exists() {
+        let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        run(Path::new(&system), &["-m", "venv", ".venv"], "creating the Python venv")?;
+    }
+    run(&python, &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r", "tests/python/requirements.txt"], "pip install")?;
+    Ok(python)
+}
+
+/// Every test: the Rust tests of the workspace, then the packaged FMUs from the outside with pytest.
+fn test() -> Result<(), String> {
+    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    run(&cargo, &["test", "--workspace"], "cargo test")?;
+    for f in build_fmus()? {
+        println!("wrote {}", f.display());
+    }
+    let python = python_venv()?;
+    run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
@@ -137,7 +179,8 @@ fn main() -> ExitCode {
             }
         }),
         Some("descriptions") => descriptions(),
-        _ => Err("usage: cargo xtask fmu | descriptions\n  fmu           build both FMUs into target/fmu/\n  descriptions  rewrite modelDescription/*.xml from the variable tables".into()),
+        Some("test") => test(),
+        _ => Err(USAGE.into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
