@@ -11,7 +11,8 @@
 //! | [`control::trajectory`] | the reference of section IV |
 //! | [`scenario`] | the section IV presets and the sampled closed loop |
 //! | [`integrate`] | RK4 and Dormand-Prince 5(4) |
-//! | [`fmi2`] | the FMI 2.0 co-simulation export layer (the only FFI in the project) |
+//! | [`fmi2`] | the FMI 2.0 co-simulation export layer (the FMUs' side of the C boundary) |
+//! | `master` | the import side: a co-simulation master for any FMI 2.0 FMU (feature `master`) |
 
 pub mod control;
 pub mod error;
@@ -20,6 +21,8 @@ pub mod fmu_models;
 pub mod geometry;
 pub mod integrate;
 pub mod kinematics;
+#[cfg(feature = "master")]
+pub mod master;
 pub mod plant;
 pub mod scenario;
 

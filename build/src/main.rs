@@ -10,7 +10,7 @@ use cablerobot::fmi2::{Causality, Definition, Model, Value};
 use cablerobot::fmu_models::{ControllerFmu, PlantFmu};
 
 const USAGE: &str = "usage: cargo xtask <command>
-  fmu           build both FMUs into target/fmu/
+  fmu           build both FMUs and the CableRobot.ssp system into target/fmu/
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
   descriptions  rewrite modelDescription/*.xml from the variable tables";
 
@@ -79,26 +79,118 @@ fn package<M: Model>(release_dir: &Path, out_dir: &Path) -> Result<PathBuf, Stri
     let so = release_dir.join(format!("lib{id}.so"));
     let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
     let fmu = out_dir.join(format!("{id}.fmu"));
-    // Write beside the target and rename, so a failed run leaves no half-written .fmu.
-    let partial = out_dir.join(format!(".{id}.fmu.partial"));
+    write_zip(
+        &fmu,
+        vec![
+            ("modelDescription.xml".into(), definition.model_description().into_bytes()),
+            (format!("binaries/linux64/{id}.so"), binary),
+            ("documentation/index.html".into(), documentation(&definition).into_bytes()),
+        ],
+    )?;
+    Ok(fmu)
+}
+
+/// Plant outputs that feed the controller, under the same names on both sides.
+const MEASUREMENTS: [&str; 14] = ["x", "y", "phi", "vx", "vy", "omega", "L1dot[1]", "L1dot[2]", "L1dot[3]", "L1dot[4]", "L2dot[1]", "L2dot[2]", "L2dot[3]", "L2dot[4]"];
+const TORQUES: [&str; 4] = ["u[1]", "u[2]", "u[3]", "u[4]"];
+
+/// The parameters both FMUs must agree on: the geometry and the pulley radius.
+fn shared_parameters() -> Vec<(String, f64)> {
+    let plant = Definition::<PlantFmu>::new();
+    let controller = Definition::<ControllerFmu>::new();
+    plant
+        .table
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && controller.table.iter().any(|w| w.name == v.name))
+        .filter_map(|v| match v.start {
+            Value::Real(x) => Some((v.name.clone(), x)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// SystemStructure.ssd (SSP 1.0): plant and controller, their connections, one shared parameter set.
+fn system_structure() -> String {
+    let connector = |name: &str, kind: &str| format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name));
+    let shared = shared_parameters();
+    let component = |name: &str, id: &str, outputs: &[&str], inputs: &[&str]| {
+        let mut c = format!("      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n");
+        for o in outputs {
+            c += &connector(o, "output");
+        }
+        for i in inputs {
+            c += &connector(i, "input");
+        }
+        for (p, _) in &shared {
+            c += &connector(p, "parameter");
+        }
+        c += "        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/geometry.ssv\"/>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n";
+        c
+    };
+    let mut connections = String::new();
+    for m in MEASUREMENTS {
+        connections += &format!("      <ssd:Connection startElement=\"plant\" startConnector=\"{m}\" endElement=\"controller\" endConnector=\"{m}\"/>\n");
+    }
+    for u in TORQUES {
+        connections += &format!("      <ssd:Connection startElement=\"controller\" startConnector=\"{u}\" endElement=\"plant\" endConnector=\"{u}\"/>\n");
+    }
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="CableRobot">
+  <ssd:System name="CableRobot" description="Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first">
+    <ssd:Elements>
+{plant}{controller}    </ssd:Elements>
+    <ssd:Connections>
+{connections}    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="20"/>
+</ssd:SystemStructureDescription>
+"#,
+        plant = component("plant", PlantFmu::INFO.model_identifier, &MEASUREMENTS, &TORQUES),
+        controller = component("controller", ControllerFmu::INFO.model_identifier, &TORQUES, &MEASUREMENTS),
+    )
+}
+
+/// geometry.ssv: the parameter set both components bind.
+fn geometry_ssv() -> String {
+    let mut p = String::new();
+    for (name, value) in shared_parameters() {
+        p += &format!("    <ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>\n", escape(&name), cablerobot::fmi2::description::format_real(value));
+    }
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"geometry\">\n  <ssv:Parameters>\n{p}  </ssv:Parameters>\n</ssv:ParameterSet>\n"
+    )
+}
+
+/// Writes `entries` as a deflated zip at `path`, via a temporary file.
+fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
+    let partial = path.with_extension("partial");
     let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644)
         .large_file(false);
-    let entries: [(String, Vec<u8>); 3] = [
-        ("modelDescription.xml".into(), definition.model_description().into_bytes()),
-        (format!("binaries/linux64/{id}.so"), binary),
-        ("documentation/index.html".into(), documentation(&definition).into_bytes()),
-    ];
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(&bytes).map_err(|e| format!("{name}: {e}"))?;
     }
     zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, &fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    Ok(fmu)
+    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn package_ssp(fmus: &[PathBuf], out_dir: &Path) -> Result<PathBuf, String> {
+    let mut entries = vec![
+        ("SystemStructure.ssd".to_owned(), system_structure().into_bytes()),
+        ("resources/geometry.ssv".to_owned(), geometry_ssv().into_bytes()),
+    ];
+    for f in fmus {
+        let name = f.file_name().expect("an .fmu file").to_string_lossy().into_owned();
+        entries.push((format!("resources/{name}"), std::fs::read(f).map_err(|e| format!("{}: {e}", f.display()))?));
+    }
+    let ssp = out_dir.join("CableRobot.ssp");
+    write_zip(&ssp, entries)?;
+    Ok(ssp)
 }
 
 fn descriptions() -> Result<(), String> {
@@ -130,7 +222,9 @@ fn build_fmus() -> Result<Vec<PathBuf>, String> {
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let release = target.join("release");
-    Ok(vec![package::<PlantFmu>(&release, &out_dir)?, package::<ControllerFmu>(&release, &out_dir)?])
+    let fmus = vec![package::<PlantFmu>(&release, &out_dir)?, package::<ControllerFmu>(&release, &out_dir)?];
+    let ssp = package_ssp(&fmus, &out_dir)?;
+    Ok(fmus.into_iter().chain([ssp]).collect())
 }
 
 fn run(program: &Path, args: &[&str], what: &str) -> Result<(), String> {

@@ -1,0 +1,216 @@
+//! cablesim: an FMI 2.0 co-simulation master. `cablesim paper` (the default) runs the paper's scenario on
+//! the project's FMUs; `cablesim run` runs any FMU, several FMUs, or an SSP system.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use cablerobot::master::error::{Error, Result};
+use cablerobot::master::fmu::Fmu;
+use cablerobot::master::paper::run_paper;
+use cablerobot::master::ssp::SspSystem;
+use cablerobot::master::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+use clap::{Args, Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "cablesim", version, about = "FMI 2.0 co-simulation master for the elastic cable robot (and any FMI 2.0 CS FMU)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the paper's scenario (Figs. 2-4) on the CableRobot system: CSVs, PNG plots and a summary.
+    Paper(PaperArgs),
+    /// Run one FMU, several connected FMUs, or an SSP system (.ssp, a folder with SystemStructure.ssd, or .ssd).
+    Run(RunArgs),
+}
+
+#[derive(Args, Default)]
+struct PaperArgs {
+    /// The CableRobot system (default: target/fmu/CableRobot.ssp, beside this executable's target folder).
+    #[arg(long)]
+    ssp: Option<PathBuf>,
+    /// Folder for the CSVs and plots.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+    /// Jacobi stepping instead of Gauss-Seidel.
+    #[arg(long)]
+    jacobi: bool,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Stop time (default: the system's or first FMU's default experiment).
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Start time.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Communication step (default: the first FMU's DefaultExperiment stepSize).
+    #[arg(long)]
+    step: Option<f64>,
+    /// Jacobi stepping instead of Gauss-Seidel.
+    #[arg(long)]
+    jacobi: bool,
+    /// A connection between FMUs given on the command line: from_component.var=to_component.var.
+    #[arg(long = "connect", value_name = "A.OUT=B.IN")]
+    connections: Vec<String>,
+    /// A start value or parameter: component.var=value (or var=value with one FMU).
+    #[arg(long = "set", value_name = "C.VAR=VALUE")]
+    values: Vec<String>,
+    /// Variables to record, comma separated component.var (default: every output).
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+    /// The result CSV.
+    #[arg(long, default_value = "results.csv")]
+    csv: PathBuf,
+    /// Print every log message of the FMUs.
+    #[arg(long)]
+    log: bool,
+    /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
+    #[arg(long, value_name = "LIB")]
+    preload: Vec<PathBuf>,
+}
+
+fn default_ssp() -> PathBuf {
+    let local = PathBuf::from("target/fmu/CableRobot.ssp");
+    if local.exists() {
+        return local;
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.parent().and_then(Path::parent).map(|target| target.join("fmu/CableRobot.ssp")))
+        .unwrap_or(local)
+}
+
+fn paper(args: PaperArgs) -> Result<()> {
+    let ssp = args.ssp.unwrap_or_else(default_ssp);
+    if !ssp.exists() {
+        return Err(Error(format!("{}: no such file (build it with `cargo xtask fmu`)", ssp.display())));
+    }
+    let schedule = if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel };
+    for summary in run_paper(&ssp, &args.out, schedule)? {
+        println!("{summary}");
+    }
+    Ok(())
+}
+
+fn split_pair(text: &str, what: &str) -> Result<(String, String)> {
+    let (a, b) = text.split_once('=').ok_or_else(|| Error(format!("{what} \"{text}\": expected LEFT=RIGHT")))?;
+    Ok((a.trim().to_owned(), b.to_owned()))
+}
+
+fn qualified(text: &str, single: Option<&str>, what: &str) -> Result<(String, String)> {
+    match (text.split_once('.'), single) {
+        // With one FMU a bare variable name is fine; variable names may themselves contain dots.
+        (_, Some(only)) if !text.starts_with(&format!("{only}.")) => Ok((only.to_owned(), text.to_owned())),
+        (Some((c, v)), _) => Ok((c.to_owned(), v.to_owned())),
+        (None, _) => Err(Error(format!("{what} \"{text}\": write component.variable"))),
+    }
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    for lib in &args.preload {
+        // SAFETY: loading a library the user named; kept loaded for the whole run.
+        let l = unsafe { libloading::os::unix::Library::open(Some(lib), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL) }
+            .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
+        std::mem::forget(l);
+    }
+    let first = &args.inputs[0];
+    let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
+    let (mut components, mut connections, mut start, mut stop, mut step);
+    let _system_keepalive;
+    if is_system {
+        if args.inputs.len() > 1 {
+            return Err(Error(format!("give one SSP system, or FMUs only")));
+        }
+        let system = SspSystem::open(first)?;
+        components = system.components.iter().map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() }).collect::<Vec<_>>();
+        connections = system
+            .connections
+            .iter()
+            .map(|c| ConnectionSpec { from: (c.start_element.clone(), c.start_connector.clone()), to: (c.end_element.clone(), c.end_connector.clone()) })
+            .collect::<Vec<_>>();
+        start = system.start_time;
+        stop = system.stop_time;
+        step = None;
+        _system_keepalive = Some(system);
+    } else {
+        components = vec![];
+        for path in &args.inputs {
+            let fmu = Fmu::open(path)?;
+            let mut name = fmu.model_identifier.clone();
+            let mut n = 2;
+            while components.iter().any(|c: &ComponentSpec| c.name == name) {
+                name = format!("{}{n}", fmu.model_identifier);
+                n += 1;
+            }
+            components.push(ComponentSpec { name, fmu: path.clone(), values: vec![] });
+        }
+        connections = vec![];
+        start = None;
+        stop = None;
+        step = None;
+        _system_keepalive = None;
+    }
+    // Defaults from the first FMU's DefaultExperiment.
+    let first_fmu = Fmu::open(&components[0].fmu)?;
+    let de = &first_fmu.description.default_experiment;
+    start = args.start.or(start).or(de.start_time);
+    stop = args.stop.or(stop).or(de.stop_time);
+    let start = start.unwrap_or(0.0);
+    let stop = stop.unwrap_or(start + 1.0);
+    step = args.step.or(step).or(de.step_size);
+    let step = step.unwrap_or((stop - start) / 500.0);
+    drop(first_fmu);
+    let single = (components.len() == 1).then(|| components[0].name.clone());
+    for c in &args.connections {
+        let (from, to) = split_pair(c, "--connect")?;
+        connections.push(ConnectionSpec { from: qualified(&from, None, "--connect")?, to: qualified(&to, None, "--connect")? });
+    }
+    for v in &args.values {
+        let (target, value) = split_pair(v, "--set")?;
+        let (c, var) = qualified(&target, single.as_deref(), "--set")?;
+        let comp = components.iter_mut().find(|x| x.name == c).ok_or_else(|| Error(format!("--set {v}: unknown component {c}")))?;
+        comp.values.push((var, value));
+    }
+    let outputs = args
+        .outputs
+        .map(|names| names.iter().map(|n| qualified(n, single.as_deref(), "--outputs").map(|(c, v)| format!("{c}.{v}"))).collect::<Result<Vec<_>>>())
+        .transpose()?;
+    let spec = SystemSpec {
+        components,
+        connections,
+        start,
+        stop,
+        step,
+        schedule: if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel },
+        outputs,
+        log_all: args.log,
+        progress: true,
+    };
+    let results = System::new(spec)?.run(|_, _| true)?;
+    results.write_csv(&args.csv)?;
+    println!("wrote {} ({} rows, {} columns)", args.csv.display(), results.times.len(), results.names.len() + 1);
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => paper(PaperArgs { out: PathBuf::from("out/paper"), ..Default::default() }),
+        Some(Command::Paper(a)) => paper(a),
+        Some(Command::Run(a)) => run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("cablesim: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

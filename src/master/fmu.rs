@@ -1,0 +1,156 @@
+//! Opening an FMU: a `.fmu` zip (extracted to a private temporary folder, removed on drop) or an extracted
+//! folder; reading and checking its modelDescription.xml; loading its binary with all 34 functions resolved.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use fmi_sys::fmi2::Fmi2Binding;
+
+use super::error::{fail, Context, Result};
+use super::model_description::{parse, ModelDescription};
+
+/// The platform folder of binaries on this machine.
+pub const PLATFORM: &str = "linux64";
+
+/// A folder under the system temp dir that is removed when dropped.
+#[derive(Debug)]
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    pub fn new(label: &str) -> Result<Self> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let safe: String = label.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+        let dir = std::env::temp_dir().join(format!(
+            "cablesim-{}-{}-{safe}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir).context(|| format!("creating {}", dir.display()))?;
+        Ok(TempDir(dir))
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Extracts a zip archive into `dir`, refusing entries that would land outside it.
+pub fn extract_zip(archive: &Path, dir: &Path) -> Result<()> {
+    let file = std::fs::File::open(archive).context(|| format!("{}", archive.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", archive.display()))?;
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).context(|| format!("{}: entry {i}", archive.display()))?;
+        let Some(relative) = entry.enclosed_name() else {
+            return Err(fail!("{}: entry {} points outside the archive", archive.display(), entry.name().unwrap_or_default()));
+        };
+        let target = dir.join(relative);
+        if entry.is_dir() {
+            std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
+            continue;
+        }
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
+        }
+        let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
+        std::io::copy(&mut entry, &mut out).context(|| format!("{}: extracting {}", archive.display(), entry.name().unwrap_or_default()))?;
+    }
+    Ok(())
+}
+
+/// An FMU ready to instantiate: its files on disk, its description, and its loaded binary.
+pub struct Fmu {
+    pub path: PathBuf,
+    pub root: PathBuf,
+    pub description: ModelDescription,
+    pub model_identifier: String,
+    pub binding: Fmi2Binding,
+    _extracted: Option<TempDir>,
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu").field("path", &self.path).field("model_identifier", &self.model_identifier).finish()
+    }
+}
+
+/// The 34 FMI 2.0 co-simulation functions a master may call.
+pub const FUNCTIONS: [&str; 34] = [
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
+    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
+    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
+    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+];
+
+impl Fmu {
+    pub fn open(path: &Path) -> Result<Fmu> {
+        if !path.exists() {
+            return Err(fail!("{}: no such file", path.display()));
+        }
+        let (root, extracted) = if path.is_dir() {
+            (path.to_path_buf(), None)
+        } else {
+            let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
+            extract_zip(path, &dir.0)?;
+            (dir.0.clone(), Some(dir))
+        };
+        let md_path = root.join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&md_path).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
+        let description = parse(&xml).context(|| format!("{}: modelDescription.xml", path.display()))?;
+        if !description.fmi_version.starts_with("2.") {
+            return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
+        }
+        let Some(cs) = &description.co_simulation else {
+            let kind = if description.model_exchange { "a model-exchange-only FMU" } else { "not a co-simulation FMU" };
+            return Err(fail!("{}: {kind}; this master needs <CoSimulation>", path.display()));
+        };
+        let model_identifier = cs.model_identifier.clone();
+        let binary = root.join("binaries").join(PLATFORM).join(format!("{model_identifier}.so"));
+        if !binary.exists() {
+            return Err(fail!("{}: no binary for this platform: {} is missing", path.display(), Path::new("binaries").join(PLATFORM).join(format!("{model_identifier}.so")).display()));
+        }
+        // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
+        let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| fail!("{}: cannot load {}: {e}", path.display(), binary.display()))?;
+        for name in FUNCTIONS {
+            let symbol = format!("{name}\0");
+            // SAFETY: only the presence of the symbol is checked here.
+            if unsafe { library.get::<*const ()>(symbol.as_bytes()) }.is_err() {
+                return Err(fail!("{}: {} does not export {name}", path.display(), binary.display()));
+            }
+        }
+        // SAFETY: every function was found above, with the standard's names; their types are the standard's.
+        let binding = unsafe { Fmi2Binding::from_library(library) }.map_err(|e| fail!("{}: {e}", binary.display()))?;
+        Ok(Fmu { path: path.to_path_buf(), root, description, model_identifier, binding, _extracted: extracted })
+    }
+
+    /// The `file:///` URI of the FMU's resources folder (percent-encoded).
+    pub fn resource_uri(&self) -> String {
+        file_uri(&self.root.join("resources"))
+    }
+}
+
+/// A `file:///` URI for an absolute path, percent-encoding everything but unreserved characters and '/'.
+pub fn file_uri(path: &Path) -> String {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut uri = String::from("file://");
+    for b in absolute.to_string_lossy().bytes() {
+        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
+            uri.push(b as char);
+        } else {
+            uri.push_str(&format!("%{b:02X}"));
+        }
+    }
+    uri
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn file_uris_are_percent_encoded() {
+        assert_eq!(super::file_uri(std::path::Path::new("/tmp/a b/r%s")), "file:///tmp/a%20b/r%25s");
+    }
+}
