@@ -38,6 +38,7 @@ impl fmt::Display for ModelError {
                 "the robot is not fully constrained at pose (x={}, y={}, phi={}): the null vector of J^T {:?} is not strictly positive, so the cables cannot all be kept in tension",
                 pose[0], pose[1], pose[2], null_vector
             ),
+            ModelError::NonFinite { what, time } if time.is_nan() => write!(f, "{what} is not finite"),
             ModelError::NonFinite { what, time } => write!(f, "{what} is not finite at t = {time}"),
             ModelError::StepSizeUnderflow { time, step } => write!(
                 f,

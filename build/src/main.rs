@@ -11,6 +11,7 @@ use cablerobot::fmu_models::{ControllerFmu, PlantFmu};
 
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build both FMUs and the CableRobot.ssp system into target/fmu/
+  paper         the main job: build the FMUs, run the paper scenario through cablesim (into out/paper)
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
   descriptions  rewrite modelDescription/*.xml from the variable tables";
 
@@ -253,13 +254,26 @@ fn python_venv() -> Result<PathBuf, String> {
     Ok(python)
 }
 
-/// Every test: the Rust tests of the workspace, then the packaged FMUs from the outside with pytest.
-fn test() -> Result<(), String> {
-    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    run(&cargo, &["test", "--workspace"], "cargo test")?;
+/// The main job: build the FMUs and the system, then run the paper's scenario through cablesim.
+fn paper(extra: &[String]) -> Result<(), String> {
     for f in build_fmus()? {
         println!("wrote {}", f.display());
     }
+    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    let mut args: Vec<&str> = vec!["run", "--quiet", "--release", "--bin", "cablesim", "--", "paper"];
+    args.extend(extra.iter().map(String::as_str));
+    run(&cargo, &args, "cablesim paper")
+}
+
+/// Every test: the Rust tests of the workspace, then the packaged FMUs from the outside with pytest.
+fn test() -> Result<(), String> {
+    // The FMUs first: the master's integration tests run them.
+    for f in build_fmus()? {
+        println!("wrote {}", f.display());
+    }
+    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    run(&cargo, &["build", "--release", "--bin", "cablesim"], "cargo build of cablesim")?;
+    run(&cargo, &["test", "--workspace"], "cargo test")?;
     let python = python_venv()?;
     run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")
 }
@@ -274,6 +288,7 @@ fn main() -> ExitCode {
         }),
         Some("descriptions") => descriptions(),
         Some("test") => test(),
+        Some("paper") => paper(&args[1..]),
         _ => Err(USAGE.into()),
     };
     match result {

@@ -132,6 +132,9 @@ impl<const N: usize> CompositeController<N> {
         } else {
             rigid_torques
         };
+        if !torques.iter().all(|u| u.is_finite()) {
+            return Err(ModelError::NonFinite { what: "the commanded torque u (gains or inputs too large)".into(), time: f64::NAN });
+        }
         Ok(ControllerOutput {
             torques,
             rigid_torques,

@@ -114,7 +114,14 @@ impl Fmu {
             return Err(fail!("{}: no binary for this platform: {} is missing", path.display(), Path::new("binaries").join(PLATFORM).join(format!("{model_identifier}.so")).display()));
         }
         // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
-        let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| fail!("{}: cannot load {}: {e}", path.display(), binary.display()))?;
+        let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
+            let hint = if e.to_string().contains("undefined symbol: _Py") {
+                " (a pythonfmu FMU needs libpython loaded first: cablesim run --preload libpython3.X.so, or LD_PRELOAD)"
+            } else {
+                ""
+            };
+            fail!("{}: cannot load {}: {e}{hint}", path.display(), binary.display())
+        })?;
         for name in FUNCTIONS {
             let symbol = format!("{name}\0");
             // SAFETY: only the presence of the symbol is checked here.

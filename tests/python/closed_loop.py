@@ -1,5 +1,9 @@
-"""The closed loop composed in Python from two fmpy FMU2Slave instances, Gauss-Seidel at a fixed step:
-at t_k the controller reads the plant's outputs, its torques go to the plant, then both step."""
+"""The closed loop composed in Python from two fmpy FMU2Slave instances at a fixed step, in either of
+cablesim's two schedules:
+- "jacobi": at t_k the controller reads the plant's outputs, its torques go to the plant, then both step
+  (the core library's sampling: u(t_k) from the plant at t_k, then I += h e(t_k));
+- "gauss-seidel": the plant steps with the controller's current torques, then the controller reads the
+  plant at t_k+1 and steps."""
 
 import shutil
 import tempfile
@@ -30,7 +34,7 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runaway=1.0):
+def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runaway=1.0, schedule="jacobi"):
     """Returns (times, rows, diverged) with one row per sampling instant:
     x, y, phi, tension[1..4], e_x, e_y, e_phi, lambda, u[1..4]."""
     plant, ctrl = Slave(plant_path, "plant"), Slave(controller_path, "controller")
@@ -41,18 +45,28 @@ def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runa
         ctrl.fmu.setBoolean(ctrl.refs(["corrective"]), [corrective])
         for s in (plant, ctrl):
             s.fmu.enterInitializationMode()
-            s.fmu.exitInitializationMode()
         p_out, c_in = plant.refs(PLANT_TO_CONTROLLER), ctrl.refs(PLANT_TO_CONTROLLER)
         u_out, u_in = ctrl.refs(TORQUES), plant.refs(TORQUES)
         rec_p, rec_c = plant.refs(RECORDED_PLANT), ctrl.refs(RECORDED_CONTROLLER)
+
+        def measure():
+            ctrl.fmu.setReal(c_in, plant.fmu.getReal(p_out))
+
+        def actuate():
+            plant.fmu.setReal(u_in, ctrl.fmu.getReal(u_out))
+
+        measure()
+        actuate()
+        for s in (plant, ctrl):
+            s.fmu.exitInitializationMode()
         n = int(round(stop / step))
         times, rows = [], []
         diverged = False
         for k in range(n + 1):
             t = k * step
-            ctrl.fmu.setReal(c_in, plant.fmu.getReal(p_out))
-            u = ctrl.fmu.getReal(u_out)
-            plant.fmu.setReal(u_in, u)
+            if schedule == "jacobi":
+                measure()
+                actuate()
             row = plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c)
             times.append(t)
             rows.append(row)
@@ -61,7 +75,11 @@ def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runa
                 break
             if k == n:
                 break
+            if schedule == "gauss-seidel":
+                actuate()
             plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            if schedule == "gauss-seidel":
+                measure()
             ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         for s in (plant, ctrl):
             s.fmu.terminate()

@@ -24,3 +24,19 @@ def plant_fmu():
 @pytest.fixture(scope="session")
 def controller_fmu():
     return _fmu("CableRobotController")
+
+
+@pytest.fixture(scope="session")
+def cablesim():
+    exe = ROOT / "target" / "release" / "cablesim"
+    if not exe.exists():
+        pytest.fail(f"{exe} is missing: run `cargo build --release --bin cablesim` (the test command does)")
+    return str(exe)
+
+
+@pytest.fixture(scope="session")
+def cable_robot_ssp():
+    path = FMU_DIR / "CableRobot.ssp"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
+    return str(path)

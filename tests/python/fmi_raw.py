@@ -14,6 +14,11 @@ from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+
+# fmpy's logger proxy keeps a process-wide pointer to the Python logger registered last, and any FMU
+# logging later in this process (through fmpy's default callbacks too) is sent there: a harness's
+# callback must outlive the harness, or that call lands in freed memory.
+_REGISTERED_LOGGERS = []
 CO_SIMULATION, MODEL_EXCHANGE = 1, 0
 
 
@@ -29,6 +34,7 @@ class RawFMU:
         self.messages = []
         self.environments = []
         self._logger = fmi2CallbackLoggerTYPE(self._log)
+        _REGISTERED_LOGGERS.append(self._logger)
         self.callbacks = fmi2CallbackFunctions()
         self.callbacks.logger = self._logger
         self.callbacks.componentEnvironment = c_void_p(0xC0FFEE)
