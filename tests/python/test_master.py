@@ -101,3 +101,12 @@ def test_pythonfmu_fmu(cablesim, tmp_path):
     assert abs(x[-1] - 0.25) < 0.2, "settles towards F / k"
     # --preload works as well as LD_PRELOAD.
     run_cablesim(cablesim, [fmu, "--stop", "1", "--preload", str(lib), "--csv", str(tmp_path / "p.csv")], tmp_path)
+
+
+def test_the_shipped_system_opens_in_fmpy_ssp(cable_robot_ssp):
+    from fmpy.ssp.simulation import simulate_ssp
+    r = simulate_ssp(cable_robot_ssp, stop_time=5.0, step_size=1e-3)
+    t = r["time"]
+    y_ref = 0.4 + 2 * np.exp(-t) - 2.4 * np.exp(-t / 1.2)
+    settled = t >= 3.0
+    assert np.max(np.abs(r["plant.y"][settled] - y_ref[settled])) < 0.01
