@@ -94,8 +94,9 @@ impl Value {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
     Completed,
-    /// The FMU discarded the step; it stays at `last_successful_time`.
-    Discarded { last_successful_time: f64 },
+    /// The FMU discarded the step; it stays at `last_successful_time`. `terminated`: it asked the master
+    /// to end the simulation (fmi2Terminated), rather than failing to take the step.
+    Discarded { last_successful_time: f64, terminated: bool },
 }
 
 pub struct Slave {
@@ -234,7 +235,9 @@ impl Slave {
             if qs != s::fmi2Status_fmi2OK {
                 last = t;
             }
-            return Ok(StepOutcome::Discarded { last_successful_time: last });
+            let mut terminated: s::fmi2Boolean = 0;
+            let ts = unsafe { self.fmu.binding.fmi2GetBooleanStatus(self.component, s::fmi2StatusKind_fmi2Terminated, &mut terminated) };
+            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2Status_fmi2OK && terminated != 0 });
         }
         self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
     }

@@ -311,7 +311,8 @@ impl System {
             let go_on = observe(t, &row);
             results.times.push(t);
             results.rows.push(row);
-            if k == total || !go_on {
+            // Once no component is left stepping there is nothing more to record.
+            if k == total || !go_on || stopped.iter().all(|&s| s) {
                 break;
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
@@ -322,12 +323,14 @@ impl System {
                 if self.spec.schedule == Schedule::GaussSeidel {
                     self.propagate(Some(i))?;
                 }
-                if let StepOutcome::Discarded { last_successful_time } = self.slaves[i].do_step(t, h)? {
+                if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
                     stopped[i] = true;
-                    let message = format!(
-                        "{} discarded the step from t = {t} and is no longer stepped (last successful time {last_successful_time})",
-                        self.slaves[i].name
-                    );
+                    let name = &self.slaves[i].name;
+                    let message = if terminated {
+                        format!("{name} asked to end the simulation at t = {last_successful_time} and is no longer stepped")
+                    } else {
+                        format!("{name} discarded the step from t = {t} and is no longer stepped (last successful time {last_successful_time})")
+                    };
                     eprintln!("cablesim: {message}");
                     results.discarded.push((self.slaves[i].name.clone(), last_successful_time, message));
                 }
