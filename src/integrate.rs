@@ -92,19 +92,10 @@ fn rk4<S: OdeSystem>(
     for k in 0..n {
         let t = t0 + k as f64 * h;
         let k1 = system.derivative(t, y)?;
-        let mut y2 = *y;
-        y2.axpy(0.5 * h, &k1);
-        let k2 = system.derivative(t + 0.5 * h, &y2)?;
-        let mut y3 = *y;
-        y3.axpy(0.5 * h, &k2);
-        let k3 = system.derivative(t + 0.5 * h, &y3)?;
-        let mut y4 = *y;
-        y4.axpy(h, &k3);
-        let k4 = system.derivative(t + h, &y4)?;
-        y.axpy(h / 6.0, &k1);
-        y.axpy(h / 3.0, &k2);
-        y.axpy(h / 3.0, &k3);
-        y.axpy(h / 6.0, &k4);
+        let k2 = system.derivative(t + 0.5 * h, &stage(y, h, &[(0.5, &k1)]))?;
+        let k3 = system.derivative(t + 0.5 * h, &stage(y, h, &[(0.5, &k2)]))?;
+        let k4 = system.derivative(t + h, &stage(y, h, &[(1.0, &k3)]))?;
+        *y = stage(y, h, &[(1.0 / 6.0, &k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)]);
         if !y.is_finite() {
             return Err(non_finite(t + h));
         }
@@ -146,6 +137,15 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// y + h sum_j a_j k_j: one Runge-Kutta stage.
+fn stage<T: OdeState>(y: &T, h: f64, terms: &[(f64, &T)]) -> T {
+    let mut s = *y;
+    for (a, k) in terms {
+        s.axpy(h * a, k);
+    }
+    s
+}
+
 #[allow(clippy::too_many_arguments)]
 fn dormand_prince<S: OdeSystem>(
     system: &S,
@@ -166,37 +166,12 @@ fn dormand_prince<S: OdeSystem>(
         // Stretch a step by up to 1 % rather than leave a sliver before t_end.
         let last = h >= remaining * 0.99;
         let h_try = if last { remaining } else { h.min(max_step) };
-        let mut s = *y;
-        s.axpy(h_try * A21, &k1);
-        let k2 = system.derivative(t + C2 * h_try, &s)?;
-        s = *y;
-        s.axpy(h_try * A31, &k1);
-        s.axpy(h_try * A32, &k2);
-        let k3 = system.derivative(t + C3 * h_try, &s)?;
-        s = *y;
-        s.axpy(h_try * A41, &k1);
-        s.axpy(h_try * A42, &k2);
-        s.axpy(h_try * A43, &k3);
-        let k4 = system.derivative(t + C4 * h_try, &s)?;
-        s = *y;
-        s.axpy(h_try * A51, &k1);
-        s.axpy(h_try * A52, &k2);
-        s.axpy(h_try * A53, &k3);
-        s.axpy(h_try * A54, &k4);
-        let k5 = system.derivative(t + C5 * h_try, &s)?;
-        s = *y;
-        s.axpy(h_try * A61, &k1);
-        s.axpy(h_try * A62, &k2);
-        s.axpy(h_try * A63, &k3);
-        s.axpy(h_try * A64, &k4);
-        s.axpy(h_try * A65, &k5);
-        let k6 = system.derivative(t + h_try, &s)?;
-        let mut y_new = *y;
-        y_new.axpy(h_try * B1, &k1);
-        y_new.axpy(h_try * B3, &k3);
-        y_new.axpy(h_try * B4, &k4);
-        y_new.axpy(h_try * B5, &k5);
-        y_new.axpy(h_try * B6, &k6);
+        let k2 = system.derivative(t + C2 * h_try, &stage(y, h_try, &[(A21, &k1)]))?;
+        let k3 = system.derivative(t + C3 * h_try, &stage(y, h_try, &[(A31, &k1), (A32, &k2)]))?;
+        let k4 = system.derivative(t + C4 * h_try, &stage(y, h_try, &[(A41, &k1), (A42, &k2), (A43, &k3)]))?;
+        let k5 = system.derivative(t + C5 * h_try, &stage(y, h_try, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]))?;
+        let k6 = system.derivative(t + h_try, &stage(y, h_try, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]))?;
+        let y_new = stage(y, h_try, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
         let t_new = if last { t_end } else { t + h_try };
         let k7 = if y_new.is_finite() { Some(system.derivative(t_new, &y_new)?) } else { None };
 

@@ -65,22 +65,28 @@ pub struct Instance<M: Model> {
     pub resource_dir: Option<PathBuf>,
 }
 
+impl<M: Model> Snapshot<M> {
+    /// Just instantiated: start values, no model yet.
+    fn instantiated(definition: &Definition<M>) -> Self {
+        Snapshot {
+            state: INSTANTIATED,
+            values: Values::from_starts(&definition.table),
+            model: None,
+            outputs_stale: true,
+            model_stale: true,
+            time: M::INFO.start_time,
+            start_time: M::INFO.start_time,
+            stop_time: None,
+            last_successful_time: M::INFO.start_time,
+        }
+    }
+}
+
 impl<M: Model> Instance<M> {
     pub fn new(name: &str, logging_on: bool, resource_dir: Option<PathBuf>, log: LogFn) -> Self {
         let definition = Definition::<M>::new();
-        let values = Values::from_starts(&definition.table);
         let instance = Instance {
-            core: Snapshot {
-                state: INSTANTIATED,
-                values,
-                model: None,
-                outputs_stale: true,
-                model_stale: true,
-                time: M::INFO.start_time,
-                start_time: M::INFO.start_time,
-                stop_time: None,
-                last_successful_time: M::INFO.start_time,
-            },
+            core: Snapshot::instantiated(&definition),
             definition,
             log,
             // Status messages are always worth showing; events and call traces only when asked for.
@@ -215,17 +221,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Status {
-        self.core = Snapshot {
-            state: INSTANTIATED,
-            values: Values::from_starts(&self.definition.table),
-            model: None,
-            outputs_stale: true,
-            model_stale: true,
-            time: M::INFO.start_time,
-            start_time: M::INFO.start_time,
-            stop_time: None,
-            last_successful_time: M::INFO.start_time,
-        };
+        self.core = Snapshot::instantiated(&self.definition);
         self.event("fmi2Reset");
         Status::Ok
     }

@@ -54,40 +54,22 @@ pub extern "C" fn cablesim_log_message(environment: *mut c_void, instance: *cons
     });
 }
 
-/// A variable's value, as set from the command line or an SSP parameter set.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(String),
-}
+pub use crate::fmi2::Value;
 
-impl Value {
-    /// Parses `text` as a value of `var`'s type.
-    pub fn parse(var: &ScalarVariable, text: &str) -> Result<Value> {
-        let t = text.trim();
-        let bad = || fail!("{} is {}: cannot use \"{text}\"", var.name, var.var_type.name());
-        Ok(match var.var_type {
-            VarType::Real => Value::Real(t.parse().map_err(|_| bad())?),
-            VarType::Integer => Value::Integer(t.parse().map_err(|_| bad())?),
-            VarType::Boolean => Value::Boolean(match t {
-                "true" | "1" => true,
-                "false" | "0" => false,
-                _ => return Err(bad()),
-            }),
-            VarType::String => Value::String(text.to_owned()),
-        })
-    }
-
-    pub fn var_type(&self) -> VarType {
-        match self {
-            Value::Real(_) => VarType::Real,
-            Value::Integer(_) => VarType::Integer,
-            Value::Boolean(_) => VarType::Boolean,
-            Value::String(_) => VarType::String,
-        }
-    }
+/// Parses `text` as a value of `var`'s type (command-line and SSP values).
+pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
+    let t = text.trim();
+    let bad = || fail!("{} is {}: cannot use \"{text}\"", var.name, var.var_type.name());
+    Ok(match var.var_type {
+        VarType::Real => Value::Real(t.parse().map_err(|_| bad())?),
+        VarType::Integer => Value::Integer(t.parse().map_err(|_| bad())?),
+        VarType::Boolean => Value::Boolean(match t {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(bad()),
+        }),
+        VarType::String => Value::String(text.to_owned()),
+    })
 }
 
 /// The outcome of a DoStep that did not fail.

@@ -12,7 +12,7 @@ use std::time::Instant;
 use super::error::{fail, Context, Result};
 use super::fmu::Fmu;
 use super::model_description::{ScalarVariable, VarType};
-use super::slave::{Slave, StepOutcome, Value};
+use super::slave::{parse_value, Slave, StepOutcome, Value};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Schedule {
@@ -184,7 +184,7 @@ impl System {
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
             for (var, text) in &c.values {
                 let v = slave.variable(var).context(|| format!("value for {}.{var}", c.name))?;
-                Value::parse(v, text).context(|| format!("value for {}.{var}", c.name))?;
+                parse_value(v, text).context(|| format!("value for {}.{var}", c.name))?;
             }
         }
         Ok(system)
@@ -278,7 +278,7 @@ impl System {
             slave.setup_experiment(start, Some(stop))?;
             for (var, text) in &c.values {
                 let v = slave.variable(var)?;
-                slave.set(v, &Value::parse(v, text)?)?;
+                slave.set(v, &parse_value(v, text)?)?;
             }
         }
         for s in &self.slaves {
