@@ -73,3 +73,13 @@ def test_default_experiment_and_capabilities(fmu):
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     assert [u.variable for u in md.outputs] == outputs
     assert [u.variable for u in md.initialUnknowns] == outputs
+
+
+def test_fmu_manipulation_toolbox_checker_finds_no_problem(fmu):
+    import pathlib
+    import sys
+    tool = pathlib.Path(sys.executable).parent / "fmutool"
+    out = subprocess.run([str(tool), "-input", fmu, "-check"], capture_output=True, text=True)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "compliant with FMI-2.0" in text and "No semantic error" in text, text
