@@ -13,6 +13,9 @@ use super::model_description::{ScalarVariable, VarType};
 unsafe extern "C" {
     /// logger.c: formats the printf-style message and calls [`cablesim_log_message`].
     fn cablesim_logger(environment: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char, message: *const c_char, ...);
+    /// The C library's allocator, handed to FMUs as their memory callbacks.
+    fn calloc(n: usize, size: usize) -> *mut c_void;
+    fn free(p: *mut c_void);
 }
 
 fn status_name(status: c_uint) -> &'static str {
@@ -239,20 +242,6 @@ impl Drop for Slave {
         // SAFETY: the component came from this binding and is freed exactly once.
         unsafe { self.fmu.binding.fmi2FreeInstance(self.component) };
     }
-}
-
-unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut c_void {
-    unsafe extern "C" {
-        fn calloc(n: usize, size: usize) -> *mut c_void;
-    }
-    unsafe { calloc(n, size) }
-}
-
-unsafe extern "C" fn free(p: *mut c_void) {
-    unsafe extern "C" {
-        fn free(p: *mut c_void);
-    }
-    unsafe { free(p) }
 }
 
 impl From<Error> for String {
