@@ -14,6 +14,9 @@
 //! | [`fmi2`] | the FMI 2.0 co-simulation export layer (the FMUs' side of the C boundary) |
 //! | `master` | the import side: a co-simulation master for any FMI 2.0 FMU (feature `master`) |
 
+// `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod control;
 pub mod error;
 pub mod fmi2;

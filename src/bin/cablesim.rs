@@ -126,7 +126,7 @@ fn run(args: RunArgs) -> Result<()> {
     let _system_keepalive;
     if is_system {
         if args.inputs.len() > 1 {
-            return Err(Error(format!("give one SSP system, or FMUs only")));
+            return Err(Error("give one SSP system, or FMUs only".into()));
         }
         let system = SspSystem::open(first)?;
         components = system.components.iter().map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() }).collect::<Vec<_>>();

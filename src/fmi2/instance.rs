@@ -140,7 +140,7 @@ impl<M: Model> Instance<M> {
     pub fn allowed(&self, function: &str, mask: u8) -> bool {
         if self.core.state & mask != 0 {
             if self.categories[3] {
-                (self.log)(Status::Ok, "logAll", &format!("{function}"));
+                (self.log)(Status::Ok, "logAll", function);
             }
             true
         } else {

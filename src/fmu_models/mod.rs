@@ -21,30 +21,20 @@ pub struct GeometryVars {
     attachment: [[usize; 2]; CABLES],
 }
 
+/// `name[i].x` and `name[i].y` for each cable, in metres, starting at `points`.
+fn declare_points(t: &mut TableBuilder, name: &str, symbol: &str, kind: &str, frame: &str, points: &[Vector2<f64>; CABLES]) -> [[usize; 2]; CABLES] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|k| {
+            let axis = ["x", "y"][k];
+            t.parameter(&format!("{name}[{}].{axis}", i + 1), points[i][k], Some("m"), &format!("{symbol}_{n}, {kind} of cable {n} in the {frame} frame", n = i + 1))
+        })
+    })
+}
+
 pub(crate) fn declare_geometry(t: &mut TableBuilder) -> GeometryVars {
     let g = paper_geometry();
-    let mut anchor = [[0; 2]; CABLES];
-    let mut attachment = [[0; 2]; CABLES];
-    for i in 0..CABLES {
-        for (k, axis) in ["x", "y"].into_iter().enumerate() {
-            anchor[i][k] = t.parameter(
-                &format!("anchor[{}].{axis}", i + 1),
-                g.anchor(i)[k],
-                Some("m"),
-                &format!("A_{}, base anchor of cable {} in the world frame", i + 1, i + 1),
-            );
-        }
-    }
-    for i in 0..CABLES {
-        for (k, axis) in ["x", "y"].into_iter().enumerate() {
-            attachment[i][k] = t.parameter(
-                &format!("attachment[{}].{axis}", i + 1),
-                g.attachment(i)[k],
-                Some("m"),
-                &format!("b_{}, attachment point of cable {} in the platform frame", i + 1, i + 1),
-            );
-        }
-    }
+    let anchor = declare_points(t, "anchor", "A", "base anchor", "world", g.anchors());
+    let attachment = declare_points(t, "attachment", "b", "attachment point", "platform", g.attachments());
     GeometryVars { anchor, attachment }
 }
 

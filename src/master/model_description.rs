@@ -54,7 +54,12 @@ impl ModelDescription {
     }
 }
 
-fn attributes(e: &BytesStart) -> Result<Vec<(String, String)>> {
+/// Attributes by local name, unescaped.
+type Attributes = Vec<(String, String)>;
+/// A ScalarVariable being read: its attributes, then its type element's type and start.
+type OpenVariable = (Attributes, Option<(VarType, Option<String>)>);
+
+fn attributes(e: &BytesStart) -> Result<Attributes> {
     let mut out = vec![];
     for a in e.attributes() {
         let a = a.map_err(|err| fail!("bad attribute: {err}"))?;
@@ -86,7 +91,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
     let mut saw_root = false;
     // Names of the open elements, to know where a Real/Integer/... type element belongs.
     let mut stack: Vec<String> = vec![];
-    let mut current: Option<(Vec<(String, String)>, Option<(VarType, Option<String>)>)> = None;
+    let mut current: Option<OpenVariable> = None;
     loop {
         let position = reader.buffer_position();
         let line = || xml[..(position as usize).min(xml.len())].lines().count().max(1);
@@ -160,7 +165,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
     Ok(md)
 }
 
-fn finish_variable(md: &mut ModelDescription, current: Option<(Vec<(String, String)>, Option<(VarType, Option<String>)>)>) -> Result<()> {
+fn finish_variable(md: &mut ModelDescription, current: Option<OpenVariable>) -> Result<()> {
     let Some((a, ty)) = current else { return Ok(()) };
     let name = get(&a, "name").ok_or_else(|| fail!("a ScalarVariable has no name"))?.to_owned();
     let vr = get(&a, "valueReference").ok_or_else(|| fail!("variable {name} has no valueReference"))?;
