@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{99d24c94-de04-ed3d-4cf5-0450dea53de2}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{eda11661-3d80-bfb5-53e5-8110681d214d}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CableRobotController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -174,31 +174,31 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="KP" valueReference="36" description="proportional gain (K_P = KP I)" causality="parameter" variability="fixed">
+    <ScalarVariable name="KP" valueReference="36" description="proportional gain (K_P = KP I)" causality="parameter" variability="tunable">
       <Real start="250"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="KV" valueReference="37" description="derivative gain (K_V = KV I)" causality="parameter" variability="fixed">
+    <ScalarVariable name="KV" valueReference="37" description="derivative gain (K_V = KV I)" causality="parameter" variability="tunable">
       <Real start="40"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="KI" valueReference="38" description="integral gain (K_I = KI I)" causality="parameter" variability="fixed">
+    <ScalarVariable name="KI" valueReference="38" description="integral gain (K_I = KI I)" causality="parameter" variability="tunable">
       <Real start="20"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="Kd" valueReference="39" description="corrective-term gain (K_d = Kd I)" causality="parameter" variability="fixed">
+    <ScalarVariable name="Kd" valueReference="39" description="corrective-term gain (K_d = Kd I)" causality="parameter" variability="tunable">
       <Real start="350"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="tmin" valueReference="40" description="smallest tension the internal force keeps in every cable" causality="parameter" variability="fixed">
+    <ScalarVariable name="tmin" valueReference="40" description="smallest tension the internal force keeps in every cable" causality="parameter" variability="tunable">
       <Real unit="N" start="1"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="tmax" valueReference="41" description="largest commanded tension" causality="parameter" variability="fixed">
+    <ScalarVariable name="tmax" valueReference="41" description="largest commanded tension" causality="parameter" variability="tunable">
       <Real unit="N" start="1000000"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="corrective" valueReference="42" description="add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)" causality="parameter" variability="fixed">
+    <ScalarVariable name="corrective" valueReference="42" description="add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)" causality="parameter" variability="tunable">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 44 -->

@@ -121,3 +121,29 @@ fn serialized_state_round_trips_and_rejects_damage() {
     let other = cablerobot::fmi2::Definition::<ControllerFmu>::new();
     assert!(state::deserialize(&other, &bytes).unwrap_err().contains("another FMU"));
 }
+
+#[test]
+fn tunable_gains_are_retuned_between_steps_and_the_integral_is_kept() {
+    let (mut i, log) = instance::<ControllerFmu>();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    let (y, kp, ki, r) = (vr(&i, "y"), vr(&i, "KP"), vr(&i, "KI"), vr(&i, "r"));
+    i.set("fmi2SetReal", &[y], vec![Value::Real(-0.01)]);
+    for k in 0..100 {
+        assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), Status::Ok);
+    }
+    let before = real(&mut i, "u[1]");
+    assert_eq!(i.set("fmi2SetReal", &[kp], vec![Value::Real(250.0)]), Status::Ok);
+    assert_eq!(real(&mut i, "u[1]").to_bits(), before.to_bits(), "same gains, same integral: same torque");
+    assert_eq!(i.set("fmi2SetReal", &[ki], vec![Value::Real(0.0)]), Status::Ok);
+    assert_ne!(real(&mut i, "u[1]"), before, "the integral term is gone");
+    assert_eq!(i.set("fmi2SetReal", &[ki], vec![Value::Real(20.0)]), Status::Ok);
+    assert_eq!(real(&mut i, "u[1]").to_bits(), before.to_bits(), "the integral survived both rebuilds");
+    assert_eq!(i.set("fmi2SetReal", &[ki], vec![Value::Real(-1.0)]), Status::Error);
+    assert!(log.borrow().last().unwrap().2.contains("KI"), "an invalid retune is named");
+    let (mut j, log) = instance::<ControllerFmu>();
+    j.enter_initialization_mode();
+    j.exit_initialization_mode();
+    assert_eq!(j.set("fmi2SetReal", &[r], vec![Value::Real(0.04)]), Status::Error);
+    assert!(log.borrow().last().unwrap().2.contains("r is a fixed parameter"));
+}

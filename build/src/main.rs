@@ -35,7 +35,10 @@ fn documentation<M: Model>(definition: &Definition<M>) -> String {
             (Value::Boolean(b), _) => b.to_string(),
             (Value::String(s), _) => format!("\"{s}\""),
         };
-        let causality = format!("{:?}", v.causality).to_lowercase();
+        let causality = match (v.causality, v.variability) {
+            (Causality::Parameter, cablerobot::fmi2::Variability::Tunable) => "parameter (tunable)".to_owned(),
+            (c, _) => format!("{c:?}").to_lowercase(),
+        };
         rows += &format!(
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{causality}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),

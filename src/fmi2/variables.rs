@@ -145,7 +145,13 @@ impl TableBuilder {
         vr
     }
 
-    /// Sets min and max of the last-declared variable `vr`.
+    /// Makes parameter `vr` tunable: it may then be set between steps, and the model is rebuilt keeping its state.
+    pub fn tunable(&mut self, vr: usize) {
+        assert_eq!(self.variables[vr].causality, Causality::Parameter, "only parameters are tunable");
+        self.variables[vr].variability = Variability::Tunable;
+    }
+
+    /// Sets min and max of the variable `vr`.
     pub fn range(&mut self, vr: usize, min: Option<f64>, max: Option<f64>) {
         self.variables[vr].min = min;
         self.variables[vr].max = max;

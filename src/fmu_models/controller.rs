@@ -107,6 +107,10 @@ impl Model for ControllerFmu {
         let tmin = t.parameter("tmin", c.bounds.min, Some("N"), "smallest tension the internal force keeps in every cable");
         let tmax = t.parameter("tmax", 1e6, Some("N"), "largest commanded tension");
         let corrective = t.parameter_of("corrective", Value::Boolean(c.corrective), "add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)");
+        // The gains, bounds and the corrective switch may be changed between steps; the integral is kept.
+        for vr in [kp, kv, ki, kd, tmin, tmax, corrective] {
+            t.tunable(vr);
+        }
         let r = t.parameter("r", c.pulley_radius, Some("m"), "pulley radius");
         let geometry = declare_geometry(t);
         let reference = t.parameter_of("reference", Value::Integer(REFERENCE_PAPER), "1: the paper's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad");

@@ -34,7 +34,8 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runaway=1.0, schedule="jacobi"):
+def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runaway=1.0, schedule="jacobi",
+        corrective_off_at=None):
     """Returns (times, rows, diverged) with one row per sampling instant:
     x, y, phi, tension[1..4], e_x, e_y, e_phi, lambda, u[1..4]."""
     plant, ctrl = Slave(plant_path, "plant"), Slave(controller_path, "controller")
@@ -64,6 +65,8 @@ def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runa
         diverged = False
         for k in range(n + 1):
             t = k * step
+            if corrective_off_at is not None and abs(t - corrective_off_at) < step / 2:
+                ctrl.fmu.setBoolean(ctrl.refs(["corrective"]), [False])  # a tunable parameter
             if schedule == "jacobi":
                 measure()
                 actuate()

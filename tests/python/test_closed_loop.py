@@ -22,3 +22,10 @@ def test_composite_law_tracks_the_paper_reference_with_cables_taut(plant_fmu, co
     assert ey <= 5e-3, ey
     assert ephi <= 5e-3, ephi
     assert rows[:, 3:7].min() > 1.0, rows[:, 3:7].min()
+
+
+def test_switching_the_corrective_term_off_mid_run_destabilises_a_settled_robot(plant_fmu, controller_fmu):
+    times, rows, diverged = closed_loop.run(plant_fmu, controller_fmu, stop=15.0, corrective_off_at=5.0)
+    errors = np.abs(rows[:, 7:10]).max(axis=1)
+    assert errors[(times > 4.0) & (times <= 5.0)].max() < 5e-3, "tracking before the switch"
+    assert errors.max() > 0.1, f"after the switch the fast subsystem must diverge (max |e| {errors.max()})"
