@@ -2,6 +2,8 @@
 Jacobi with a one-step delay (the controller sees the plant of the previous step), and the paper's
 thresholds still hold."""
 
+import math
+
 from fmpy import read_model_description
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -36,3 +38,18 @@ def test_closed_loop_in_libcosim(plant_fmu, controller_fmu):
             worst = [max(w, abs(v)) for w, v in zip(worst, e)]
     assert worst[0] <= 2e-3 and worst[1] <= 5e-3 and worst[2] <= 5e-3, worst
     assert min_tension > 1.0, min_tension
+
+
+def test_the_shipped_system_opens_in_libcosim(cable_robot_ssp):
+    log_output_level(CosimLogLevel.WARNING)
+    ex = CosimExecution.from_ssp_file(ssp_path=cable_robot_ssp, step_size=NS // 1000)
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer)
+    slaves = {s.name.decode(): s.index for s in ex.slave_infos()}
+    assert set(slaves) == {"plant", "controller"}
+    refs = {v.name.decode(): v.reference for v in ex.slave_variables(slaves["plant"])}
+    assert ex.simulate_until(target_time=5 * NS), ex.status()
+    y, anchor = observer.last_real_values(slaves["plant"], [refs["y"], refs["anchor[1].x"]])
+    assert anchor == -1.12, "the shared geometry parameter set is applied"
+    y_ref = 0.4 + 2 * math.exp(-5) - 2.4 * math.exp(-5 / 1.2)
+    assert abs(y - y_ref) < 0.01, (y, y_ref)
