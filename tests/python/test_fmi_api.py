@@ -272,3 +272,26 @@ def test_controller_string_and_integer_parameters(controller):
     assert "distribution" in controller.text()
     flag = (c_int * 1)()
     assert controller.GetBoolean(c, controller.refs(["tensions_feasible"]), 1, flag) == OK
+
+
+def test_instances_run_concurrently_in_threads(plant):
+    import threading
+
+    torques = [[-0.3 - 0.01 * k, -0.9, -0.3, -0.9] for k in range(4)]
+
+    def simulate(u, out, index):
+        c = plant.ready()
+        out[index] = _run(plant, c, 0.0, 300, u)
+        plant.FreeInstance(c)
+
+    sequential = [None] * 4
+    for k, u in enumerate(torques):
+        simulate(u, sequential, k)
+    concurrent = [None] * 4
+    threads = [threading.Thread(target=simulate, args=(u, concurrent, k)) for k, u in enumerate(torques)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert concurrent == sequential
+    assert len({tuple(r) for r in sequential}) == 4, "different torques give different results"
