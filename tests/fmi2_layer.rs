@@ -147,3 +147,19 @@ fn tunable_gains_are_retuned_between_steps_and_the_integral_is_kept() {
     assert_eq!(j.set("fmi2SetReal", &[r], vec![Value::Real(0.04)]), Status::Error);
     assert!(log.borrow().last().unwrap().2.contains("r is a fixed parameter"));
 }
+
+#[test]
+fn every_single_bit_flip_of_a_serialized_state_is_rejected() {
+    let (mut i, _) = instance::<ControllerFmu>();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    let definition = cablerobot::fmi2::Definition::<ControllerFmu>::new();
+    let bytes = state::serialize(&definition, &i.get_fmu_state());
+    for at in 0..bytes.len() {
+        for bit in 0..8 {
+            let mut damaged = bytes.clone();
+            damaged[at] ^= 1 << bit;
+            assert!(state::deserialize(&definition, &damaged).is_err(), "flip of bit {bit} at byte {at} was accepted");
+        }
+    }
+}

@@ -94,16 +94,22 @@ pub struct Slave {
     _name_c: CString,
 }
 
+/// The callbacks a master hands to an FMU: the printf-style logger, whose messages land in `sink`, and the C
+/// library's allocator. `sink` must outlive every instance created with them.
+pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
+    s::fmi2CallbackFunctions {
+        logger: Some(cablesim_logger),
+        allocateMemory: Some(calloc),
+        freeMemory: Some(free),
+        stepFinished: None,
+        componentEnvironment: sink as *const LogSink as *mut c_void,
+    }
+}
+
 impl Slave {
     pub fn instantiate(fmu: Fmu, name: &str, logging_on: bool) -> Result<Slave> {
         let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default() });
-        let callbacks = Box::new(s::fmi2CallbackFunctions {
-            logger: Some(cablesim_logger),
-            allocateMemory: Some(calloc),
-            freeMemory: Some(free),
-            stepFinished: None,
-            componentEnvironment: &*log as *const LogSink as *mut c_void,
-        });
+        let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
         let guid = CString::new(fmu.description.guid.clone()).map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
         let resources = CString::new(fmu.resource_uri()).map_err(|_| fail!("resource path contains a NUL byte"))?;
