@@ -13,6 +13,7 @@ fn instance<M: cablerobot::fmi2::Model>() -> (Instance<M>, Log) {
     let log: Log = Rc::default();
     let sink = log.clone();
     let i = Instance::<M>::new(
+        cablerobot::fmi2::Definition::<M>::new(),
         "test",
         false,
         None,

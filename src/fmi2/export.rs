@@ -169,10 +169,10 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        let expected = super::Definition::<M>::new().guid();
+        let definition = super::Definition::<M>::new();
         match unsafe { c_str(guid) } {
-            Some(g) if g == expected => {}
-            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {expected} (modelDescription.xml and binary differ)")),
+            Some(g) if g == definition.guid() => {}
+            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {} (modelDescription.xml and binary differ)", definition.guid())),
             None => return refuse("fmuGUID is NULL".into()),
         }
         if fmu_type != sys::fmi2Type_fmi2CoSimulation {
@@ -188,7 +188,7 @@ pub unsafe fn instantiate<M: Model>(
                 dir
             }
         };
-        Box::into_raw(Box::new(Instance::<M>::new(&name, logging_on != 0, resources, log))) as fmi2Component
+        Box::into_raw(Box::new(Instance::<M>::new(definition, &name, logging_on != 0, resources, log))) as fmi2Component
     }))
     .unwrap_or(std::ptr::null_mut())
 }
@@ -351,6 +351,21 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { guard::<M>(c, "fmi2CancelStep", STEP_COMPLETE, |i| i.reject("fmi2CancelStep", "no asynchronous step is running (canRunAsynchronuously is false)")) }
 }
 
+/// Puts `snapshot` behind `*state`: into the master's earlier state if it passes one (the standard allows
+/// reusing it), else into a new allocation.
+///
+/// # Safety
+/// `state` is a valid pointer; `*state` is NULL or a state of this FMU.
+unsafe fn store_snapshot<M: Model>(state: *mut fmi2FMUstate, snapshot: Snapshot<M>) {
+    unsafe {
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
+        } else {
+            *((*state) as *mut Snapshot<M>) = snapshot;
+        }
+    }
+}
+
 /// # Safety
 /// `c` from `instantiate::<M>`; `state` a valid pointer.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
@@ -359,13 +374,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
             if state.is_null() {
                 return inst.reject("fmi2GetFMUstate", "FMUstate pointer is NULL");
             }
-            let snapshot = inst.get_fmu_state();
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
-            } else {
-                // Reuse the master's earlier state, as the standard allows.
-                *((*state) as *mut Snapshot<M>) = snapshot;
-            }
+            store_snapshot(state, inst.get_fmu_state());
             Status::Ok
         })
     }
@@ -444,11 +453,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(c: fmi2Component, buffer: *const 
             }
             match super::state::deserialize(&inst.definition, bytes) {
                 Ok(snapshot) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
-                    } else {
-                        *((*state) as *mut Snapshot<M>) = snapshot;
-                    }
+                    store_snapshot(state, snapshot);
                     Status::Ok
                 }
                 Err(message) => inst.reject(F, &message),

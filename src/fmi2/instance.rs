@@ -83,8 +83,7 @@ impl<M: Model> Snapshot<M> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(name: &str, logging_on: bool, resource_dir: Option<PathBuf>, log: LogFn) -> Self {
-        let definition = Definition::<M>::new();
+    pub fn new(definition: Definition<M>, name: &str, logging_on: bool, resource_dir: Option<PathBuf>, log: LogFn) -> Self {
         let instance = Instance {
             core: Snapshot::instantiated(&definition),
             definition,

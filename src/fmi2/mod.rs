@@ -55,28 +55,31 @@ pub trait Model: Sized + Clone + 'static {
     fn load_state(&mut self, state: &[f64]) -> Result<(), String>;
 }
 
-/// A model's table and value references, built once per instance (cheap) so no global state is needed.
+/// A model's table, value references and GUID, built once per instance (cheap) so no global state is needed.
 #[derive(Debug, Clone)]
 pub struct Definition<M: Model> {
     pub table: Vec<Variable>,
     pub vars: M::Vars,
+    guid: String,
 }
 
 impl<M: Model> Definition<M> {
     pub fn new() -> Self {
         let mut builder = TableBuilder::default();
         let vars = M::declare(&mut builder);
-        Definition { table: builder.finish(), vars }
+        let table = builder.finish();
+        let guid = description::fingerprint(&description::write::<M>(&table, ""));
+        Definition { table, vars, guid }
     }
 
     /// The GUID: a fingerprint of the description written with an empty guid.
-    pub fn guid(&self) -> String {
-        description::fingerprint(&description::write::<M>(&self.table, ""))
+    pub fn guid(&self) -> &str {
+        &self.guid
     }
 
     /// The complete modelDescription.xml.
     pub fn model_description(&self) -> String {
-        description::write::<M>(&self.table, &self.guid())
+        description::write::<M>(&self.table, &self.guid)
     }
 }
 
