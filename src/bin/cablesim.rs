@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use cablerobot::master::error::{Error, Result};
-use cablerobot::master::fmu::Fmu;
+use cablerobot::master::fmu::read_description;
 use cablerobot::master::paper::run_paper;
 use cablerobot::master::ssp::SspSystem;
 use cablerobot::master::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
@@ -122,51 +122,42 @@ fn run(args: RunArgs) -> Result<()> {
     }
     let first = &args.inputs[0];
     let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
-    let (mut components, mut connections, mut start, mut stop, mut step);
-    let _system_keepalive;
+    // The system's own start and stop, and the first FMU's description for the remaining defaults.
+    let (mut components, mut connections, system_start, system_stop, first_description, _system_keepalive);
     if is_system {
         if args.inputs.len() > 1 {
             return Err(Error("give one SSP system, or FMUs only".into()));
         }
         let system = SspSystem::open(first)?;
-        components = system.components.iter().map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() }).collect::<Vec<_>>();
-        connections = system
-            .connections
-            .iter()
-            .map(|c| ConnectionSpec { from: (c.start_element.clone(), c.start_connector.clone()), to: (c.end_element.clone(), c.end_connector.clone()) })
-            .collect::<Vec<_>>();
-        start = system.start_time;
-        stop = system.stop_time;
-        step = None;
+        components = system.component_specs();
+        connections = system.connection_specs();
+        (system_start, system_stop) = (system.start_time, system.stop_time);
+        first_description = read_description(&components[0].fmu)?;
         _system_keepalive = Some(system);
     } else {
         components = vec![];
+        let mut descriptions = vec![];
         for path in &args.inputs {
-            let fmu = Fmu::open(path)?;
-            let mut name = fmu.model_identifier.clone();
+            let description = read_description(path)?;
+            let identifier = description.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_else(|| description.model_name.clone());
+            let mut name = identifier.clone();
             let mut n = 2;
             while components.iter().any(|c: &ComponentSpec| c.name == name) {
-                name = format!("{}{n}", fmu.model_identifier);
+                name = format!("{identifier}{n}");
                 n += 1;
             }
             components.push(ComponentSpec { name, fmu: path.clone(), values: vec![] });
+            descriptions.push(description);
         }
         connections = vec![];
-        start = None;
-        stop = None;
-        step = None;
+        (system_start, system_stop) = (None, None);
+        first_description = descriptions.swap_remove(0);
         _system_keepalive = None;
     }
-    // Defaults from the first FMU's DefaultExperiment.
-    let first_fmu = Fmu::open(&components[0].fmu)?;
-    let de = &first_fmu.description.default_experiment;
-    start = args.start.or(start).or(de.start_time);
-    stop = args.stop.or(stop).or(de.stop_time);
-    let start = start.unwrap_or(0.0);
-    let stop = stop.unwrap_or(start + 1.0);
-    step = args.step.or(step).or(de.step_size);
-    let step = step.unwrap_or((stop - start) / 500.0);
-    drop(first_fmu);
+    let de = &first_description.default_experiment;
+    let start = args.start.or(system_start).or(de.start_time).unwrap_or(0.0);
+    let stop = args.stop.or(system_stop).or(de.stop_time).unwrap_or(start + 1.0);
+    let step = args.step.or(de.step_size).unwrap_or((stop - start) / 500.0);
     let single = (components.len() == 1).then(|| components[0].name.clone());
     for c in &args.connections {
         let (from, to) = split_pair(c, "--connect")?;

@@ -59,6 +59,31 @@ pub fn extract_zip(archive: &Path, dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Parses an FMU's modelDescription.xml text; errors name `shown`, the FMU as the user gave it.
+fn parse_named(xml: &str, shown: &Path) -> Result<ModelDescription> {
+    parse(xml).context(|| format!("{}: modelDescription.xml", shown.display()))
+}
+
+/// The description in an extracted FMU folder `root`.
+fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
+    let xml = std::fs::read_to_string(root.join("modelDescription.xml")).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    parse_named(&xml, shown)
+}
+
+/// Reads an FMU's modelDescription.xml (from a `.fmu` or an extracted folder) without extracting or loading it.
+pub fn read_description(path: &Path) -> Result<ModelDescription> {
+    use std::io::Read;
+    if path.is_dir() {
+        return description_in(path, path);
+    }
+    let file = std::fs::File::open(path).map_err(|_| fail!("{}: no such file", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", path.display()))?;
+    let mut entry = zip.by_name("modelDescription.xml").map_err(|_| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
+    let mut xml = String::new();
+    entry.read_to_string(&mut xml).context(|| format!("{}: reading modelDescription.xml", path.display()))?;
+    parse_named(&xml, path)
+}
+
 /// An FMU ready to instantiate: its files on disk, its description, and its loaded binary.
 pub struct Fmu {
     pub path: PathBuf,
@@ -98,9 +123,7 @@ impl Fmu {
             extract_zip(path, &dir.0)?;
             (dir.0.clone(), Some(dir))
         };
-        let md_path = root.join("modelDescription.xml");
-        let xml = std::fs::read_to_string(&md_path).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
-        let description = parse(&xml).context(|| format!("{}: modelDescription.xml", path.display()))?;
+        let description = description_in(&root, path)?;
         if !description.fmi_version.starts_with("2.") {
             return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
         }

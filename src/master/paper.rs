@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::error::{fail, Result};
 use super::ssp::SspSystem;
-use super::system::{ComponentSpec, ConnectionSpec, Results, Schedule, System, SystemSpec};
+use super::system::{Results, Schedule, System, SystemSpec};
 use crate::scenario::{DIVERGENCE_THRESHOLD, RUNAWAY_THRESHOLD};
 
 const SETTLE_TIME: f64 = 5.0;
@@ -62,16 +62,8 @@ impl fmt::Display for RunSummary {
 /// The system of `ssp` as a spec (start values from its parameter bindings), 20 s at 1 ms.
 pub fn spec_from_ssp(system: &SspSystem, schedule: Schedule) -> SystemSpec {
     SystemSpec {
-        components: system
-            .components
-            .iter()
-            .map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() })
-            .collect(),
-        connections: system
-            .connections
-            .iter()
-            .map(|c| ConnectionSpec { from: (c.start_element.clone(), c.start_connector.clone()), to: (c.end_element.clone(), c.end_connector.clone()) })
-            .collect(),
+        components: system.component_specs(),
+        connections: system.connection_specs(),
         start: system.start_time.unwrap_or(0.0),
         stop: system.stop_time.unwrap_or(20.0),
         step: 1e-3,

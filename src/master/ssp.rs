@@ -9,6 +9,7 @@ use quick_xml::Reader;
 
 use super::error::{fail, Context, Result};
 use super::fmu::{extract_zip, TempDir};
+use super::system::{ComponentSpec, ConnectionSpec};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SspComponent {
@@ -83,6 +84,18 @@ fn parameters(xml: &str, what: &str) -> Result<Vec<(String, String)>> {
 }
 
 impl SspSystem {
+    /// The components as the master runs them: each FMU with its bound parameter values as start values.
+    pub fn component_specs(&self) -> Vec<ComponentSpec> {
+        self.components.iter().map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() }).collect()
+    }
+
+    pub fn connection_specs(&self) -> Vec<ConnectionSpec> {
+        self.connections
+            .iter()
+            .map(|c| ConnectionSpec { from: (c.start_element.clone(), c.start_connector.clone()), to: (c.end_element.clone(), c.end_connector.clone()) })
+            .collect()
+    }
+
     /// Opens an `.ssp` archive, a folder holding `SystemStructure.ssd`, or an `.ssd` file.
     pub fn open(path: &Path) -> Result<SspSystem> {
         if !path.exists() {
