@@ -136,8 +136,6 @@ pub fn run_closed_loop<P: Plant<N>, const N: usize>(
     let mut input = PlantInput::torques(SVector::zeros());
     for k in 0..=steps {
         let t = k as f64 * step;
-        // The plant's outputs do not depend on its torque input (no direct feedthrough) for the elastic plant;
-        // the rigid plant's tensions do, so they are read again after the torques are known.
         let measured = plant.outputs(state, &input)?;
         let reference_sample = reference.sample(t);
         let control = controller.evaluate(&ControllerInput {
@@ -148,7 +146,8 @@ pub fn run_closed_loop<P: Plant<N>, const N: usize>(
             reference: reference_sample,
         })?;
         input.torques = control.torques;
-        let outputs = plant.outputs(state, &input)?;
+        // Only a plant with direct feedthrough (the rigid model's tensions) needs reading again with the new torques.
+        let outputs = if P::OUTPUTS_DEPEND_ON_INPUT { plant.outputs(state, &input)? } else { measured };
         let sample = Sample { time: t, plant: outputs, control, reference: reference_sample.position };
         observe(&sample);
         if summary.diverged_at.is_none() && control.error.amax() > DIVERGENCE_THRESHOLD {

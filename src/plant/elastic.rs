@@ -157,6 +157,7 @@ impl<const N: usize> OdeSystem for HeldInput<'_, N> {
 
 impl<const N: usize> Plant<N> for ElasticPlant<N> {
     type State = ElasticState<N>;
+    const OUTPUTS_DEPEND_ON_INPUT: bool = false;
 
     fn outputs(&self, state: &ElasticState<N>, _input: &PlantInput<N>) -> Result<PlantOutputs<N>, ModelError> {
         let kin = Kinematics::at(&self.params.geometry, &state.pose)?;

@@ -116,6 +116,8 @@ pub struct PlantOutputs<const N: usize> {
 /// A plant the closed loop can drive: outputs from the state, and integration over one step with inputs held.
 pub trait Plant<const N: usize> {
     type State: Copy;
+    /// Whether [`Plant::outputs`] depends on the input (direct feedthrough): the rigid model's tensions do.
+    const OUTPUTS_DEPEND_ON_INPUT: bool;
     fn outputs(&self, state: &Self::State, input: &PlantInput<N>) -> Result<PlantOutputs<N>, ModelError>;
     #[allow(clippy::too_many_arguments)]
     fn advance(

@@ -85,6 +85,7 @@ impl<const N: usize> OdeSystem for HeldInput<'_, N> {
 
 impl<const N: usize> Plant<N> for RigidPlant<N> {
     type State = RigidState;
+    const OUTPUTS_DEPEND_ON_INPUT: bool = true;
 
     /// Motor angles follow the cables (r q = L1 - L0); the tensions come from the motor equation
     /// tau = (I_m qdd + D qdot - u) / r with qdd = (J xdd + Jdot xdot) / r.
