@@ -211,24 +211,24 @@ fn descriptions() -> Result<(), String> {
     Ok(())
 }
 
-fn build_fmus() -> Result<Vec<PathBuf>, String> {
-    let root = workspace_root();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(&root)
-        .args(["build", "--release", "--package", "CableRobotPlant", "--package", "CableRobotController"])
-        .status()
-        .map_err(|e| format!("running cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build of the FMU crates failed ({status})"));
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+/// The cargo that runs this tool.
+fn cargo() -> PathBuf {
+    PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+/// Builds both FMU crates in release mode and writes the two .fmu files and the .ssp into target/fmu/.
+fn build_fmus() -> Result<(), String> {
+    run(&cargo(), &["build", "--release", "--package", "CableRobotPlant", "--package", "CableRobotController"], "cargo build of the FMU crates")?;
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let release = target.join("release");
     let fmus = vec![package::<PlantFmu>(&release, &out_dir)?, package::<ControllerFmu>(&release, &out_dir)?];
     let ssp = package_ssp(&fmus, &out_dir)?;
-    Ok(fmus.into_iter().chain([ssp]).collect())
+    for f in fmus.iter().chain([&ssp]) {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 fn run(program: &Path, args: &[&str], what: &str) -> Result<(), String> {
@@ -259,24 +259,18 @@ fn python_venv() -> Result<PathBuf, String> {
 
 /// The main job: build the FMUs and the system, then run the paper's scenario through cablesim.
 fn paper(extra: &[String]) -> Result<(), String> {
-    for f in build_fmus()? {
-        println!("wrote {}", f.display());
-    }
-    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    build_fmus()?;
     let mut args: Vec<&str> = vec!["run", "--quiet", "--release", "--bin", "cablesim", "--", "paper"];
     args.extend(extra.iter().map(String::as_str));
-    run(&cargo, &args, "cablesim paper")
+    run(&cargo(), &args, "cablesim paper")
 }
 
 /// Every test: the Rust tests of the workspace, then the packaged FMUs from the outside with pytest.
 fn test() -> Result<(), String> {
     // The FMUs first: the master's integration tests run them.
-    for f in build_fmus()? {
-        println!("wrote {}", f.display());
-    }
-    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    run(&cargo, &["build", "--release", "--bin", "cablesim"], "cargo build of cablesim")?;
-    run(&cargo, &["test", "--workspace"], "cargo test")?;
+    build_fmus()?;
+    run(&cargo(), &["build", "--release", "--bin", "cablesim"], "cargo build of cablesim")?;
+    run(&cargo(), &["test", "--workspace"], "cargo test")?;
     let python = python_venv()?;
     run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")
 }
@@ -284,11 +278,7 @@ fn test() -> Result<(), String> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => build_fmus().map(|fmus| {
-            for f in fmus {
-                println!("wrote {}", f.display());
-            }
-        }),
+        Some("fmu") => build_fmus(),
         Some("descriptions") => descriptions(),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),
