@@ -1,7 +1,7 @@
 //! Shared build script of the two FMU crates: an FMU's binary may depend on nothing beyond the C library.
 //! rustc links the unwinder as `-lgcc_s`, a shared library; a search directory where `libgcc_s.a` is GCC's
 //! static unwinder `libgcc_eh.a` makes that link static. `--exclude-libs,ALL` keeps the symbols of static
-//! archives (fmi-sys's C logger helper, the unwinder) out of the FMU's exported symbol table.
+//! archives (the unwinder) out of the FMU's exported symbol table.
 
 use std::path::PathBuf;
 use std::process::Command;

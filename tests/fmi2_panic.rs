@@ -38,7 +38,7 @@ fn a_panicking_model_returns_fmi2_error_with_a_message() {
     let cb = callbacks(&sink);
     let guid = CString::new(Definition::<Bomb>::new().guid()).unwrap();
     unsafe {
-        let c = export::instantiate::<Bomb>(c"bomb".as_ptr(), sys::fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        let c = export::instantiate::<Bomb>(c"bomb".as_ptr(), sys::fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(!c.is_null(), "{}", sink.tail(5));
         assert_eq!(export::enter_initialization_mode::<Bomb>(c), OK);
         assert_eq!(export::exit_initialization_mode::<Bomb>(c), OK);

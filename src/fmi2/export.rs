@@ -6,7 +6,7 @@ use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
-pub use fmi_sys::fmi2 as sys;
+pub use fmi2_sys as sys;
 use sys::{fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference};
 
@@ -14,16 +14,16 @@ use super::instance::{states::*, Instance, LogFn, Snapshot, Status};
 use super::variables::{Value, VarType};
 use super::Model;
 
-pub const OK: fmi2Status = sys::fmi2Status_fmi2OK;
-pub const ERROR: fmi2Status = sys::fmi2Status_fmi2Error;
+pub const OK: fmi2Status = sys::fmi2OK;
+pub const ERROR: fmi2Status = sys::fmi2Error;
 
 fn code(status: Status) -> fmi2Status {
     match status {
-        Status::Ok => sys::fmi2Status_fmi2OK,
-        Status::Warning => sys::fmi2Status_fmi2Warning,
-        Status::Discard => sys::fmi2Status_fmi2Discard,
-        Status::Error => sys::fmi2Status_fmi2Error,
-        Status::Fatal => sys::fmi2Status_fmi2Fatal,
+        Status::Ok => sys::fmi2OK,
+        Status::Warning => sys::fmi2Warning,
+        Status::Discard => sys::fmi2Discard,
+        Status::Error => sys::fmi2Error,
+        Status::Fatal => sys::fmi2Fatal,
     }
 }
 
@@ -175,7 +175,7 @@ pub unsafe fn instantiate<M: Model>(
             Some(g) => return refuse(format!("GUID {g} does not match this FMU's {} (modelDescription.xml and binary differ)", definition.guid())),
             None => return refuse("fmuGUID is NULL".into()),
         }
-        if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+        if fmu_type != sys::fmi2CoSimulation {
             return refuse(format!("fmuType = {fmu_type}: {} supports co-simulation only", M::INFO.model_identifier));
         }
         let resources = match unsafe { c_str(resource_location) } {
@@ -467,7 +467,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(c: fmi2Component, buffer: *const 
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetRealStatus", STATUS, |inst| {
-            if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime && !value.is_null() {
+            if kind == sys::fmi2LastSuccessfulTime && !value.is_null() {
                 *value = inst.core.last_successful_time;
                 Status::Ok
             } else {
@@ -482,7 +482,7 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetBooleanStatus", STATUS, |_| {
-            if kind == sys::fmi2StatusKind_fmi2Terminated && !value.is_null() {
+            if kind == sys::fmi2Terminated && !value.is_null() {
                 // The FMU never asks the master to end the simulation.
                 *value = 0;
                 Status::Ok
@@ -586,40 +586,40 @@ macro_rules! export_fmu {
 
             // Each function against the standard's typedef: a signature drift is a compile error.
             const _: [(); 34] = [
-                { let _: s::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform); },
-                { let _: s::fmi2GetVersionTYPE = Some(fmi2GetVersion); },
-                { let _: s::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging); },
-                { let _: s::fmi2InstantiateTYPE = Some(fmi2Instantiate); },
-                { let _: s::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance); },
-                { let _: s::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment); },
-                { let _: s::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode); },
-                { let _: s::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode); },
-                { let _: s::fmi2TerminateTYPE = Some(fmi2Terminate); },
-                { let _: s::fmi2ResetTYPE = Some(fmi2Reset); },
-                { let _: s::fmi2GetRealTYPE = Some(fmi2GetReal); },
-                { let _: s::fmi2GetIntegerTYPE = Some(fmi2GetInteger); },
-                { let _: s::fmi2GetBooleanTYPE = Some(fmi2GetBoolean); },
-                { let _: s::fmi2GetStringTYPE = Some(fmi2GetString); },
-                { let _: s::fmi2SetRealTYPE = Some(fmi2SetReal); },
-                { let _: s::fmi2SetIntegerTYPE = Some(fmi2SetInteger); },
-                { let _: s::fmi2SetBooleanTYPE = Some(fmi2SetBoolean); },
-                { let _: s::fmi2SetStringTYPE = Some(fmi2SetString); },
-                { let _: s::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate); },
-                { let _: s::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate); },
-                { let _: s::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate); },
-                { let _: s::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize); },
-                { let _: s::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate); },
-                { let _: s::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate); },
-                { let _: s::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative); },
-                { let _: s::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives); },
-                { let _: s::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives); },
-                { let _: s::fmi2DoStepTYPE = Some(fmi2DoStep); },
-                { let _: s::fmi2CancelStepTYPE = Some(fmi2CancelStep); },
-                { let _: s::fmi2GetStatusTYPE = Some(fmi2GetStatus); },
-                { let _: s::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus); },
-                { let _: s::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus); },
-                { let _: s::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus); },
-                { let _: s::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus); },
+                { let _: s::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform; },
+                { let _: s::fmi2GetVersionTYPE = fmi2GetVersion; },
+                { let _: s::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging; },
+                { let _: s::fmi2InstantiateTYPE = fmi2Instantiate; },
+                { let _: s::fmi2FreeInstanceTYPE = fmi2FreeInstance; },
+                { let _: s::fmi2SetupExperimentTYPE = fmi2SetupExperiment; },
+                { let _: s::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode; },
+                { let _: s::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode; },
+                { let _: s::fmi2TerminateTYPE = fmi2Terminate; },
+                { let _: s::fmi2ResetTYPE = fmi2Reset; },
+                { let _: s::fmi2GetRealTYPE = fmi2GetReal; },
+                { let _: s::fmi2GetIntegerTYPE = fmi2GetInteger; },
+                { let _: s::fmi2GetBooleanTYPE = fmi2GetBoolean; },
+                { let _: s::fmi2GetStringTYPE = fmi2GetString; },
+                { let _: s::fmi2SetRealTYPE = fmi2SetReal; },
+                { let _: s::fmi2SetIntegerTYPE = fmi2SetInteger; },
+                { let _: s::fmi2SetBooleanTYPE = fmi2SetBoolean; },
+                { let _: s::fmi2SetStringTYPE = fmi2SetString; },
+                { let _: s::fmi2GetFMUstateTYPE = fmi2GetFMUstate; },
+                { let _: s::fmi2SetFMUstateTYPE = fmi2SetFMUstate; },
+                { let _: s::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate; },
+                { let _: s::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize; },
+                { let _: s::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate; },
+                { let _: s::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate; },
+                { let _: s::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative; },
+                { let _: s::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives; },
+                { let _: s::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives; },
+                { let _: s::fmi2DoStepTYPE = fmi2DoStep; },
+                { let _: s::fmi2CancelStepTYPE = fmi2CancelStep; },
+                { let _: s::fmi2GetStatusTYPE = fmi2GetStatus; },
+                { let _: s::fmi2GetRealStatusTYPE = fmi2GetRealStatus; },
+                { let _: s::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus; },
+                { let _: s::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus; },
+                { let _: s::fmi2GetStringStatusTYPE = fmi2GetStringStatus; },
             ];
         };
     };

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use fmi_sys::fmi2::Fmi2Binding;
+use fmi2_sys::Fmi2Functions;
 
 use super::error::{fail, Context, Result};
 use super::model_description::{parse, ModelDescription};
@@ -90,7 +90,9 @@ pub struct Fmu {
     pub root: PathBuf,
     pub description: ModelDescription,
     pub model_identifier: String,
-    pub binding: Fmi2Binding,
+    /// The 34 functions, valid while `_library` is loaded.
+    pub functions: Fmi2Functions,
+    _library: libloading::Library,
     _extracted: Option<TempDir>,
 }
 
@@ -100,16 +102,6 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
-/// The 34 FMI 2.0 co-simulation functions a master may call.
-pub const FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-];
 
 impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu> {
@@ -145,16 +137,13 @@ impl Fmu {
             };
             fail!("{}: cannot load {}: {e}{hint}", path.display(), binary.display())
         })?;
-        for name in FUNCTIONS {
-            let symbol = format!("{name}\0");
-            // SAFETY: only the presence of the symbol is checked here.
-            if unsafe { library.get::<*const ()>(symbol.as_bytes()) }.is_err() {
-                return Err(fail!("{}: {} does not export {name}", path.display(), binary.display()));
-            }
+        // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
+        // table lives in the same Fmu as the library, which is dropped after every instance (Slave owns the Fmu).
+        let functions = unsafe {
+            Fmi2Functions::load(|name| library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol))
         }
-        // SAFETY: every function was found above, with the standard's names; their types are the standard's.
-        let binding = unsafe { Fmi2Binding::from_library(library) }.map_err(|e| fail!("{}: {e}", binary.display()))?;
-        Ok(Fmu { path: path.to_path_buf(), root, description, model_identifier, binding, _extracted: extracted })
+        .map_err(|missing| fail!("{}: {} does not export {missing}", path.display(), binary.display()))?;
+        Ok(Fmu { path: path.to_path_buf(), root, description, model_identifier, functions, _library: library, _extracted: extracted })
     }
 
     /// The `file:///` URI of the FMU's resources folder (percent-encoded).

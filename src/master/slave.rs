@@ -4,7 +4,7 @@
 use std::ffi::{c_char, c_uint, c_void, CStr, CString};
 use std::sync::Mutex;
 
-use fmi_sys::fmi2 as s;
+use fmi2_sys as s;
 
 use super::error::{fail, Error, Result};
 use super::fmu::Fmu;
@@ -48,7 +48,7 @@ pub extern "C" fn cablesim_log_message(environment: *mut c_void, instance: *cons
         }
         // SAFETY: the environment is the Box<LogSink> owned by the Slave that instantiated this FMU.
         let sink = unsafe { &*(environment as *const LogSink) };
-        if sink.echo_all || status >= s::fmi2Status_fmi2Warning {
+        if sink.echo_all || status >= s::fmi2Warning {
             eprintln!("{line}");
         }
         if let Ok(mut lines) = sink.lines.lock() {
@@ -115,7 +115,7 @@ impl Slave {
         let resources = CString::new(fmu.resource_uri()).map_err(|_| fail!("resource path contains a NUL byte"))?;
         // SAFETY: all strings are NUL-terminated and outlive the call; callbacks outlives the instance.
         let component = unsafe {
-            fmu.binding.fmi2Instantiate(name_c.as_ptr(), s::fmi2Type_fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, logging_on as s::fmi2Boolean)
+            (fmu.functions.fmi2Instantiate)(name_c.as_ptr(), s::fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, logging_on as s::fmi2Boolean)
         };
         if component.is_null() {
             return Err(fail!("{name}: fmi2Instantiate of {} returned NULL{}", fmu.path.display(), log_suffix(&log)));
@@ -132,7 +132,7 @@ impl Slave {
     }
 
     fn check(&self, function: &str, status: s::fmi2Status) -> Result<()> {
-        if status <= s::fmi2Status_fmi2Warning {
+        if status <= s::fmi2Warning {
             Ok(())
         } else {
             Err(fail!("{}: {function} returned {}{}", self.name, status_name(status), log_suffix(&self.log)))
@@ -140,32 +140,32 @@ impl Slave {
     }
 
     pub fn setup_experiment(&self, start: f64, stop: Option<f64>) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2SetupExperiment(self.component, 0, 0.0, start, stop.is_some() as s::fmi2Boolean, stop.unwrap_or(0.0)) };
+        let st = unsafe { (self.fmu.functions.fmi2SetupExperiment)(self.component, 0, 0.0, start, stop.is_some() as s::fmi2Boolean, stop.unwrap_or(0.0)) };
         self.check("fmi2SetupExperiment", st)
     }
 
     pub fn enter_initialization_mode(&self) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2EnterInitializationMode(self.component) };
+        let st = unsafe { (self.fmu.functions.fmi2EnterInitializationMode)(self.component) };
         self.check("fmi2EnterInitializationMode", st)
     }
 
     pub fn exit_initialization_mode(&self) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2ExitInitializationMode(self.component) };
+        let st = unsafe { (self.fmu.functions.fmi2ExitInitializationMode)(self.component) };
         self.check("fmi2ExitInitializationMode", st)
     }
 
     pub fn terminate(&self) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2Terminate(self.component) };
+        let st = unsafe { (self.fmu.functions.fmi2Terminate)(self.component) };
         self.check("fmi2Terminate", st)
     }
 
     pub fn get_real(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2GetReal(self.component, refs.as_ptr(), refs.len(), out.as_mut_ptr()) };
+        let st = unsafe { (self.fmu.functions.fmi2GetReal)(self.component, refs.as_ptr(), refs.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", st)
     }
 
     pub fn set_real(&self, refs: &[u32], values: &[f64]) -> Result<()> {
-        let st = unsafe { self.fmu.binding.fmi2SetReal(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
+        let st = unsafe { (self.fmu.functions.fmi2SetReal)(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", st)
     }
 
@@ -179,19 +179,19 @@ impl Slave {
             }
             VarType::Integer => {
                 let mut v = [0];
-                let st = unsafe { self.fmu.binding.fmi2GetInteger(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                let st = unsafe { (self.fmu.functions.fmi2GetInteger)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
                 self.check("fmi2GetInteger", st)?;
                 Value::Integer(v[0])
             }
             VarType::Boolean => {
                 let mut v = [0];
-                let st = unsafe { self.fmu.binding.fmi2GetBoolean(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                let st = unsafe { (self.fmu.functions.fmi2GetBoolean)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
                 self.check("fmi2GetBoolean", st)?;
                 Value::Boolean(v[0] != 0)
             }
             VarType::String => {
                 let mut v: [s::fmi2String; 1] = [std::ptr::null()];
-                let st = unsafe { self.fmu.binding.fmi2GetString(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                let st = unsafe { (self.fmu.functions.fmi2GetString)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
                 self.check("fmi2GetString", st)?;
                 Value::String(if v[0].is_null() { String::new() } else { unsafe { CStr::from_ptr(v[0]) }.to_string_lossy().into_owned() })
             }
@@ -203,15 +203,15 @@ impl Slave {
             return Err(fail!("{}.{} is {}, cannot set a {}", self.name, var.name, var.var_type.name(), value.var_type().name()));
         }
         let vr = [var.value_reference];
-        let b = &self.fmu.binding;
+        let b = &self.fmu.functions;
         let st = unsafe {
             match value {
-                Value::Real(x) => b.fmi2SetReal(self.component, vr.as_ptr(), 1, x),
-                Value::Integer(i) => b.fmi2SetInteger(self.component, vr.as_ptr(), 1, i),
-                Value::Boolean(v) => b.fmi2SetBoolean(self.component, vr.as_ptr(), 1, &(*v as s::fmi2Boolean)),
+                Value::Real(x) => (b.fmi2SetReal)(self.component, vr.as_ptr(), 1, x),
+                Value::Integer(i) => (b.fmi2SetInteger)(self.component, vr.as_ptr(), 1, i),
+                Value::Boolean(v) => (b.fmi2SetBoolean)(self.component, vr.as_ptr(), 1, &(*v as s::fmi2Boolean)),
                 Value::String(text) => {
                     let c = CString::new(text.as_str()).map_err(|_| fail!("{}: string contains a NUL byte", var.name))?;
-                    b.fmi2SetString(self.component, vr.as_ptr(), 1, &c.as_ptr())
+                    (b.fmi2SetString)(self.component, vr.as_ptr(), 1, &c.as_ptr())
                 }
             }
         };
@@ -219,16 +219,16 @@ impl Slave {
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> Result<StepOutcome> {
-        let st = unsafe { self.fmu.binding.fmi2DoStep(self.component, t, h, 1) };
-        if st == s::fmi2Status_fmi2Discard {
+        let st = unsafe { (self.fmu.functions.fmi2DoStep)(self.component, t, h, 1) };
+        if st == s::fmi2Discard {
             let mut last = f64::NAN;
-            let qs = unsafe { self.fmu.binding.fmi2GetRealStatus(self.component, s::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last) };
-            if qs != s::fmi2Status_fmi2OK {
+            let qs = unsafe { (self.fmu.functions.fmi2GetRealStatus)(self.component, s::fmi2LastSuccessfulTime, &mut last) };
+            if qs != s::fmi2OK {
                 last = t;
             }
             let mut terminated: s::fmi2Boolean = 0;
-            let ts = unsafe { self.fmu.binding.fmi2GetBooleanStatus(self.component, s::fmi2StatusKind_fmi2Terminated, &mut terminated) };
-            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2Status_fmi2OK && terminated != 0 });
+            let ts = unsafe { (self.fmu.functions.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated) };
+            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2OK && terminated != 0 });
         }
         self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
     }
@@ -246,7 +246,7 @@ fn log_suffix(log: &LogSink) -> String {
 impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: the component came from this binding and is freed exactly once.
-        unsafe { self.fmu.binding.fmi2FreeInstance(self.component) };
+        unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
     }
 }
 

@@ -1,0 +1,328 @@
+//! The FMI 2.0 C interface, declared in Rust from the standard (FMI 2.0.x, `fmi2TypesPlatform.h` and
+//! `fmi2FunctionTypes.h`): the platform types, the enumerations, the callback struct, and the function types
+//! of the 34 functions a co-simulation FMU exports.
+//!
+//! What it is: plain declarations, so that an FMU written in Rust can check each exported function against
+//! the standard's type at compile time, and a master can hold the functions it loads from an FMU's shared
+//! library in [`Fmi2Functions`]. It needs no bindgen, no libclang and no copy of the standard's headers.
+//!
+//! What it is not: no loading of shared libraries (give [`Fmi2Functions::load`] a resolver, for example one
+//! built on `libloading`), no model-exchange functions, no safe wrappers.
+//!
+//! Keeping it honest: every declaration below is written once, inside a macro that also records it as text.
+//! [`c_declaration`] renders that record as C (every name prefixed `ours_`), and the project's tests compile it
+//! beside the standard's headers as fmpy installs them, asking the C compiler whether each type, function type,
+//! struct field and constant is the same as the standard's.
+//!
+//! C enumerations are declared as `c_uint`: GCC and Clang give an enum with no negative enumerator the type
+//! `unsigned int`, and the header test checks exactly that with the compiler.
+
+#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
+
+/// One function type of the declaration, as text: for rendering and comparing, not for calling.
+#[derive(Debug, Clone, Copy)]
+pub struct FunctionType {
+    /// The name of the function (`fmi2GetReal`) or, for a callback, of its pointer type.
+    pub name: &'static str,
+    /// The standard's name of the type (`fmi2GetRealTYPE`).
+    pub type_name: &'static str,
+    /// (parameter name, Rust type) in order.
+    pub params: &'static [(&'static str, &'static str)],
+    /// The Rust return type; empty for `void`.
+    pub ret: &'static str,
+    pub variadic: bool,
+}
+
+macro_rules! base_types {
+    ($( $(#[$m:meta])* $name:ident = $t:ty; )*) => {
+        $( $(#[$m])* pub type $name = $t; )*
+        /// The platform types as (name, Rust type), in the standard's order.
+        pub const BASE_TYPES: &[(&str, &str)] = &[$((stringify!($name), stringify!($t))),*];
+    };
+}
+
+base_types! {
+    /// Pointer to an FMU instance.
+    fmi2Component = *mut c_void;
+    /// Pointer to the master's environment, passed back to the callbacks unchanged.
+    fmi2ComponentEnvironment = *mut c_void;
+    /// Pointer to a saved FMU state.
+    fmi2FMUstate = *mut c_void;
+    fmi2ValueReference = c_uint;
+    fmi2Real = f64;
+    fmi2Integer = c_int;
+    fmi2Boolean = c_int;
+    fmi2Char = c_char;
+    fmi2String = *const fmi2Char;
+    fmi2Byte = c_char;
+    /// `typedef enum { fmi2OK, ... } fmi2Status`.
+    fmi2Status = c_uint;
+    /// `typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type`.
+    fmi2Type = c_uint;
+    /// `typedef enum { fmi2DoStepStatus, ... } fmi2StatusKind`.
+    fmi2StatusKind = c_uint;
+}
+
+macro_rules! constants {
+    ($( $ty:ident { $($name:ident = $v:expr),* } )*) => {
+        $( $( pub const $name: $ty = $v; )* )*
+        /// The `#define`d and enumerated constants as (name, value).
+        pub const CONSTANTS: &[(&str, i64)] = &[$( $((stringify!($name), $v as i64)),* ),*];
+    };
+}
+
+constants! {
+    fmi2Boolean { fmi2True = 1, fmi2False = 0 }
+    fmi2Status { fmi2OK = 0, fmi2Warning = 1, fmi2Discard = 2, fmi2Error = 3, fmi2Fatal = 4, fmi2Pending = 5 }
+    fmi2Type { fmi2ModelExchange = 0, fmi2CoSimulation = 1 }
+    fmi2StatusKind { fmi2DoStepStatus = 0, fmi2PendingStatus = 1, fmi2LastSuccessfulTime = 2, fmi2Terminated = 3 }
+}
+
+macro_rules! callback_types {
+    (@variadic) => { false };
+    (@variadic $dots:tt) => { true };
+    ($( $(#[$m:meta])* $name:ident ( $($p:ident : $pt:ty),* $(; $variadic:tt)? ) $(-> $ret:ty)? ; )*) => {
+        $( $(#[$m])* pub type $name = Option<unsafe extern "C" fn($($p: $pt),* $(, $variadic)?) $(-> $ret)?>; )*
+        /// The callback pointer types, in the standard's order.
+        pub const CALLBACK_TYPES: &[FunctionType] = &[$(FunctionType {
+            name: stringify!($name),
+            type_name: stringify!($name),
+            params: &[$((stringify!($p), stringify!($pt))),*],
+            ret: concat!($(stringify!($ret))?),
+            variadic: callback_types!(@variadic $($variadic)?),
+        }),*];
+    };
+}
+
+callback_types! {
+    /// printf-style: `message` is a format string for the arguments that follow (`; ...` marks the variadic tail).
+    fmi2CallbackLogger(componentEnvironment: fmi2ComponentEnvironment, instanceName: fmi2String, status: fmi2Status, category: fmi2String, message: fmi2String; ...);
+    fmi2CallbackAllocateMemory(nobj: usize, size: usize) -> *mut c_void;
+    fmi2CallbackFreeMemory(obj: *mut c_void);
+    fmi2StepFinished(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status);
+}
+
+macro_rules! callback_struct {
+    ($(#[$m:meta])* $name:ident { $($field:ident : $ft:ty),* $(,)? }) => {
+        $(#[$m])*
+        #[repr(C)]
+        #[derive(Debug, Clone, Copy)]
+        pub struct $name { $(pub $field: $ft),* }
+        /// The fields of [`fmi2CallbackFunctions`] as (name, Rust type), in order.
+        pub const CALLBACK_FIELDS: &[(&str, &str)] = &[$((stringify!($field), stringify!($ft))),*];
+    };
+}
+
+callback_struct! {
+    /// What the master hands to `fmi2Instantiate`; valid only during that call (an FMU copies it).
+    fmi2CallbackFunctions {
+        logger: fmi2CallbackLogger,
+        allocateMemory: fmi2CallbackAllocateMemory,
+        freeMemory: fmi2CallbackFreeMemory,
+        stepFinished: fmi2StepFinished,
+        componentEnvironment: fmi2ComponentEnvironment,
+    }
+}
+
+macro_rules! function_types {
+    ($( $(#[$m:meta])* $name:ident : $ty:ident ( $($p:ident : $pt:ty),* ) $(-> $ret:ty)? ; )*) => {
+        $( $(#[$m])* pub type $ty = unsafe extern "C" fn($($p: $pt),*) $(-> $ret)?; )*
+
+        /// The function types of the 34 co-simulation functions, in the standard's order.
+        pub const FUNCTION_TYPES: [FunctionType; 34] = [$(FunctionType {
+            name: stringify!($name),
+            type_name: stringify!($ty),
+            params: &[$((stringify!($p), stringify!($pt))),*],
+            ret: concat!($(stringify!($ret))?),
+            variadic: false,
+        }),*];
+
+        /// The 34 functions of one FMU's shared library, resolved by name.
+        #[derive(Debug, Clone, Copy)]
+        pub struct Fmi2Functions { $(pub $name: $ty),* }
+
+        impl Fmi2Functions {
+            /// Resolves all 34 functions with `resolve` (a symbol lookup by name: NULL or `None` when absent).
+            /// On failure, returns the name of the first function missing.
+            ///
+            /// # Safety
+            /// Each non-NULL address `resolve` returns must be a function with the standard's signature for
+            /// that name, and stay valid as long as the returned table is used.
+            pub unsafe fn load(mut resolve: impl FnMut(&CStr) -> Option<*const c_void>) -> Result<Self, &'static str> {
+                Ok(Fmi2Functions { $($name: {
+                    let name = CStr::from_bytes_with_nul(concat!(stringify!($name), "\0").as_bytes()).expect("a literal without NUL");
+                    match resolve(name) {
+                        Some(p) if !p.is_null() => {
+                            // SAFETY: a non-NULL function address with this type (the caller's promise).
+                            unsafe { std::mem::transmute::<*const c_void, $ty>(p) }
+                        }
+                        _ => return Err(stringify!($name)),
+                    }
+                }),*})
+            }
+        }
+    };
+}
+
+function_types! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE() -> *const c_char;
+    fmi2GetVersion: fmi2GetVersionTYPE() -> *const c_char;
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status;
+    fmi2Instantiate: fmi2InstantiateTYPE(instanceName: fmi2String, fmuType: fmi2Type, fmuGUID: fmi2String, fmuResourceLocation: fmi2String, functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, loggingOn: fmi2Boolean) -> fmi2Component;
+    fmi2FreeInstance: fmi2FreeInstanceTYPE(c: fmi2Component);
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE(c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status;
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2Terminate: fmi2TerminateTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2Reset: fmi2ResetTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2GetReal: fmi2GetRealTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status;
+    fmi2GetInteger: fmi2GetIntegerTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
+    fmi2GetBoolean: fmi2GetBooleanTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
+    fmi2GetString: fmi2GetStringTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status;
+    fmi2SetReal: fmi2SetRealTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status;
+    fmi2SetInteger: fmi2SetIntegerTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
+    fmi2SetBoolean: fmi2SetBooleanTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
+    fmi2SetString: fmi2SetStringTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status;
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status;
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status;
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status;
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE(c: fmi2Component, vUnknown_ref: *const fmi2ValueReference, nUnknown: usize, vKnown_ref: *const fmi2ValueReference, nKnown: usize, dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real) -> fmi2Status;
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status;
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status;
+    fmi2DoStep: fmi2DoStepTYPE(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status;
+    fmi2CancelStep: fmi2CancelStepTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2GetStatus: fmi2GetStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status;
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
+}
+
+/// The names of the 34 functions a co-simulation FMU exports, in the standard's order.
+pub fn function_names() -> impl Iterator<Item = &'static str> {
+    FUNCTION_TYPES.iter().map(|f| f.name)
+}
+
+/// A Rust type of this declaration as C, with every FMI name prefixed `ours_`.
+///
+/// # Panics
+/// On a type this declaration does not use (a new one must be added here, or the C rendering would lie).
+pub fn c_type(rust: &str) -> String {
+    let t = rust.split_whitespace().collect::<Vec<_>>().join(" ").replace("* ", "*");
+    let t = t.as_str();
+    if let Some(inner) = t.strip_prefix("*const") {
+        return format!("const {}*", c_type(inner));
+    }
+    if let Some(inner) = t.strip_prefix("*mut") {
+        return format!("{}*", c_type(inner));
+    }
+    match t {
+        "c_void" => "void".into(),
+        "c_char" => "char".into(),
+        "c_int" => "int".into(),
+        "c_uint" => "unsigned int".into(),
+        "f64" => "double".into(),
+        "usize" => "size_t".into(),
+        fmi if fmi.starts_with("fmi2") && fmi.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => format!("ours_{fmi}"),
+        other => panic!("fmi2-sys: no C rendering for the Rust type `{other}`"),
+    }
+}
+
+fn c_parameters(f: &FunctionType) -> String {
+    let mut params: Vec<String> = f.params.iter().map(|(name, ty)| format!("{} {name}", c_type(ty))).collect();
+    if f.variadic {
+        params.push("...".into());
+    }
+    if params.is_empty() {
+        "void".into()
+    } else {
+        params.join(", ")
+    }
+}
+
+fn c_return(f: &FunctionType) -> String {
+    if f.ret.is_empty() {
+        "void".into()
+    } else {
+        c_type(f.ret)
+    }
+}
+
+/// This declaration as C: `ours_`-prefixed typedefs of the platform types, callback pointer types, the callback
+/// struct (replaced by the standard's where `OURS_USE_STANDARD_CALLBACK_STRUCT` is defined) and the 34 function types (function types, not pointers, as in `fmi2FunctionTypes.h`), plus X-macro
+/// lists (`OURS_BASE_TYPES`, `OURS_CONSTANTS`, `OURS_CALLBACK_TYPES`, `OURS_CALLBACK_FIELDS`, `OURS_FUNCTIONS`)
+/// that a test uses to compare each item with the standard's headers.
+pub fn c_declaration() -> String {
+    let mut c = String::from("/* The fmi2-sys declaration rendered as C, every name prefixed ours_. */\n#include <stddef.h>\n\n");
+    for (name, ty) in BASE_TYPES {
+        c += &format!("typedef {} ours_{name};\n", c_type(ty));
+    }
+    c += "\n";
+    for f in CALLBACK_TYPES {
+        c += &format!("typedef {} (*ours_{})({});\n", c_return(f), f.name, c_parameters(f));
+    }
+    // Two distinct struct types are never compatible in C, so a checker that has compared the struct field by
+    // field compares the function types that take it with the standard's struct in its place.
+    c += "\n#ifdef OURS_USE_STANDARD_CALLBACK_STRUCT\ntypedef fmi2CallbackFunctions ours_fmi2CallbackFunctions;\n#else\ntypedef struct {\n";
+    for (name, ty) in CALLBACK_FIELDS {
+        // The field types are the `Option<fn>` callback aliases or a platform type: both render by name.
+        c += &format!("    {} {name};\n", c_type(ty));
+    }
+    c += "} ours_fmi2CallbackFunctions;\n#endif\n\n";
+    for f in &FUNCTION_TYPES {
+        c += &format!("typedef {} ours_{}({});\n", c_return(f), f.type_name, c_parameters(f));
+    }
+    let list = |macro_name: &str, items: Vec<String>| format!("#define {macro_name}(X) {}\n", items.join(" "));
+    c += "\n";
+    c += &list("OURS_BASE_TYPES", BASE_TYPES.iter().map(|(n, _)| format!("X({n})")).collect());
+    c += &list("OURS_CONSTANTS", CONSTANTS.iter().map(|(n, v)| format!("X({n}, {v})")).collect());
+    c += &list("OURS_CALLBACK_TYPES", CALLBACK_TYPES.iter().map(|f| format!("X({})", f.name)).collect());
+    c += &list("OURS_CALLBACK_FIELDS", CALLBACK_FIELDS.iter().map(|(n, _)| format!("X({n})")).collect());
+    c += &list("OURS_FUNCTIONS", FUNCTION_TYPES.iter().map(|f| format!("X({})", f.name)).collect());
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_type_names_agree() {
+        for f in &FUNCTION_TYPES {
+            assert_eq!(f.type_name, format!("{}TYPE", f.name));
+        }
+        let names: std::collections::BTreeSet<_> = function_names().collect();
+        assert_eq!(names.len(), 34);
+    }
+
+    #[test]
+    fn rust_types_render_as_c() {
+        assert_eq!(c_type("* const fmi2ValueReference"), "const ours_fmi2ValueReference*");
+        assert_eq!(c_type("*mut c_void"), "void*");
+        assert_eq!(c_type("usize"), "size_t");
+        let c = c_declaration();
+        assert!(c.contains("typedef ours_fmi2Status ours_fmi2GetRealTYPE(ours_fmi2Component c, const ours_fmi2ValueReference* vr, size_t nvr, ours_fmi2Real* value);"), "{c}");
+        assert!(c.contains("typedef const char* ours_fmi2GetVersionTYPE(void);"), "{c}");
+        assert!(c.contains("ours_fmi2String message, ...);"), "{c}");
+    }
+
+    #[test]
+    #[should_panic(expected = "no C rendering")]
+    fn an_unknown_type_is_refused_rather_than_rendered() {
+        c_type("u64");
+    }
+
+    #[test]
+    fn load_reports_the_first_missing_function() {
+        let err = unsafe { Fmi2Functions::load(|_| None) }.unwrap_err();
+        assert_eq!(err, "fmi2GetTypesPlatform");
+        extern "C" fn dummy() {}
+        let err = unsafe { Fmi2Functions::load(|name| (name.to_bytes() != b"fmi2DoStep").then_some(dummy as *const c_void)) }.unwrap_err();
+        assert_eq!(err, "fmi2DoStep");
+    }
+}

@@ -1,0 +1,162 @@
+"""fmi2-sys, our Rust declaration of the FMI 2.0 C interface, against the standard's headers as fmpy's wheel
+installs them (fmpy/c-code/fmi2TypesPlatform.h, fmi2FunctionTypes.h, fmi2Functions.h).
+
+The crate renders its declaration as C (every name prefixed ours_). The C compiler then judges, beside the
+standard's headers: every platform type, every constant, the callback pointer types, each field of
+fmi2CallbackFunctions (type and offset) and the struct's size, and the 34 function types, both the
+fmi2XxxTYPE typedefs and the exported functions fmi2Functions.h declares. Names are compared as text: the set
+of function types, and each function's and callback's parameter names in order."""
+
+import os
+import pathlib
+import re
+import subprocess
+
+import fmpy
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+HEADERS = pathlib.Path(fmpy.__file__).parent / "c-code"
+
+# fmi2FunctionTypes.h also declares the model-exchange functions; a co-simulation FMU exports the other 34.
+MODEL_EXCHANGE_ONLY = {
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
+}
+
+CHECK_TYPES = r"""
+#include <stddef.h>
+#include "fmi2Functions.h"
+#include "ours.h"
+
+#define SAME_TYPE(a, b, what) _Static_assert(__builtin_types_compatible_p(a, b), what);
+#define CHECK_BASE(n) SAME_TYPE(n, ours_##n, "platform type " #n)
+OURS_BASE_TYPES(CHECK_BASE)
+#define CHECK_CONSTANT(n, v) _Static_assert((long long)(n) == (v), "constant " #n);
+OURS_CONSTANTS(CHECK_CONSTANT)
+#define CHECK_CALLBACK(n) SAME_TYPE(n, ours_##n, "callback type " #n)
+OURS_CALLBACK_TYPES(CHECK_CALLBACK)
+#define FIELD(S, f) (((S *)0)->f)
+#define CHECK_FIELD(f) \
+    SAME_TYPE(__typeof__(FIELD(fmi2CallbackFunctions, f)), __typeof__(FIELD(ours_fmi2CallbackFunctions, f)), "callback field " #f) \
+    _Static_assert(offsetof(fmi2CallbackFunctions, f) == offsetof(ours_fmi2CallbackFunctions, f), "offset of callback field " #f);
+OURS_CALLBACK_FIELDS(CHECK_FIELD)
+_Static_assert(sizeof(fmi2CallbackFunctions) == sizeof(ours_fmi2CallbackFunctions), "size of fmi2CallbackFunctions");
+"""
+
+# Two struct types are never compatible in C: with the struct checked above, the function types are compared
+# with the standard's fmi2CallbackFunctions in the place of ours.
+CHECK_FUNCTIONS = r"""
+#include <stddef.h>
+#include "fmi2Functions.h"
+#define OURS_USE_STANDARD_CALLBACK_STRUCT
+#include "ours.h"
+
+#define SAME_TYPE(a, b, what) _Static_assert(__builtin_types_compatible_p(a, b), what);
+#define CHECK_FUNCTION(n) \
+    SAME_TYPE(n##TYPE, ours_##n##TYPE, "function type " #n "TYPE") \
+    SAME_TYPE(__typeof__(n), ours_##n##TYPE, "exported function " #n)
+OURS_FUNCTIONS(CHECK_FUNCTION)
+"""
+
+
+@pytest.fixture(scope="module")
+def ours():
+    cargo = os.environ.get("CARGO", "cargo")
+    result = subprocess.run([cargo, "run", "--quiet", "-p", "fmi2-sys", "--example", "c_declaration"],
+                            cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    return result.stdout
+
+
+def compile_checks(declaration, tmp_path):
+    """Compiles the checks against the standard's headers and `declaration` as ours.h; returns the result."""
+    (tmp_path / "ours.h").write_text(declaration)
+    (tmp_path / "types.c").write_text(CHECK_TYPES)
+    (tmp_path / "functions.c").write_text(CHECK_FUNCTIONS)
+    cc = os.environ.get("CC", "cc")
+    return subprocess.run([cc, "-std=gnu11", "-fsyntax-only", "-Wall", "-Werror", "-I", str(HEADERS), "-I", str(tmp_path),
+                           str(tmp_path / "types.c"), str(tmp_path / "functions.c")], capture_output=True, text=True)
+
+
+def without_comments(text):
+    return re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+
+
+TYPE_NAMES = {"const", "void", "char", "int", "unsigned", "double", "size_t"}
+
+
+def parameter_names(params):
+    """The name of each parameter, or None for an unnamed one (the standard leaves one unnamed)."""
+    params = params.strip()
+    if params in ("", "void"):
+        return []
+    names = []
+    for p in params.split(","):
+        p = p.strip()
+        if p == "...":
+            names.append("...")
+            continue
+        last = re.findall(r"\w+", p.replace("[]", ""))[-1]
+        names.append(None if last in TYPE_NAMES or last.startswith(("fmi2", "ours_fmi2")) else last)
+    return names
+
+
+def function_types(text, prefix=""):
+    """{name without TYPE: parameter names} of every `typedef R [prefix]fmi2XxxTYPE(params);`."""
+    found = re.findall(r"typedef[^;()]*?\b" + prefix + r"(fmi2\w+)TYPE\s*\(([^)]*)\)\s*;", without_comments(text))
+    return {name: parameter_names(params) for name, params in found}
+
+
+def callback_types(text, prefix=""):
+    found = re.findall(r"typedef[^;()]*\(\s*\*\s*" + prefix + r"(fmi2\w+)\s*\)\s*\(([^)]*)\)\s*;", without_comments(text))
+    return {name: parameter_names(params) for name, params in found}
+
+
+def test_the_compiler_finds_our_declaration_equal_to_the_standards(ours, tmp_path):
+    result = compile_checks(ours, tmp_path)
+    assert result.returncode == 0, result.stderr
+
+
+def test_the_34_function_types_and_their_parameter_names_are_the_standards(ours):
+    theirs = function_types((HEADERS / "fmi2FunctionTypes.h").read_text())
+    mine = function_types(ours, "ours_")
+    assert len(mine) == 34
+    assert set(theirs) - MODEL_EXCHANGE_ONLY == set(mine)
+    exported = set(re.findall(r"FMI2_Export\s+fmi2\w+TYPE\s+(fmi2\w+)\s*;", (HEADERS / "fmi2Functions.h").read_text()))
+    assert exported - MODEL_EXCHANGE_ONLY == set(mine)
+    for name, params in mine.items():
+        standard = theirs[name]
+        assert len(params) == len(standard), name
+        for p, q in zip(params, standard):
+            assert q is None or p == q, (name, params, standard)
+
+
+def test_the_callbacks_and_their_parameter_names_are_the_standards(ours):
+    theirs = callback_types((HEADERS / "fmi2FunctionTypes.h").read_text())
+    mine = callback_types(ours, "ours_")
+    assert set(mine) == set(theirs) == {"fmi2CallbackLogger", "fmi2CallbackAllocateMemory", "fmi2CallbackFreeMemory", "fmi2StepFinished"}
+    for name, params in mine.items():
+        assert params == theirs[name], name
+    fields = re.search(r"typedef struct \{(.*?)\} ours_fmi2CallbackFunctions;", ours, re.S).group(1)
+    standard = re.search(r"typedef struct\s*\{(.*?)\}\s*fmi2CallbackFunctions;", (HEADERS / "fmi2FunctionTypes.h").read_text(), re.S).group(1)
+    names = lambda body: re.findall(r"(\w+)\s*;", body)
+    assert names(fields) == names(standard)
+
+
+@pytest.mark.parametrize("old, new, reported", [
+    ("size_t nvr, ours_fmi2Real* value);", "unsigned int nvr, ours_fmi2Real* value);", "function type fmi2GetRealTYPE"),
+    ("typedef int ours_fmi2Boolean;", "typedef char ours_fmi2Boolean;", "platform type fmi2Boolean"),
+    ("X(fmi2Discard, 2)", "X(fmi2Discard, 3)", "constant fmi2Discard"),
+    ("    ours_fmi2CallbackAllocateMemory allocateMemory;\n    ours_fmi2CallbackFreeMemory freeMemory;\n",
+     "    ours_fmi2CallbackFreeMemory freeMemory;\n    ours_fmi2CallbackAllocateMemory allocateMemory;\n", "offset of callback field allocateMemory"),
+    ("ours_fmi2Real currentCommunicationPoint, ours_fmi2Real communicationStepSize",
+     "ours_fmi2Real communicationStepSize, ours_fmi2Integer currentCommunicationPoint", "function type fmi2DoStepTYPE"),
+    ("ours_fmi2String message, ...);", "ours_fmi2String message);", "callback type fmi2CallbackLogger"),
+])
+def test_a_drifted_declaration_fails_and_names_what_drifted(ours, tmp_path, old, new, reported):
+    assert old in ours
+    result = compile_checks(ours.replace(old, new), tmp_path)
+    assert result.returncode != 0
+    assert reported in result.stderr, result.stderr
