@@ -26,7 +26,8 @@ pub trait OdeSystem {
 pub enum Solver {
     /// Classical Runge-Kutta with steps no longer than `step`; the interval is divided into equal steps.
     Rk4 { step: f64 },
-    /// Dormand-Prince 5(4) with per-component error control |err_i| <= atol + rtol |y_i|, steps at most `max_step`.
+    /// Dormand-Prince 5(4) with per-component error control |err_i| <= atol + rtol |y_i|, steps at most `max_step`
+    /// (which may be infinite).
     DormandPrince { rtol: f64, atol: f64, max_step: f64 },
 }
 
@@ -38,7 +39,10 @@ impl Solver {
             Solver::DormandPrince { rtol, atol, max_step } => {
                 require_positive("rtol", rtol)?;
                 require_positive("atol", atol)?;
-                require_positive("maximum solver step", max_step)?;
+                // Infinite means no limit beyond the interval itself (each call ends on its t_end anyway).
+                if !(max_step > 0.0) {
+                    return Err(ModelError::InvalidParameter { name: "maximum solver step", value: max_step, requirement: "> 0 (or infinite: no limit)" });
+                }
                 Ok(())
             }
         }
