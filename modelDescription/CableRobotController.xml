@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{eda11661-3d80-bfb5-53e5-8110681d214d}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{dd5c1522-ec38-7837-52ea-1d6ab9b2dc8a}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CableRobotController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -194,8 +194,8 @@
       <Real unit="N" start="1"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="tmax" valueReference="41" description="largest commanded tension" causality="parameter" variability="tunable">
-      <Real unit="N" start="1000000"/>
+    <ScalarVariable name="tmax" valueReference="41" description="largest commanded tension (the cables&apos; and motors&apos; rating; centre keeps cables near (tmin + tmax) / 2)" causality="parameter" variability="tunable">
+      <Real unit="N" start="100"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="corrective" valueReference="42" description="add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)" causality="parameter" variability="tunable">

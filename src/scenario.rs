@@ -67,12 +67,16 @@ pub fn paper_controller_params() -> ControllerParams<CABLES> {
         kv: Vector3::repeat(40.0),
         ki: Vector3::repeat(20.0),
         kd: 350.0,
-        bounds: TensionBounds { min: 1.0, max: f64::INFINITY },
+        bounds: TensionBounds { min: 1.0, max: PAPER_TMAX },
         rule: DistributionRule::MinLift,
         corrective: true,
     }
 }
 
+/// The largest commanded cable tension (N). The paper gives none; the composite run's largest tension is 54.65 N,
+/// so 100 N leaves over 80 % margin, and holding it takes r t_max = 3.5 N m, a small geared DC motor's rating.
+/// The min-lift rule only reports commands above it (`tensions_feasible`); `centre` uses it as its upper bound.
+pub const PAPER_TMAX: f64 = 100.0;
 /// The smallest cable tension at the initial rest state (N).
 pub const PAPER_PRETENSION: f64 = 10.0;
 /// Controller sampling period and communication step (s).

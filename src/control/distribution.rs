@@ -26,13 +26,33 @@ impl TensionBounds {
     }
 }
 
+/// `centre` puts every cable near (t_min + t_max) / 2 whatever the task needs, so it takes bounds of the order
+/// of the task's tensions: t_max at most this many times max(t_min, 1 N).
+pub const CENTRE_MAX_SPAN_RATIO: f64 = 1000.0;
+
+impl TensionBounds {
+    /// The bounds [`DistributionRule::Centre`] accepts: a finite t_max within [`CENTRE_MAX_SPAN_RATIO`] of
+    /// max(t_min, 1 N). With t_max = 1e6 N the midpoint alone would be 5e5 N of internal force.
+    pub fn validate_for_centre(&self) -> Result<(), ModelError> {
+        if self.max.is_finite() && self.max <= CENTRE_MAX_SPAN_RATIO * self.min.max(1.0) {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidParameter {
+                name: "tmax",
+                value: self.max,
+                requirement: "finite and at most 1000 max(tmin, 1 N) with distribution = centre, which keeps every cable near (tmin + tmax) / 2 (give tmax the largest tension the cables and motors can take)",
+            })
+        }
+    }
+}
+
 /// How lambda is picked inside the feasible interval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DistributionRule {
     /// The feasible lambda nearest to zero: internal force only when a cable would otherwise leave the bounds
     /// (for n > 0 and t_max = inf this is lambda = max(0, max_i (t_min - t_r,i) / n_i), the paper's use of Q).
     MinLift,
-    /// The midpoint of the feasible interval (needs a finite t_max).
+    /// The midpoint of the feasible interval (needs a finite t_max: see [`TensionBounds::validate_for_centre`]).
     Centre,
 }
 
@@ -104,6 +124,19 @@ mod tests {
         let lambda = slack.choose(DistributionRule::MinLift).unwrap();
         assert!((lambda - 4.0).abs() < 1e-15);
         assert!((-1.0 + lambda * 0.5 - 1.0).abs() < 1e-15, "the lowest cable lands on tmin");
+    }
+
+    #[test]
+    fn centre_refuses_bounds_too_wide_to_mean_anything() {
+        let ok = TensionBounds { min: 1.0, max: 100.0 };
+        assert!(ok.validate_for_centre().is_ok());
+        assert!(TensionBounds { min: 1.0, max: 1000.0 }.validate_for_centre().is_ok());
+        assert!(TensionBounds { min: 0.0, max: 1000.0 }.validate_for_centre().is_ok());
+        for max in [1000.5, 1e6, f64::INFINITY] {
+            let err = TensionBounds { min: 1.0, max }.validate_for_centre().unwrap_err().to_string();
+            assert!(err.contains("tmax") && err.contains("centre"), "{err}");
+        }
+        assert!(TensionBounds { min: 10.0, max: 5000.0 }.validate_for_centre().is_ok());
     }
 
     #[test]

@@ -39,7 +39,11 @@ impl<const N: usize> ControllerParams<N> {
             require_non_negative("KI", self.ki[k])?;
         }
         require_non_negative("Kd", self.kd)?;
-        self.bounds.validate()
+        self.bounds.validate()?;
+        if self.rule == DistributionRule::Centre {
+            self.bounds.validate_for_centre()?;
+        }
+        Ok(())
     }
 }
 

@@ -105,7 +105,7 @@ impl Model for ControllerFmu {
         let ki = t.parameter("KI", c.ki.x, None, "integral gain (K_I = KI I)");
         let kd = t.parameter("Kd", c.kd, None, "corrective-term gain (K_d = Kd I)");
         let tmin = t.parameter("tmin", c.bounds.min, Some("N"), "smallest tension the internal force keeps in every cable");
-        let tmax = t.parameter("tmax", 1e6, Some("N"), "largest commanded tension");
+        let tmax = t.parameter("tmax", c.bounds.max, Some("N"), "largest commanded tension (the cables' and motors' rating; centre keeps cables near (tmin + tmax) / 2)");
         let corrective = t.parameter_of("corrective", Value::Boolean(c.corrective), "add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)");
         // The gains, bounds and the corrective switch may be changed between steps; the integral is kept.
         for vr in [kp, kv, ki, kd, tmin, tmax, corrective] {
