@@ -71,6 +71,13 @@ struct RunArgs {
     /// Print every log message of the FMUs.
     #[arg(long)]
     log: bool,
+    /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
+    /// folder name of an extracted FMU).
+    #[arg(long = "name", value_name = "NAME")]
+    names: Vec<String>,
+    /// Name components after their FMU's modelIdentifier instead of their file.
+    #[arg(long)]
+    identifier_names: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
@@ -95,6 +102,26 @@ fn paper(args: PaperArgs) -> Result<()> {
     let schedule = if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel };
     for summary in run_paper(&ssp, &args.out, schedule)? {
         println!("{summary}");
+    }
+    Ok(())
+}
+
+/// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
+fn component_name(path: &Path) -> Result<String> {
+    let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
+    name.map(|n| n.to_string_lossy().into_owned())
+        .filter(|n| !n.is_empty())
+        .ok_or_else(|| Error(format!("{}: cannot name a component after this path; give it one with --name", path.display())))
+}
+
+/// A name must be usable in `component.variable`: no dot, no `=` or `,` (the separators of --connect, --set
+/// and --outputs), not empty.
+fn check_component_name(name: &str, path: &Path) -> Result<()> {
+    if name.is_empty() || name.contains(['.', '=', ',']) || name.trim() != name {
+        return Err(Error(format!(
+            "component name \"{name}\" of {} cannot be used in component.variable (it is empty or has a '.', '=', ',' or surrounding space): give it another with --name",
+            path.display()
+        )));
     }
     Ok(())
 }
@@ -137,14 +164,23 @@ fn run(args: RunArgs) -> Result<()> {
     } else {
         components = vec![];
         let mut descriptions = vec![];
-        for path in &args.inputs {
+        if args.names.len() > args.inputs.len() {
+            return Err(Error(format!("{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs", args.names.len(), args.inputs.len())));
+        }
+        for (k, path) in args.inputs.iter().enumerate() {
             let description = read_description(path)?;
-            let identifier = description.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_else(|| description.model_name.clone());
-            let mut name = identifier.clone();
-            let mut n = 2;
-            while components.iter().any(|c: &ComponentSpec| c.name == name) {
-                name = format!("{identifier}{n}");
-                n += 1;
+            let name = match args.names.get(k) {
+                Some(name) => name.clone(),
+                None if args.identifier_names => description.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_else(|| description.model_name.clone()),
+                None => component_name(path)?,
+            };
+            check_component_name(&name, path)?;
+            if let Some(other) = components.iter().find(|c: &&ComponentSpec| c.name == name) {
+                return Err(Error(format!(
+                    "{} and {} would both be component \"{name}\": name each FMU with --name, in the order of the FMUs (e.g. --name {name} --name {name}2)",
+                    other.fmu.display(),
+                    path.display()
+                )));
             }
             components.push(ComponentSpec { name, fmu: path.clone(), values: vec![] });
             descriptions.push(description);
