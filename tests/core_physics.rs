@@ -1,7 +1,7 @@
 //! The core library against independent facts: finite differences, conservation of energy, static
 //! equilibrium, the rigid limit K -> infinity, and the paper's figures 2-4.
 
-use cablerobot::control::{CompositeController, ControllerParams, Reference};
+use cablerobot::control::{CompositeController, ControllerParams, DistributionRule, Reference};
 use cablerobot::geometry::Geometry;
 use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::kinematics::Kinematics;
@@ -134,6 +134,49 @@ fn paper_figs3_and_4_composite_law_tracks_with_all_cables_taut() {
     assert!(max_err.y <= 5e-3, "|e_y| = {}", max_err.y);
     assert!(max_err.z <= 5e-3, "|e_phi| = {}", max_err.z);
     assert!(min_tension > 1.0, "a cable tension fell to {min_tension}");
+}
+
+#[test]
+fn centre_distribution_with_the_default_bounds_meets_the_paper_thresholds() {
+    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+    let mut state = plant.initial_state(Vector3::zeros(), scenario::PAPER_PRETENSION).unwrap().state;
+    let params = ControllerParams { rule: DistributionRule::Centre, ..paper_controller_params() };
+    assert_eq!(params.bounds.max, scenario::PAPER_TMAX);
+    let mut controller = CompositeController::new(params).unwrap();
+    let summary = run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, scenario::PAPER_STEP, &scenario::PAPER_SOLVER, 5.0, |_| {}).unwrap();
+    let e = summary.max_error_after_settle;
+    assert!(summary.diverged_at.is_none() && summary.end_time == 20.0);
+    assert!(e.x <= 2e-3 && e.y <= 5e-3 && e.z <= 5e-3, "max |e| after 5 s: {e:?}");
+    assert!(summary.min_tension > 1.0 && summary.max_tension <= scenario::PAPER_TMAX, "{summary:?}");
+}
+
+#[test]
+fn centre_refuses_an_unbounded_interval() {
+    for max in [f64::INFINITY, 1e6] {
+        let mut params = ControllerParams { rule: DistributionRule::Centre, ..paper_controller_params() };
+        params.bounds.max = max;
+        let err = CompositeController::new(params).unwrap_err().to_string();
+        assert!(err.contains("tmax") && err.contains("centre"), "{err}");
+    }
+}
+
+#[test]
+fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
+    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+    let run = |solver: Solver| {
+        let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+        let mut controller = CompositeController::new(paper_controller_params()).unwrap();
+        let mut ys = vec![];
+        run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, 1e-3, &solver, 0.0, |s| ys.push(s.plant.pose)).unwrap();
+        ys
+    };
+    let unlimited = Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: f64::INFINITY };
+    unlimited.validate().unwrap();
+    let diff = run(scenario::PAPER_SOLVER).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
+    assert!(diff < 1e-8, "RK4 and Dormand-Prince (no step limit, rtol 1e-8) differ by {diff:e} over 20 s");
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert!(Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: bad }.validate().is_err(), "{bad}");
+    }
 }
 
 #[test]

@@ -29,21 +29,32 @@ class Slave:
     def refs(self, names):
         return [self.vr[n] for n in names]
 
+    def set_values(self, values):
+        """Sets start values and parameters by name, each through the setter of its declared type."""
+        types = {v.name: v.type for v in self.md.modelVariables}
+        for name, value in (values or {}).items():
+            setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Boolean": self.fmu.setBoolean,
+                      "String": self.fmu.setString}[types[name]]
+            setter([self.vr[name]], [value])
+
     def close(self):
         self.fmu.freeInstance()
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
 def run(plant_path, controller_path, stop=20.0, step=1e-3, corrective=True, runaway=1.0, schedule="jacobi",
-        corrective_off_at=None):
+        corrective_off_at=None, plant_values=None, controller_values=None):
     """Returns (times, rows, diverged) with one row per sampling instant:
-    x, y, phi, tension[1..4], e_x, e_y, e_phi, lambda, u[1..4]."""
+    x, y, phi, tension[1..4], e_x, e_y, e_phi, lambda, u[1..4]. `plant_values` and `controller_values` set
+    parameters by name before initialization."""
     plant, ctrl = Slave(plant_path, "plant"), Slave(controller_path, "controller")
     try:
         for s in (plant, ctrl):
             s.fmu.instantiate()
             s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
         ctrl.fmu.setBoolean(ctrl.refs(["corrective"]), [corrective])
+        plant.set_values(plant_values)
+        ctrl.set_values(controller_values)
         for s in (plant, ctrl):
             s.fmu.enterInitializationMode()
         p_out, c_in = plant.refs(PLANT_TO_CONTROLLER), ctrl.refs(PLANT_TO_CONTROLLER)

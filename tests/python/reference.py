@@ -10,13 +10,13 @@ M, G_ACC, R, K = 2.5, 9.81, 0.035, 1000.0
 KP, KV, KI, KD, TMIN = 250.0, 40.0, 20.0, 350.0, 1.0
 
 
-def kinematics(pose):
+def kinematics(pose, anchors=ANCHORS, attach=ATTACH):
     """Cable lengths and J with rows -[u_i, (R b_i) x u_i]."""
     x, y, phi = pose
     c, s = np.cos(phi), np.sin(phi)
     rot = np.array([[c, -s], [s, c]])
-    rb = ATTACH @ rot.T
-    l = ANCHORS - np.array([x, y]) - rb
+    rb = np.asarray(attach) @ rot.T
+    l = np.asarray(anchors) - np.array([x, y]) - rb
     lengths = np.linalg.norm(l, axis=1)
     u = l / lengths[:, None]
     J = -np.column_stack([u[:, 0], u[:, 1], rb[:, 0] * u[:, 1] - rb[:, 1] * u[:, 0]])
@@ -39,16 +39,22 @@ def static_tensions(pose, pretension=10.0):
     return t_p + np.max((pretension - t_p) / n) * n
 
 
-def controller_torques(pose, rate, l1dot, l2dot, xd, vd, integral=np.zeros(3), corrective=True):
+def controller_torques(pose, rate, l1dot, l2dot, xd, vd, integral=np.zeros(3), corrective=True, kp=KP, kv=KV, ki=KI,
+                       kd=KD, r=R, tmin=TMIN, tmax=np.inf, rule="min-lift", anchors=ANCHORS, attach=ATTACH):
+    """(u, lambda): eq. 3 with the internal force of eq. 4 chosen by `rule`, plus eq. 12's corrective term."""
     e, edot = np.asarray(xd) - pose, np.asarray(vd) - rate
-    w = KV * edot + KP * e + KI * integral
-    _, J = kinematics(pose)
-    t_r = -np.linalg.pinv(J.T) @ w / R
+    w = kv * edot + kp * e + ki * integral
+    _, J = kinematics(pose, anchors, attach)
+    t_r = -np.linalg.pinv(J.T) @ w / r
     n = null_vector(J)
-    lam = max(0.0, np.max((TMIN - t_r) / n))
-    u = -R * (t_r + lam * n)
+    lower, upper = np.max((tmin - t_r) / n), np.min((tmax - t_r) / n)  # n > 0 for a fully constrained robot
+    if lower > upper:  # no lambda meets both bounds: keep every cable at or above tmin
+        lam = lower
+    else:
+        lam = min(max(0.0, lower), upper) if rule == "min-lift" else 0.5 * (lower + upper)
+    u = -r * (t_r + lam * n)
     if corrective:
-        u = u + KD * (np.asarray(l1dot) - np.asarray(l2dot))
+        u = u + kd * (np.asarray(l1dot) - np.asarray(l2dot))
     return u, lam
 
 
