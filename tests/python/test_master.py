@@ -4,6 +4,7 @@ fmu-manipulation-toolbox around our FMUs, and a pythonfmu FMU."""
 
 import csv
 import pathlib
+import shutil
 import subprocess
 import sysconfig
 
@@ -110,3 +111,28 @@ def test_the_shipped_system_opens_in_fmpy_ssp(cable_robot_ssp):
     y_ref = 0.4 + 2 * np.exp(-t) - 2.4 * np.exp(-t / 1.2)
     settled = t >= 3.0
     assert np.max(np.abs(r["plant.y"][settled] - y_ref[settled])) < 0.01
+
+
+def test_components_are_named_after_their_files_and_a_clash_says_how_to_rename(cablesim, plant_fmu, tmp_path):
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        shutil.copy(plant_fmu, tmp_path / folder / "P.fmu")
+    shutil.copy(plant_fmu, tmp_path / "Q.fmu")
+    base = ["--stop", "0.01", "--outputs", "{0}.x,{1}.x", "--csv", "r.csv"]
+
+    def run(*args):
+        return subprocess.run([cablesim, "run", *args], capture_output=True, text=True, cwd=tmp_path)
+
+    ok = run("a/P.fmu", "Q.fmu", *[a.format("P", "Q") for a in base])
+    assert ok.returncode == 0, ok.stderr
+    assert read_csv(tmp_path / "r.csv")[0] == ["time", "P.x", "Q.x"]
+    clash = run("a/P.fmu", "b/P.fmu", "--stop", "0.01")
+    assert clash.returncode != 0
+    assert "a/P.fmu and b/P.fmu would both be component \"P\"" in clash.stderr and "--name" in clash.stderr, clash.stderr
+    renamed = run("a/P.fmu", "b/P.fmu", "--name", "left", "--name", "right", *[a.format("left", "right") for a in base])
+    assert renamed.returncode == 0, renamed.stderr
+    assert read_csv(tmp_path / "r.csv")[0] == ["time", "left.x", "right.x"]
+    by_identifier = run("a/P.fmu", "Q.fmu", "--identifier-names", "--stop", "0.01")
+    assert by_identifier.returncode != 0 and "would both be component \"CableRobotPlant\"" in by_identifier.stderr
+    dotted = run("a/P.fmu", "--name", "my.plant", "--stop", "0.01")
+    assert dotted.returncode != 0 and "cannot be used in component.variable" in dotted.stderr, dotted.stderr
