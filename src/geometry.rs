@@ -4,7 +4,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use crate::error::ModelError;
-use crate::kinematics::Kinematics;
+use crate::kinematics::{CablePoints, Kinematics};
 
 /// The fixed geometry of a planar cable robot. Built only through [`Geometry::new`], which validates it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,5 +58,15 @@ impl<const N: usize> Geometry<N> {
 
     pub fn attachments(&self) -> &[Vector2<f64>; N] {
         &self.attachments
+    }
+}
+
+impl<const N: usize> CablePoints<N> for Geometry<N> {
+    fn anchor(&self, i: usize) -> Vector2<f64> {
+        self.anchors[i]
+    }
+
+    fn attachment(&self, i: usize) -> Vector2<f64> {
+        self.attachments[i]
     }
 }

@@ -3,7 +3,16 @@
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2, Vector3};
 
 use crate::error::ModelError;
-use crate::geometry::Geometry;
+
+/// Where the cables are fixed: base anchors A_i (world frame) and attachment points b_i (platform frame).
+/// [`crate::geometry::Geometry`] is the validated implementation; kinematics needs only these points, so it
+/// does not depend on how a geometry is built or checked (which itself uses kinematics).
+pub trait CablePoints<const N: usize> {
+    /// A_i, 0-based.
+    fn anchor(&self, i: usize) -> Vector2<f64>;
+    /// b_i, 0-based.
+    fn attachment(&self, i: usize) -> Vector2<f64>;
+}
 
 /// Rotation of the platform frame by phi.
 pub fn rotation(phi: f64) -> Matrix2<f64> {
@@ -36,7 +45,7 @@ pub struct Kinematics<const N: usize> {
 
 impl<const N: usize> Kinematics<N> {
     /// Cable geometry at pose x = (x_P, y_P, phi). Fails only when a cable has zero length.
-    pub fn at(geometry: &Geometry<N>, pose: &Vector3<f64>) -> Result<Self, ModelError> {
+    pub fn at(geometry: &impl CablePoints<N>, pose: &Vector3<f64>) -> Result<Self, ModelError> {
         let rot = rotation(pose.z);
         let p = Vector2::new(pose.x, pose.y);
         let mut rotated_attachments = [Vector2::zeros(); N];

@@ -1,5 +1,12 @@
 //! Cable-driven parallel robots with elastic cables, after Khosravi & Taghirad, "Robust PID Control of
-//! Cable-Driven Robots with Elastic Cables".
+//! Cable-Driven Robots with Elastic Cables": the physics and control core.
+//!
+//! What it is: the robot's geometry and kinematics, the elastic and rigid plant models, the integrators, the
+//! control laws, the paper's reference trajectory and its scenario presets, all in safe Rust with
+//! fixed-size nalgebra types so that the per-step code allocates nothing.
+//!
+//! What it is not: no FFI, no XML, no FMI. The FMUs (`fmus/plant`, `fmus/controller`) adapt these models to the
+//! `fmi2-export` crate's model trait; the `cablesim` master runs them without knowing this crate.
 //!
 //! | module | paper |
 //! |---|---|
@@ -11,21 +18,15 @@
 //! | [`control::trajectory`] | the reference of section IV |
 //! | [`scenario`] | the section IV presets and the sampled closed loop |
 //! | [`integrate`] | RK4 and Dormand-Prince 5(4) |
-//! | [`fmi2`] | the FMI 2.0 co-simulation export layer (the FMUs' side of the C boundary) |
-//! | `master` | the import side: a co-simulation master for any FMI 2.0 FMU (feature `master`) |
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod control;
 pub mod error;
-pub mod fmi2;
-pub mod fmu_models;
 pub mod geometry;
 pub mod integrate;
 pub mod kinematics;
-#[cfg(feature = "master")]
-pub mod master;
 pub mod plant;
 pub mod scenario;
 

@@ -1,13 +1,22 @@
-//! `cargo xtask fmu`: builds both FMU cdylibs in release mode and writes target/fmu/<modelIdentifier>.fmu
+//! `cargo xtask fmu`: builds the FMU cdylibs in release mode and writes target/fmu/<modelIdentifier>.fmu
 //! (modelDescription.xml, binaries/linux64/<modelIdentifier>.so, documentation/index.html; deflate, forward
-//! slashes). `cargo xtask descriptions` rewrites the checked-in modelDescription/*.xml from the variable tables.
+//! slashes), the SSP system, and the export crate's example FMU. `cargo xtask descriptions` rewrites the
+//! checked-in modelDescription/*.xml from the variable tables.
+//!
+//! Every FMU crate carries the same 34 `fmi2*` symbols, so no binary can link two of them: each FMU's
+//! description and documentation come from its `<crate>-describe` example, which links only that crate.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use cablerobot::fmi2::{Causality, Definition, Model, Value};
-use cablerobot::fmu_models::{ControllerFmu, PlantFmu};
+use cablesim::model_description::{parse, ModelDescription};
+use fmi2_export::documentation::{escape, html};
+use fmi2_export::example::MassSpring;
+use fmi2_export::{Definition, Model};
+
+/// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
+const FMUS: [&str; 2] = ["CableRobotPlant", "CableRobotController"];
 
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build both FMUs and the CableRobot.ssp system into target/fmu/
@@ -19,104 +28,75 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("build/ is inside the workspace").to_path_buf()
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+/// One FMU to package: its binary, description and documentation.
+struct Packaged {
+    id: String,
+    binary: PathBuf,
+    description: String,
+    documentation: String,
 }
 
-/// documentation/index.html: what the FMU is, its variables, and the paper it implements.
-fn documentation<M: Model>(definition: &Definition<M>) -> String {
-    let info = M::INFO;
-    let mut rows = String::new();
-    for (vr, v) in definition.table.iter().enumerate() {
-        let start = match (&v.start, v.causality) {
-            (_, Causality::Output) => String::new(),
-            (Value::Real(x), _) => cablerobot::fmi2::description::format_real(*x),
-            (Value::Integer(i), _) => i.to_string(),
-            (Value::Boolean(b), _) => b.to_string(),
-            (Value::String(s), _) => format!("\"{s}\""),
+impl Packaged {
+    /// A project FMU: `lib<id>.so` and what its describe example prints.
+    fn project(id: &str, release_dir: &Path) -> Result<Self, String> {
+        let describe = release_dir.join("examples").join(format!("{id}-describe"));
+        let print = |what: &str| -> Result<String, String> {
+            let out = Command::new(&describe).arg(what).output().map_err(|e| format!("{}: {e}", describe.display()))?;
+            if !out.status.success() {
+                return Err(format!("{} {what} failed: {}", describe.display(), String::from_utf8_lossy(&out.stderr)));
+            }
+            String::from_utf8(out.stdout).map_err(|e| format!("{} {what}: {e}", describe.display()))
         };
-        let causality = match (v.causality, v.variability) {
-            (Causality::Parameter, cablerobot::fmi2::Variability::Tunable) => "parameter (tunable)".to_owned(),
-            (c, _) => format!("{c:?}").to_lowercase(),
-        };
-        rows += &format!(
-            "<tr><td><code>{}</code></td><td>{vr}</td><td>{causality}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(&v.name),
-            v.var_type().name(),
-            v.unit.unwrap_or(""),
-            escape(&start),
-            escape(&v.description)
-        );
+        Ok(Packaged { id: id.into(), binary: release_dir.join(format!("lib{id}.so")), description: print("model-description")?, documentation: print("documentation")? })
     }
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{id}</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 8px;text-align:left}}</style>
-</head><body>
-<h1>{id}</h1>
-<p>{description}.</p>
-<p>An FMI 2.0 co-simulation FMU of the <code>cablerobot</code> project, implementing M. A. Khosravi and H. D. Taghirad,
-<em>Robust PID Control of Cable-Driven Robots with Elastic Cables</em>. Plant and controller are separate FMUs
-(<code>CableRobotPlant</code>, <code>CableRobotController</code>) that any FMI 2.0 master composes: connect the plant's
-<code>x, y, phi, vx, vy, omega, L1dot[i], L2dot[i]</code> to the controller's inputs of the same name, and the controller's
-<code>u[i]</code> to the plant's <code>u[i]</code>. Give both FMUs the same geometry parameters.</p>
-<p>Default experiment: {start} s to {stop} s, communication step {step} s. Defaults are the paper's section IV scenario
-(K = 1000 N/m, K<sub>P</sub> = 250, K<sub>V</sub> = 40, K<sub>I</sub> = 20, K<sub>d</sub> = 350) on the KNTU planar frame
-with a 0.5 m end-effector bar.</p>
-<p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>
-<h2>Variables</h2>
-<table><tr><th>name</th><th>value reference</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>
-{rows}</table>
-</body></html>
-"#,
-        id = info.model_identifier,
-        description = escape(info.description),
-        start = info.start_time,
-        stop = info.stop_time,
-        step = info.step_size,
-    )
-}
 
-fn package<M: Model>(release_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
-    let id = M::INFO.model_identifier;
-    let definition = Definition::<M>::new();
-    let so = release_dir.join(format!("lib{id}.so"));
-    let binary = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
-    let fmu = out_dir.join(format!("{id}.fmu"));
-    write_zip(
-        &fmu,
-        vec![
-            ("modelDescription.xml".into(), definition.model_description().into_bytes()),
-            (format!("binaries/linux64/{id}.so"), binary),
-            ("documentation/index.html".into(), documentation(&definition).into_bytes()),
-        ],
-    )?;
-    Ok(fmu)
+    /// A model this tool links directly (the export crate's example), built as `examples/lib<example>.so`.
+    fn linked<M: Model>(example: &str, release_dir: &Path, about_html: &str) -> Self {
+        let definition = Definition::<M>::new();
+        Packaged {
+            id: M::INFO.model_identifier.into(),
+            binary: release_dir.join("examples").join(format!("lib{example}.so")),
+            description: definition.model_description(),
+            documentation: html(&definition, about_html),
+        }
+    }
+
+    fn write(&self, out_dir: &Path) -> Result<PathBuf, String> {
+        let binary = std::fs::read(&self.binary).map_err(|e| format!("{}: {e}", self.binary.display()))?;
+        let fmu = out_dir.join(format!("{}.fmu", self.id));
+        write_zip(
+            &fmu,
+            vec![
+                ("modelDescription.xml".into(), self.description.clone().into_bytes()),
+                (format!("binaries/linux64/{}.so", self.id), binary),
+                ("documentation/index.html".into(), self.documentation.clone().into_bytes()),
+            ],
+        )?;
+        Ok(fmu)
+    }
+
+    fn read(&self) -> Result<ModelDescription, String> {
+        parse(&self.description).map_err(|e| format!("{}: {e}", self.id))
+    }
 }
 
 /// Plant outputs that feed the controller, under the same names on both sides.
 const MEASUREMENTS: [&str; 14] = ["x", "y", "phi", "vx", "vy", "omega", "L1dot[1]", "L1dot[2]", "L1dot[3]", "L1dot[4]", "L2dot[1]", "L2dot[2]", "L2dot[3]", "L2dot[4]"];
 const TORQUES: [&str; 4] = ["u[1]", "u[2]", "u[3]", "u[4]"];
 
-/// The parameters both FMUs must agree on: the geometry and the pulley radius.
-fn shared_parameters() -> Vec<(String, f64)> {
-    let plant = Definition::<PlantFmu>::new();
-    let controller = Definition::<ControllerFmu>::new();
+/// The Real parameters both FMUs must agree on (the geometry and the pulley radius), with their start values.
+fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) -> Vec<(String, String)> {
     plant
-        .table
+        .variables
         .iter()
-        .filter(|v| v.causality == Causality::Parameter && controller.table.iter().any(|w| w.name == v.name))
-        .filter_map(|v| match v.start {
-            Value::Real(x) => Some((v.name.clone(), x)),
-            _ => None,
-        })
+        .filter(|v| v.causality == "parameter" && v.var_type == fmi2_export::VarType::Real && controller.variable(&v.name).is_some())
+        .filter_map(|v| Some((v.name.clone(), v.start.clone()?)))
         .collect()
 }
 
 /// SystemStructure.ssd (SSP 1.0): plant and controller, their connections, one shared parameter set.
-fn system_structure() -> String {
+fn system_structure(shared: &[(String, String)]) -> String {
     let connector = |name: &str, kind: &str| format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name));
-    let shared = shared_parameters();
     let component = |name: &str, id: &str, outputs: &[&str], inputs: &[&str]| {
         let mut c = format!("      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n");
         for o in outputs {
@@ -125,7 +105,7 @@ fn system_structure() -> String {
         for i in inputs {
             c += &connector(i, "input");
         }
-        for (p, _) in &shared {
+        for (p, _) in shared {
             c += &connector(p, "parameter");
         }
         c += "        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/geometry.ssv\"/>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n";
@@ -150,16 +130,16 @@ fn system_structure() -> String {
   <ssd:DefaultExperiment startTime="0" stopTime="20"/>
 </ssd:SystemStructureDescription>
 "#,
-        plant = component("plant", PlantFmu::INFO.model_identifier, &MEASUREMENTS, &TORQUES),
-        controller = component("controller", ControllerFmu::INFO.model_identifier, &TORQUES, &MEASUREMENTS),
+        plant = component("plant", FMUS[0], &MEASUREMENTS, &TORQUES),
+        controller = component("controller", FMUS[1], &TORQUES, &MEASUREMENTS),
     )
 }
 
 /// geometry.ssv: the parameter set both components bind.
-fn geometry_ssv() -> String {
+fn geometry_ssv(shared: &[(String, String)]) -> String {
     let mut p = String::new();
-    for (name, value) in shared_parameters() {
-        p += &format!("    <ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>\n", escape(&name), cablerobot::fmi2::description::format_real(value));
+    for (name, value) in shared {
+        p += &format!("    <ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>\n", escape(name), escape(value));
     }
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"geometry\">\n  <ssv:Parameters>\n{p}  </ssv:Parameters>\n</ssv:ParameterSet>\n"
@@ -183,10 +163,10 @@ fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String>
     std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn package_ssp(fmus: &[PathBuf], out_dir: &Path) -> Result<PathBuf, String> {
+fn package_ssp(fmus: &[PathBuf], shared: &[(String, String)], out_dir: &Path) -> Result<PathBuf, String> {
     let mut entries = vec![
-        ("SystemStructure.ssd".to_owned(), system_structure().into_bytes()),
-        ("resources/geometry.ssv".to_owned(), geometry_ssv().into_bytes()),
+        ("SystemStructure.ssd".to_owned(), system_structure(shared).into_bytes()),
+        ("resources/geometry.ssv".to_owned(), geometry_ssv(shared).into_bytes()),
     ];
     for f in fmus {
         let name = f.file_name().expect("an .fmu file").to_string_lossy().into_owned();
@@ -198,14 +178,12 @@ fn package_ssp(fmus: &[PathBuf], out_dir: &Path) -> Result<PathBuf, String> {
 }
 
 fn descriptions() -> Result<(), String> {
+    let release = build_release()?;
     let dir = workspace_root().join("modelDescription");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    for (id, xml) in [
-        (PlantFmu::INFO.model_identifier, Definition::<PlantFmu>::new().model_description()),
-        (ControllerFmu::INFO.model_identifier, Definition::<ControllerFmu>::new().model_description()),
-    ] {
+    for id in FMUS {
         let path = dir.join(format!("{id}.xml"));
-        std::fs::write(&path, xml).map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::write(&path, Packaged::project(id, &release)?.description).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -216,16 +194,31 @@ fn cargo() -> PathBuf {
     PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-/// Builds both FMU crates in release mode and writes the two .fmu files and the .ssp into target/fmu/.
-fn build_fmus() -> Result<(), String> {
-    run(&cargo(), &["build", "--release", "--package", "CableRobotPlant", "--package", "CableRobotController"], "cargo build of the FMU crates")?;
+/// Builds the FMU crates, their describe examples and the export crate's example FMU in release mode; returns
+/// the release folder.
+fn build_release() -> Result<PathBuf, String> {
+    let mut args = vec!["build", "--release", "--lib", "--examples", "--package", "fmi2-export"];
+    for id in FMUS {
+        args.extend(["--package", id]);
+    }
+    run(&cargo(), &args, "cargo build of the FMU crates")?;
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
-    let out_dir = target.join("fmu");
-    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    let release = target.join("release");
-    let fmus = vec![package::<PlantFmu>(&release, &out_dir)?, package::<ControllerFmu>(&release, &out_dir)?];
-    let ssp = package_ssp(&fmus, &out_dir)?;
-    for f in fmus.iter().chain([&ssp]) {
+    Ok(target.join("release"))
+}
+
+/// Writes the two .fmu files and the .ssp into target/fmu/, and the example FMU into target/fmu/examples/.
+fn build_fmus() -> Result<(), String> {
+    let release = build_release()?;
+    let out_dir = release.parent().expect("the release folder is inside the target folder").join("fmu");
+    let examples = out_dir.join("examples");
+    std::fs::create_dir_all(&examples).map_err(|e| format!("{}: {e}", examples.display()))?;
+    let packaged: Vec<Packaged> = FMUS.iter().map(|id| Packaged::project(id, &release)).collect::<Result<_, _>>()?;
+    let fmus: Vec<PathBuf> = packaged.iter().map(|p| p.write(&out_dir)).collect::<Result<_, _>>()?;
+    let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
+    let ssp = package_ssp(&fmus, &shared, &out_dir)?;
+    let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 co-simulation FMU.</p>";
+    let example = Packaged::linked::<MassSpring>("mass_spring", &release, about).write(&examples)?;
+    for f in fmus.iter().chain([&ssp, &example]) {
         println!("wrote {}", f.display());
     }
     Ok(())
@@ -260,7 +253,7 @@ fn python_venv() -> Result<PathBuf, String> {
 /// The main job: build the FMUs and the system, then run the paper's scenario through cablesim.
 fn paper(extra: &[String]) -> Result<(), String> {
     build_fmus()?;
-    let mut args: Vec<&str> = vec!["run", "--quiet", "--release", "--bin", "cablesim", "--", "paper"];
+    let mut args: Vec<&str> = vec!["run", "--quiet", "--release", "--package", "cablesim", "--bin", "cablesim", "--", "paper"];
     args.extend(extra.iter().map(String::as_str));
     run(&cargo(), &args, "cablesim paper")
 }
@@ -269,7 +262,7 @@ fn paper(extra: &[String]) -> Result<(), String> {
 fn test() -> Result<(), String> {
     // The FMUs first: the master's integration tests run them.
     build_fmus()?;
-    run(&cargo(), &["build", "--release", "--bin", "cablesim"], "cargo build of cablesim")?;
+    run(&cargo(), &["build", "--release", "--package", "cablesim", "--bin", "cablesim"], "cargo build of cablesim")?;
     run(&cargo(), &["test", "--workspace"], "cargo test")?;
     let python = python_venv()?;
     run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")

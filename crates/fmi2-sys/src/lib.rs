@@ -6,6 +6,9 @@
 //! the standard's type at compile time, and a master can hold the functions it loads from an FMU's shared
 //! library in [`Fmi2Functions`]. It needs no bindgen, no libclang and no copy of the standard's headers.
 //!
+//! Beside the C declaration, [`scalar`] has the four scalar types as a Rust enum, which an FMU's and a master's
+//! code both use to carry values across the interface.
+//!
 //! What it is not: no loading of shared libraries (give [`Fmi2Functions::load`] a resolver, for example one
 //! built on `libloading`), no model-exchange functions, no safe wrappers.
 //!
@@ -18,6 +21,8 @@
 //! `unsigned int`, and the header test checks exactly that with the compiler.
 
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
+
+pub mod scalar;
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
 

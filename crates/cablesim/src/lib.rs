@@ -1,0 +1,21 @@
+//! cablesim: a small FMI 2.0 co-simulation master, as a library and the `cablesim` binary.
+//!
+//! What it is: it runs any FMI 2.0 co-simulation FMU, ours or not. [`fmu`] opens an `.fmu` (or an extracted
+//! folder), reads its description ([`model_description`]) and loads its binary with all 34 functions through
+//! `libloading` and [`fmi2_sys`]; [`slave`] wraps one instance in safe calls whose errors name the instance,
+//! the function and the FMU's own log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and steps
+//! them (Gauss-Seidel or Jacobi) and writes FMI cross-check CSVs.
+//!
+//! What it is not: no model exchange, no FMI 1.0 or 3.0, and no physics. Its one piece of robot knowledge is
+//! [`paper`]: which SSP to run, which columns to record, the paper's divergence criterion, and the plots; every
+//! figure it prints comes from the FMUs' outputs.
+
+pub mod error;
+pub mod fmu;
+pub mod model_description;
+pub mod paper;
+pub mod slave;
+pub mod ssp;
+pub mod system;
+
+pub use error::{Error, Result};

@@ -1,0 +1,243 @@
+//! cablesim: an FMI 2.0 co-simulation master. `cablesim paper` (the default) runs the paper's scenario on
+//! the project's FMUs; `cablesim run` runs any FMU, several FMUs, or an SSP system.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use cablesim::error::{Error, Result};
+use cablesim::fmu::read_description;
+use cablesim::paper::run_paper;
+use cablesim::ssp::SspSystem;
+use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+use clap::{Args, Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "cablesim", version, about = "FMI 2.0 co-simulation master for the elastic cable robot (and any FMI 2.0 CS FMU)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the paper's scenario (Figs. 2-4) on the CableRobot system: CSVs, PNG plots and a summary.
+    Paper(PaperArgs),
+    /// Run one FMU, several connected FMUs, or an SSP system (.ssp, a folder with SystemStructure.ssd, or .ssd).
+    Run(RunArgs),
+}
+
+#[derive(Args, Default)]
+struct PaperArgs {
+    /// The CableRobot system (default: target/fmu/CableRobot.ssp, beside this executable's target folder).
+    #[arg(long)]
+    ssp: Option<PathBuf>,
+    /// Folder for the CSVs and plots.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+    /// Jacobi stepping instead of Gauss-Seidel.
+    #[arg(long)]
+    jacobi: bool,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Stop time (default: the system's or first FMU's default experiment).
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Start time.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Communication step (default: the first FMU's DefaultExperiment stepSize).
+    #[arg(long)]
+    step: Option<f64>,
+    /// Jacobi stepping instead of Gauss-Seidel.
+    #[arg(long)]
+    jacobi: bool,
+    /// A connection between FMUs given on the command line: from_component.var=to_component.var.
+    #[arg(long = "connect", value_name = "A.OUT=B.IN")]
+    connections: Vec<String>,
+    /// A start value or parameter: component.var=value (or var=value with one FMU).
+    #[arg(long = "set", value_name = "C.VAR=VALUE")]
+    values: Vec<String>,
+    /// Variables to record, comma separated component.var (default: every output).
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+    /// The result CSV.
+    #[arg(long, default_value = "results.csv")]
+    csv: PathBuf,
+    /// Print every log message of the FMUs.
+    #[arg(long)]
+    log: bool,
+    /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
+    /// folder name of an extracted FMU).
+    #[arg(long = "name", value_name = "NAME")]
+    names: Vec<String>,
+    /// Name components after their FMU's modelIdentifier instead of their file.
+    #[arg(long)]
+    identifier_names: bool,
+    /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
+    #[arg(long, value_name = "LIB")]
+    preload: Vec<PathBuf>,
+}
+
+fn default_ssp() -> PathBuf {
+    let local = PathBuf::from("target/fmu/CableRobot.ssp");
+    if local.exists() {
+        return local;
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.parent().and_then(Path::parent).map(|target| target.join("fmu/CableRobot.ssp")))
+        .unwrap_or(local)
+}
+
+fn paper(args: PaperArgs) -> Result<()> {
+    let ssp = args.ssp.unwrap_or_else(default_ssp);
+    if !ssp.exists() {
+        return Err(Error(format!("{}: no such file (build it with `cargo xtask fmu`)", ssp.display())));
+    }
+    let schedule = if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel };
+    for summary in run_paper(&ssp, &args.out, schedule)? {
+        println!("{summary}");
+    }
+    Ok(())
+}
+
+/// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
+fn component_name(path: &Path) -> Result<String> {
+    let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
+    name.map(|n| n.to_string_lossy().into_owned())
+        .filter(|n| !n.is_empty())
+        .ok_or_else(|| Error(format!("{}: cannot name a component after this path; give it one with --name", path.display())))
+}
+
+/// A name must be usable in `component.variable`: no dot, no `=` or `,` (the separators of --connect, --set
+/// and --outputs), not empty.
+fn check_component_name(name: &str, path: &Path) -> Result<()> {
+    if name.is_empty() || name.contains(['.', '=', ',']) || name.trim() != name {
+        return Err(Error(format!(
+            "component name \"{name}\" of {} cannot be used in component.variable (it is empty or has a '.', '=', ',' or surrounding space): give it another with --name",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+fn split_pair(text: &str, what: &str) -> Result<(String, String)> {
+    let (a, b) = text.split_once('=').ok_or_else(|| Error(format!("{what} \"{text}\": expected LEFT=RIGHT")))?;
+    Ok((a.trim().to_owned(), b.to_owned()))
+}
+
+fn qualified(text: &str, single: Option<&str>, what: &str) -> Result<(String, String)> {
+    match (text.split_once('.'), single) {
+        // With one FMU a bare variable name is fine; variable names may themselves contain dots.
+        (_, Some(only)) if !text.starts_with(&format!("{only}.")) => Ok((only.to_owned(), text.to_owned())),
+        (Some((c, v)), _) => Ok((c.to_owned(), v.to_owned())),
+        (None, _) => Err(Error(format!("{what} \"{text}\": write component.variable"))),
+    }
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    for lib in &args.preload {
+        // SAFETY: loading a library the user named; kept loaded for the whole run.
+        let l = unsafe { libloading::os::unix::Library::open(Some(lib), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL) }
+            .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
+        std::mem::forget(l);
+    }
+    let first = &args.inputs[0];
+    let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
+    // The system's own start and stop, and the first FMU's description for the remaining defaults.
+    let (mut components, mut connections, system_start, system_stop, first_description, _system_keepalive);
+    if is_system {
+        if args.inputs.len() > 1 {
+            return Err(Error("give one SSP system, or FMUs only".into()));
+        }
+        let system = SspSystem::open(first)?;
+        components = system.component_specs();
+        connections = system.connection_specs();
+        (system_start, system_stop) = (system.start_time, system.stop_time);
+        first_description = read_description(&components[0].fmu)?;
+        _system_keepalive = Some(system);
+    } else {
+        components = vec![];
+        let mut descriptions = vec![];
+        if args.names.len() > args.inputs.len() {
+            return Err(Error(format!("{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs", args.names.len(), args.inputs.len())));
+        }
+        for (k, path) in args.inputs.iter().enumerate() {
+            let description = read_description(path)?;
+            let name = match args.names.get(k) {
+                Some(name) => name.clone(),
+                None if args.identifier_names => description.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_else(|| description.model_name.clone()),
+                None => component_name(path)?,
+            };
+            check_component_name(&name, path)?;
+            if let Some(other) = components.iter().find(|c: &&ComponentSpec| c.name == name) {
+                return Err(Error(format!(
+                    "{} and {} would both be component \"{name}\": name each FMU with --name, in the order of the FMUs (e.g. --name {name} --name {name}2)",
+                    other.fmu.display(),
+                    path.display()
+                )));
+            }
+            components.push(ComponentSpec { name, fmu: path.clone(), values: vec![] });
+            descriptions.push(description);
+        }
+        connections = vec![];
+        (system_start, system_stop) = (None, None);
+        first_description = descriptions.swap_remove(0);
+        _system_keepalive = None;
+    }
+    let de = &first_description.default_experiment;
+    let start = args.start.or(system_start).or(de.start_time).unwrap_or(0.0);
+    let stop = args.stop.or(system_stop).or(de.stop_time).unwrap_or(start + 1.0);
+    let step = args.step.or(de.step_size).unwrap_or((stop - start) / 500.0);
+    let single = (components.len() == 1).then(|| components[0].name.clone());
+    for c in &args.connections {
+        let (from, to) = split_pair(c, "--connect")?;
+        connections.push(ConnectionSpec { from: qualified(&from, None, "--connect")?, to: qualified(&to, None, "--connect")? });
+    }
+    for v in &args.values {
+        let (target, value) = split_pair(v, "--set")?;
+        let (c, var) = qualified(&target, single.as_deref(), "--set")?;
+        let comp = components.iter_mut().find(|x| x.name == c).ok_or_else(|| Error(format!("--set {v}: unknown component {c}")))?;
+        comp.values.push((var, value));
+    }
+    let outputs = args
+        .outputs
+        .map(|names| names.iter().map(|n| qualified(n, single.as_deref(), "--outputs").map(|(c, v)| format!("{c}.{v}"))).collect::<Result<Vec<_>>>())
+        .transpose()?;
+    let spec = SystemSpec {
+        components,
+        connections,
+        start,
+        stop,
+        step,
+        schedule: if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel },
+        outputs,
+        log_all: args.log,
+        progress: true,
+    };
+    let results = System::new(spec)?.run(|_, _| true)?;
+    results.write_csv(&args.csv)?;
+    println!("wrote {} ({} rows, {} columns)", args.csv.display(), results.times.len(), results.names.len() + 1);
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => paper(PaperArgs { out: PathBuf::from("out/paper"), ..Default::default() }),
+        Some(Command::Paper(a)) => paper(a),
+        Some(Command::Run(a)) => run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("cablesim: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,249 @@
+//! The paper's figures from the FMUs: the CableRobot system run with the corrective term off (Fig. 2) and on
+//! (Figs. 3 and 4), 20 s at 1 ms; CSVs, PNG plots, and a summary.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use super::error::{fail, Result};
+use super::ssp::SspSystem;
+use super::system::{Results, Schedule, System, SystemSpec};
+
+/// |e| beyond which a run counts as diverged (m or rad): the paper's Fig. 2 criterion.
+pub const DIVERGENCE_THRESHOLD: f64 = 0.1;
+/// |e| beyond which the platform has left the workspace and a run is ended (m or rad).
+pub const RUNAWAY_THRESHOLD: f64 = 1.0;
+
+const SETTLE_TIME: f64 = 5.0;
+const AXES: [(&str, &str); 3] = [("x", "m"), ("y", "m"), ("phi", "rad")];
+
+/// The recorded variables of a paper run.
+pub fn recorded() -> Vec<String> {
+    let mut v: Vec<String> = AXES.iter().map(|(a, _)| format!("plant.{a}")).collect();
+    v.extend((1..=4).map(|i| format!("plant.tension[{i}]")));
+    v.extend(AXES.iter().map(|(a, _)| format!("controller.{a}_ref")));
+    v.extend(AXES.iter().map(|(a, _)| format!("controller.e_{a}")));
+    v.push("controller.lambda".into());
+    v.extend((1..=4).map(|i| format!("controller.u[{i}]")));
+    v
+}
+
+/// What the main job prints for one run.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub label: String,
+    pub corrective: bool,
+    pub diverged_at: Option<f64>,
+    /// The run was ended because the platform left the workspace (|e| > 1).
+    pub ended_at: Option<f64>,
+    pub max_error_after_settle: [f64; 3],
+    pub min_tension: f64,
+    pub max_tension: f64,
+    pub files: Vec<PathBuf>,
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{} (corrective term {}):", self.label, if self.corrective { "on" } else { "off" })?;
+        match self.diverged_at {
+            Some(t) => writeln!(f, "  diverged: yes, |e| > {DIVERGENCE_THRESHOLD} at t = {t:.3} s")?,
+            None => writeln!(f, "  diverged: no")?,
+        }
+        if let Some(t) = self.ended_at {
+            writeln!(f, "  ended at t = {t:.3} s: the platform left the workspace (|e| > {RUNAWAY_THRESHOLD})")?;
+        }
+        let [ex, ey, ep] = self.max_error_after_settle;
+        writeln!(f, "  max |e| after {SETTLE_TIME} s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad", ex * 1e3, ey * 1e3, ep * 1e3)?;
+        writeln!(f, "  cable tension: min {:.2} N, max {:.2} N", self.min_tension, self.max_tension)?;
+        for p in &self.files {
+            writeln!(f, "  wrote {}", p.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The system of `ssp` as a spec (start values from its parameter bindings), 20 s at 1 ms.
+pub fn spec_from_ssp(system: &SspSystem, schedule: Schedule) -> SystemSpec {
+    SystemSpec {
+        components: system.component_specs(),
+        connections: system.connection_specs(),
+        start: system.start_time.unwrap_or(0.0),
+        stop: system.stop_time.unwrap_or(20.0),
+        step: 1e-3,
+        schedule,
+        outputs: Some(recorded()),
+        log_all: false,
+        progress: true,
+    }
+}
+
+/// Runs the system once, with the controller's `corrective` parameter set as given.
+pub fn run_once(system: &SspSystem, corrective: bool, schedule: Schedule) -> Result<Results> {
+    let mut spec = spec_from_ssp(system, schedule);
+    let controller = spec.components.iter_mut().find(|c| c.name == "controller").ok_or_else(|| fail!("the system has no component named controller"))?;
+    controller.values.push(("corrective".into(), corrective.to_string()));
+    let names = recorded();
+    let error_cols: Vec<usize> = AXES.iter().map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).expect("recorded")).collect();
+    System::new(spec)?.run(|_, row| error_cols.iter().all(|&c| row[c].abs() <= RUNAWAY_THRESHOLD))
+}
+
+pub fn summarize(label: &str, corrective: bool, r: &Results, stop: f64) -> RunSummary {
+    let col = |n: &str| r.column(n).expect("recorded column");
+    let errors: Vec<Vec<f64>> = AXES.iter().map(|(a, _)| col(&format!("controller.e_{a}"))).collect();
+    let diverged_at = (0..r.times.len()).find(|&k| errors.iter().any(|e| e[k].abs() > DIVERGENCE_THRESHOLD)).map(|k| r.times[k]);
+    let mut max_err = [0.0f64; 3];
+    for (k, &t) in r.times.iter().enumerate() {
+        if t >= SETTLE_TIME - 1e-12 {
+            for a in 0..3 {
+                max_err[a] = max_err[a].max(errors[a][k].abs());
+            }
+        }
+    }
+    let tensions: Vec<f64> = (1..=4).flat_map(|i| col(&format!("plant.tension[{i}]"))).collect();
+    let end = *r.times.last().unwrap_or(&0.0);
+    RunSummary {
+        label: label.into(),
+        corrective,
+        diverged_at,
+        ended_at: (end < stop - 1e-9).then_some(end),
+        max_error_after_settle: max_err,
+        min_tension: tensions.iter().copied().fold(f64::INFINITY, f64::min),
+        max_tension: tensions.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        files: vec![],
+    }
+}
+
+struct Series<'a> {
+    label: String,
+    values: &'a [f64],
+    color: RGBColor,
+    dashed: bool,
+}
+
+struct Panel<'a> {
+    y_label: String,
+    series: Vec<Series<'a>>,
+}
+
+fn register_font() {
+    // Embedded, so the plots have text on machines without system fonts.
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+}
+
+/// Draws stacked panels against time into a PNG, via a temporary file.
+fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<()> {
+    register_font();
+    let partial = path.with_extension("partial.png");
+    let err = |e: &dyn fmt::Display| fail!("drawing {}: {e}", path.display());
+    {
+        let root = BitMapBackend::new(&partial, (1100, 300 * panels.len() as u32 + 60)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;
+        let t0 = times.first().copied().unwrap_or(0.0);
+        let t1 = times.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
+        for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for s in &panel.series {
+                for &v in s.values.iter().filter(|v| v.is_finite()) {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            if !(hi > lo) {
+                lo -= 1.0;
+                hi += 1.0;
+            }
+            let pad = 0.08 * (hi - lo);
+            let mut chart = ChartBuilder::on(area)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(80)
+                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc("t [s]")
+                .y_desc(panel.y_label.as_str())
+                .label_style(("sans-serif", 15))
+                .axis_desc_style(("sans-serif", 17))
+                .draw()
+                .map_err(|e| err(&e))?;
+            for s in &panel.series {
+                let color = s.color;
+                let points = times.iter().copied().zip(s.values.iter().copied()).filter(|(_, v)| v.is_finite());
+                let style = color.stroke_width(2);
+                let drawn = if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(|e| err(&e))?
+                } else {
+                    chart.draw_series(LineSeries::new(points, style)).map_err(|e| err(&e))?
+                };
+                drawn.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font(("sans-serif", 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| err(&e))?;
+        }
+        root.present().map_err(|e| err(&e))?;
+    }
+    std::fs::rename(&partial, path).map_err(|e| fail!("{}: {e}", path.display()))
+}
+
+const COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+
+/// Writes `<stem>.csv` and the pose, error and tension plots of one run into `out`.
+pub fn write_run(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec<PathBuf>> {
+    let mut files = vec![];
+    let csv = out.join(format!("{stem}.csv"));
+    r.write_csv(&csv)?;
+    files.push(csv);
+    let cols: Vec<(String, Vec<f64>)> = r.names.iter().map(|n| (n.clone(), r.column(n).expect("own column"))).collect();
+    let col = |n: &str| cols.iter().find(|(m, _)| m == n).map(|(_, v)| v.as_slice()).expect("recorded column");
+    let pose: Vec<Panel> = AXES
+        .iter()
+        .map(|(a, unit)| Panel {
+            y_label: format!("{a} [{unit}]"),
+            series: vec![
+                Series { label: format!("{a} (plant)"), values: col(&format!("plant.{a}")), color: COLORS[0], dashed: false },
+                Series { label: format!("{a}_d (reference)"), values: col(&format!("controller.{a}_ref")), color: COLORS[1], dashed: true },
+            ],
+        })
+        .collect();
+    let errors: Vec<Panel> = AXES
+        .iter()
+        .map(|(a, unit)| Panel {
+            y_label: format!("e_{a} [{unit}]"),
+            series: vec![Series { label: format!("e_{a} = {a}_d - {a}"), values: col(&format!("controller.e_{a}")), color: COLORS[0], dashed: false }],
+        })
+        .collect();
+    let tension = [Panel {
+        y_label: "tension [N]".into(),
+        series: (1..=4).map(|i| Series { label: format!("cable {i}"), values: col(&format!("plant.tension[{i}]")), color: COLORS[i - 1], dashed: false }).collect(),
+    }];
+    for (suffix, what, panels) in [("pose", "position and orientation", &pose[..]), ("errors", "tracking errors", &errors[..]), ("tensions", "cable tensions", &tension[..])] {
+        let path = out.join(format!("{stem}_{suffix}.png"));
+        draw(&path, &format!("{title}: {what}"), &r.times, panels)?;
+        files.push(path);
+    }
+    Ok(files)
+}
+
+/// The main job: both runs on the system in `ssp`, files into `out`, summaries returned.
+pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<Vec<RunSummary>> {
+    let system = SspSystem::open(ssp)?;
+    std::fs::create_dir_all(out).map_err(|e| fail!("{}: {e}", out.display()))?;
+    let stop = system.stop_time.unwrap_or(20.0);
+    let mut summaries = vec![];
+    for (corrective, stem, label) in [(false, "fig2_rigid_law", "Fig. 2, rigid law u_r alone"), (true, "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)")] {
+        let r = run_once(&system, corrective, schedule)?;
+        let mut s = summarize(label, corrective, &r, stop);
+        s.files = write_run(out, stem, label, &r)?;
+        summaries.push(s);
+    }
+    Ok(summaries)
+}

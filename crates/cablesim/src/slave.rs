@@ -1,0 +1,257 @@
+//! One instantiated FMU and its calls, as safe methods that turn every non-OK status into a message that
+//! names the instance and the function, with the FMU's own log attached.
+
+use std::ffi::{c_char, c_uint, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use fmi2_sys as s;
+
+use super::error::{fail, Error, Result};
+use super::fmu::Fmu;
+use super::model_description::{ScalarVariable, VarType};
+
+unsafe extern "C" {
+    /// logger.c: formats the printf-style message and calls [`cablesim_log_message`].
+    fn cablesim_logger(environment: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char, message: *const c_char, ...);
+    /// The C library's allocator, handed to FMUs as their memory callbacks.
+    fn calloc(n: usize, size: usize) -> *mut c_void;
+    fn free(p: *mut c_void);
+}
+
+fn status_name(status: c_uint) -> &'static str {
+    ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"].get(status as usize).copied().unwrap_or("unknown status")
+}
+
+/// Where one instance's log goes: printed (warnings and worse always, everything with `--log`) and kept.
+#[derive(Debug, Default)]
+pub struct LogSink {
+    pub echo_all: bool,
+    pub lines: Mutex<Vec<String>>,
+}
+
+impl LogSink {
+    pub fn tail(&self, n: usize) -> String {
+        let lines = self.lines.lock().map(|l| l.clone()).unwrap_or_default();
+        lines[lines.len().saturating_sub(n)..].join("\n")
+    }
+}
+
+/// Called by logger.c with the message already formatted; `environment` is the instance's [`LogSink`].
+#[unsafe(no_mangle)]
+pub extern "C" fn cablesim_log_message(environment: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char, message: *const c_char) {
+    let text = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+    let _ = std::panic::catch_unwind(|| {
+        let line = format!("[{}] {} ({}): {}", text(instance), status_name(status), text(category), text(message));
+        if environment.is_null() {
+            eprintln!("{line}");
+            return;
+        }
+        // SAFETY: the environment is the Box<LogSink> owned by the Slave that instantiated this FMU.
+        let sink = unsafe { &*(environment as *const LogSink) };
+        if sink.echo_all || status >= s::fmi2Warning {
+            eprintln!("{line}");
+        }
+        if let Ok(mut lines) = sink.lines.lock() {
+            lines.push(line);
+        }
+    });
+}
+
+pub use fmi2_sys::scalar::Value;
+
+/// Parses `text` as a value of `var`'s type (command-line and SSP values).
+pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
+    let t = text.trim();
+    let bad = || fail!("{} is {}: cannot use \"{text}\"", var.name, var.var_type.name());
+    Ok(match var.var_type {
+        VarType::Real => Value::Real(t.parse().map_err(|_| bad())?),
+        VarType::Integer => Value::Integer(t.parse().map_err(|_| bad())?),
+        VarType::Boolean => Value::Boolean(match t {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(bad()),
+        }),
+        VarType::String => Value::String(text.to_owned()),
+    })
+}
+
+/// The outcome of a DoStep that did not fail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepOutcome {
+    Completed,
+    /// The FMU discarded the step; it stays at `last_successful_time`. `terminated`: it asked the master
+    /// to end the simulation (fmi2Terminated), rather than failing to take the step.
+    Discarded { last_successful_time: f64, terminated: bool },
+}
+
+pub struct Slave {
+    pub name: String,
+    pub fmu: Fmu,
+    component: s::fmi2Component,
+    log: Box<LogSink>,
+    // Kept alive for the instance's lifetime: some FMUs keep the pointer although they should copy it.
+    _callbacks: Box<s::fmi2CallbackFunctions>,
+    _name_c: CString,
+}
+
+/// The callbacks a master hands to an FMU: the printf-style logger, whose messages land in `sink`, and the C
+/// library's allocator. `sink` must outlive every instance created with them.
+pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
+    s::fmi2CallbackFunctions {
+        logger: Some(cablesim_logger),
+        allocateMemory: Some(calloc),
+        freeMemory: Some(free),
+        stepFinished: None,
+        componentEnvironment: sink as *const LogSink as *mut c_void,
+    }
+}
+
+impl Slave {
+    pub fn instantiate(fmu: Fmu, name: &str, logging_on: bool) -> Result<Slave> {
+        let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default() });
+        let callbacks = Box::new(callbacks(&log));
+        let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
+        let guid = CString::new(fmu.description.guid.clone()).map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
+        let resources = CString::new(fmu.resource_uri()).map_err(|_| fail!("resource path contains a NUL byte"))?;
+        // SAFETY: all strings are NUL-terminated and outlive the call; callbacks outlives the instance.
+        let component = unsafe {
+            (fmu.functions.fmi2Instantiate)(name_c.as_ptr(), s::fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, logging_on as s::fmi2Boolean)
+        };
+        if component.is_null() {
+            return Err(fail!("{name}: fmi2Instantiate of {} returned NULL{}", fmu.path.display(), log_suffix(&log)));
+        }
+        Ok(Slave { name: name.to_owned(), fmu, component, log, _callbacks: callbacks, _name_c: name_c })
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
+        self.fmu.description.variable(name).ok_or_else(|| fail!("{} ({}) has no variable named {name}", self.name, self.fmu.path.display()))
+    }
+
+    pub fn can_handle_variable_step(&self) -> bool {
+        self.fmu.description.co_simulation.as_ref().is_some_and(|c| c.can_handle_variable_communication_step_size)
+    }
+
+    fn check(&self, function: &str, status: s::fmi2Status) -> Result<()> {
+        if status <= s::fmi2Warning {
+            Ok(())
+        } else {
+            Err(fail!("{}: {function} returned {}{}", self.name, status_name(status), log_suffix(&self.log)))
+        }
+    }
+
+    pub fn setup_experiment(&self, start: f64, stop: Option<f64>) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2SetupExperiment)(self.component, 0, 0.0, start, stop.is_some() as s::fmi2Boolean, stop.unwrap_or(0.0)) };
+        self.check("fmi2SetupExperiment", st)
+    }
+
+    pub fn enter_initialization_mode(&self) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2EnterInitializationMode)(self.component) };
+        self.check("fmi2EnterInitializationMode", st)
+    }
+
+    pub fn exit_initialization_mode(&self) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2ExitInitializationMode)(self.component) };
+        self.check("fmi2ExitInitializationMode", st)
+    }
+
+    pub fn terminate(&self) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2Terminate)(self.component) };
+        self.check("fmi2Terminate", st)
+    }
+
+    pub fn get_real(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2GetReal)(self.component, refs.as_ptr(), refs.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetReal", st)
+    }
+
+    pub fn set_real(&self, refs: &[u32], values: &[f64]) -> Result<()> {
+        let st = unsafe { (self.fmu.functions.fmi2SetReal)(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
+        self.check("fmi2SetReal", st)
+    }
+
+    pub fn get(&self, var: &ScalarVariable) -> Result<Value> {
+        let vr = [var.value_reference];
+        Ok(match var.var_type {
+            VarType::Real => {
+                let mut v = [0.0];
+                self.get_real(&vr, &mut v)?;
+                Value::Real(v[0])
+            }
+            VarType::Integer => {
+                let mut v = [0];
+                let st = unsafe { (self.fmu.functions.fmi2GetInteger)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                self.check("fmi2GetInteger", st)?;
+                Value::Integer(v[0])
+            }
+            VarType::Boolean => {
+                let mut v = [0];
+                let st = unsafe { (self.fmu.functions.fmi2GetBoolean)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                self.check("fmi2GetBoolean", st)?;
+                Value::Boolean(v[0] != 0)
+            }
+            VarType::String => {
+                let mut v: [s::fmi2String; 1] = [std::ptr::null()];
+                let st = unsafe { (self.fmu.functions.fmi2GetString)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
+                self.check("fmi2GetString", st)?;
+                Value::String(if v[0].is_null() { String::new() } else { unsafe { CStr::from_ptr(v[0]) }.to_string_lossy().into_owned() })
+            }
+        })
+    }
+
+    pub fn set(&self, var: &ScalarVariable, value: &Value) -> Result<()> {
+        if value.var_type() != var.var_type {
+            return Err(fail!("{}.{} is {}, cannot set a {}", self.name, var.name, var.var_type.name(), value.var_type().name()));
+        }
+        let vr = [var.value_reference];
+        let b = &self.fmu.functions;
+        let st = unsafe {
+            match value {
+                Value::Real(x) => (b.fmi2SetReal)(self.component, vr.as_ptr(), 1, x),
+                Value::Integer(i) => (b.fmi2SetInteger)(self.component, vr.as_ptr(), 1, i),
+                Value::Boolean(v) => (b.fmi2SetBoolean)(self.component, vr.as_ptr(), 1, &(*v as s::fmi2Boolean)),
+                Value::String(text) => {
+                    let c = CString::new(text.as_str()).map_err(|_| fail!("{}: string contains a NUL byte", var.name))?;
+                    (b.fmi2SetString)(self.component, vr.as_ptr(), 1, &c.as_ptr())
+                }
+            }
+        };
+        self.check(&format!("fmi2Set{} of {}", value.var_type().name(), var.name), st)
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Result<StepOutcome> {
+        let st = unsafe { (self.fmu.functions.fmi2DoStep)(self.component, t, h, 1) };
+        if st == s::fmi2Discard {
+            let mut last = f64::NAN;
+            let qs = unsafe { (self.fmu.functions.fmi2GetRealStatus)(self.component, s::fmi2LastSuccessfulTime, &mut last) };
+            if qs != s::fmi2OK {
+                last = t;
+            }
+            let mut terminated: s::fmi2Boolean = 0;
+            let ts = unsafe { (self.fmu.functions.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated) };
+            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2OK && terminated != 0 });
+        }
+        self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
+    }
+
+    pub fn log_tail(&self, n: usize) -> String {
+        self.log.tail(n)
+    }
+}
+
+fn log_suffix(log: &LogSink) -> String {
+    let tail = log.tail(10);
+    if tail.is_empty() { String::new() } else { format!("\nthe FMU's log:\n{tail}") }
+}
+
+impl Drop for Slave {
+    fn drop(&mut self) {
+        // SAFETY: the component came from this binding and is freed exactly once.
+        unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
+    }
+}
+
+impl From<Error> for String {
+    fn from(e: Error) -> String {
+        e.0
+    }
+}

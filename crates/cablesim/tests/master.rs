@@ -1,0 +1,192 @@
+//! cablesim against our FMUs: the paper's thresholds, and a clear error
+//! (non-zero exit, nothing half-written) for every kind of bad input. Needs `cargo xtask fmu` first
+//! (the test command runs it).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use cablesim::fmu::{Fmu, TempDir};
+use cablesim::paper::{run_once, summarize};
+use cablesim::ssp::SspSystem;
+use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+
+fn fmu_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
+    assert!(dir.join("CableRobot.ssp").exists(), "{} is missing: run `cargo xtask fmu` first", dir.display());
+    dir
+}
+
+fn cablesim(args: &[&str], cwd: &Path) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cablesim")).args(args).current_dir(cwd).output().expect("run cablesim");
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn master_reproduces_the_paper_with_both_schedules() {
+    let system = SspSystem::open(&fmu_dir().join("CableRobot.ssp")).unwrap();
+    for schedule in [Schedule::GaussSeidel, Schedule::Jacobi] {
+        let off = summarize("off", false, &run_once(&system, false, schedule).unwrap(), 20.0);
+        assert!(off.diverged_at.is_some_and(|t| t < 10.0), "{schedule:?}: {off}");
+        let on = summarize("on", true, &run_once(&system, true, schedule).unwrap(), 20.0);
+        assert!(on.diverged_at.is_none() && on.ended_at.is_none(), "{schedule:?}: {on}");
+        let [ex, ey, ep] = on.max_error_after_settle;
+        assert!(ex <= 2e-3 && ey <= 5e-3 && ep <= 5e-3, "{schedule:?}: {on}");
+        assert!(on.min_tension > 1.0, "{schedule:?}: {on}");
+    }
+}
+
+#[test]
+fn paper_command_writes_csvs_plots_and_a_summary() {
+    let out = TempDir::new("paper-out").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let (ok, stdout, stderr) = cablesim(&["paper", "--ssp", ssp.to_str().unwrap(), "--out", out.0.to_str().unwrap()], &out.0);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("diverged: yes") && stdout.contains("diverged: no"), "{stdout}");
+    for f in ["fig2_rigid_law.csv", "fig3_composite_law.csv", "fig2_rigid_law_pose.png", "fig3_composite_law_errors.png", "fig3_composite_law_tensions.png"] {
+        let p = out.0.join(f);
+        assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false), "{} missing or empty", p.display());
+    }
+    let csv = std::fs::read_to_string(out.0.join("fig3_composite_law.csv")).unwrap();
+    assert!(csv.starts_with("\"time\",\"plant.x\",\"plant.y\""), "{}", &csv[..80]);
+    assert_eq!(csv.lines().count(), 20_002);
+}
+
+#[test]
+fn last_step_is_shortened_to_hit_the_stop_time() {
+    let dir = fmu_dir();
+    let work = TempDir::new("short").unwrap();
+    let csv = work.0.join("r.csv");
+    let (ok, _, stderr) = cablesim(&["run", dir.join("CableRobotPlant.fmu").to_str().unwrap(), "--stop", "0.0105", "--step", "0.001", "--csv", csv.to_str().unwrap(), "--outputs", "y"], &work.0);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(last.starts_with("0.0105,"), "{last}");
+}
+
+/// A copy of our plant FMU as a folder, with `edit` applied to its modelDescription.xml.
+fn broken_plant(work: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let dir = work.join(name);
+    cablesim::fmu::extract_zip(&fmu_dir().join("CableRobotPlant.fmu"), &dir).unwrap();
+    let md = dir.join("modelDescription.xml");
+    let text = std::fs::read_to_string(&md).unwrap();
+    std::fs::write(&md, edit(&text)).unwrap();
+    dir
+}
+
+fn open_error(path: &Path) -> String {
+    Fmu::open(path).map(|_| ()).unwrap_err().0
+}
+
+#[test]
+fn bad_fmus_give_errors_that_name_the_problem() {
+    let work = TempDir::new("bad").unwrap();
+    let w = &work.0;
+    assert!(open_error(&w.join("nothing.fmu")).contains("no such file"));
+    let not_zip = w.join("text.fmu");
+    std::fs::write(&not_zip, "hello").unwrap();
+    assert!(open_error(&not_zip).contains("is not a zip archive"));
+    let empty_zip = w.join("empty.fmu");
+    {
+        let mut z = zip::ZipWriter::new(std::fs::File::create(&empty_zip).unwrap());
+        z.start_file("readme.txt", zip::write::SimpleFileOptions::default()).unwrap();
+        z.write_all(b"no description").unwrap();
+        z.finish().unwrap();
+    }
+    assert!(open_error(&empty_zip).contains("no modelDescription.xml"));
+    let malformed = broken_plant(w, "malformed", |t| t.replace("</ModelVariables>", ""));
+    assert!(open_error(&malformed).contains("malformed XML"), "{}", open_error(&malformed));
+    let me_only = broken_plant(w, "me", |t| {
+        let start = t.find("<CoSimulation").unwrap();
+        let end = start + t[start..].find("/>").unwrap() + 2;
+        format!("{}<ModelExchange modelIdentifier=\"CableRobotPlant\"/>{}", &t[..start], &t[end..])
+    });
+    assert!(open_error(&me_only).contains("model-exchange-only"), "{}", open_error(&me_only));
+    let fmi1 = broken_plant(w, "fmi1", |t| t.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\""));
+    assert!(open_error(&fmi1).contains("fmiVersion is \"1.0\""));
+    let no_binary = broken_plant(w, "nobinary", |t| t.to_owned());
+    std::fs::remove_file(no_binary.join("binaries/linux64/CableRobotPlant.so")).unwrap();
+    assert!(open_error(&no_binary).contains("binaries/linux64/CableRobotPlant.so is missing"));
+    // A binary that exports only one of the 34 functions.
+    let partial = broken_plant(w, "partial", |t| t.to_owned());
+    let c = w.join("partial.c");
+    std::fs::write(&c, "const char* fmi2GetVersion(void) { return \"2.0\"; }\n").unwrap();
+    let so = partial.join("binaries/linux64/CableRobotPlant.so");
+    let status = Command::new("cc").args(["-shared", "-fPIC", "-o"]).arg(&so).arg(&c).status().unwrap();
+    assert!(status.success());
+    let err = open_error(&partial);
+    assert!(err.contains("does not export fmi2GetTypesPlatform"), "{err}");
+    // The GUID is checked by the binary: Instantiate returns NULL and says why.
+    let guid = broken_plant(w, "guid", |t| {
+        let start = t.find("guid=\"").unwrap() + 6;
+        let end = start + t[start..].find('"').unwrap();
+        format!("{}{{00000000-0000-0000-0000-000000000000}}{}", &t[..start], &t[end..])
+    });
+    let (ok, _, stderr) = cablesim(&["run", guid.to_str().unwrap(), "--stop", "0.01"], w);
+    assert!(!ok);
+    assert!(stderr.contains("fmi2Instantiate") && stderr.contains("GUID"), "{stderr}");
+}
+
+fn pair_spec(connections: Vec<ConnectionSpec>) -> SystemSpec {
+    let dir = fmu_dir();
+    SystemSpec {
+        components: vec![
+            ComponentSpec { name: "plant".into(), fmu: dir.join("CableRobotPlant.fmu"), values: vec![] },
+            ComponentSpec { name: "controller".into(), fmu: dir.join("CableRobotController.fmu"), values: vec![] },
+        ],
+        connections,
+        start: 0.0,
+        stop: 0.1,
+        step: 1e-3,
+        schedule: Schedule::GaussSeidel,
+        outputs: None,
+        log_all: false,
+        progress: false,
+    }
+}
+
+fn connect(a: &str, b: &str) -> ConnectionSpec {
+    let (c, v) = a.split_once('.').unwrap();
+    let (d, w) = b.split_once('.').unwrap();
+    ConnectionSpec { from: (c.into(), v.into()), to: (d.into(), w.into()) }
+}
+
+#[test]
+fn bad_connections_are_named() {
+    let err = System::new(pair_spec(vec![connect("plant.nonsense", "controller.x")])).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("plant") && err.contains("nonsense"), "{err}");
+    let err = System::new(pair_spec(vec![connect("robot.x", "controller.x")])).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("unknown component robot"), "{err}");
+    let err = System::new(pair_spec(vec![connect("controller.tensions_feasible", "plant.u[1]")])).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("types differ (Boolean to Real)"), "{err}");
+    let err = System::new(pair_spec(vec![connect("controller.x", "plant.u[1]")])).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("is not an output"), "{err}");
+}
+
+#[test]
+fn an_fmu_error_mid_run_stops_with_its_log_and_no_csv() {
+    let dir = fmu_dir();
+    let work = TempDir::new("midrun").unwrap();
+    let csv = work.0.join("r.csv");
+    // The integral term overflows after about 2 s: the controller refuses to output a non-finite torque.
+    let (ok, _, stderr) = cablesim(
+        &["run", dir.join("CableRobotController.fmu").to_str().unwrap(), "--set", "KI=1e308", "--set", "y=-1", "--stop", "5", "--csv", csv.to_str().unwrap()],
+        &work.0,
+    );
+    assert!(!ok, "{stderr}");
+    assert!(stderr.contains("returned Error") && stderr.contains("commanded torque u") && stderr.contains("the FMU's log"), "{stderr}");
+    assert!(!csv.exists(), "no half-written CSV");
+    assert!(std::fs::read_dir(&work.0).unwrap().next().is_none(), "nothing left in the output folder");
+}
+
+#[test]
+fn a_discarding_fmu_stops_stepping_with_its_last_successful_time() {
+    let mut spec = pair_spec(vec![]);
+    spec.components.truncate(1);
+    spec.components[0].values = vec![("K".into(), "1e9".into()), ("solver_step".into(), "1e-3".into())];
+    spec.stop = 2.0;
+    let r = System::new(spec).unwrap().run(|_, _| true).unwrap();
+    let (name, last, message) = &r.discarded[0];
+    assert_eq!(name, "plant");
+    assert!(*last < 2.0 && message.contains("last successful time"), "{message}");
+}

@@ -1,0 +1,217 @@
+//! modelDescription.xml from the variable table, and the GUID fingerprint.
+//! Written by hand on quick-xml because fmi-schema writes an invalid empty `<InitialUnknowns/>` and drops units.
+
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+
+use super::variables::{Causality, Value, Variability, Variable};
+use super::{Model, LOG_CATEGORIES};
+
+/// SI base-unit exponents of the units the models use: (name, kg, m, s, rad).
+const UNITS: &[(&str, i32, i32, i32, i32)] = &[
+    ("m", 0, 1, 0, 0),
+    ("m/s", 0, 1, -1, 0),
+    ("rad", 0, 0, 0, 1),
+    ("rad/s", 0, 0, -1, 1),
+    ("kg", 1, 0, 0, 0),
+    ("kg.m2", 1, 2, 0, 0),
+    ("N", 1, 1, -2, 0),
+    ("N.m", 1, 2, -2, 0),
+    ("N/m", 1, 0, -2, 0),
+    ("N.s/m", 1, 0, -1, 0),
+    ("N.m.s/rad", 1, 2, -1, -1),
+    ("m/s2", 0, 1, -2, 0),
+    ("s", 0, 0, 1, 0),
+    ("1/s", 0, 0, -1, 0),
+    ("1/s2", 0, 0, -2, 0),
+];
+
+/// An xs:double the way FMI tools read it back exactly.
+pub fn format_real(v: f64) -> String {
+    if v.is_nan() {
+        "NaN".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "INF".into() } else { "-INF".into() }
+    } else {
+        let s = format!("{v:?}");
+        s.strip_suffix(".0").map(str::to_owned).unwrap_or(s)
+    }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn element<'a>(name: &'a str, attrs: &[(&str, String)]) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    for (k, v) in attrs {
+        e.push_attribute((*k, v.as_str()));
+    }
+    e
+}
+
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.0.write_event(Event::Empty(element(name, attrs))).expect("writing to memory");
+    }
+    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.0.write_event(Event::Start(element(name, attrs))).expect("writing to memory");
+    }
+    fn close(&mut self, name: &str) {
+        self.0.write_event(Event::End(BytesEnd::new(name))).expect("writing to memory");
+    }
+}
+
+/// Writes the description of model `M` with the given guid.
+pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
+    let info = M::INFO;
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0".into()),
+            ("modelName", info.model_name.into()),
+            ("guid", guid.into()),
+            ("description", info.description.into()),
+            ("version", info.version.into()),
+            ("generationTool", info.generation_tool.into()),
+            ("variableNamingConvention", "structured".into()),
+            ("numberOfEventIndicators", "0".into()),
+        ],
+    );
+    x.empty(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            ("canHandleVariableCommunicationStepSize", "true".into()),
+            ("canNotUseMemoryManagementFunctions", "true".into()),
+            ("canGetAndSetFMUstate", "true".into()),
+            ("canSerializeFMUstate", "true".into()),
+        ],
+    );
+    let used: Vec<&str> = {
+        let mut u: Vec<&str> = table.iter().filter_map(|v| v.unit).collect();
+        u.sort_unstable();
+        u.dedup();
+        u
+    };
+    if !used.is_empty() {
+        x.open("UnitDefinitions", &[]);
+        for name in used {
+            let &(_, kg, m, s, rad) = UNITS
+                .iter()
+                .find(|u| u.0 == name)
+                .unwrap_or_else(|| panic!("unit {name} has no definition in UNITS"));
+            x.open("Unit", &[("name", name.into())]);
+            let exps: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
+                .iter()
+                .filter(|(_, e)| *e != 0)
+                .map(|(k, e)| (*k, e.to_string()))
+                .collect();
+            x.empty("BaseUnit", &exps);
+            x.close("Unit");
+        }
+        x.close("UnitDefinitions");
+    }
+    x.open("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        x.empty("Category", &[("name", name.into()), ("description", description.into())]);
+    }
+    x.close("LogCategories");
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", format_real(info.start_time)),
+            ("stopTime", format_real(info.stop_time)),
+            ("stepSize", format_real(info.step_size)),
+        ],
+    );
+    x.open("ModelVariables", &[]);
+    for (vr, v) in table.iter().enumerate() {
+        x.0.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(" index {} ", vr + 1))))
+            .expect("writing to memory");
+        let mut attrs = vec![("name", v.name.clone()), ("valueReference", vr.to_string())];
+        if !v.description.is_empty() {
+            attrs.push(("description", v.description.clone()));
+        }
+        attrs.push(("causality", causality(v.causality).into()));
+        attrs.push(("variability", variability(v.variability).into()));
+        x.open("ScalarVariable", &attrs);
+        let mut type_attrs: Vec<(&str, String)> = vec![];
+        if let Some(unit) = v.unit {
+            type_attrs.push(("unit", unit.into()));
+        }
+        if let Some(min) = v.min {
+            type_attrs.push(("min", format_real(min)));
+        }
+        if let Some(max) = v.max {
+            type_attrs.push(("max", format_real(max)));
+        }
+        // Calculated outputs have no start; parameters and inputs must have one.
+        if v.causality != Causality::Output {
+            type_attrs.push((
+                "start",
+                match &v.start {
+                    Value::Real(r) => format_real(*r),
+                    Value::Integer(i) => i.to_string(),
+                    Value::Boolean(b) => b.to_string(),
+                    Value::String(s) => s.clone(),
+                },
+            ));
+        }
+        x.empty(v.var_type().name(), &type_attrs);
+        x.close("ScalarVariable");
+    }
+    x.close("ModelVariables");
+    x.open("ModelStructure", &[]);
+    let outputs: Vec<(usize, &Variable)> =
+        table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
+    if !outputs.is_empty() {
+        // At communication points the knowns are the inputs (the models have no exposed states), so each
+        // output lists exactly the inputs it reads; "" means none.
+        x.open("Outputs", &[]);
+        for &(vr, v) in &outputs {
+            let deps: Vec<String> = v.dependencies.iter().map(|d| (d + 1).to_string()).collect();
+            x.empty("Unknown", &[("index", (vr + 1).to_string()), ("dependencies", deps.join(" "))]);
+        }
+        x.close("Outputs");
+        // Every output is initial="calculated" (the default for outputs), so each is an initial unknown. In
+        // initialization the parameters are knowns too and every output depends on some of them, so no
+        // dependencies attribute: "depends on all knowns" is the honest claim.
+        x.open("InitialUnknowns", &[]);
+        for &(vr, _) in &outputs {
+            x.empty("Unknown", &[("index", (vr + 1).to_string())]);
+        }
+        x.close("InitialUnknowns");
+    }
+    x.close("ModelStructure");
+    x.close("fmiModelDescription");
+    let mut text = String::from_utf8(x.0.into_inner()).expect("the writer only writes UTF-8");
+    text.push('\n');
+    text
+}
+
+/// FNV-1a 128 of `text`, written as a braced GUID.
+pub fn fingerprint(text: &str) -> String {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013B;
+    let h = text.bytes().fold(OFFSET, |h, b| (h ^ b as u128).wrapping_mul(PRIME));
+    let hex = format!("{h:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+}

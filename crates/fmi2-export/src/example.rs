@@ -1,0 +1,128 @@
+//! A complete model, and the template for a new one: a mass on a spring with a damper, driven by a force,
+//!
+//!   m x'' = F - k x - c x',
+//!
+//! integrated with classical Runge-Kutta at steps of at most 1 ms inside each communication step. It is
+//! exported by `examples/mass_spring.rs` and tested as an FMU (fmpy validates and simulates it).
+
+use crate::{Model, ModelInfo, StepError, TableBuilder, Values};
+
+/// Value references of the mass-spring's variables, as [`Model::declare`] returns them.
+#[derive(Debug, Clone)]
+pub struct MassSpringVars {
+    force: usize,
+    position: usize,
+    velocity: usize,
+    mass: usize,
+    stiffness: usize,
+    damping: usize,
+    position0: usize,
+    velocity0: usize,
+}
+
+/// The model's state and its fixed parameters.
+#[derive(Debug, Clone)]
+pub struct MassSpring {
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    position: f64,
+    velocity: f64,
+}
+
+/// The largest internal step (s).
+const MAX_STEP: f64 = 1e-3;
+
+impl MassSpring {
+    fn acceleration(&self, force: f64, position: f64, velocity: f64) -> f64 {
+        (force - self.stiffness * position - self.damping * velocity) / self.mass
+    }
+}
+
+impl Model for MassSpring {
+    type Vars = MassSpringVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "MassSpring",
+        model_identifier: "MassSpring",
+        description: "A damped mass on a spring driven by a force: m x'' = F - k x - c x'",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 1e-2,
+    };
+
+    fn declare(t: &mut TableBuilder) -> MassSpringVars {
+        let force = t.input("F", 0.0, Some("N"), "force on the mass");
+        // x and v are states: they depend on no input directly.
+        let position = t.output("x", Some("m"), "position of the mass", &[]);
+        let velocity = t.output("v", Some("m/s"), "velocity of the mass", &[]);
+        let mass = t.parameter("m", 1.0, Some("kg"), "mass");
+        let stiffness = t.parameter("k", 4.0, Some("N/m"), "spring stiffness");
+        let damping = t.parameter("c", 0.5, Some("N.s/m"), "viscous damping");
+        let position0 = t.parameter("x0", 1.0, Some("m"), "initial position");
+        let velocity0 = t.parameter("v0", 0.0, Some("m/s"), "initial velocity");
+        MassSpringVars { force, position, velocity, mass, stiffness, damping, position0, velocity0 }
+    }
+
+    fn build(values: &Values, v: &MassSpringVars) -> Result<Self, String> {
+        let (mass, stiffness, damping) = (values.real(v.mass), values.real(v.stiffness), values.real(v.damping));
+        if !(mass > 0.0 && mass.is_finite()) {
+            return Err(format!("parameter m must be finite and > 0, got {mass}"));
+        }
+        for (name, value) in [("k", stiffness), ("c", damping)] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(format!("parameter {name} must be finite and >= 0, got {value}"));
+            }
+        }
+        let (position, velocity) = (values.real(v.position0), values.real(v.velocity0));
+        if !(position.is_finite() && velocity.is_finite()) {
+            return Err(format!("the initial state (x0, v0) = ({position}, {velocity}) is not finite"));
+        }
+        Ok(MassSpring { mass, stiffness, damping, position, velocity })
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &MassSpringVars, _time: f64) -> Result<(), String> {
+        values.set_real(v.position, self.position);
+        values.set_real(v.velocity, self.velocity);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &Values, v: &MassSpringVars, time: f64, h: f64) -> Result<(), StepError> {
+        let force = values.real(v.force);
+        if !force.is_finite() {
+            return Err(StepError::Error(format!("the input F = {force} is not finite")));
+        }
+        let n = (h / MAX_STEP).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let (mut x, mut xd) = (self.position, self.velocity);
+        for _ in 0..n {
+            let a = |x: f64, xd: f64| self.acceleration(force, x, xd);
+            let (k1x, k1v) = (xd, a(x, xd));
+            let (k2x, k2v) = (xd + 0.5 * dt * k1v, a(x + 0.5 * dt * k1x, xd + 0.5 * dt * k1v));
+            let (k3x, k3v) = (xd + 0.5 * dt * k2v, a(x + 0.5 * dt * k2x, xd + 0.5 * dt * k2v));
+            let (k4x, k4v) = (xd + dt * k3v, a(x + dt * k3x, xd + dt * k3v));
+            x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            xd += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        if !(x.is_finite() && xd.is_finite()) {
+            return Err(StepError::Discard(format!("the state is not finite at t = {}", time + h)));
+        }
+        (self.position, self.velocity) = (x, xd);
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend([self.position, self.velocity]);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        match state {
+            [x, v] => {
+                (self.position, self.velocity) = (*x, *v);
+                Ok(())
+            }
+            _ => Err(format!("the mass-spring state has {} numbers, expected 2", state.len())),
+        }
+    }
+}

@@ -1,0 +1,49 @@
+//! Helpers for testing a model through the export layer without a C master: an [`Instance`] whose log is
+//! kept in memory, value references by name, and the check that a checked-in modelDescription.xml is what the
+//! variable table generates.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use crate::instance::{Instance, Status};
+use crate::{Definition, Model, Value, VarType};
+
+/// Every message an instance logged: (status, category, message).
+pub type Log = Rc<RefCell<Vec<(Status, String, String)>>>;
+
+/// A fresh instance of `M` named "test", logging off, no resources, its log kept in the returned [`Log`].
+pub fn instance<M: Model>() -> (Instance<M>, Log) {
+    let log: Log = Rc::default();
+    let sink = log.clone();
+    let i = Instance::<M>::new(Definition::<M>::new(), "test", false, None, Box::new(move |s, c, m| sink.borrow_mut().push((s, c.to_owned(), m.to_owned()))));
+    (i, log)
+}
+
+/// The value reference of `M`'s variable `name`.
+///
+/// # Panics
+/// When `M` has no such variable.
+pub fn vr<M: Model>(name: &str) -> u32 {
+    Definition::<M>::new().table.iter().position(|v| v.name == name).unwrap_or_else(|| panic!("{} has no variable {name}", M::INFO.model_identifier)) as u32
+}
+
+/// The current value of the Real variable `name`.
+///
+/// # Panics
+/// When the variable is not a Real or Get fails.
+pub fn real<M: Model>(i: &mut Instance<M>, name: &str) -> f64 {
+    match i.get("get", &[vr::<M>(name)], VarType::Real).unwrap_or_else(|s| panic!("get {name}: {s:?}"))[0] {
+        Value::Real(x) => *x,
+        _ => unreachable!("get with VarType::Real returns Reals"),
+    }
+}
+
+/// Checks that the file at `path` is exactly the description `M`'s table generates.
+///
+/// # Panics
+/// When the file is missing or differs, with how to regenerate it.
+pub fn assert_description_checked_in<M: Model>(path: &std::path::Path, regenerate: &str) {
+    let on_disk = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let generated = Definition::<M>::new().model_description();
+    assert!(on_disk == generated, "{} is stale: {regenerate}", path.display());
+}

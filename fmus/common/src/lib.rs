@@ -1,0 +1,60 @@
+//! What the cable-robot FMUs (`CableRobotPlant`, `CableRobotController`) share: the geometry parameters both
+//! declare (they must be given the same values), the conversion of those values into the core's
+//! [`Geometry`], and a helper that declares `name[1]..name[n]`.
+//!
+//! It is not an FMU and exports nothing; each FMU crate adapts its own model.
+
+use nalgebra::Vector2;
+
+use cablerobot::geometry::Geometry;
+use cablerobot::scenario::{paper_geometry, CABLES};
+use fmi2_export::{TableBuilder, Values};
+
+/// `version` of the FMUs' descriptions.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+/// `generationTool` of the FMUs' descriptions.
+pub const GENERATION_TOOL: &str = concat!("cablerobot ", env!("CARGO_PKG_VERSION"));
+
+/// Value references of the geometry parameters, which both FMUs have (they must be given the same values).
+#[derive(Debug, Clone)]
+pub struct GeometryVars {
+    anchor: [[usize; 2]; CABLES],
+    attachment: [[usize; 2]; CABLES],
+}
+
+/// `name[i].x` and `name[i].y` for each cable, in metres, starting at `points`.
+fn declare_points(t: &mut TableBuilder, name: &str, symbol: &str, kind: &str, frame: &str, points: &[Vector2<f64>; CABLES]) -> [[usize; 2]; CABLES] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|k| {
+            let axis = ["x", "y"][k];
+            t.parameter(&format!("{name}[{}].{axis}", i + 1), points[i][k], Some("m"), &format!("{symbol}_{n}, {kind} of cable {n} in the {frame} frame", n = i + 1))
+        })
+    })
+}
+
+pub fn declare_geometry(t: &mut TableBuilder) -> GeometryVars {
+    let g = paper_geometry();
+    let anchor = declare_points(t, "anchor", "A", "base anchor", "world", g.anchors());
+    let attachment = declare_points(t, "attachment", "b", "attachment point", "platform", g.attachments());
+    GeometryVars { anchor, attachment }
+}
+
+pub fn geometry(values: &Values, vars: &GeometryVars) -> Result<Geometry<CABLES>, String> {
+    let point = |vr: [usize; 2]| Vector2::new(values.real(vr[0]), values.real(vr[1]));
+    Geometry::new(vars.anchor.map(point), vars.attachment.map(point)).map_err(|e| e.to_string())
+}
+
+/// Declares `name[1]..name[n]` with one call each to `declare(table, name_i, i)`.
+pub fn array<const K: usize>(t: &mut TableBuilder, name: &str, mut declare: impl FnMut(&mut TableBuilder, &str, usize) -> usize) -> [usize; K] {
+    std::array::from_fn(|i| declare(t, &format!("{name}[{}]", i + 1), i))
+}
+
+/// The paragraph of both FMUs' documentation/index.html that says what they are and how to connect them.
+pub const ABOUT_HTML: &str = r#"<p>An FMI 2.0 co-simulation FMU of the <code>cablerobot</code> project, implementing M. A. Khosravi and H. D. Taghirad,
+<em>Robust PID Control of Cable-Driven Robots with Elastic Cables</em>. Plant and controller are separate FMUs
+(<code>CableRobotPlant</code>, <code>CableRobotController</code>) that any FMI 2.0 master composes: connect the plant's
+<code>x, y, phi, vx, vy, omega, L1dot[i], L2dot[i]</code> to the controller's inputs of the same name, and the controller's
+<code>u[i]</code> to the plant's <code>u[i]</code>. Give both FMUs the same geometry parameters.</p>
+<p>Defaults are the paper's section IV scenario (K = 1000 N/m, K<sub>P</sub> = 250, K<sub>V</sub> = 40, K<sub>I</sub> = 20,
+K<sub>d</sub> = 350) on the KNTU planar frame with a 0.5 m end-effector bar.</p>
+<p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>"#;
