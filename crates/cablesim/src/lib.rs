@@ -16,6 +16,7 @@ pub mod model_description;
 pub mod paper;
 pub mod slave;
 pub mod ssp;
+pub mod xml;
 pub mod system;
 
 pub use error::{Error, Result};

@@ -1,10 +1,10 @@
 //! Reads the parts of an FMI 2.0 modelDescription.xml a co-simulation master needs, leniently: anything it
 //! does not use (Annotations, units, display units, type definitions, vendor annotations) is skipped.
 
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
+use serde::Deserialize;
 
 use super::error::{fail, Result};
+use super::xml::{from_xml, root_element};
 pub use fmi2_sys::scalar::VarType;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -54,133 +54,138 @@ impl ModelDescription {
     }
 }
 
-/// Attributes by local name, unescaped.
-type Attributes = Vec<(String, String)>;
-/// A ScalarVariable being read: its attributes, then its type element's type and start.
-type OpenVariable = (Attributes, Option<(VarType, Option<String>)>);
-
-fn attributes(e: &BytesStart) -> Result<Attributes> {
-    let mut out = vec![];
-    for a in e.attributes() {
-        let a = a.map_err(|err| fail!("bad attribute: {err}"))?;
-        let key = a.key.local_name().as_ref().to_owned();
-        let value = a.normalized_value(quick_xml::XmlVersion::default()).map_err(|err| fail!("bad value of attribute {key}: {err}"))?.into_owned();
-        out.push((key, value));
-    }
-    Ok(out)
+/// `modelDescription.xml` as serde reads it: every attribute as text (converted with named errors below),
+/// every element this master does not use (units, type definitions, annotations, model structure) ignored,
+/// namespace prefixes ignored (quick-xml matches local names).
+#[derive(Deserialize)]
+struct RawDescription {
+    #[serde(rename = "@fmiVersion", default)]
+    fmi_version: String,
+    #[serde(rename = "@modelName", default)]
+    model_name: String,
+    #[serde(rename = "@guid", default)]
+    guid: String,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<RawCoSimulation>,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: Option<serde::de::IgnoredAny>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<RawDefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: Option<RawModelVariables>,
 }
 
-fn get<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
-    attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+#[derive(Deserialize)]
+struct RawCoSimulation {
+    #[serde(rename = "@modelIdentifier", default)]
+    model_identifier: String,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: Option<String>,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: Option<String>,
 }
 
-fn boolean(attrs: &[(String, String)], key: &str) -> bool {
-    matches!(get(attrs, key), Some("true") | Some("1"))
+#[derive(Deserialize)]
+struct RawDefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: Option<String>,
+    #[serde(rename = "@stopTime")]
+    stop_time: Option<String>,
+    #[serde(rename = "@stepSize")]
+    step_size: Option<String>,
 }
 
-fn real(attrs: &[(String, String)], key: &str) -> Result<Option<f64>> {
-    get(attrs, key)
-        .map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{key}=\"{v}\" is not a number")))
-        .transpose()
+#[derive(Deserialize)]
+struct RawModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    variables: Vec<RawScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct RawScalarVariable {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<String>,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RawTypeElement>,
+    #[serde(rename = "Integer")]
+    integer: Option<RawTypeElement>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<RawTypeElement>,
+    #[serde(rename = "String")]
+    string: Option<RawTypeElement>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<RawTypeElement>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeElement {
+    #[serde(rename = "@start")]
+    start: Option<String>,
+}
+
+fn flag(value: &Option<String>) -> bool {
+    matches!(value.as_deref().map(str::trim), Some("true") | Some("1"))
+}
+
+fn real(key: &str, value: &Option<String>) -> Result<Option<f64>> {
+    value.as_deref().map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{key}=\"{v}\" is not a number"))).transpose()
 }
 
 /// Parses modelDescription.xml text. Errors name the line of malformed XML.
 pub fn parse(xml: &str) -> Result<ModelDescription> {
-    let mut reader = Reader::from_str(xml);
-    let mut md = ModelDescription::default();
-    let mut saw_root = false;
-    // Names of the open elements, to know where a Real/Integer/... type element belongs.
-    let mut stack: Vec<String> = vec![];
-    let mut current: Option<OpenVariable> = None;
-    loop {
-        let position = reader.buffer_position();
-        let line = || xml[..(position as usize).min(xml.len())].lines().count().max(1);
-        let event = reader.read_event().map_err(|e| fail!("malformed XML near line {}: {e}", line()))?;
-        let (e, empty) = match &event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                let name = stack.pop().unwrap_or_default();
-                if name == "ScalarVariable" {
-                    finish_variable(&mut md, current.take())?;
-                }
-                continue;
-            }
-            Event::Eof => break,
-            _ => continue,
-        };
-        let name = e.local_name().as_ref().to_owned();
-        let parent = stack.last().map(String::as_str);
-        match (name.as_str(), parent) {
-            ("fmiModelDescription", None) => {
-                saw_root = true;
-                let a = attributes(e)?;
-                md.fmi_version = get(&a, "fmiVersion").unwrap_or("").into();
-                md.model_name = get(&a, "modelName").unwrap_or("").into();
-                md.guid = get(&a, "guid").unwrap_or("").into();
-            }
-            ("CoSimulation", Some("fmiModelDescription")) => {
-                let a = attributes(e)?;
-                md.co_simulation = Some(CoSimulation {
-                    model_identifier: get(&a, "modelIdentifier").unwrap_or("").into(),
-                    can_handle_variable_communication_step_size: boolean(&a, "canHandleVariableCommunicationStepSize"),
-                    can_get_and_set_fmu_state: boolean(&a, "canGetAndSetFMUstate"),
-                });
-            }
-            ("ModelExchange", Some("fmiModelDescription")) => md.model_exchange = true,
-            ("DefaultExperiment", Some("fmiModelDescription")) => {
-                let a = attributes(e)?;
-                md.default_experiment = DefaultExperiment {
-                    start_time: real(&a, "startTime")?,
-                    stop_time: real(&a, "stopTime")?,
-                    step_size: real(&a, "stepSize")?,
-                };
-            }
-            ("ScalarVariable", Some("ModelVariables")) => {
-                current = Some((attributes(e)?, None));
-                if empty {
-                    finish_variable(&mut md, current.take())?;
-                }
-            }
-            (ty @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration"), Some("ScalarVariable")) => {
-                if let Some((_, slot @ None)) = current.as_mut() {
-                    let var_type = match ty {
-                        "Real" => VarType::Real,
-                        "Boolean" => VarType::Boolean,
-                        "String" => VarType::String,
-                        _ => VarType::Integer,
-                    };
-                    *slot = Some((var_type, get(&attributes(e)?, "start").map(str::to_owned)));
-                }
-            }
-            _ => {}
-        }
-        if !empty {
-            stack.push(name);
-        }
+    match root_element(xml)?.as_deref() {
+        Some("fmiModelDescription") => {}
+        _ => return Err(fail!("no <fmiModelDescription> element")),
     }
-    if !saw_root {
-        return Err(fail!("no <fmiModelDescription> element"));
-    }
-    Ok(md)
+    let raw: RawDescription = from_xml(xml)?;
+    let variables = raw.model_variables.map(|m| m.variables).unwrap_or_default().into_iter().map(variable).collect::<Result<_>>()?;
+    let experiment = raw.default_experiment;
+    let field = |get: fn(&RawDefaultExperiment) -> &Option<String>, key: &str| experiment.as_ref().map(|e| real(key, get(e))).transpose().map(Option::flatten);
+    Ok(ModelDescription {
+        fmi_version: raw.fmi_version,
+        model_name: raw.model_name,
+        guid: raw.guid,
+        co_simulation: raw.co_simulation.map(|c| CoSimulation {
+            model_identifier: c.model_identifier,
+            can_handle_variable_communication_step_size: flag(&c.can_handle_variable_communication_step_size),
+            can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
+        }),
+        model_exchange: raw.model_exchange.is_some(),
+        default_experiment: DefaultExperiment {
+            start_time: field(|e| &e.start_time, "startTime")?,
+            stop_time: field(|e| &e.stop_time, "stopTime")?,
+            step_size: field(|e| &e.step_size, "stepSize")?,
+        },
+        variables,
+    })
 }
 
-fn finish_variable(md: &mut ModelDescription, current: Option<OpenVariable>) -> Result<()> {
-    let Some((a, ty)) = current else { return Ok(()) };
-    let name = get(&a, "name").ok_or_else(|| fail!("a ScalarVariable has no name"))?.to_owned();
-    let vr = get(&a, "valueReference").ok_or_else(|| fail!("variable {name} has no valueReference"))?;
+fn variable(raw: RawScalarVariable) -> Result<ScalarVariable> {
+    let name = raw.name.ok_or_else(|| fail!("a ScalarVariable has no name"))?;
+    let vr = raw.value_reference.ok_or_else(|| fail!("variable {name} has no valueReference"))?;
     let value_reference = vr.trim().parse().map_err(|_| fail!("variable {name}: valueReference=\"{vr}\" is not an unsigned integer"))?;
-    let (var_type, start) = ty.ok_or_else(|| fail!("variable {name} has no type element (Real, Integer, Boolean, String or Enumeration)"))?;
-    md.variables.push(ScalarVariable {
+    // Enumerations are Integers on the C interface.
+    let (var_type, element) = [(VarType::Real, raw.real), (VarType::Integer, raw.integer), (VarType::Boolean, raw.boolean), (VarType::String, raw.string), (VarType::Integer, raw.enumeration)]
+        .into_iter()
+        .find_map(|(t, e)| e.map(|e| (t, e)))
+        .ok_or_else(|| fail!("variable {name} has no type element (Real, Integer, Boolean, String or Enumeration)"))?;
+    Ok(ScalarVariable {
         name,
         value_reference,
-        causality: get(&a, "causality").unwrap_or("local").into(),
-        variability: get(&a, "variability").unwrap_or("continuous").into(),
-        initial: get(&a, "initial").map(str::to_owned),
+        causality: raw.causality.unwrap_or_else(|| "local".into()),
+        variability: raw.variability.unwrap_or_else(|| "continuous".into()),
+        initial: raw.initial,
         var_type,
-        start,
-    });
-    Ok(())
+        start: element.start,
+    })
 }
 
 #[cfg(test)]
@@ -219,5 +224,20 @@ mod tests {
     fn malformed_xml_names_the_line() {
         let err = parse("<fmiModelDescription fmiVersion=\"2.0\">\n<ModelVariables>\n</fmiModelDescription>").unwrap_err();
         assert!(err.0.contains("malformed XML near line"), "{err}");
+    }
+
+    #[test]
+    fn prefixes_are_ignored_and_bad_attributes_are_named() {
+        let prefixed = r#"<fmi:fmiModelDescription xmlns:fmi="urn:x" fmiVersion="2.0" modelName="m" guid="g"><fmi:ModelVariables><fmi:ScalarVariable name="x" valueReference="1"><fmi:Boolean start="true"/></fmi:ScalarVariable></fmi:ModelVariables></fmi:fmiModelDescription>"#;
+        let md = parse(prefixed).unwrap();
+        assert_eq!((md.variables[0].var_type, md.variables[0].causality.as_str()), (VarType::Boolean, "local"));
+        let bad_vr = r#"<fmiModelDescription><ModelVariables><ScalarVariable name="x" valueReference="-1"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
+        assert!(parse(bad_vr).unwrap_err().0.contains("variable x: valueReference=\"-1\" is not an unsigned integer"));
+        let no_type = r#"<fmiModelDescription><ModelVariables><ScalarVariable name="x" valueReference="1"/></ModelVariables></fmiModelDescription>"#;
+        assert!(parse(no_type).unwrap_err().0.contains("variable x has no type element"));
+        let bad_step = r#"<fmiModelDescription><DefaultExperiment stepSize="fast"/></fmiModelDescription>"#;
+        assert!(parse(bad_step).unwrap_err().0.contains("stepSize=\"fast\" is not a number"));
+        assert!(parse("<other/>").unwrap_err().0.contains("no <fmiModelDescription> element"));
+        assert!(parse("").unwrap_err().0.contains("no <fmiModelDescription> element"));
     }
 }

@@ -4,12 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
-
 use super::error::{fail, Context, Result};
 use super::fmu::{extract_zip, TempDir};
 use super::system::{ComponentSpec, ConnectionSpec};
+use super::xml::from_xml;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SspComponent {
@@ -40,47 +38,155 @@ pub struct SspSystem {
     _extracted: Option<TempDir>,
 }
 
-fn attrs(e: &BytesStart) -> Result<Vec<(String, String)>> {
-    e.attributes()
-        .map(|a| {
-            let a = a.map_err(|err| fail!("bad attribute: {err}"))?;
-            let k = a.key.local_name().as_ref().to_owned();
-            let v = a.normalized_value(quick_xml::XmlVersion::default()).map_err(|err| fail!("bad attribute value: {err}"))?.into_owned();
-            Ok((k, v))
-        })
-        .collect()
-}
+/// The SSD and SSV documents as serde reads them: only what the master uses, attributes as text, prefixes
+/// (`ssd:`, `ssc:`, `ssv:` or any other) ignored.
+mod raw {
+    use serde::Deserialize;
 
-fn attr(a: &[(String, String)], key: &str) -> Option<String> {
-    a.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone())
-}
+    #[derive(Deserialize)]
+    pub struct Ssd {
+        #[serde(rename = "@name")]
+        pub name: Option<String>,
+        #[serde(rename = "System")]
+        pub system: Option<System>,
+        #[serde(rename = "DefaultExperiment")]
+        pub default_experiment: Option<DefaultExperiment>,
+    }
 
-/// Parameters of an SSV document (or the inline ParameterValues of an SSD), as (name, value text).
-fn parameters(xml: &str, what: &str) -> Result<Vec<(String, String)>> {
-    let mut reader = Reader::from_str(xml);
-    let mut out = vec![];
-    let mut current: Option<String> = None;
-    loop {
-        let event = reader.read_event().map_err(|e| fail!("{what}: malformed XML: {e}"))?;
-        match &event {
-            Event::Start(e) | Event::Empty(e) => {
-                let name = e.local_name().as_ref().to_owned();
-                let a = attrs(e)?;
-                match name.as_str() {
-                    "Parameter" => current = attr(&a, "name"),
-                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration" => {
-                        if let (Some(p), Some(v)) = (current.take(), attr(&a, "value")) {
-                            out.push((p, v));
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            Event::Eof => break,
-            _ => {}
+    #[derive(Deserialize)]
+    pub struct DefaultExperiment {
+        #[serde(rename = "@startTime")]
+        pub start_time: Option<String>,
+        #[serde(rename = "@stopTime")]
+        pub stop_time: Option<String>,
+    }
+
+    #[derive(Deserialize, Default)]
+    pub struct System {
+        #[serde(rename = "Elements")]
+        pub elements: Option<Elements>,
+        #[serde(rename = "Connections")]
+        pub connections: Option<Connections>,
+    }
+
+    #[derive(Deserialize, Default)]
+    pub struct Elements {
+        #[serde(rename = "Component", default)]
+        pub components: Vec<Component>,
+        /// Nested systems: their components and connections are read as the top level's.
+        #[serde(rename = "System", default)]
+        pub systems: Vec<System>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Component {
+        #[serde(rename = "@name")]
+        pub name: Option<String>,
+        #[serde(rename = "@source")]
+        pub source: Option<String>,
+        #[serde(rename = "ParameterBindings")]
+        pub bindings: Option<ParameterBindings>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct ParameterBindings {
+        #[serde(rename = "ParameterBinding", default)]
+        pub bindings: Vec<ParameterBinding>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct ParameterBinding {
+        #[serde(rename = "@source")]
+        pub source: Option<String>,
+        #[serde(rename = "ParameterValues")]
+        pub values: Option<ParameterValues>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct ParameterValues {
+        #[serde(rename = "ParameterSet")]
+        pub set: Option<ParameterSet>,
+    }
+
+    /// The root of an `.ssv` file, or inline in a binding's ParameterValues.
+    #[derive(Deserialize)]
+    pub struct ParameterSet {
+        #[serde(rename = "Parameters")]
+        pub parameters: Option<Parameters>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Parameters {
+        #[serde(rename = "Parameter", default)]
+        pub parameters: Vec<Parameter>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Parameter {
+        #[serde(rename = "@name")]
+        pub name: Option<String>,
+        #[serde(rename = "Real")]
+        pub real: Option<Value>,
+        #[serde(rename = "Integer")]
+        pub integer: Option<Value>,
+        #[serde(rename = "Boolean")]
+        pub boolean: Option<Value>,
+        #[serde(rename = "String")]
+        pub string: Option<Value>,
+        #[serde(rename = "Enumeration")]
+        pub enumeration: Option<Value>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Value {
+        #[serde(rename = "@value")]
+        pub value: Option<String>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Connections {
+        #[serde(rename = "Connection", default)]
+        pub connections: Vec<Connection>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Connection {
+        #[serde(rename = "@startElement")]
+        pub start_element: Option<String>,
+        #[serde(rename = "@startConnector")]
+        pub start_connector: Option<String>,
+        #[serde(rename = "@endElement")]
+        pub end_element: Option<String>,
+        #[serde(rename = "@endConnector")]
+        pub end_connector: Option<String>,
+    }
+
+    impl Parameter {
+        /// (name, value text) when the parameter has both.
+        pub fn pair(self) -> Option<(String, String)> {
+            let value = [self.real, self.integer, self.boolean, self.string, self.enumeration].into_iter().flatten().next()?.value?;
+            Some((self.name?, value))
         }
     }
-    Ok(out)
+
+    impl ParameterSet {
+        pub fn pairs(self) -> Vec<(String, String)> {
+            self.parameters.map(|p| p.parameters.into_iter().filter_map(Parameter::pair).collect()).unwrap_or_default()
+        }
+    }
+}
+
+/// Every component and connection of `system` and its nested systems, in document order.
+fn flatten(system: raw::System, components: &mut Vec<raw::Component>, connections: &mut Vec<raw::Connection>) {
+    if let Some(elements) = system.elements {
+        components.extend(elements.components);
+        for nested in elements.systems {
+            flatten(nested, components, connections);
+        }
+    }
+    if let Some(c) = system.connections {
+        connections.extend(c.connections);
+    }
 }
 
 impl SspSystem {
@@ -112,74 +218,121 @@ impl SspSystem {
         };
         let xml = std::fs::read_to_string(&ssd).map_err(|_| fail!("{}: no SystemStructure.ssd", path.display()))?;
         let what = format!("{}: SystemStructure.ssd", path.display());
-        let mut reader = Reader::from_str(&xml);
-        let mut system = SspSystem { name: String::new(), components: vec![], connections: vec![], start_time: None, stop_time: None, root: root.clone(), _extracted: extracted };
-        let mut in_component: Option<usize> = None;
-        let mut inline_start: Option<usize> = None;
-        loop {
-            let before = reader.buffer_position() as usize;
-            let event = reader.read_event().map_err(|e| fail!("{what}: malformed XML: {e}"))?;
-            match &event {
-                Event::Start(e) | Event::Empty(e) => {
-                    let empty = matches!(event, Event::Empty(_));
-                    let name = e.local_name().as_ref().to_owned();
-                    let a = attrs(e)?;
-                    match name.as_str() {
-                        "SystemStructureDescription" => system.name = attr(&a, "name").unwrap_or_default(),
-                        "DefaultExperiment" => {
-                            let num = |k: &str| attr(&a, k).map(|v| v.parse::<f64>().map_err(|_| fail!("{what}: {k}=\"{v}\" is not a number"))).transpose();
-                            system.start_time = num("startTime")?;
-                            system.stop_time = num("stopTime")?;
-                        }
-                        "Component" => {
-                            let cname = attr(&a, "name").ok_or_else(|| fail!("{what}: a Component has no name"))?;
-                            let source = attr(&a, "source").ok_or_else(|| fail!("{what}: component {cname} has no source"))?;
-                            let source = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
-                            system.components.push(SspComponent { name: cname, source: root.join(source), parameters: vec![] });
-                            if !empty {
-                                in_component = Some(system.components.len() - 1);
-                            }
-                        }
-                        "ParameterBinding" => {
-                            if let (Some(c), Some(src)) = (in_component, attr(&a, "source")) {
-                                let file = root.join(&src);
-                                let text = std::fs::read_to_string(&file).context(|| format!("{what}: parameter file {src}"))?;
-                                system.components[c].parameters.extend(parameters(&text, &src)?);
-                            }
-                        }
-                        "ParameterValues" if !empty => inline_start = Some(before),
-                        "Connection" => {
-                            let get = |k: &str| attr(&a, k).ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"));
-                            system.connections.push(SspConnection {
-                                start_element: get("startElement")?,
-                                start_connector: get("startConnector")?,
-                                end_element: get("endElement")?,
-                                end_connector: get("endConnector")?,
-                            });
-                        }
-                        _ => {}
-                    }
+        let document: raw::Ssd = from_xml(&xml).context(|| what.clone())?;
+        let number = |key: &str, value: Option<String>| value.map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{what}: {key}=\"{v}\" is not a number"))).transpose();
+        let experiment = document.default_experiment.unwrap_or(raw::DefaultExperiment { start_time: None, stop_time: None });
+        let mut system = SspSystem {
+            name: document.name.unwrap_or_default(),
+            components: vec![],
+            connections: vec![],
+            start_time: number("startTime", experiment.start_time)?,
+            stop_time: number("stopTime", experiment.stop_time)?,
+            root: root.clone(),
+            _extracted: extracted,
+        };
+        let (mut components, mut connections) = (vec![], vec![]);
+        flatten(document.system.unwrap_or_default(), &mut components, &mut connections);
+        for c in components {
+            let name = c.name.ok_or_else(|| fail!("{what}: a Component has no name"))?;
+            let source = c.source.ok_or_else(|| fail!("{what}: component {name} has no source"))?;
+            let source = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
+            let mut parameters = vec![];
+            for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
+                if let Some(src) = binding.source {
+                    let text = std::fs::read_to_string(root.join(&src)).context(|| format!("{what}: parameter file {src}"))?;
+                    parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
                 }
-                Event::End(e) => {
-                    let name = e.local_name().as_ref().to_owned();
-                    match name.as_str() {
-                        "Component" => in_component = None,
-                        "ParameterValues" => {
-                            if let (Some(c), Some(start)) = (in_component, inline_start.take()) {
-                                let end = reader.buffer_position() as usize;
-                                system.components[c].parameters.extend(parameters(&xml[start..end], &what)?);
-                            }
-                        }
-                        _ => {}
-                    }
+                if let Some(set) = binding.values.and_then(|v| v.set) {
+                    parameters.extend(set.pairs());
                 }
-                Event::Eof => break,
-                _ => {}
             }
+            system.components.push(SspComponent { name, source: root.join(source), parameters });
+        }
+        for c in connections {
+            let get = |k: &str, v: Option<String>| v.ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"));
+            system.connections.push(SspConnection {
+                start_element: get("startElement", c.start_element)?,
+                start_connector: get("startConnector", c.start_connector)?,
+                end_element: get("endElement", c.end_element)?,
+                end_connector: get("endConnector", c.end_connector)?,
+            });
         }
         if system.components.is_empty() {
             return Err(fail!("{what}: the system has no components"));
         }
         Ok(system)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(ssd: &str, files: &[(&str, &str)]) -> Result<SspSystem> {
+        let dir = TempDir::new("ssp-test").unwrap();
+        std::fs::write(dir.0.join("SystemStructure.ssd"), ssd).unwrap();
+        for (name, text) in files {
+            std::fs::create_dir_all(dir.0.join(name).parent().unwrap()).unwrap();
+            std::fs::write(dir.0.join(name), text).unwrap();
+        }
+        let s = SspSystem::open(&dir.0);
+        drop(dir);
+        s
+    }
+
+    #[test]
+    fn reads_any_prefix_inline_and_file_parameters_nested_systems_and_skips_the_unknown() {
+        let ssd = r#"<?xml version="1.0" encoding="UTF-8"?>
+<s:SystemStructureDescription xmlns:s="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:v="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="sys" vendorAttribute="x">
+  <s:System name="top">
+    <s:Annotations><s:Annotation type="vendor"><anything deep="1"><Component name="not-a-component"/></anything></s:Annotation></s:Annotations>
+    <s:Elements>
+      <s:Component name="a" type="application/x-fmu-sharedlibrary" source="resources/a.fmu">
+        <s:Connectors><s:Connector name="y" kind="output"><Real/></s:Connector></s:Connectors>
+        <s:ParameterBindings>
+          <s:ParameterBinding source="resources/p.ssv"/>
+          <s:ParameterBinding>
+            <s:ParameterValues><v:ParameterSet version="1.0" name="inline"><v:Parameters>
+              <v:Parameter name="k"><v:Real value="2.5"/></v:Parameter>
+              <v:Parameter name="mode"><v:Enumeration value="3"/></v:Parameter>
+            </v:Parameters></v:ParameterSet></s:ParameterValues>
+          </s:ParameterBinding>
+        </s:ParameterBindings>
+      </s:Component>
+      <s:System name="inner"><s:Elements><s:Component name="b" source="file://resources/b.fmu"/></s:Elements>
+        <s:Connections><s:Connection startElement="b" startConnector="y" endElement="a" endConnector="u"/></s:Connections>
+      </s:System>
+    </s:Elements>
+    <s:Connections><s:Connection startElement="a" startConnector="y" endElement="b" endConnector="u" suppressUnitConversion="true"/></s:Connections>
+  </s:System>
+  <s:DefaultExperiment startTime="0.5" stopTime="3"/>
+</s:SystemStructureDescription>"#;
+        let ssv = r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p"><ssv:Parameters><ssv:Parameter name="on"><ssv:Boolean value="true"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"#;
+        let s = system(ssd, &[("resources/p.ssv", ssv)]).unwrap();
+        assert_eq!(s.name, "sys");
+        assert_eq!((s.start_time, s.stop_time), (Some(0.5), Some(3.0)));
+        let names: Vec<&str> = s.components.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert_eq!(s.components[0].parameters, [("on".into(), "true".into()), ("k".into(), "2.5".into()), ("mode".into(), "3".into())]);
+        assert!(s.components[1].source.ends_with("resources/b.fmu"));
+        assert_eq!(s.connections.len(), 2);
+        assert_eq!(s.connections[0].start_element, "b", "nested systems' connections are read where they stand");
+    }
+
+    #[test]
+    fn errors_name_the_file_the_line_and_what_is_missing() {
+        let err = system("<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System>\n</ssd:SystemStructureDescription>", &[]).unwrap_err();
+        assert!(err.0.contains("SystemStructure.ssd") && err.0.contains("malformed XML near line 3"), "{err}");
+        let no_source = "<SystemStructureDescription><System><Elements><Component name=\"a\"/></Elements></System></SystemStructureDescription>";
+        assert!(system(no_source, &[]).unwrap_err().0.contains("component a has no source"));
+        let half = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"/></Elements><Connections><Connection startElement=\"a\" startConnector=\"y\" endConnector=\"u\"/></Connections></System></SystemStructureDescription>";
+        assert!(system(half, &[]).unwrap_err().0.contains("a Connection has no endElement"));
+        let empty = "<SystemStructureDescription><System/></SystemStructureDescription>";
+        assert!(system(empty, &[]).unwrap_err().0.contains("the system has no components"));
+        let time = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"/></Elements></System><DefaultExperiment stopTime=\"soon\"/></SystemStructureDescription>";
+        assert!(system(time, &[]).unwrap_err().0.contains("stopTime=\"soon\" is not a number"));
+        let bad_ssv = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"><ParameterBindings><ParameterBinding source=\"p.ssv\"/></ParameterBindings></Component></Elements></System></SystemStructureDescription>";
+        let err = system(bad_ssv, &[("p.ssv", "<ParameterSet>\n<Parameters>\n</ParameterSet>")]).unwrap_err();
+        assert!(err.0.contains("p.ssv") && err.0.contains("near line 3"), "{err}");
     }
 }
