@@ -1,5 +1,5 @@
-//! `cargo xtask fmu`: builds the FMU cdylibs in release mode and writes target/fmu/<modelIdentifier>.fmu
-//! (modelDescription.xml, binaries/linux64/<modelIdentifier>.so, documentation/index.html; deflate, forward
+//! `cargo xtask fmu`: builds the FMU cdylibs in release mode and writes `target/fmu/<modelIdentifier>.fmu`
+//! (`modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`, `documentation/index.html`; deflate, forward
 //! slashes), the SSP system, and the export crate's example FMU. `cargo xtask descriptions` rewrites the
 //! checked-in modelDescription/*.xml from the variable tables.
 //!

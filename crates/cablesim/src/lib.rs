@@ -10,6 +10,10 @@
 //! [`paper`]: which SSP to run, which columns to record, the paper's divergence criterion, and the plots; every
 //! figure it prints comes from the FMUs' outputs.
 
+
+// `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod error;
 pub mod fmu;
 pub mod model_description;

@@ -100,9 +100,11 @@ fn paper(args: PaperArgs) -> Result<()> {
         return Err(Error(format!("{}: no such file (build it with `cargo xtask fmu`)", ssp.display())));
     }
     let schedule = if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel };
-    for summary in run_paper(&ssp, &args.out, schedule)? {
+    let (summaries, json) = run_paper(&ssp, &args.out, schedule)?;
+    for summary in summaries {
         println!("{summary}");
     }
+    println!("wrote {}", json.display());
     Ok(())
 }
 

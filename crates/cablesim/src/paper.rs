@@ -29,8 +29,8 @@ pub fn recorded() -> Vec<String> {
     v
 }
 
-/// What the main job prints for one run.
-#[derive(Debug, Clone)]
+/// What the main job prints for one run (and writes to `summary.json`, in SI units).
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct RunSummary {
     pub label: String,
     pub corrective: bool,
@@ -234,7 +234,9 @@ pub fn write_run(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec
 }
 
 /// The main job: both runs on the system in `ssp`, files into `out`, summaries returned.
-pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<Vec<RunSummary>> {
+/// The paper's two runs: writes their CSVs and plots and `summary.json` into `out`; returns the summaries and
+/// the path of `summary.json`.
+pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<(Vec<RunSummary>, PathBuf)> {
     let system = SspSystem::open(ssp)?;
     std::fs::create_dir_all(out).map_err(|e| fail!("{}: {e}", out.display()))?;
     let stop = system.stop_time.unwrap_or(20.0);
@@ -245,5 +247,37 @@ pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<Vec<RunSu
         s.files = write_run(out, stem, label, &r)?;
         summaries.push(s);
     }
-    Ok(summaries)
+    let json = out.join("summary.json");
+    write_summary(&json, ssp, schedule, &summaries)?;
+    Ok((summaries, json))
+}
+
+/// `summary.json`: what was run and each run's figures, written via a temporary file.
+fn write_summary(path: &Path, ssp: &Path, schedule: Schedule, runs: &[RunSummary]) -> Result<()> {
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        ssp: &'a Path,
+        schedule: &'a str,
+        divergence_threshold: f64,
+        runaway_threshold: f64,
+        settle_time: f64,
+        runs: &'a [RunSummary],
+    }
+    let summary = Summary {
+        ssp,
+        schedule: match schedule {
+            Schedule::GaussSeidel => "gauss-seidel",
+            Schedule::Jacobi => "jacobi",
+        },
+        divergence_threshold: DIVERGENCE_THRESHOLD,
+        runaway_threshold: RUNAWAY_THRESHOLD,
+        settle_time: SETTLE_TIME,
+        runs,
+    };
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| fail!("{}: {e}", path.display()))?;
+    let partial = path.with_extension("json.partial");
+    std::fs::write(&partial, text + "\n").and_then(|_| std::fs::rename(&partial, path)).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        fail!("writing {}: {e}", path.display())
+    })
 }

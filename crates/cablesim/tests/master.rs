@@ -50,6 +50,16 @@ fn paper_command_writes_csvs_plots_and_a_summary() {
     let csv = std::fs::read_to_string(out.0.join("fig3_composite_law.csv")).unwrap();
     assert!(csv.starts_with("\"time\",\"plant.x\",\"plant.y\""), "{}", &csv[..80]);
     assert_eq!(csv.lines().count(), 20_002);
+    // summary.json holds the printed figures, in SI units.
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.0.join("summary.json")).unwrap()).unwrap();
+    let runs = json["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert!(runs[0]["diverged_at"].as_f64().is_some_and(|t| t < 10.0) && runs[1]["diverged_at"].is_null(), "{json}");
+    let composite: Vec<f64> = runs[1]["max_error_after_settle"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!(composite[0] <= 2e-3 && composite[1] <= 5e-3 && composite[2] <= 5e-3, "{composite:?}");
+    let printed = format!("max |e| after 5 s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad", composite[0] * 1e3, composite[1] * 1e3, composite[2] * 1e3);
+    assert!(stdout.contains(&printed), "{printed} not in {stdout}");
+    assert!(stdout.ends_with(&format!("wrote {}\n", out.0.join("summary.json").display())), "{stdout}");
 }
 
 #[test]
