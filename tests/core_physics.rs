@@ -160,16 +160,19 @@ fn centre_refuses_an_unbounded_interval() {
     }
 }
 
+/// The platform pose at every sampling instant of the paper's composite run over `duration`, with `solver`.
+fn paper_poses(solver: Solver, duration: f64) -> Vec<Vector3<f64>> {
+    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
+    let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
+    let mut controller = CompositeController::new(paper_controller_params()).unwrap();
+    let mut ys = vec![];
+    run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, duration, 1e-3, &solver, 0.0, |s| ys.push(s.plant.pose)).unwrap();
+    ys
+}
+
 #[test]
 fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
-    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
-    let run = |solver: Solver| {
-        let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
-        let mut controller = CompositeController::new(paper_controller_params()).unwrap();
-        let mut ys = vec![];
-        run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, 1e-3, &solver, 0.0, |s| ys.push(s.plant.pose)).unwrap();
-        ys
-    };
+    let run = |solver: Solver| paper_poses(solver, 20.0);
     let unlimited = Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: f64::INFINITY };
     unlimited.validate().unwrap();
     let diff = run(scenario::PAPER_SOLVER).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
@@ -181,17 +184,7 @@ fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
 
 #[test]
 fn adaptive_and_fixed_step_solvers_agree_on_the_paper_run() {
-    let plant = ElasticPlant::new(paper_plant_params()).unwrap();
-    let run = |solver: Solver| {
-        let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
-        let mut controller = CompositeController::new(paper_controller_params()).unwrap();
-        let mut ys = vec![];
-        run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 5.0, 1e-3, &solver, 0.0, |s| {
-            ys.push(s.plant.pose)
-        })
-        .unwrap();
-        ys
-    };
+    let run = |solver: Solver| paper_poses(solver, 5.0);
     let rk4 = run(scenario::PAPER_SOLVER);
     let dp = run(Solver::DormandPrince { rtol: 1e-10, atol: 1e-12, max_step: 1e-3 });
     let diff = rk4.iter().zip(&dp).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);

@@ -47,3 +47,28 @@ pub fn assert_description_checked_in<M: Model>(path: &std::path::Path, regenerat
     let generated = Definition::<M>::new().model_description();
     assert!(on_disk == generated, "{} is stale: {regenerate}", path.display());
 }
+
+/// Checks what every generated description must satisfy: the GUID is a fingerprint of the description (the
+/// description carries it, and changing one variable's text changes it, as does being another model `Other`),
+/// every unit used is defined, there is no empty `<InitialUnknowns/>`, and no output has a start value.
+///
+/// # Panics
+/// On the first property that fails.
+pub fn assert_description_is_sound<M: Model, Other: Model>() {
+    let ours = Definition::<M>::new();
+    let xml = ours.model_description();
+    assert_ne!(ours.guid(), Definition::<Other>::new().guid(), "two models share a GUID");
+    assert!(xml.contains(&format!("guid=\"{}\"", ours.guid())));
+    let mut changed = Definition::<M>::new();
+    changed.table[0].description.push('!');
+    assert_ne!(crate::description::fingerprint(&crate::description::write::<M>(&changed.table, "")), ours.guid(), "the GUID ignores a variable's text");
+    assert!(!xml.contains("<InitialUnknowns/>"));
+    for unit in xml.split("unit=\"").skip(1).map(|s| &s[..s.find('"').expect("a closing quote")]) {
+        assert!(xml.contains(&format!("<Unit name=\"{unit}\">")), "unit {unit} is not in UnitDefinitions");
+    }
+    for block in xml.split("<ScalarVariable").skip(1) {
+        if block.contains("causality=\"output\"") {
+            assert!(!block.split("</ScalarVariable>").next().expect("split yields one part").contains("start="), "{block}");
+        }
+    }
+}

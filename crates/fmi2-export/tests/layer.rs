@@ -150,3 +150,8 @@ fn get_after_set_recomputes_direct_feedthrough() {
     i.set("fmi2SetReal", &[vr::<Gain>("u")], vec![Value::Real(1.5)]);
     assert_eq!(real(&mut i, "y"), 3.0);
 }
+
+#[test]
+fn the_example_description_is_sound() {
+    fmi2_export::testing::assert_description_is_sound::<MassSpring, Gain>();
+}

@@ -3,8 +3,7 @@
 
 use CableRobotController::ControllerFmu;
 use fmi2_export::example::MassSpring;
-use fmi2_export::testing::assert_description_checked_in;
-use fmi2_export::{description, Definition};
+use fmi2_export::testing::{assert_description_checked_in, assert_description_is_sound};
 
 #[test]
 fn controller_description_is_checked_in() {
@@ -13,25 +12,6 @@ fn controller_description_is_checked_in() {
 }
 
 #[test]
-fn guid_fingerprints_the_description() {
-    let ours = Definition::<ControllerFmu>::new();
-    assert_ne!(ours.guid(), Definition::<MassSpring>::new().guid());
-    assert!(ours.model_description().contains(&format!("guid=\"{}\"", ours.guid())));
-    let mut changed = Definition::<ControllerFmu>::new();
-    changed.table[0].description.push('!');
-    assert_ne!(description::fingerprint(&description::write::<ControllerFmu>(&changed.table, "")), ours.guid());
-}
-
-#[test]
-fn every_declared_unit_is_defined_and_outputs_have_no_start() {
-    let xml = Definition::<ControllerFmu>::new().model_description();
-    assert!(!xml.contains("<InitialUnknowns/>"));
-    for unit in xml.split("unit=\"").skip(1).map(|s| &s[..s.find('"').unwrap()]) {
-        assert!(xml.contains(&format!("<Unit name=\"{unit}\">")), "unit {unit} is not in UnitDefinitions");
-    }
-    for block in xml.split("<ScalarVariable").skip(1) {
-        if block.contains("causality=\"output\"") {
-            assert!(!block.split("</ScalarVariable>").next().unwrap().contains("start="), "{block}");
-        }
-    }
+fn guid_fingerprints_the_description_units_are_defined_and_outputs_have_no_start() {
+    assert_description_is_sound::<ControllerFmu, MassSpring>();
 }
