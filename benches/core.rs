@@ -1,4 +1,4 @@
-//! ns per call of the hot paths: one 1 ms plant step (RK4 at 0.1 ms, and Dormand-Prince) and one
+//! ns per call of the hot paths: one 1 ms plant step (RK4 at 0.1 ms and 1 ms, and the default Dormand-Prince) and one
 //! controller evaluation, on the paper preset mid-manoeuvre.
 
 use cablerobot::control::{CompositeController, ControllerInput, Reference};
@@ -14,8 +14,9 @@ fn benches(c: &mut Criterion) {
     let eq = plant.initial_state(Vector3::new(0.05, 0.2, 0.1), 10.0).unwrap();
     let input = PlantInput::torques(eq.holding_torques * 1.01);
     for (name, solver) in [
-        ("plant step 1 ms, RK4 h=0.1 ms", PAPER_SOLVER),
-        ("plant step 1 ms, Dormand-Prince rtol 1e-8", Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: 1e-3 }),
+        ("plant step 1 ms, RK4 h=0.1 ms", Solver::Rk4 { step: 1e-4 }),
+        ("plant step 1 ms, RK4 h=1 ms", Solver::Rk4 { step: 1e-3 }),
+        ("plant step 1 ms, Dormand-Prince rtol 1e-11 (the default)", PAPER_SOLVER),
     ] {
         let mut memory = SolverMemory::default();
         c.bench_function(name, |b| {

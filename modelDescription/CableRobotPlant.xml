@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{6b40623b-9eff-1458-b9ad-d6002899b393}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{fdee6c83-e6ce-aa85-6f1a-b0cd61f49844}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="CableRobotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -355,8 +355,8 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="solver" valueReference="76" description="internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="solver" valueReference="76" description="internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <!-- index 78 -->
     <ScalarVariable name="solver_step" valueReference="77" description="largest RK4 step (the communication step is divided into equal steps)" causality="parameter" variability="fixed">
@@ -364,11 +364,11 @@
     </ScalarVariable>
     <!-- index 79 -->
     <ScalarVariable name="rtol" valueReference="78" description="Dormand-Prince relative tolerance" causality="parameter" variability="fixed">
-      <Real start="1e-8"/>
+      <Real start="1e-11"/>
     </ScalarVariable>
     <!-- index 80 -->
     <ScalarVariable name="atol" valueReference="79" description="Dormand-Prince absolute tolerance" causality="parameter" variability="fixed">
-      <Real start="1e-10"/>
+      <Real start="1e-13"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -38,7 +38,7 @@ fn plant_steps_and_controller_evaluations_do_not_allocate() {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for k in 0..200 {
         let t = k as f64 * 1e-3;
-        plant.advance(&mut s1, &input, t, t + 1e-3, &PAPER_SOLVER, &mut m1).unwrap();
+        plant.advance(&mut s1, &input, t, t + 1e-3, &Solver::Rk4 { step: 1e-4 }, &mut m1).unwrap();
         plant.advance(&mut s2, &input, t, t + 1e-3, &dp, &mut m2).unwrap();
         let out = plant.outputs(&s1, &input).unwrap();
         let u = controller

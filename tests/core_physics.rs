@@ -175,7 +175,7 @@ fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
     let run = |solver: Solver| paper_poses(solver, 20.0);
     let unlimited = Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: f64::INFINITY };
     unlimited.validate().unwrap();
-    let diff = run(scenario::PAPER_SOLVER).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
+    let diff = run(Solver::Rk4 { step: 1e-4 }).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
     assert!(diff < 1e-8, "RK4 and Dormand-Prince (no step limit, rtol 1e-8) differ by {diff:e} over 20 s");
     for bad in [0.0, -1.0, f64::NAN] {
         assert!(Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: bad }.validate().is_err(), "{bad}");
@@ -185,7 +185,7 @@ fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
 #[test]
 fn adaptive_and_fixed_step_solvers_agree_on_the_paper_run() {
     let run = |solver: Solver| paper_poses(solver, 5.0);
-    let rk4 = run(scenario::PAPER_SOLVER);
+    let rk4 = run(Solver::Rk4 { step: 1e-4 });
     let dp = run(Solver::DormandPrince { rtol: 1e-10, atol: 1e-12, max_step: 1e-3 });
     let diff = rk4.iter().zip(&dp).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
     assert!(diff < 1e-7, "RK4 (h = 1e-4) and Dormand-Prince differ by {diff:e}");

@@ -88,13 +88,16 @@ class RawFMU:
             resources = (self.directory / "resources").as_uri().encode()
         return self.Instantiate(name, kind, guid, resources, byref(self.callbacks), 0, logging_on)
 
-    def ready(self, stop=None, **parameters):
-        """Instantiated, parameters set, initialized: in step-complete state at t = 0."""
+    def ready(self, stop=None, integers=None, **parameters):
+        """Instantiated, parameters set (Reals by keyword, Integers in `integers`), initialized: in step-complete
+        state at t = 0."""
         c = self.instantiate()
         assert c
         assert self.SetupExperiment(c, 0, 0.0, 0.0, stop is not None, stop or 0.0) == OK
         for name, value in parameters.items():
             assert self.set_real(c, [name], [value]) == OK
+        for name, value in (integers or {}).items():
+            assert self.SetInteger(c, self.refs([name]), 1, (c_int * 1)(value)) == OK
         assert self.EnterInitializationMode(c) == OK
         assert self.ExitInitializationMode(c) == OK
         return c

@@ -169,7 +169,7 @@ def test_set_debug_logging(plant):
 
 def test_diverging_plant_discards_the_step_and_keeps_the_last_good_state(plant):
     # Very stiff cables with a coarse RK4 step: the integration is unstable and blows up.
-    c = plant.ready(K=1e9, solver_step=1e-3)
+    c = plant.ready(K=1e9, solver_step=1e-3, integers={"solver": 1})
     t, status = 0.0, OK
     while status == OK and t < 10.0:
         status = plant.DoStep(c, t, 0.01, 1)

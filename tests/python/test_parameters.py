@@ -127,7 +127,7 @@ def test_anchor_and_attachment_points_set_the_cable_lengths(plant):
 # K * 2e-9 ~ 2e-6 N: relative to the applied 1 N that is 2e-6, far below the 1e-4 asked.
 
 H = 1e-4
-FINE = {"solver_step": 1e-6}
+FINE = {"solver": 1, "solver_step": 1e-6}
 
 
 @pytest.mark.parametrize("axis, mass_name, mass", [(0, "m", 3.0), (1, "m", 3.0), (2, "Iz", 0.05)])
@@ -189,7 +189,7 @@ def test_coulomb_friction_fs_and_its_smoothing_vs(plant, axis):
     # M v' = -Td - Fs tanh(v / vs), integrated here with RK4 at 1e-7 s over 1 ms (cables negligible as above).
     mass = [ref.M, ref.M, 0.03][axis]
     fs, vs, td_value = 0.5, 1e-4 * mass / ref.M, 1.0
-    p = plant({f"Fs[{axis + 1}]": fs, "vs": vs, "solver_step": 1e-7})
+    p = plant({f"Fs[{axis + 1}]": fs, "vs": vs, "solver": 1, "solver_step": 1e-7})
     td = [0.0, 0.0, 0.0]
     td[axis] = td_value
     out = p.step(1e-4, p.holding_torques(ref.R), td, n=10)
@@ -232,8 +232,8 @@ def free_run(plant, values, stop=0.2):
 def test_solver_solver_step_and_the_dormand_prince_tolerances(plant):
     converged = free_run(plant, {"solver": 2, "rtol": 1e-12, "atol": 1e-14})
     runs = {name: free_run(plant, values) for name, values in {
-        "rk4 1e-2": {"solver_step": 1e-2}, "rk4 1e-3": {"solver_step": 1e-3},
-        "rk4 1e-3, rtol ignored": {"solver_step": 1e-3, "rtol": 1e-2},
+        "rk4 1e-2": {"solver": 1, "solver_step": 1e-2}, "rk4 1e-3": {"solver": 1, "solver_step": 1e-3},
+        "rk4 1e-3, rtol ignored": {"solver": 1, "solver_step": 1e-3, "rtol": 1e-2},
         "dp loose": {"solver": 2, "rtol": 1e-4, "atol": 1e-6}, "dp tight": {"solver": 2, "rtol": 1e-8, "atol": 1e-10},
         "dp tight, solver_step ignored": {"solver": 2, "rtol": 1e-8, "atol": 1e-10, "solver_step": 1e-2},
         "dp loose atol": {"solver": 2, "rtol": 1e-8, "atol": 1e-3},
@@ -249,22 +249,24 @@ def test_solver_solver_step_and_the_dormand_prince_tolerances(plant):
     assert not np.array_equal(runs["rk4 1e-3"], runs["dp tight"])
 
 
-# --- The plant's Dormand-Prince option in the paper's closed loop ----------------------------------------------
+# --- The plant's two solvers in the paper's closed loop ----------------------------------------------------------
 
-# Dormand-Prince keeps each step's error within atol + rtol |y| = 1e-10 + 1e-8 |y| (|y| < 1 m or rad here), and
-# RK4 at 0.1 ms is within 1e-10 of the converged loop (README, solver table): 1e-8 bounds their difference.
+# Both are within 1e-10 of the converged composite loop (README, solver table: Dormand-Prince at its default
+# rtol 1e-11 to 4e-13, RK4 at 0.1 ms to 6e-14); 1e-8 is the accuracy the default was chosen for.
 DP_AGREEMENT = 1e-8
 
 
-def test_dormand_prince_runs_the_paper_loop_through_fmpy(plant_fmu, controller_fmu):
-    times, rk4, _ = closed_loop.run(plant_fmu, controller_fmu)
+def test_dormand_prince_and_rk4_agree_on_the_paper_loop_through_fmpy(plant_fmu, controller_fmu):
     times_dp, dp, diverged = closed_loop.run(plant_fmu, controller_fmu, plant_values={"solver": 2})
+    times, rk4, _ = closed_loop.run(plant_fmu, controller_fmu, plant_values={"solver": 1})
     assert not diverged and np.array_equal(times, times_dp)
+    _, default, _ = closed_loop.run(plant_fmu, controller_fmu)
+    assert np.array_equal(default, dp), "Dormand-Prince is the default"
     assert np.max(np.abs(dp[:, :3] - rk4[:, :3])) < DP_AGREEMENT
     assert not np.array_equal(dp, rk4)  # a different integrator really ran
 
 
-def test_dormand_prince_runs_the_paper_system_in_cablesim_and_in_fmpy_ssp(cablesim, cable_robot_ssp, tmp_path):
+def test_both_solvers_run_the_paper_system_in_cablesim_and_in_fmpy_ssp(cablesim, cable_robot_ssp, tmp_path):
     outputs = "plant.x,plant.y,plant.phi,controller.e_x,controller.e_y,controller.e_phi"
     runs = {}
     for solver in (1, 2):
@@ -279,7 +281,7 @@ def test_dormand_prince_runs_the_paper_system_in_cablesim_and_in_fmpy_ssp(cables
     assert np.all(np.max(np.abs(settled[:, 4:7]), axis=0) < [2e-3, 5e-3, 5e-3]), np.max(np.abs(settled[:, 4:7]), axis=0)
 
     from fmpy.ssp.simulation import simulate_ssp
-    parameters = types.SimpleNamespace(parameters=[types.SimpleNamespace(name="plant.solver", value=2)])
+    parameters = types.SimpleNamespace(parameters=[types.SimpleNamespace(name="plant.solver", value=1)])
     ssp_runs = [simulate_ssp(cable_robot_ssp, stop_time=2.0, step_size=1e-3, parameter_set=p) for p in (None, parameters)]
     for name in ("plant.x", "plant.y", "plant.phi"):
         assert np.max(np.abs(ssp_runs[1][name] - ssp_runs[0][name])) < DP_AGREEMENT

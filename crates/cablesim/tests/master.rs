@@ -193,7 +193,7 @@ fn an_fmu_error_mid_run_stops_with_its_log_and_no_csv() {
 fn a_discarding_fmu_stops_stepping_with_its_last_successful_time() {
     let mut spec = pair_spec(vec![]);
     spec.components.truncate(1);
-    spec.components[0].values = vec![("K".into(), "1e9".into()), ("solver_step".into(), "1e-3".into())];
+    spec.components[0].values = vec![("K".into(), "1e9".into()), ("solver".into(), "1".into()), ("solver_step".into(), "1e-3".into())];
     spec.stop = 2.0;
     let r = System::new(spec).unwrap().run(|_, _| true).unwrap();
     let (name, last, message) = &r.discarded[0];

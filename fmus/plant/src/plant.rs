@@ -7,7 +7,7 @@ use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GEN
 use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
-use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION};
+use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION, PAPER_SOLVER};
 
 /// |x| or |y| beyond which the platform is taken to have diverged (m): far outside any frame.
 const DIVERGED: f64 = 1e3;
@@ -96,11 +96,15 @@ impl Model for PlantFmu {
         let pose0 = std::array::from_fn(|i| t.parameter(&format!("{}0", AXES[i].0), 0.0, Some(AXES[i].2), &format!("initial {} (at rest)", AXES[i].0)));
         let pretension = t.parameter("pretension", PAPER_PRETENSION, Some("N"), "smallest cable tension of the initial static tension distribution");
         let unilateral = t.parameter_of("unilateral", Value::Boolean(true), "true: a cable cannot push (tension >= 0); false: the paper's bilateral spring");
-        let solver = t.parameter_of("solver", Value::Integer(1), "internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol");
+        let defaults = match PAPER_SOLVER {
+            Solver::DormandPrince { rtol, atol, .. } => (rtol, atol),
+            Solver::Rk4 { .. } => unreachable!("the default solver is Dormand-Prince"),
+        };
+        let solver = t.parameter_of("solver", Value::Integer(2), "internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)");
         t.range(solver, Some(1.0), Some(2.0));
         let solver_step = t.parameter("solver_step", 1e-4, Some("s"), "largest RK4 step (the communication step is divided into equal steps)");
-        let rtol = t.parameter("rtol", 1e-8, None, "Dormand-Prince relative tolerance");
-        let atol = t.parameter("atol", 1e-10, None, "Dormand-Prince absolute tolerance");
+        let rtol = t.parameter("rtol", defaults.0, None, "Dormand-Prince relative tolerance");
+        let atol = t.parameter("atol", defaults.1, None, "Dormand-Prince absolute tolerance");
         PlantVars { u, td, pose, pose_rate, l1, l1_dot, l2, l2_dot, q, q_dot, tension, m, iz, im, r, k, d, fd, fs, vs, g, geometry, pose0, pretension, unilateral, solver, solver_step, rtol, atol }
     }
 
