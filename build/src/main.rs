@@ -12,7 +12,7 @@ use std::process::{Command, ExitCode};
 
 use cablesim::model_description::{parse, ModelDescription};
 use fmi2_export::documentation::{escape, html};
-use fmi2_export::example::MassSpring;
+use fmi2_export::example::{MassSpring, Passthrough};
 use fmi2_export::{Definition, Model};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
@@ -218,7 +218,8 @@ fn build_fmus() -> Result<(), String> {
     let ssp = package_ssp(&fmus, &shared, &out_dir)?;
     let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 co-simulation FMU.</p>";
     let example = Packaged::linked::<MassSpring>("mass_spring", &release, about).write(&examples)?;
-    for f in fmus.iter().chain([&ssp, &example]) {
+    let passthrough = Packaged::linked::<Passthrough>("passthrough", &release, "<p>y = u: for measuring what a master costs per step.</p>").write(&examples)?;
+    for f in fmus.iter().chain([&ssp, &example, &passthrough]) {
         println!("wrote {}", f.display());
     }
     Ok(())

@@ -8,7 +8,7 @@ use cablesim::error::{Error, Result};
 use cablesim::fmu::read_description;
 use cablesim::paper::run_paper;
 use cablesim::ssp::SspSystem;
-use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+use cablesim::system::{ComponentSpec, ConnectionSpec, CsvWriter, Schedule, System, SystemSpec};
 use clap::{Args, Parser, Subcommand};
 
 #[derive(Parser)]
@@ -65,9 +65,12 @@ struct RunArgs {
     /// Variables to record, comma separated component.var (default: every output).
     #[arg(long, value_delimiter = ',')]
     outputs: Option<Vec<String>>,
-    /// The result CSV.
+    /// The result CSV, written as the run goes (via <csv>.partial, renamed once the run has succeeded).
     #[arg(long, default_value = "results.csv")]
     csv: PathBuf,
+    /// Record every k-th communication point (the first and the last are always recorded).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    output_interval: u64,
     /// Print every log message of the FMUs.
     #[arg(long)]
     log: bool,
@@ -221,10 +224,15 @@ fn run(args: RunArgs) -> Result<()> {
         outputs,
         log_all: args.log,
         progress: true,
+        output_interval: args.output_interval,
     };
-    let results = System::new(spec)?.run(|_, _| true)?;
-    results.write_csv(&args.csv)?;
-    println!("wrote {} ({} rows, {} columns)", args.csv.display(), results.times.len(), results.names.len() + 1);
+    let mut system = System::new(spec)?;
+    let columns = system.recorded_names()?.len() + 1;
+    // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded.
+    let mut csv = CsvWriter::create(&args.csv)?;
+    system.run(&mut csv)?;
+    let rows = csv.finish()?;
+    println!("wrote {} ({rows} rows, {columns} columns)", args.csv.display());
     Ok(())
 }
 

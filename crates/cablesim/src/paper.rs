@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::error::{fail, Result};
 use super::ssp::SspSystem;
-use super::system::{Results, Schedule, System, SystemSpec};
+use super::system::{CsvWriter, Results, RunReport, Schedule, Sink, System, SystemSpec, Until};
 
 /// |e| beyond which a run counts as diverged (m or rad): the paper's Fig. 2 criterion.
 pub const DIVERGENCE_THRESHOLD: f64 = 0.1;
@@ -75,22 +75,32 @@ pub fn spec_from_ssp(system: &SspSystem, schedule: Schedule) -> SystemSpec {
         outputs: Some(recorded()),
         log_all: false,
         progress: true,
+        output_interval: 1,
     }
 }
 
-/// Runs the system once, with the controller's `corrective` parameter set as given.
-pub fn run_once(system: &SspSystem, corrective: bool, schedule: Schedule) -> Result<Results> {
+/// Runs the system once, with the controller's `corrective` parameter set as given, into `sink`; the run ends
+/// early when the platform leaves the workspace (some |e| > [`RUNAWAY_THRESHOLD`]).
+pub fn run_into<S: Sink>(system: &SspSystem, corrective: bool, schedule: Schedule, sink: S) -> Result<(RunReport, S)> {
     let mut spec = spec_from_ssp(system, schedule);
     let controller = spec.components.iter_mut().find(|c| c.name == "controller").ok_or_else(|| fail!("the system has no component named controller"))?;
     controller.values.push(("corrective".into(), corrective.to_string()));
     let names = recorded();
     let error_cols: Vec<usize> = AXES.iter().map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).expect("recorded")).collect();
-    System::new(spec)?.run(|_, row| error_cols.iter().all(|&c| row[c].abs() <= RUNAWAY_THRESHOLD))
+    let mut both = (sink, Until(move |_: f64, row: &[f64]| error_cols.iter().all(|&c| row[c].abs() <= RUNAWAY_THRESHOLD)));
+    let report = System::new(spec)?.run(&mut both)?;
+    Ok((report, both.0))
+}
+
+/// [`run_into`] with every recorded column kept in memory.
+pub fn run_once(system: &SspSystem, corrective: bool, schedule: Schedule) -> Result<Results> {
+    let (_, results) = run_into(system, corrective, schedule, Results::default())?;
+    Ok(results)
 }
 
 pub fn summarize(label: &str, corrective: bool, r: &Results, stop: f64) -> RunSummary {
     let col = |n: &str| r.column(n).expect("recorded column");
-    let errors: Vec<Vec<f64>> = AXES.iter().map(|(a, _)| col(&format!("controller.e_{a}"))).collect();
+    let errors: Vec<&[f64]> = AXES.iter().map(|(a, _)| col(&format!("controller.e_{a}"))).collect();
     let diverged_at = (0..r.times.len()).find(|&k| errors.iter().any(|e| e[k].abs() > DIVERGENCE_THRESHOLD)).map(|k| r.times[k]);
     let mut max_err = [0.0f64; 3];
     for (k, &t) in r.times.iter().enumerate() {
@@ -100,7 +110,7 @@ pub fn summarize(label: &str, corrective: bool, r: &Results, stop: f64) -> RunSu
             }
         }
     }
-    let tensions: Vec<f64> = (1..=4).flat_map(|i| col(&format!("plant.tension[{i}]"))).collect();
+    let tensions: Vec<f64> = (1..=4).flat_map(|i| col(&format!("plant.tension[{i}]")).iter().copied()).collect();
     let end = *r.times.last().unwrap_or(&0.0);
     RunSummary {
         label: label.into(),
@@ -196,14 +206,17 @@ fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<()>
 
 const COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 
-/// Writes `<stem>.csv` and the pose, error and tension plots of one run into `out`.
-pub fn write_run(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec<PathBuf>> {
+/// The columns the summary and the plots read: the pose, its reference, the errors and the tensions.
+fn plotted() -> Vec<String> {
+    let mut v: Vec<String> = AXES.iter().flat_map(|(a, _)| [format!("plant.{a}"), format!("controller.{a}_ref"), format!("controller.e_{a}")]).collect();
+    v.extend((1..=4).map(|i| format!("plant.tension[{i}]")));
+    v
+}
+
+/// Draws the pose, error and tension plots of one run into `out`; returns their paths.
+pub fn write_plots(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec<PathBuf>> {
     let mut files = vec![];
-    let csv = out.join(format!("{stem}.csv"));
-    r.write_csv(&csv)?;
-    files.push(csv);
-    let cols: Vec<(String, Vec<f64>)> = r.names.iter().map(|n| (n.clone(), r.column(n).expect("own column"))).collect();
-    let col = |n: &str| cols.iter().find(|(m, _)| m == n).map(|(_, v)| v.as_slice()).expect("recorded column");
+    let col = |n: &str| r.column(n).expect("plotted column");
     let pose: Vec<Panel> = AXES
         .iter()
         .map(|(a, unit)| Panel {
@@ -242,9 +255,12 @@ pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<(Vec<RunS
     let stop = system.stop_time.unwrap_or(20.0);
     let mut summaries = vec![];
     for (corrective, stem, label) in [(false, "fig2_rigid_law", "Fig. 2, rigid law u_r alone"), (true, "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)")] {
-        let r = run_once(&system, corrective, schedule)?;
-        let mut s = summarize(label, corrective, &r, stop);
-        s.files = write_run(out, stem, label, &r)?;
+        // Every recorded column streams to the CSV; only the plotted ones are kept in memory.
+        let csv_path = out.join(format!("{stem}.csv"));
+        let (_, (kept, csv)) = run_into(&system, corrective, schedule, (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?))?;
+        csv.finish()?;
+        let mut s = summarize(label, corrective, &kept, stop);
+        s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();
         summaries.push(s);
     }
     let json = out.join("summary.json");

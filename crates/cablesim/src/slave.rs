@@ -230,6 +230,10 @@ impl Slave {
             let ts = unsafe { (self.fmu.functions.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated) };
             return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2OK && terminated != 0 });
         }
+        if st <= s::fmi2Warning {
+            return Ok(StepOutcome::Completed);
+        }
+        // The message is built only on failure: formatting t on every step would cost more than a cheap FMU's step.
         self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
     }
 

@@ -48,50 +48,175 @@ pub struct SystemSpec {
     pub log_all: bool,
     /// Show a progress bar when stderr is a terminal and the run takes over a second.
     pub progress: bool,
+    /// Record every k-th communication point (1: all of them); the first and the last are always recorded.
+    pub output_interval: u64,
 }
 
-/// Recorded results: one row of values per communication point.
+/// Where a run's recorded rows go, as the run goes.
+pub trait Sink {
+    /// The recorded columns' names (without `time`), once before the first row.
+    fn begin(&mut self, names: &[String]) -> Result<()>;
+    /// One recorded communication point. `Ok(false)` ends the run at this time (normally: the FMUs are
+    /// terminated); an error ends it with that error.
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool>;
+}
+
+/// Both sinks get every row; the run goes on while both want it to.
+impl<A: Sink, B: Sink> Sink for (A, B) {
+    fn begin(&mut self, names: &[String]) -> Result<()> {
+        self.0.begin(names)?;
+        self.1.begin(names)
+    }
+
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+        let a = self.0.row(time, values)?;
+        let b = self.1.row(time, values)?;
+        Ok(a && b)
+    }
+}
+
+/// Ends the run at the first row for which the closure returns false.
+pub struct Until<F: FnMut(f64, &[f64]) -> bool>(pub F);
+
+impl<F: FnMut(f64, &[f64]) -> bool> Sink for Until<F> {
+    fn begin(&mut self, _: &[String]) -> Result<()> {
+        Ok(())
+    }
+
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+        Ok((self.0)(time, values))
+    }
+}
+
+/// Recorded rows in memory, one vector per column (so no allocation per row): all columns, or only those
+/// named in [`Results::keeping`].
 #[derive(Debug, Clone, Default)]
 pub struct Results {
     pub names: Vec<String>,
     pub times: Vec<f64>,
-    pub rows: Vec<Vec<f64>>,
-    /// Components that discarded a step: (name, last successful time, message).
-    pub discarded: Vec<(String, f64, String)>,
+    pub columns: Vec<Vec<f64>>,
+    keep: Option<Vec<String>>,
+    /// For each kept column, its index in the recorded row.
+    indices: Vec<usize>,
 }
 
 impl Results {
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let i = self.names.iter().position(|n| n == name)?;
-        Some(self.rows.iter().map(|r| r[i]).collect())
+    /// Keeps only the named columns (the others are still recorded, for the sinks beside this one).
+    pub fn keeping(names: &[String]) -> Results {
+        Results { keep: Some(names.to_vec()), ..Results::default() }
     }
 
-    /// Writes the FMI cross-check CSV (quoted names, `time` first) via a temporary file, so a failed
-    /// write leaves nothing half-written.
-    pub fn write_csv(&self, path: &Path) -> Result<()> {
-        use std::io::Write;
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(&self.columns[i])
+    }
+}
+
+impl Sink for Results {
+    fn begin(&mut self, names: &[String]) -> Result<()> {
+        let wanted: Vec<String> = self.keep.clone().unwrap_or_else(|| names.to_vec());
+        self.indices = wanted.iter().map(|w| names.iter().position(|n| n == w).ok_or_else(|| fail!("{w} is not recorded"))).collect::<Result<_>>()?;
+        self.columns = vec![vec![]; wanted.len()];
+        self.names = wanted;
+        self.times.clear();
+        Ok(())
+    }
+
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+        self.times.push(time);
+        for (column, &i) in self.columns.iter_mut().zip(&self.indices) {
+            column.push(values[i]);
+        }
+        Ok(true)
+    }
+}
+
+/// The FMI cross-check CSV (first column `time`, quoted names), streamed through a buffer into
+/// `<path>.partial` and renamed to `path` only by [`CsvWriter::finish`]; dropped unfinished, it removes the
+/// partial file, so a failed run leaves nothing half-written under either name.
+pub struct CsvWriter {
+    path: PathBuf,
+    partial: PathBuf,
+    out: Option<std::fs::File>,
+    /// Rows not yet written: filled in place and written in 64 KiB pieces (one copy, not two).
+    buffer: Vec<u8>,
+    rows: u64,
+    digits: zmij::Buffer,
+}
+
+const CSV_CHUNK: usize = 1 << 16;
+
+impl CsvWriter {
+    pub fn create(path: &Path) -> Result<CsvWriter> {
         let partial = path.with_extension("csv.partial");
-        let result = (|| -> std::io::Result<()> {
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&partial)?);
-            let header: Vec<String> = std::iter::once("time".to_owned()).chain(self.names.iter().cloned()).map(|n| format!("\"{}\"", n.replace('"', "\"\""))).collect();
-            writeln!(w, "{}", header.join(","))?;
-            for (t, row) in self.times.iter().zip(&self.rows) {
-                write!(w, "{t:?}")?;
-                for v in row {
-                    write!(w, ",{v:?}")?;
-                }
-                writeln!(w)?;
-            }
-            w.flush()
-        })();
-        match result.and_then(|_| std::fs::rename(&partial, path)) {
-            Ok(()) => Ok(()),
-            Err(e) => {
-                let _ = std::fs::remove_file(&partial);
-                Err(fail!("writing {}: {e}", path.display()))
-            }
+        let file = std::fs::File::create(&partial).map_err(|e| fail!("writing {}: {e}", partial.display()))?;
+        Ok(CsvWriter { path: path.to_path_buf(), partial, out: Some(file), buffer: Vec::with_capacity(2 * CSV_CHUNK), rows: 0, digits: zmij::Buffer::new() })
+    }
+
+    /// Writes the buffered rows to the file.
+    fn flush(&mut self) -> Result<()> {
+        use std::io::Write;
+        let out = self.out.as_mut().expect("open until finish or drop");
+        out.write_all(&self.buffer).map_err(|e| fail!("writing {}: {e}", self.partial.display()))?;
+        self.buffer.clear();
+        Ok(())
+    }
+
+    /// Flushes and renames the file into place; returns the number of rows written.
+    pub fn finish(mut self) -> Result<u64> {
+        let flushed = self.flush();
+        let file = self.out.take().expect("open until finish");
+        drop(file);
+        let done = flushed.and_then(|_| std::fs::rename(&self.partial, &self.path).map_err(|e| fail!("writing {}: {e}", self.path.display())));
+        if done.is_err() {
+            let _ = std::fs::remove_file(&self.partial);
+        }
+        done.map(|_| self.rows)
+    }
+}
+
+impl Drop for CsvWriter {
+    fn drop(&mut self) {
+        if self.out.take().is_some() {
+            let _ = std::fs::remove_file(&self.partial);
         }
     }
+}
+
+impl Sink for CsvWriter {
+    fn begin(&mut self, names: &[String]) -> Result<()> {
+        let header: Vec<String> = std::iter::once("time").chain(names.iter().map(String::as_str)).map(|n| format!("\"{}\"", n.replace('"', "\"\""))).collect();
+        self.buffer.extend_from_slice(header.join(",").as_bytes());
+        self.buffer.push(b'\n');
+        Ok(())
+    }
+
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+        // zmij's shortest round-trip formatting (five times std's speed here), straight into the buffer: a row
+        // costs no allocation and one copy.
+        self.buffer.extend_from_slice(self.digits.format(time).as_bytes());
+        for &v in values {
+            self.buffer.push(b',');
+            self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
+        }
+        self.buffer.push(b'\n');
+        self.rows += 1;
+        if self.buffer.len() >= CSV_CHUNK {
+            self.flush()?;
+        }
+        Ok(true)
+    }
+}
+
+/// What a run reports beside its rows.
+#[derive(Debug, Clone, Default)]
+pub struct RunReport {
+    /// Recorded rows.
+    pub rows: u64,
+    /// The last recorded time.
+    pub end_time: f64,
+    /// Components that discarded a step: (name, last successful time, message).
+    pub discarded: Vec<(String, f64, String)>,
 }
 
 struct Link {
@@ -111,8 +236,8 @@ struct RealGroup {
 }
 
 struct Recorder {
-    /// Per component: value references of recorded Reals and the column of each.
-    reals: Vec<(usize, Vec<u32>, Vec<usize>)>,
+    /// Per component: value references of recorded Reals, the column of each, and a buffer for their values.
+    reals: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)>,
     others: Vec<(usize, ScalarVariable, usize)>,
     width: usize,
 }
@@ -130,6 +255,8 @@ pub struct System {
     slaves: Vec<Slave>,
     links: Vec<Link>,
     groups: Vec<RealGroup>,
+    /// Per component: the Real groups and the other links that feed its inputs (decided once, used every step).
+    inputs: Vec<(Vec<usize>, Vec<usize>)>,
     spec: SystemSpec,
 }
 
@@ -180,7 +307,14 @@ impl System {
             }
         }
         links.retain(|l| l.src_var.var_type != VarType::Real);
-        let system = System { slaves, links, groups, spec };
+        let inputs = (0..slaves.len())
+            .map(|i| {
+                let groups = groups.iter().enumerate().filter(|(_, g)| g.dst == i).map(|(k, _)| k).collect();
+                let others = links.iter().enumerate().filter(|(_, l)| l.dst == i).map(|(k, _)| k).collect();
+                (groups, others)
+            })
+            .collect();
+        let system = System { slaves, links, groups, inputs, spec };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
             for (var, text) in &c.values {
                 let v = slave.variable(var).context(|| format!("value for {}.{var}", c.name))?;
@@ -224,8 +358,9 @@ impl System {
                     Some(r) => {
                         r.1.push(v.value_reference);
                         r.2.push(col);
+                        r.3.push(0.0);
                     }
-                    None => rec.reals.push((i, vec![v.value_reference], vec![col])),
+                    None => rec.reals.push((i, vec![v.value_reference], vec![col], vec![0.0])),
                 }
             } else {
                 rec.others.push((i, v, col));
@@ -234,45 +369,57 @@ impl System {
         Ok((rec, names))
     }
 
-    fn record(&self, rec: &Recorder) -> Result<Vec<f64>> {
-        let mut row = vec![0.0; rec.width];
-        for (i, refs, cols) in &rec.reals {
-            let mut values = vec![0.0; refs.len()];
-            self.slaves[*i].get_real(refs, &mut values)?;
-            for (c, v) in cols.iter().zip(values) {
-                row[*c] = v;
+    /// Reads the recorded variables into `row`: one fmi2GetReal per component, nothing allocated.
+    fn record(&self, rec: &mut Recorder, row: &mut [f64]) -> Result<()> {
+        for (i, refs, cols, values) in &mut rec.reals {
+            self.slaves[*i].get_real(refs, values)?;
+            for (&c, &v) in cols.iter().zip(values.iter()) {
+                row[c] = v;
             }
         }
         for (i, var, col) in &rec.others {
             row[*col] = as_number(&self.slaves[*i].get(var)?);
         }
-        Ok(row)
+        Ok(())
     }
 
-    /// Sets the inputs of `dst` (or of every component, for `None`) from their sources' current outputs.
-    fn propagate(&mut self, dst: Option<usize>) -> Result<()> {
-        for g in self.groups.iter_mut().filter(|g| dst.is_none_or(|d| g.dst == d)) {
+    /// Sets the inputs of component `dst` from their sources' current outputs: one fmi2GetReal and one
+    /// fmi2SetReal per connected pair.
+    fn propagate(&mut self, dst: usize) -> Result<()> {
+        let (groups, links) = &self.inputs[dst];
+        for &k in groups {
+            let g = &mut self.groups[k];
             self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
             self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
         }
-        for l in self.links.iter().filter(|l| dst.is_none_or(|d| l.dst == d)) {
+        for &k in links {
+            let l = &self.links[k];
             let v = self.slaves[l.src].get(&l.src_var)?;
             self.slaves[l.dst].set(&l.dst_var, &v)?;
         }
         Ok(())
     }
 
+    /// Every connection, as many passes as there are components, so that chains of direct feedthrough settle.
     fn propagate_all(&mut self) -> Result<()> {
         for _ in 0..self.slaves.len().max(1) {
-            self.propagate(None)?;
+            for dst in 0..self.slaves.len() {
+                self.propagate(dst)?;
+            }
         }
         Ok(())
     }
 
-    /// Initializes, steps to the stop time, terminates. `observe` sees each recorded row and may end the
-    /// run early by returning false (the run then terminates normally at that time).
-    pub fn run(&mut self, mut observe: impl FnMut(f64, &[f64]) -> bool) -> Result<Results> {
-        let (rec, names) = self.recorder()?;
+    /// The recorded columns' names (`component.variable`, or the variable alone with one component).
+    pub fn recorded_names(&self) -> Result<Vec<String>> {
+        Ok(self.recorder()?.1)
+    }
+
+    /// Initializes, steps to the stop time, terminates; every recorded row goes to `sink` as the run goes
+    /// (every `output_interval`-th communication point, and the last). The step loop allocates nothing.
+    pub fn run(&mut self, sink: &mut impl Sink) -> Result<RunReport> {
+        let (mut rec, names) = self.recorder()?;
+        sink.begin(&names)?;
         let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
         for (slave, c) in self.slaves.iter().zip(&self.spec.components) {
             slave.setup_experiment(start, Some(stop))?;
@@ -297,22 +444,31 @@ impl System {
             eprintln!("cablesim: stopping at t = {}: not every FMU can take the shorter last step to {stop}", start + full_steps as f64 * step);
         }
         let total = full_steps + last_short as u64;
-        let mut results = Results { names, ..Results::default() };
+        let interval = self.spec.output_interval.max(1);
+        let jacobi = self.spec.schedule == Schedule::Jacobi;
+        let mut report = RunReport::default();
+        let mut row = vec![0.0; rec.width];
         let mut stopped = vec![false; self.slaves.len()];
+        let mut all_stopped = false;
         let began = Instant::now();
         let show_progress = self.spec.progress && std::io::stderr().is_terminal();
         let mut last_draw = began;
         for k in 0..=total {
             let t = if k == total && last_short { stop } else { start + k as f64 * step };
-            if self.spec.schedule == Schedule::Jacobi {
+            if jacobi {
                 self.propagate_all()?;
             }
-            let row = self.record(&rec)?;
-            let go_on = observe(t, &row);
-            results.times.push(t);
-            results.rows.push(row);
-            // Once no component is left stepping there is nothing more to record.
-            if k == total || !go_on || stopped.iter().all(|&s| s) {
+            // Once no component is left stepping there is nothing more to record: this row is the last.
+            let last = k == total || all_stopped;
+            if k % interval == 0 || last {
+                self.record(&mut rec, &mut row)?;
+                report.rows += 1;
+                report.end_time = t;
+                if !sink.row(t, &row)? {
+                    break;
+                }
+            }
+            if last {
                 break;
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
@@ -320,8 +476,8 @@ impl System {
                 if stopped[i] {
                     continue;
                 }
-                if self.spec.schedule == Schedule::GaussSeidel {
-                    self.propagate(Some(i))?;
+                if !jacobi {
+                    self.propagate(i)?;
                 }
                 if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
                     stopped[i] = true;
@@ -332,10 +488,12 @@ impl System {
                         format!("{name} discarded the step from t = {t} and is no longer stepped (last successful time {last_successful_time})")
                     };
                     eprintln!("cablesim: {message}");
-                    results.discarded.push((self.slaves[i].name.clone(), last_successful_time, message));
+                    report.discarded.push((self.slaves[i].name.clone(), last_successful_time, message));
+                    all_stopped = stopped.iter().all(|&s| s);
                 }
             }
-            if show_progress && began.elapsed().as_secs_f64() > 1.0 && last_draw.elapsed().as_millis() >= 100 {
+            // The clock is read every 4096 steps only: it costs more than a step of cheap FMUs.
+            if show_progress && k % 4096 == 0 && began.elapsed().as_secs_f64() > 1.0 && last_draw.elapsed().as_millis() >= 100 {
                 last_draw = Instant::now();
                 let done = (k + 1) as f64 / total as f64;
                 let bar = (done * 30.0) as usize;
@@ -350,6 +508,6 @@ impl System {
                 s.terminate()?;
             }
         }
-        Ok(results)
+        Ok(report)
     }
 }

@@ -9,7 +9,7 @@ use std::process::Command;
 use cablesim::fmu::{Fmu, TempDir};
 use cablesim::paper::{run_once, summarize};
 use cablesim::ssp::SspSystem;
-use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+use cablesim::system::{ComponentSpec, ConnectionSpec, Results, Schedule, System, SystemSpec};
 
 fn fmu_dir() -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
@@ -152,6 +152,7 @@ fn pair_spec(connections: Vec<ConnectionSpec>) -> SystemSpec {
         outputs: None,
         log_all: false,
         progress: false,
+        output_interval: 1,
     }
 }
 
@@ -195,8 +196,55 @@ fn a_discarding_fmu_stops_stepping_with_its_last_successful_time() {
     spec.components.truncate(1);
     spec.components[0].values = vec![("K".into(), "1e9".into()), ("solver".into(), "1".into()), ("solver_step".into(), "1e-3".into())];
     spec.stop = 2.0;
-    let r = System::new(spec).unwrap().run(|_, _| true).unwrap();
+    let r = System::new(spec).unwrap().run(&mut Results::default()).unwrap();
     let (name, last, message) = &r.discarded[0];
     assert_eq!(name, "plant");
     assert!(*last < 2.0 && message.contains("last successful time"), "{message}");
+}
+
+#[test]
+fn a_long_runs_streamed_csv_is_complete_and_equals_a_short_run_in_memory() {
+    let work = TempDir::new("long-run").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let csv = work.0.join("long.csv");
+    let (ok, stdout, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--stop", "20", "--csv", csv.to_str().unwrap()], &work.0);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("20001 rows"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 20_001);
+    assert_eq!(rows.last().unwrap()[0], 20.0);
+    assert!(rows.iter().all(|r| r.len() == header.len()), "every row is complete");
+
+    let system = SspSystem::open(&ssp).unwrap();
+    let spec = SystemSpec { outputs: None, stop: 2.0, progress: false, ..cablesim::paper::spec_from_ssp(&system, Schedule::GaussSeidel) };
+    let mut short = Results::default();
+    System::new(spec).unwrap().run(&mut short).unwrap();
+    assert_eq!(short.names, header[1..]);
+    assert_eq!(short.times.len(), 2001);
+    for (k, row) in rows.iter().take(2001).enumerate() {
+        assert_eq!(row[0].to_bits(), short.times[k].to_bits(), "time of row {k}");
+        for (c, column) in short.columns.iter().enumerate() {
+            assert_eq!(row[c + 1].to_bits(), column[k].to_bits(), "row {k}, {}", short.names[c]);
+        }
+    }
+}
+
+#[test]
+fn output_interval_records_every_kth_point_and_the_last() {
+    let work = TempDir::new("interval").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let csv = work.0.join("r.csv");
+    let (ok, _, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--stop", "1.0005", "--output-interval", "100", "--outputs", "plant.y", "--csv", csv.to_str().unwrap()], &work.0);
+    assert!(ok, "{stderr}");
+    let times: Vec<f64> = std::fs::read_to_string(&csv).unwrap().lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    let expected: Vec<f64> = (0..=10).map(|k| k as f64 * 0.1).chain([1.0005]).collect();
+    assert_eq!(times.len(), expected.len(), "{times:?}");
+    for (t, e) in times.iter().zip(&expected) {
+        assert!((t - e).abs() < 1e-12, "{times:?}");
+    }
+    let (ok, _, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--output-interval", "0"], &work.0);
+    assert!(!ok && stderr.contains("output-interval"), "{stderr}");
 }

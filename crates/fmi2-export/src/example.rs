@@ -126,3 +126,58 @@ impl Model for MassSpring {
         }
     }
 }
+
+/// The smallest useful model: `y = u`, with direct feedthrough and no state. Two of them connected both ways
+/// measure what a master costs per step when the FMUs cost nothing (`examples/passthrough.rs` exports it).
+#[derive(Debug, Clone)]
+pub struct Passthrough;
+
+/// Value references of [`Passthrough`]'s input and output.
+#[derive(Debug, Clone)]
+pub struct PassthroughVars {
+    input: usize,
+    output: usize,
+}
+
+impl Model for Passthrough {
+    type Vars = PassthroughVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Passthrough",
+        model_identifier: "Passthrough",
+        description: "y = u: a model that costs nothing, for measuring masters",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 1e-3,
+    };
+
+    fn declare(t: &mut TableBuilder) -> PassthroughVars {
+        let input = t.input("u", 0.0, None, "input");
+        let output = t.output("y", None, "the input, unchanged", &[input]);
+        PassthroughVars { input, output }
+    }
+
+    fn build(_: &Values, _: &PassthroughVars) -> Result<Self, String> {
+        Ok(Passthrough)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &PassthroughVars, _time: f64) -> Result<(), String> {
+        values.set_real(v.output, values.real(v.input));
+        Ok(())
+    }
+
+    fn do_step(&mut self, _: &Values, _: &PassthroughVars, _: f64, _: f64) -> Result<(), StepError> {
+        Ok(())
+    }
+
+    fn save_state(&self, _: &mut Vec<f64>) {}
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(format!("the passthrough has no state, got {} numbers", state.len()))
+        }
+    }
+}

@@ -249,18 +249,13 @@ unsafe fn get<M: Model, T>(c: fmi2Component, function: &str, vr: *const fmi2Valu
     unsafe {
         guard::<M>(c, function, GET, |inst| {
             let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, nvr)) else { return null_arrays(inst, function, nvr) };
-            let mut cache = std::mem::take(&mut inst.string_cache);
+            // Only strings need the cache that keeps them alive until the next call.
+            let mut cache = if ty == VarType::String { std::mem::take(&mut inst.string_cache) } else { Vec::new() };
             cache.clear();
-            let status = match inst.get(function, refs, ty) {
-                Ok(values) => {
-                    for (v, o) in values.into_iter().zip(out.iter_mut()) {
-                        write(v, o, &mut cache);
-                    }
-                    Status::Ok
-                }
-                Err(status) => status,
-            };
-            inst.string_cache = cache;
+            let status = inst.get_each(function, refs, ty, |k, v| write(v, &mut out[k], &mut cache));
+            if ty == VarType::String {
+                inst.string_cache = cache;
+            }
             status
         })
     }
@@ -271,10 +266,12 @@ unsafe fn set<M: Model, T: Copy>(c: fmi2Component, function: &str, vr: *const fm
     unsafe {
         guard::<M>(c, function, SET, |inst| {
             let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, nvr)) else { return null_arrays(inst, function, nvr) };
-            match vals.iter().map(|&v| read(v)).collect::<Result<Vec<Value>, String>>() {
-                Ok(converted) => inst.set(function, refs, converted),
-                Err(message) => inst.fail(function, &message),
+            // Every value converts first (a NULL string is refused before anything is written); then the values
+            // are converted again as they are checked and set, which for numbers allocates nothing.
+            if let Some(message) = vals.iter().find_map(|&v| read(v).err()) {
+                return inst.fail(function, &message);
             }
+            inst.set_each(function, refs, vals.iter().map(|&v| read(v).expect("converted above")))
         })
     }
 }

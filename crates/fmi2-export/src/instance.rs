@@ -245,26 +245,48 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// The current values of `refs`, recomputing outputs first where inputs changed since the last step.
-    pub fn get(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<Vec<&Value>, Status> {
-        self.check_refs(function, refs, ty)?;
+    /// Hands the current value of each of `refs` to `write` (index in `refs`, value), recomputing outputs first
+    /// where inputs changed since the last step. Allocates nothing: the exported fmi2GetXxx functions use it.
+    pub fn get_each(&mut self, function: &str, refs: &[u32], ty: VarType, mut write: impl FnMut(usize, &Value)) -> Status {
+        if let Err(status) = self.check_refs(function, refs, ty) {
+            return status;
+        }
         if self.core.state & (INITIALIZATION_MODE | STEP_COMPLETE) != 0 {
             if let Err(message) = self.refresh() {
-                return Err(self.fail(function, &message));
+                return self.fail(function, &message);
             }
         }
-        Ok(refs.iter().map(|&vr| &self.core.values.all()[vr as usize]).collect())
+        let values = self.core.values.all();
+        for (k, &vr) in refs.iter().enumerate() {
+            write(k, &values[vr as usize]);
+        }
+        Status::Ok
+    }
+
+    /// The current values of `refs`, as [`Instance::get_each`] reads them (for tests and tools; it allocates).
+    pub fn get(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<Vec<&Value>, Status> {
+        match self.get_each(function, refs, ty, |_, _| {}) {
+            Status::Ok => Ok(refs.iter().map(|&vr| &self.core.values.all()[vr as usize]).collect()),
+            status => Err(status),
+        }
     }
 
     /// Sets `refs` to `values` after checking causality, state and range; nothing is written on error.
     pub fn set(&mut self, function: &str, refs: &[u32], values: Vec<Value>) -> Status {
-        let Some(first) = values.first() else { return Status::Ok };
+        self.set_each(function, refs, values.into_iter())
+    }
+
+    /// [`Instance::set`] from an iterator that is read twice (checked first, then written), so that Reals,
+    /// Integers and Booleans are set without allocating: the exported fmi2SetXxx functions use it.
+    pub fn set_each(&mut self, function: &str, refs: &[u32], values: impl Iterator<Item = Value> + Clone) -> Status {
+        let Some(first) = values.clone().next() else { return Status::Ok };
         let ty = first.var_type();
         if let Err(status) = self.check_refs(function, refs, ty) {
             return status;
         }
         let initialized = self.core.state == STEP_COMPLETE;
-        for (&vr, value) in refs.iter().zip(&values) {
+        for (&vr, value) in refs.iter().zip(values.clone()) {
+            let value = &value;
             let v = &self.definition.table[vr as usize];
             let refusal = match (v.causality, v.variability) {
                 (Causality::Output, _) => Some(format!("{} is a calculated output and cannot be set", v.name)),
