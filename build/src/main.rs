@@ -22,7 +22,8 @@ const USAGE: &str = "usage: cargo xtask <command>
   fmu           build both FMUs and the CableRobot.ssp system into target/fmu/
   paper         the main job: build the FMUs, run the paper scenario through cablesim (into out/paper)
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
-  descriptions  rewrite modelDescription/*.xml from the variable tables";
+  descriptions  rewrite modelDescription/*.xml from the variable tables
+  bench         build everything, then time cablesim against fmpy and libcosim (benches/compare.py)";
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("build/ is inside the workspace").to_path_buf()
@@ -146,7 +147,9 @@ fn geometry_ssv(shared: &[(String, String)]) -> String {
     )
 }
 
-/// Writes `entries` as a deflated zip at `path`, via a temporary file.
+/// Writes `entries` as a zip at `path`, via a temporary file: deflated, except entries that are zips
+/// themselves (the FMUs inside an SSP), which are stored, as deflating them again gains nothing and costs every
+/// master that opens the system an inflate.
 fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
     let partial = path.with_extension("partial");
     let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
@@ -156,7 +159,8 @@ fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String>
         .unix_permissions(0o644)
         .large_file(false);
     for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        let method = if name.ends_with(".fmu") { zip::CompressionMethod::Stored } else { zip::CompressionMethod::Deflated };
+        zip.start_file(name.as_str(), options.compression_method(method)).map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(&bytes).map_err(|e| format!("{name}: {e}"))?;
     }
     zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
@@ -269,6 +273,16 @@ fn test() -> Result<(), String> {
     run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")
 }
 
+/// The benchmark: the FMUs and cablesim in release mode, then benches/compare.py in the test venv.
+fn bench(extra: &[String]) -> Result<(), String> {
+    build_fmus()?;
+    run(&cargo(), &["build", "--release", "--package", "cablesim", "--bin", "cablesim"], "cargo build of cablesim")?;
+    let python = python_venv()?;
+    let mut args: Vec<&str> = vec!["benches/compare.py"];
+    args.extend(extra.iter().map(String::as_str));
+    run(&python, &args, "benches/compare.py")
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
@@ -276,6 +290,7 @@ fn main() -> ExitCode {
         Some("descriptions") => descriptions(),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),
+        Some("bench") => bench(&args[1..]),
         _ => Err(USAGE.into()),
     };
     match result {

@@ -74,7 +74,8 @@ impl<const N: usize> PlantParams<N> {
     /// N(x, xdot) - C xdot = G + F_d xdot + F_s(xdot) + T_d (C = 0: M is constant for a planar platform about its centre).
     pub fn generalized_load(&self, pose_rate: &Vector3<f64>, disturbance: &Vector3<f64>) -> Vector3<f64> {
         let gravity = Vector3::new(0.0, self.mass * self.gravity, 0.0);
-        let coulomb = self.coulomb_friction.component_mul(&pose_rate.map(|v| (v / self.coulomb_velocity).tanh()));
+        // tanh only where there is Coulomb friction: three tanh per evaluation are a fifth of a plant step without it.
+        let coulomb = self.coulomb_friction.zip_map(pose_rate, |fs, v| if fs == 0.0 { 0.0 } else { fs * (v / self.coulomb_velocity).tanh() });
         gravity + self.viscous_friction.component_mul(pose_rate) + coulomb + disturbance
     }
 }

@@ -189,13 +189,21 @@ impl<M: Model> Instance<M> {
     }
 
     /// Builds the model from the parameters if they changed, then refreshes the outputs if inputs changed.
-    fn refresh(&mut self) -> Result<(), String> {
+    /// Builds the model from the parameters if they changed (or it was never built).
+    fn ensure_model(&mut self) -> Result<(), String> {
         let core = &mut self.core;
         if core.model_stale || core.model.is_none() {
             core.model = Some(M::build(&core.values, &self.definition.vars)?);
             core.model_stale = false;
             core.outputs_stale = true;
         }
+        Ok(())
+    }
+
+    /// [`Instance::ensure_model`], then the outputs if inputs or the state changed since they were computed.
+    fn refresh(&mut self) -> Result<(), String> {
+        self.ensure_model()?;
+        let core = &mut self.core;
         if core.outputs_stale {
             let model = core.model.as_mut().expect("built above");
             model.update_outputs(&mut core.values, &self.definition.vars, core.time)?;
@@ -349,11 +357,12 @@ impl<M: Model> Instance<M> {
                 return self.fail(F, &format!("the step to {end} passes the stop time {stop} given in fmi2SetupExperiment"));
             }
         }
-        if let Err(message) = self.refresh() {
+        // The step needs the model, not its outputs: they are computed once, after the step.
+        if let Err(message) = self.ensure_model() {
             return self.fail(F, &message);
         }
         let core = &mut self.core;
-        let mut model = core.model.clone().expect("refresh builds the model");
+        let mut model = core.model.clone().expect("ensure_model builds the model");
         match model.do_step(&core.values, &self.definition.vars, current, h) {
             Ok(()) => {
                 core.model = Some(model);

@@ -80,7 +80,9 @@ pub trait Model: Sized + Clone + 'static {
     /// Writes the outputs for the current state and inputs into `values`.
     fn update_outputs(&mut self, values: &mut Values, vars: &Self::Vars, time: f64) -> Result<(), String>;
 
-    /// Advances from `time` to `time + h` with the inputs in `values` held.
+    /// Advances from `time` to `time + h` with the inputs in `values` held. The outputs in `values` may be
+    /// stale here (they are recomputed with [`Model::update_outputs`] after the step): read inputs and
+    /// parameters only.
     fn do_step(&mut self, values: &Values, vars: &Self::Vars, time: f64, h: f64) -> Result<(), StepError>;
 
     /// The model's internal state (what [`Model::build`] does not recompute), for FMU-state serialization.
