@@ -99,28 +99,109 @@ pub fn run_once(system: &SspSystem, corrective: bool, schedule: Schedule) -> Res
 }
 
 pub fn summarize(label: &str, corrective: bool, r: &Results, stop: f64) -> RunSummary {
-    let col = |n: &str| r.column(n).expect("recorded column");
-    let errors: Vec<&[f64]> = AXES.iter().map(|(a, _)| col(&format!("controller.e_{a}"))).collect();
-    let diverged_at = (0..r.times.len()).find(|&k| errors.iter().any(|e| e[k].abs() > DIVERGENCE_THRESHOLD)).map(|k| r.times[k]);
-    let mut max_err = [0.0f64; 3];
+    let mut metrics = Metrics::new(SETTLE_TIME);
+    metrics.begin(&r.names).expect("the paper's columns are recorded");
+    let mut row = vec![0.0; r.names.len()];
     for (k, &t) in r.times.iter().enumerate() {
-        if t >= SETTLE_TIME - 1e-12 {
-            for a in 0..3 {
-                max_err[a] = max_err[a].max(errors[a][k].abs());
-            }
+        for (value, column) in row.iter_mut().zip(&r.columns) {
+            *value = column[k];
         }
+        metrics.row(t, &row).expect("metrics accept every row");
     }
-    let tensions: Vec<f64> = (1..=4).flat_map(|i| col(&format!("plant.tension[{i}]")).iter().copied()).collect();
     let end = *r.times.last().unwrap_or(&0.0);
     RunSummary {
         label: label.into(),
         corrective,
-        diverged_at,
+        diverged_at: metrics.diverged_at,
         ended_at: (end < stop - 1e-9).then_some(end),
-        max_error_after_settle: max_err,
-        min_tension: tensions.iter().copied().fold(f64::INFINITY, f64::min),
-        max_tension: tensions.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        max_error_after_settle: metrics.max_error,
+        min_tension: metrics.min_tension,
+        max_tension: metrics.max_tension,
         files: vec![],
+    }
+}
+
+/// The paper's figures of merit of one closed-loop run, accumulated as the run goes (nothing is kept per
+/// step): the first time some |e| exceeds [`DIVERGENCE_THRESHOLD`], max and RMS |e| per axis from the settling
+/// time on, and the smallest and largest cable tension.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Metrics {
+    #[serde(skip)]
+    settle: f64,
+    #[serde(skip)]
+    columns: Option<([usize; 3], [usize; 4])>,
+    #[serde(skip)]
+    squares: [f64; 3],
+    #[serde(skip)]
+    settled_samples: u64,
+    pub diverged_at: Option<f64>,
+    /// max |e_x|, |e_y|, |e_phi| (m, rad) for t >= the settling time.
+    pub max_error: [f64; 3],
+    /// RMS of e_x, e_y, e_phi for t >= the settling time.
+    pub rms_error: [f64; 3],
+    pub min_tension: f64,
+    pub max_tension: f64,
+    /// The last time recorded.
+    pub end_time: f64,
+}
+
+impl Metrics {
+    pub fn new(settle: f64) -> Metrics {
+        Metrics {
+            settle,
+            columns: None,
+            squares: [0.0; 3],
+            settled_samples: 0,
+            diverged_at: None,
+            max_error: [0.0; 3],
+            rms_error: [0.0; 3],
+            min_tension: f64::INFINITY,
+            max_tension: f64::NEG_INFINITY,
+            end_time: 0.0,
+        }
+    }
+
+    /// The paper's thresholds (Figs. 3-4, as the tests use them): no divergence, max |e| after settling within
+    /// 2 mm, 5 mm and 5 mrad, and every cable above 1 N throughout.
+    pub fn meets_paper_thresholds(&self, stop: f64) -> bool {
+        self.diverged_at.is_none()
+            && self.end_time >= stop - 1e-9
+            && self.max_error[0] <= 2e-3
+            && self.max_error[1] <= 5e-3
+            && self.max_error[2] <= 5e-3
+            && self.min_tension > 1.0
+    }
+}
+
+impl Sink for Metrics {
+    fn begin(&mut self, names: &[String]) -> Result<()> {
+        let find = |n: String| names.iter().position(|m| *m == n).ok_or_else(|| fail!("the run does not record {n}, which the paper's metrics need"));
+        let errors = [find("controller.e_x".into())?, find("controller.e_y".into())?, find("controller.e_phi".into())?];
+        let tensions = [find("plant.tension[1]".into())?, find("plant.tension[2]".into())?, find("plant.tension[3]".into())?, find("plant.tension[4]".into())?];
+        self.columns = Some((errors, tensions));
+        Ok(())
+    }
+
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+        let (errors, tensions) = self.columns.expect("begin comes first");
+        let e = errors.map(|c| values[c]);
+        if self.diverged_at.is_none() && e.iter().any(|v| v.abs() > DIVERGENCE_THRESHOLD) {
+            self.diverged_at = Some(time);
+        }
+        if time >= self.settle - 1e-12 {
+            self.settled_samples += 1;
+            for a in 0..3 {
+                self.max_error[a] = self.max_error[a].max(e[a].abs());
+                self.squares[a] += e[a] * e[a];
+                self.rms_error[a] = (self.squares[a] / self.settled_samples as f64).sqrt();
+            }
+        }
+        for c in tensions {
+            self.min_tension = self.min_tension.min(values[c]);
+            self.max_tension = self.max_tension.max(values[c]);
+        }
+        self.end_time = time;
+        Ok(true)
     }
 }
 

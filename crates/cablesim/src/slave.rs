@@ -2,6 +2,7 @@
 //! names the instance and the function, with the FMU's own log attached.
 
 use std::ffi::{c_char, c_uint, c_void, CStr, CString};
+use std::rc::Rc;
 use std::sync::Mutex;
 
 use fmi2_sys as s;
@@ -86,7 +87,8 @@ pub enum StepOutcome {
 
 pub struct Slave {
     pub name: String,
-    pub fmu: Fmu,
+    /// Shared by every instance of this FMU in one thread (a sweep opens each FMU once per worker).
+    pub fmu: Rc<Fmu>,
     component: s::fmi2Component,
     log: Box<LogSink>,
     // Kept alive for the instance's lifetime: some FMUs keep the pointer although they should copy it.
@@ -107,7 +109,7 @@ pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
 }
 
 impl Slave {
-    pub fn instantiate(fmu: Fmu, name: &str, logging_on: bool) -> Result<Slave> {
+    pub fn instantiate(fmu: Rc<Fmu>, name: &str, logging_on: bool) -> Result<Slave> {
         let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default() });
         let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;

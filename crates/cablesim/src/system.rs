@@ -7,6 +7,7 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 use std::time::Instant;
 
 use super::error::{fail, Context, Result};
@@ -50,6 +51,11 @@ pub struct SystemSpec {
     pub progress: bool,
     /// Record every k-th communication point (1: all of them); the first and the last are always recorded.
     pub output_interval: u64,
+}
+
+/// Opens the FMU of every component of `spec`, in order (names checked once, in [`System::with_fmus`]).
+pub fn open_fmus(spec: &SystemSpec) -> Result<Vec<Rc<Fmu>>> {
+    spec.components.iter().map(|c| Fmu::open(&c.fmu).context(|| format!("component {}", c.name)).map(Rc::new)).collect()
 }
 
 /// Where a run's recorded rows go, as the run goes.
@@ -263,6 +269,13 @@ pub struct System {
 impl System {
     /// Opens and instantiates every component and checks every connection and value name.
     pub fn new(spec: SystemSpec) -> Result<System> {
+        let fmus = open_fmus(&spec)?;
+        System::with_fmus(spec, &fmus)
+    }
+
+    /// [`System::new`] with the components' FMUs already open (`fmus[i]` for `spec.components[i]`): a fresh
+    /// instance of each, without extracting or loading anything again.
+    pub fn with_fmus(spec: SystemSpec, fmus: &[Rc<Fmu>]) -> Result<System> {
         if !(spec.step > 0.0 && spec.step.is_finite()) {
             return Err(fail!("the communication step must be > 0, got {}", spec.step));
         }
@@ -270,12 +283,11 @@ impl System {
             return Err(fail!("the stop time {} is before the start time {}", spec.stop, spec.start));
         }
         let mut slaves = vec![];
-        for c in &spec.components {
+        for (c, fmu) in spec.components.iter().zip(fmus) {
             if slaves.iter().any(|s: &Slave| s.name == c.name) {
                 return Err(fail!("two components are named {}", c.name));
             }
-            let fmu = Fmu::open(&c.fmu).context(|| format!("component {}", c.name))?;
-            slaves.push(Slave::instantiate(fmu, &c.name, spec.log_all)?);
+            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all)?);
         }
         let index = |name: &str| slaves.iter().position(|s| s.name == name).ok_or_else(|| fail!("connection names an unknown component {name}"));
         let mut links = vec![];
