@@ -20,6 +20,7 @@ pub mod model_description;
 pub mod paper;
 pub mod slave;
 pub mod ssp;
+pub mod sweep;
 pub mod xml;
 pub mod system;
 

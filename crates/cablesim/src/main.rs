@@ -24,6 +24,26 @@ enum Command {
     Paper(PaperArgs),
     /// Run one FMU, several connected FMUs, or an SSP system (.ssp, a folder with SystemStructure.ssd, or .ssd).
     Run(RunArgs),
+    /// Many runs of a system with parameters on a grid or drawn at random (SPEC.toml): runs.csv, summary.json, plots.
+    Sweep(SweepArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The sweep: system, stop time, fixed values, variants, varied parameters, samples, seed (TOML).
+    spec: PathBuf,
+    /// Folder for runs.csv, summary.json and the plots.
+    #[arg(long)]
+    out: PathBuf,
+    /// Only the runs with indices A..B (half-open), for splitting a sweep over machines.
+    #[arg(long, value_name = "A..B")]
+    runs: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No plots (a chunk of a distributed sweep needs only its rows).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 #[derive(Args, Default)]
@@ -236,12 +256,60 @@ fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
+fn sweep(args: SweepArgs) -> Result<bool> {
+    use cablesim::sweep::{self, Plan, INTERRUPTED};
+    use std::sync::atomic::Ordering;
+    let plan = Plan::from_file(&args.spec, default_ssp())?;
+    let range = match &args.runs {
+        Some(text) => sweep::parse_range(text, plan.runs())?,
+        None => 0..plan.runs(),
+    };
+    std::fs::create_dir_all(&args.out).map_err(|e| Error(format!("{}: {e}", args.out.display())))?;
+    // Ctrl-C or SIGTERM: no new runs start; the finished ones are written as usual.
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let total = range.end - range.start;
+    let began = std::time::Instant::now();
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let last = std::sync::Mutex::new(began);
+    let progress = |done: u64| {
+        let Ok(mut last) = last.lock() else { return };
+        if terminal && (last.elapsed().as_millis() >= 200 || done == total) {
+            *last = std::time::Instant::now();
+            let rate = done as f64 / began.elapsed().as_secs_f64().max(1e-9);
+            let eta = (total - done) as f64 / rate.max(1e-9);
+            eprint!("\r{done}/{total} runs, {rate:.0} runs/s, ETA {eta:.0} s   ");
+        }
+    };
+    let rows = plan.execute(range, args.threads, &progress)?;
+    if terminal {
+        eprintln!();
+    }
+    let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+    sweep::write_runs(&args.out.join("runs.csv"), &plan, &rows)?;
+    sweep::write_summary(&args.out.join("summary.json"), &plan, &rows, interrupted)?;
+    let plots = if args.no_plots { vec![] } else { sweep::write_plots(&args.out, &plan, &rows)? };
+    let seconds = began.elapsed().as_secs_f64();
+    println!("{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}", rows.len(), rows.len() as f64 / seconds.max(1e-9), args.out.join("runs.csv").display(), args.out.join("summary.json").display());
+    for p in plots {
+        println!("wrote {}", p.display());
+    }
+    if interrupted {
+        eprintln!("cablesim: interrupted: {} of {total} runs finished and written", rows.len());
+    }
+    Ok(!interrupted)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         None => paper(PaperArgs { out: PathBuf::from("out/paper"), ..Default::default() }),
         Some(Command::Paper(a)) => paper(a),
         Some(Command::Run(a)) => run(a),
+        Some(Command::Sweep(a)) => match sweep(a) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(130),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

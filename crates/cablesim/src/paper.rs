@@ -85,10 +85,19 @@ pub fn run_into<S: Sink>(system: &SspSystem, corrective: bool, schedule: Schedul
     let mut spec = spec_from_ssp(system, schedule);
     let controller = spec.components.iter_mut().find(|c| c.name == "controller").ok_or_else(|| fail!("the system has no component named controller"))?;
     controller.values.push(("corrective".into(), corrective.to_string()));
-    let names = recorded();
-    let error_cols: Vec<usize> = AXES.iter().map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).expect("recorded")).collect();
+    run_with(&mut System::new(spec)?, sink)
+}
+
+/// Runs `system` (which records the paper's columns) into `sink`, ending the run when the platform leaves the
+/// workspace (some |e| > [`RUNAWAY_THRESHOLD`]).
+pub fn run_with<S: Sink>(system: &mut System, sink: S) -> Result<(RunReport, S)> {
+    let names = system.recorded_names()?;
+    let error_cols: Vec<usize> = AXES
+        .iter()
+        .map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).ok_or_else(|| fail!("the run does not record controller.e_{a}")))
+        .collect::<Result<_>>()?;
     let mut both = (sink, Until(move |_: f64, row: &[f64]| error_cols.iter().all(|&c| row[c].abs() <= RUNAWAY_THRESHOLD)));
-    let report = System::new(spec)?.run(&mut both)?;
+    let report = system.run(&mut both)?;
     Ok((report, both.0))
 }
 
@@ -190,9 +199,9 @@ impl Sink for Metrics {
         }
         if time >= self.settle - 1e-12 {
             self.settled_samples += 1;
-            for a in 0..3 {
-                self.max_error[a] = self.max_error[a].max(e[a].abs());
-                self.squares[a] += e[a] * e[a];
+            for (a, &e) in e.iter().enumerate() {
+                self.max_error[a] = self.max_error[a].max(e.abs());
+                self.squares[a] += e * e;
                 self.rms_error[a] = (self.squares[a] / self.settled_samples as f64).sqrt();
             }
         }
@@ -217,7 +226,7 @@ struct Panel<'a> {
     series: Vec<Series<'a>>,
 }
 
-fn register_font() {
+pub(crate) fn register_font() {
     // Embedded, so the plots have text on machines without system fonts.
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
 }

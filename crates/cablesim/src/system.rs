@@ -221,9 +221,12 @@ pub struct RunReport {
     pub rows: u64,
     /// The last recorded time.
     pub end_time: f64,
-    /// Components that discarded a step: (name, last successful time, message).
-    pub discarded: Vec<(String, f64, String)>,
+    /// Components that discarded a step.
+    pub discarded: Discarded,
 }
+
+/// Components that discarded a step: (name, last successful time, message).
+pub type Discarded = Vec<(String, f64, String)>;
 
 struct Link {
     src: usize,
@@ -241,9 +244,16 @@ struct RealGroup {
     buffer: Vec<f64>,
 }
 
+/// One component's recorded Reals: read with one fmi2GetReal into `values`, then put into their columns.
+struct RecordedReals {
+    slave: usize,
+    refs: Vec<u32>,
+    columns: Vec<usize>,
+    values: Vec<f64>,
+}
+
 struct Recorder {
-    /// Per component: value references of recorded Reals, the column of each, and a buffer for their values.
-    reals: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)>,
+    reals: Vec<RecordedReals>,
     others: Vec<(usize, ScalarVariable, usize)>,
     width: usize,
 }
@@ -366,13 +376,13 @@ impl System {
         let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len() };
         for (col, (i, v)) in wanted.into_iter().enumerate() {
             if v.var_type == VarType::Real {
-                match rec.reals.iter_mut().find(|r| r.0 == i) {
+                match rec.reals.iter_mut().find(|r| r.slave == i) {
                     Some(r) => {
-                        r.1.push(v.value_reference);
-                        r.2.push(col);
-                        r.3.push(0.0);
+                        r.refs.push(v.value_reference);
+                        r.columns.push(col);
+                        r.values.push(0.0);
                     }
-                    None => rec.reals.push((i, vec![v.value_reference], vec![col], vec![0.0])),
+                    None => rec.reals.push(RecordedReals { slave: i, refs: vec![v.value_reference], columns: vec![col], values: vec![0.0] }),
                 }
             } else {
                 rec.others.push((i, v, col));
@@ -383,9 +393,9 @@ impl System {
 
     /// Reads the recorded variables into `row`: one fmi2GetReal per component, nothing allocated.
     fn record(&self, rec: &mut Recorder, row: &mut [f64]) -> Result<()> {
-        for (i, refs, cols, values) in &mut rec.reals {
-            self.slaves[*i].get_real(refs, values)?;
-            for (&c, &v) in cols.iter().zip(values.iter()) {
+        for r in &mut rec.reals {
+            self.slaves[r.slave].get_real(&r.refs, &mut r.values)?;
+            for (&c, &v) in r.columns.iter().zip(&r.values) {
                 row[c] = v;
             }
         }
