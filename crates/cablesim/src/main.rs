@@ -33,8 +33,11 @@ struct SweepArgs {
     /// The sweep: system, stop time, fixed values, variants, varied parameters, samples, seed (TOML).
     spec: PathBuf,
     /// Folder for runs.csv, summary.json and the plots.
+    #[arg(long, required_unless_present = "dry_run")]
+    out: Option<PathBuf>,
+    /// Check the spec and print the number of runs as JSON ({"runs": N}), without running any.
     #[arg(long)]
-    out: PathBuf,
+    dry_run: bool,
     /// Only the runs with indices A..B (half-open), for splitting a sweep over machines.
     #[arg(long, value_name = "A..B")]
     runs: Option<String>,
@@ -260,11 +263,16 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     use cablesim::sweep::{self, Plan, INTERRUPTED};
     use std::sync::atomic::Ordering;
     let plan = Plan::from_file(&args.spec, default_ssp())?;
+    if args.dry_run {
+        println!("{{\"runs\": {}}}", plan.runs());
+        return Ok(true);
+    }
+    let out = args.out.clone().expect("clap requires --out without --dry-run");
     let range = match &args.runs {
         Some(text) => sweep::parse_range(text, plan.runs())?,
         None => 0..plan.runs(),
     };
-    std::fs::create_dir_all(&args.out).map_err(|e| Error(format!("{}: {e}", args.out.display())))?;
+    std::fs::create_dir_all(&out).map_err(|e| Error(format!("{}: {e}", out.display())))?;
     // Ctrl-C or SIGTERM: no new runs start; the finished ones are written as usual.
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
     let total = range.end - range.start;
@@ -285,11 +293,11 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         eprintln!();
     }
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
-    sweep::write_runs(&args.out.join("runs.csv"), &plan, &rows)?;
-    sweep::write_summary(&args.out.join("summary.json"), &plan, &rows, interrupted)?;
-    let plots = if args.no_plots { vec![] } else { sweep::write_plots(&args.out, &plan, &rows)? };
+    sweep::write_runs(&out.join("runs.csv"), &plan, &rows)?;
+    sweep::write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
+    let plots = if args.no_plots { vec![] } else { sweep::write_plots(&out, &plan, &rows)? };
     let seconds = began.elapsed().as_secs_f64();
-    println!("{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}", rows.len(), rows.len() as f64 / seconds.max(1e-9), args.out.join("runs.csv").display(), args.out.join("summary.json").display());
+    println!("{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}", rows.len(), rows.len() as f64 / seconds.max(1e-9), out.join("runs.csv").display(), out.join("summary.json").display());
     for p in plots {
         println!("wrote {}", p.display());
     }

@@ -85,18 +85,19 @@ pub fn run_into<S: Sink>(system: &SspSystem, corrective: bool, schedule: Schedul
     let mut spec = spec_from_ssp(system, schedule);
     let controller = spec.components.iter_mut().find(|c| c.name == "controller").ok_or_else(|| fail!("the system has no component named controller"))?;
     controller.values.push(("corrective".into(), corrective.to_string()));
-    run_with(&mut System::new(spec)?, sink)
+    run_with(&mut System::new(spec)?, sink, RUNAWAY_THRESHOLD)
 }
 
-/// Runs `system` (which records the paper's columns) into `sink`, ending the run when the platform leaves the
-/// workspace (some |e| > [`RUNAWAY_THRESHOLD`]).
-pub fn run_with<S: Sink>(system: &mut System, sink: S) -> Result<(RunReport, S)> {
+/// Runs `system` (which records the paper's columns) into `sink`, ending the run at the first row where some
+/// |e| > `end_at` ([`RUNAWAY_THRESHOLD`]: the platform left the workspace; [`DIVERGENCE_THRESHOLD`]: as soon
+/// as the run counts as diverged, which is all a sweep needs to know).
+pub fn run_with<S: Sink>(system: &mut System, sink: S, end_at: f64) -> Result<(RunReport, S)> {
     let names = system.recorded_names()?;
     let error_cols: Vec<usize> = AXES
         .iter()
         .map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).ok_or_else(|| fail!("the run does not record controller.e_{a}")))
         .collect::<Result<_>>()?;
-    let mut both = (sink, Until(move |_: f64, row: &[f64]| error_cols.iter().all(|&c| row[c].abs() <= RUNAWAY_THRESHOLD)));
+    let mut both = (sink, Until(move |_: f64, row: &[f64]| error_cols.iter().all(|&c| row[c].abs() <= end_at)));
     let report = system.run(&mut both)?;
     Ok((report, both.0))
 }

@@ -51,6 +51,14 @@ pub struct SweepSpec {
     /// The metric the heatmap of a two-parameter grid shows.
     #[serde(default = "default_plot_metric")]
     pub plot_metric: String,
+    /// End a run as soon as it counts as diverged (|e| > 0.1), instead of when the platform leaves the
+    /// workspace (|e| > 1): a diverging run can otherwise take a hundred times a stable one's time.
+    #[serde(default = "default_true")]
+    pub stop_at_divergence: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn default_stop() -> f64 {
@@ -460,7 +468,8 @@ impl Plan {
             }
             let fmus = worker.fmus.as_ref().expect("opened above");
             let mut system = super::system::System::with_fmus(spec, fmus)?;
-            let (report, metrics) = paper::run_with(&mut system, Metrics::new(self.spec.settle))?;
+            let end_at = if self.spec.stop_at_divergence { paper::DIVERGENCE_THRESHOLD } else { paper::RUNAWAY_THRESHOLD };
+            let (report, metrics) = paper::run_with(&mut system, Metrics::new(self.spec.settle), end_at)?;
             Ok((metrics, report.discarded))
         })();
         match outcome {

@@ -129,8 +129,9 @@ fn a_bad_spec_is_refused_before_any_run_with_the_field_named() {
 fn ctrl_c_leaves_the_finished_runs_in_a_complete_file() {
     let dir = TempDir::new("sweep-int").unwrap();
     let spec = dir.0.join("spec.toml");
-    // Rigid-law runs that diverge take about 0.3 s each: 40 of them on one thread take far longer than the wait.
-    std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\nfixed = {{ \"controller.corrective\" = false }}\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 40\n", ssp().to_str().unwrap())).unwrap();
+    // Rigid-law runs followed to the runaway take 0.3 s or more each: 40 of them on one thread take far longer
+    // than the wait.
+    std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\nstop_at_divergence = false\nfixed = {{ \"controller.corrective\" = false }}\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 40\n", ssp().to_str().unwrap())).unwrap();
     let out = dir.0.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim")).arg("sweep").arg(&spec).args(["--out", out.to_str().unwrap(), "--threads", "1", "--no-plots"]).spawn().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
