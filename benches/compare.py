@@ -6,6 +6,9 @@
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
 3. cablesim's peak RSS for 2 000 s against 20 s of the paper system, recording the same columns.
+4. A sweep of the 20 s paper scenario (composite law, m and K uncertain): `cablesim sweep` on both cores in runs
+   per second; the same runs the way an fmpy user would write them (FMU2Slave loops in two processes); and the
+   Dask package on a LocalCluster of one and of two worker processes.
 
 Each figure is the best of several runs (the machine is shared; libcosim's worker threads vary most). Timings
 belong here, never in tests."""
@@ -47,7 +50,7 @@ def process(args, cwd):
 
 
 class Slave:
-    def __init__(self, path, name):
+    def __init__(self, path, name, parameters=None):
         self.md = read_model_description(str(path))
         self.dir = extract(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -55,6 +58,8 @@ class Slave:
                              instanceName=name)
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=0.0)
+        for n, v in (parameters or {}).items():
+            self.fmu.setReal([self.vr[n]], [v])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
 
@@ -121,9 +126,80 @@ def libcosim_pair(steps):
     return time.perf_counter() - began
 
 
+SWEEP = """
+system = "{ssp}"
+stop = 20.0
+seed = 3
+samples = {samples}
+fixed = {{ "controller.corrective" = true }}
+
+[[parameter]]
+name = "m"
+relative = true
+distribution = "uniform"
+low = 0.8
+high = 1.2
+
+[[parameter]]
+name = "K"
+relative = true
+distribution = "uniform"
+low = 0.5
+high = 2.0
+"""
+
+
+def fmpy_run(values):
+    """One sweep run as an fmpy user writes it: both FMUs instantiated, the plant's m and K set, 20 s at 1 ms."""
+    m, k = values
+    p, c = Slave(FMU_DIR / "CableRobotPlant.fmu", "plant", {"m": m, "K": k}), Slave(FMU_DIR / "CableRobotController.fmu", "controller")
+    meas = ["x", "y", "phi", "vx", "vy", "omega"] + [f"L{j}dot[{i}]" for j in (1, 2) for i in range(1, 5)]
+    u = [f"u[{i}]" for i in range(1, 5)]
+    pm, cm, cu, pu = [p.vr[n] for n in meas], [c.vr[n] for n in meas], [c.vr[n] for n in u], [p.vr[n] for n in u]
+    worst = 0.0
+    for step in range(20000):
+        c.fmu.setReal(cm, p.fmu.getReal(pm))
+        p.fmu.setReal(pu, c.fmu.getReal(cu))
+        p.fmu.doStep(step * 1e-3, 1e-3)
+        c.fmu.doStep(step * 1e-3, 1e-3)
+        if step >= 5000:
+            worst = max(worst, abs(c.fmu.getReal([c.vr["e_y"]])[0]))
+    p.close()
+    c.close()
+    return worst
+
+
+def sweep_rates(work, samples, runs):
+    """Runs per second: cablesim sweep on both cores, fmpy in two processes, Dask on one and two workers."""
+    import multiprocessing
+
+    from dask.distributed import Client, LocalCluster
+
+    import cablerobot_dask
+
+    spec = work / "sweep.toml"
+    spec.write_text(SWEEP.format(ssp=SSP, samples=samples))
+    cablesim_seconds = best(runs, lambda: process(["sweep", str(spec), "--out", str(work / "sweep"), "--no-plots"], work)[0])
+    draws = [(2.5 * (0.8 + 0.4 * (k % 7) / 6), 1000.0 * (0.5 + 1.5 * (k % 5) / 4)) for k in range(samples)]
+    began = time.perf_counter()
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        pool.map(fmpy_run, draws)
+    fmpy_seconds = time.perf_counter() - began
+    dask_seconds = {}
+    for workers in (1, 2):
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
+            def once():
+                began = time.perf_counter()
+                cablerobot_dask.sweep(spec, client, work / f"dask{workers}", cablesim=str(CABLESIM), chunk_size=max(1, samples // (4 * workers)))
+                return time.perf_counter() - began
+            dask_seconds[workers] = best(max(1, runs // 2), once)
+    return samples / cablesim_seconds, samples / fmpy_seconds, samples / dask_seconds[1], samples / dask_seconds[2]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="runs of each measurement; the best counts")
+    parser.add_argument("--sweep-samples", type=int, default=200, help="runs of the sweep measurement")
     args = parser.parse_args()
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.ERROR)
@@ -145,6 +221,7 @@ def main():
         cosim_step = best(runs, lambda: libcosim_pair(short)) / short
         rss_20 = min(process(["run", str(SSP), "--stop", "20", "--csv", "rss.csv"], work)[1] for _ in range(3))
         rss_2000 = min(process(["run", str(SSP), "--stop", "2000", "--csv", "rss.csv"], work)[1] for _ in range(2))
+        sweep_cablesim, sweep_fmpy, sweep_dask1, sweep_dask2 = sweep_rates(work, args.sweep_samples, min(runs, 3))
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -158,6 +235,11 @@ def main():
           f"{cosim_step * 1e6:.2f} us | {fmpy_step / cablesim_step:.0f}x | {cosim_step / cablesim_step:.0f}x |")
     print(f"\ncablesim peak RSS, paper system, every output recorded: {rss_20 / 1024:.1f} MiB for 20 s, "
           f"{rss_2000 / 1024:.1f} MiB for 2 000 s ({(rss_2000 / rss_20 - 1) * 100:+.1f} %)")
+    print(f"\nsweep of {args.sweep_samples} runs of the 20 s paper scenario (runs per second, both cores):\n")
+    print("| cablesim sweep | fmpy, two processes | Dask, 1 worker | Dask, 2 workers | cablesim / fmpy | Dask 2 / Dask 1 | Dask 2 / cablesim |")
+    print("|---|---|---|---|---|---|---|")
+    print(f"| {sweep_cablesim:.1f} | {sweep_fmpy:.2f} | {sweep_dask1:.1f} | {sweep_dask2:.1f} | {sweep_cablesim / sweep_fmpy:.0f}x | "
+          f"{sweep_dask2 / sweep_dask1:.2f}x | {sweep_dask2 / sweep_cablesim:.2f} |")
 
 
 if __name__ == "__main__":

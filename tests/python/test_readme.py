@@ -40,6 +40,7 @@ def scratch(tmp_path_factory, cablesim):
     """A folder where the README's relative paths resolve: target/ is the build's, *.fmu are oscillators."""
     folder = tmp_path_factory.mktemp("readme")
     os.symlink(ROOT / "target", folder / "target")
+    os.symlink(ROOT / "examples", folder / "examples")
     build = tmp_path_factory.mktemp("pythonfmu")
     subprocess.run([str(pathlib.Path(sys.executable).parent / "pythonfmu"), "build", "-f", str(HERE / "models" / "Oscillator.py"),
                     "-d", str(build)], check=True, capture_output=True)
@@ -58,9 +59,10 @@ def run_line(line, folder, preload=False):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 5, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 6, CABLESIM_LINES
     assert any("A.fmu B.fmu" in line for line in CABLESIM_LINES)
-    assert len(blocks("python")) == 1
+    assert any(" sweep " in line for line in CABLESIM_LINES)
+    assert len(blocks("python")) == 2
 
 
 @pytest.mark.parametrize("line", CABLESIM_LINES)
@@ -68,6 +70,9 @@ def test_each_cablesim_line_runs_as_written(scratch, line):
     # The A.fmu/B.fmu placeholders are pythonfmu FMUs here, which need libpython: the README says to preload it.
     result = run_line(line, scratch, preload=" A.fmu " in line)
     assert result.returncode == 0, f"{line}\n{result.stderr}"
+    if " sweep " in line:
+        runs = (scratch / "out" / "monte_carlo" / "runs.csv").read_text().splitlines()
+        assert len(runs) == 1001
     if "--csv coupled.csv" in line:
         header, rows = read_csv(scratch / "coupled.csv")
         assert header == ["time", "A.x", "B.x"]
@@ -91,3 +96,13 @@ def test_the_fmpy_snippet_runs_as_written(scratch):
     assert result.returncode == 0, result.stderr
     y = float(result.stdout.strip().strip("[]"))
     assert abs(y - 0.4) < 2e-3, y
+
+
+def test_the_dask_snippet_runs_as_written_and_matches_the_local_sweep(scratch):
+    result = subprocess.run([sys.executable, "-c", blocks("python")[1]], cwd=scratch, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    dask_runs = (scratch / "out" / "monte_carlo_dask" / "runs.csv").read_text()
+    local = subprocess.run(["bash", "-c", next(l for l in CABLESIM_LINES if " sweep " in l) + " --no-plots --threads 2"], cwd=scratch,
+                           capture_output=True, text=True)
+    assert local.returncode == 0, local.stderr
+    assert dask_runs == (scratch / "out" / "monte_carlo" / "runs.csv").read_text()
