@@ -129,9 +129,9 @@ fn a_bad_spec_is_refused_before_any_run_with_the_field_named() {
 fn ctrl_c_leaves_the_finished_runs_in_a_complete_file() {
     let dir = TempDir::new("sweep-int").unwrap();
     let spec = dir.0.join("spec.toml");
-    // Rigid-law runs followed to the runaway take 0.3 s or more each: 40 of them on one thread take far longer
-    // than the wait.
-    std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\nstop_at_divergence = false\nfixed = {{ \"controller.corrective\" = false }}\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 40\n", ssp().to_str().unwrap())).unwrap();
+    // 2000 runs of the 20 s composite loop take about 30 ms each on one thread: a minute in all, far longer than
+    // the wait, and steady enough that some have finished by then.
+    std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 2000\n", ssp().to_str().unwrap())).unwrap();
     let out = dir.0.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim")).arg("sweep").arg(&spec).args(["--out", out.to_str().unwrap(), "--threads", "1", "--no-plots"]).spawn().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
@@ -141,7 +141,7 @@ fn ctrl_c_leaves_the_finished_runs_in_a_complete_file() {
     assert_eq!(status.code(), Some(130));
     let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let rows: Vec<&str> = text.lines().collect();
-    assert!(rows.len() > 1 && rows.len() < 41, "{} rows", rows.len() - 1);
+    assert!(rows.len() > 1 && rows.len() < 2001, "{} rows", rows.len() - 1);
     let width = rows[0].split(',').count();
     assert!(rows.iter().all(|r| r.split(',').count() == width && r.ends_with('"')), "every row complete:\n{text}");
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
