@@ -126,7 +126,14 @@ fn a_bad_spec_is_refused_before_any_run_with_the_field_named() {
 }
 
 #[test]
-fn ctrl_c_leaves_the_finished_runs_in_a_complete_file() {
+fn ctrl_c_and_sigterm_leave_the_finished_runs_in_a_complete_file() {
+    // SIGINT, as Ctrl-C sends it, and SIGTERM, as a cluster's scheduler sends it.
+    for signal in [2, 15] {
+        interrupted_sweep_keeps_its_rows(signal);
+    }
+}
+
+fn interrupted_sweep_keeps_its_rows(signal: i32) {
     let dir = TempDir::new("sweep-int").unwrap();
     let spec = dir.0.join("spec.toml");
     // 2000 runs of the 20 s composite loop take about 30 ms each on one thread: a minute in all, far longer than
@@ -135,8 +142,7 @@ fn ctrl_c_leaves_the_finished_runs_in_a_complete_file() {
     let out = dir.0.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim")).arg("sweep").arg(&spec).args(["--out", out.to_str().unwrap(), "--threads", "1", "--no-plots"]).spawn().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
-    // SIGINT, as Ctrl-C sends it.
-    unsafe { libc_kill(child.id() as i32, 2) };
+    unsafe { libc_kill(child.id() as i32, signal) };
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130));
     let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
