@@ -84,7 +84,8 @@ pub const PAPER_STEP: f64 = 1e-3;
 /// The plant's default internal solver: Dormand-Prince 5(4) at rtol 1e-11, atol 1e-13, steps limited only by the
 /// communication step. The cheapest measured candidate (README, `examples/solver_study.rs`) within 1e-8 (m, rad) of
 /// a converged reference on both paper runs up to the rigid run's divergence: one step per 1 ms on the composite run
-/// (about 1 us, against 3.7 us for RK4 at 0.1 ms), and small steps only while the rigid law loses the robot.
+/// (0.8 us with the controller, against 2.9 us for RK4 at 0.1 ms), and small steps only while the rigid law loses
+/// the robot.
 pub const PAPER_SOLVER: Solver = Solver::DormandPrince { rtol: 1e-11, atol: 1e-13, max_step: f64::INFINITY };
 /// |e| beyond which a run counts as diverged (m or rad).
 pub const DIVERGENCE_THRESHOLD: f64 = 0.1;
