@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::error::{fail, Result};
 use super::ssp::SspSystem;
-use super::system::{CsvWriter, Results, RunReport, Schedule, Sink, System, SystemSpec, Until};
+use super::system::{CsvWriter, Results, RunReport, Schedule, Sink, System, SystemSpec};
 
 /// |e| beyond which a run counts as diverged (m or rad): the paper's Fig. 2 criterion.
 pub const DIVERGENCE_THRESHOLD: f64 = 0.1;
@@ -92,14 +92,29 @@ pub fn run_into<S: Sink>(system: &SspSystem, corrective: bool, schedule: Schedul
 /// |e| > `end_at` ([`RUNAWAY_THRESHOLD`]: the platform left the workspace; [`DIVERGENCE_THRESHOLD`]: as soon
 /// as the run counts as diverged, which is all a sweep needs to know).
 pub fn run_with<S: Sink>(system: &mut System, sink: S, end_at: f64) -> Result<(RunReport, S)> {
-    let names = system.recorded_names()?;
-    let error_cols: Vec<usize> = AXES
-        .iter()
-        .map(|(a, _)| names.iter().position(|n| *n == format!("controller.e_{a}")).ok_or_else(|| fail!("the run does not record controller.e_{a}")))
-        .collect::<Result<_>>()?;
-    let mut both = (sink, Until(move |_: f64, row: &[f64]| error_cols.iter().all(|&c| row[c].abs() <= end_at)));
+    let mut both = (sink, Runaway { end_at, columns: [0; 3] });
     let report = system.run(&mut both)?;
     Ok((report, both.0))
+}
+
+/// Ends a run at the first row where some |e| exceeds `end_at`; it finds the error columns by name as the run
+/// begins, from the names the run hands every sink.
+struct Runaway {
+    end_at: f64,
+    columns: [usize; 3],
+}
+
+impl Sink for Runaway {
+    fn begin(&mut self, names: &[String]) -> Result<()> {
+        for (column, (a, _)) in self.columns.iter_mut().zip(AXES) {
+            *column = names.iter().position(|n| *n == format!("controller.e_{a}")).ok_or_else(|| fail!("the run does not record controller.e_{a}"))?;
+        }
+        Ok(())
+    }
+
+    fn row(&mut self, _: f64, values: &[f64]) -> Result<bool> {
+        Ok(self.columns.iter().all(|&c| values[c].abs() <= self.end_at))
+    }
 }
 
 /// [`run_into`] with every recorded column kept in memory.

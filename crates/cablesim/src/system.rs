@@ -81,19 +81,6 @@ impl<A: Sink, B: Sink> Sink for (A, B) {
     }
 }
 
-/// Ends the run at the first row for which the closure returns false.
-pub struct Until<F: FnMut(f64, &[f64]) -> bool>(pub F);
-
-impl<F: FnMut(f64, &[f64]) -> bool> Sink for Until<F> {
-    fn begin(&mut self, _: &[String]) -> Result<()> {
-        Ok(())
-    }
-
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
-        Ok((self.0)(time, values))
-    }
-}
-
 /// Recorded rows in memory, one vector per column (so no allocation per row): all columns, or only those
 /// named in [`Results::keeping`].
 #[derive(Debug, Clone, Default)]
