@@ -229,6 +229,7 @@ impl ParameterSpec {
                         if !(std > 0.0) {
                             return Err(fail!("{at}.std = {std} must be > 0"));
                         }
+                        check_truncation(at, rand_distr::Normal::new(mean, std).map_err(|e| fail!("{at}: {e}"))?, low, high)?;
                         Ok(Values::Normal { mean, std, low, high })
                     }
                     "lognormal" => {
@@ -236,6 +237,7 @@ impl ParameterSpec {
                         if !(sigma > 0.0) {
                             return Err(fail!("{at}.sigma = {sigma} must be > 0"));
                         }
+                        check_truncation(at, rand_distr::LogNormal::new(mu, sigma).map_err(|e| fail!("{at}: {e}"))?, low, high)?;
                         Ok(Values::LogNormal { mu, sigma, low, high })
                     }
                     other => Err(fail!("{at}.distribution = \"{other}\": use uniform, normal or lognormal")),
@@ -419,15 +421,24 @@ fn splitmix(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
-/// A draw of `d` within [low, high], by rejection (the bounds were checked to leave room).
+/// Draws of a truncated distribution tried before giving up: [`Plan::new`] refuses bounds that accept less than
+/// one draw in a thousand, so exhausting them is practically impossible.
+const DRAWS: usize = 100_000;
+
+/// A draw of `d` within [low, high], by rejection; NaN if none of [`DRAWS`] falls inside, which the run then
+/// refuses with an error row (a non-finite parameter), rather than a made-up value.
 fn truncated(rng: &mut rand::rngs::StdRng, d: impl Distribution<f64>, low: f64, high: f64) -> f64 {
-    for _ in 0..100_000 {
-        let x = d.sample(rng);
-        if x >= low && x <= high {
-            return x;
-        }
+    (0..DRAWS).map(|_| d.sample(rng)).find(|x| *x >= low && *x <= high).unwrap_or(f64::NAN)
+}
+
+/// Refuses bounds that a distribution almost never falls within (fewer than 1 in 1000 of 10 000 trial draws).
+fn check_truncation(at: &str, d: impl Distribution<f64>, low: f64, high: f64) -> Result<()> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    let inside = (0..10_000).filter(|_| (low..=high).contains(&d.sample(&mut rng))).count();
+    if inside < 10 {
+        return Err(fail!("{at}: the distribution falls within [low, high] = [{low}, {high}] in {inside} of 10000 draws: widen the bounds or move the distribution"));
     }
-    (low.max(f64::MIN) + high.min(f64::MAX)) / 2.0
+    Ok(())
 }
 
 /// The metric columns of runs.csv, in order.

@@ -117,6 +117,7 @@ fn a_bad_spec_is_refused_before_any_run_with_the_field_named() {
         ("sampels = 5\n", "sampels"),
         ("[fixed]\n\"controller.corective\" = true\n", "controller has no variable corective"),
         ("[[parameter]]\nname = \"K\"\ndistribution = \"normal\"\nmean = 1000.0\nstd = -1.0\nsamples = 3\n", "std"),
+        ("samples = 3\n[[parameter]]\nname = \"K\"\ndistribution = \"normal\"\nmean = 1000.0\nstd = 1.0\nlow = 2000.0\nhigh = 3000.0\n", "parameter[0] (K): the distribution falls within [low, high] = [2000, 3000] in 0 of 10000 draws"),
     ] {
         let (ok, stdout, stderr) = sweep(&dir.0, toml, &["--out", out.to_str().unwrap()]);
         assert!(!ok, "accepted:\n{toml}\n{stdout}");
