@@ -16,6 +16,7 @@
 //! | [`control::distribution`] | the internal force Q, eq. 4 |
 //! | [`control::pid`] | robust PID, eq. 3, and the composite law, eq. 12 |
 //! | [`control::trajectory`] | the reference of section IV |
+//! | [`drives`] | the motor drives the paper takes as ideal (u delivered at once) |
 //! | [`scenario`] | the section IV presets and the sampled closed loop |
 //! | [`integrate`] | RK4 and Dormand-Prince 5(4) |
 
@@ -23,6 +24,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod control;
+pub mod drives;
 pub mod error;
 pub mod geometry;
 pub mod integrate;
