@@ -16,7 +16,7 @@ use fmi2_export::example::{MassSpring, Passthrough};
 use fmi2_export::{Definition, Model};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
-const FMUS: [&str; 2] = ["CableRobotPlant", "CableRobotController"];
+const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];
 
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build both FMUs and the CableRobot.ssp system into target/fmu/

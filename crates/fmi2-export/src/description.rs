@@ -7,23 +7,29 @@ use quick_xml::Writer;
 use super::variables::{Causality, Value, Variability, Variable};
 use super::{Model, LOG_CATEGORIES};
 
-/// SI base-unit exponents of the units the models use: (name, kg, m, s, rad).
-const UNITS: &[(&str, i32, i32, i32, i32)] = &[
-    ("m", 0, 1, 0, 0),
-    ("m/s", 0, 1, -1, 0),
-    ("rad", 0, 0, 0, 1),
-    ("rad/s", 0, 0, -1, 1),
-    ("kg", 1, 0, 0, 0),
-    ("kg.m2", 1, 2, 0, 0),
-    ("N", 1, 1, -2, 0),
-    ("N.m", 1, 2, -2, 0),
-    ("N/m", 1, 0, -2, 0),
-    ("N.s/m", 1, 0, -1, 0),
-    ("N.m.s/rad", 1, 2, -1, -1),
-    ("m/s2", 0, 1, -2, 0),
-    ("s", 0, 0, 1, 0),
-    ("1/s", 0, 0, -1, 0),
-    ("1/s2", 0, 0, -2, 0),
+/// SI base-unit exponents of the units the models use: (name, kg, m, s, A, rad).
+const UNITS: &[(&str, i32, i32, i32, i32, i32)] = &[
+    ("m", 0, 1, 0, 0, 0),
+    ("m/s", 0, 1, -1, 0, 0),
+    ("rad", 0, 0, 0, 0, 1),
+    ("rad/s", 0, 0, -1, 0, 1),
+    ("kg", 1, 0, 0, 0, 0),
+    ("kg.m2", 1, 2, 0, 0, 0),
+    ("N", 1, 1, -2, 0, 0),
+    ("N.m", 1, 2, -2, 0, 0),
+    ("N/m", 1, 0, -2, 0, 0),
+    ("N.s/m", 1, 0, -1, 0, 0),
+    ("N.m.s/rad", 1, 2, -1, 0, -1),
+    ("m/s2", 0, 1, -2, 0, 0),
+    ("s", 0, 0, 1, 0, 0),
+    ("1/s", 0, 0, -1, 0, 0),
+    ("1/s2", 0, 0, -2, 0, 0),
+    ("A", 0, 0, 0, 1, 0),
+    ("V", 1, 2, -3, -1, 0),
+    ("Ohm", 1, 2, -3, -2, 0),
+    ("H", 1, 2, -2, -2, 0),
+    ("N.m/A", 1, 2, -2, -1, 0),
+    ("Hz", 0, 0, -1, 0, 0),
 ];
 
 /// An xs:double the way FMI tools read it back exactly.
@@ -114,12 +120,12 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
     if !used.is_empty() {
         x.open("UnitDefinitions", &[]);
         for name in used {
-            let &(_, kg, m, s, rad) = UNITS
+            let &(_, kg, m, s, a, rad) = UNITS
                 .iter()
                 .find(|u| u.0 == name)
                 .unwrap_or_else(|| panic!("unit {name} has no definition in UNITS"));
             x.open("Unit", &[("name", name.into())]);
-            let exps: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
+            let exps: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("A", a), ("rad", rad)]
                 .iter()
                 .filter(|(_, e)| *e != 0)
                 .map(|(k, e)| (*k, e.to_string()))

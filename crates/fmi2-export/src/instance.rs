@@ -213,7 +213,12 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        if let Err(message) = self.refresh() {
+        let started = self.ensure_model().and_then(|_| {
+            let core = &mut self.core;
+            core.outputs_stale = true;
+            core.model.as_mut().expect("built above").exit_initialization(&core.values, &self.definition.vars)
+        });
+        if let Err(message) = started.and_then(|_| self.refresh()) {
             return self.fail("fmi2ExitInitializationMode", &message);
         }
         self.core.state = STEP_COMPLETE;

@@ -85,6 +85,13 @@ pub trait Model: Sized + Clone + 'static {
     /// parameters only.
     fn do_step(&mut self, values: &Values, vars: &Self::Vars, time: f64, h: f64) -> Result<(), StepError>;
 
+    /// Called once in fmi2ExitInitializationMode, after [`Model::build`], with the inputs the master set during
+    /// initialization: for a model whose start state follows its inputs (a drive that starts holding its first
+    /// command). Nothing by default.
+    fn exit_initialization(&mut self, _values: &Values, _vars: &Self::Vars) -> Result<(), String> {
+        Ok(())
+    }
+
     /// The model's internal state (what [`Model::build`] does not recompute), for FMU-state serialization.
     fn save_state(&self, out: &mut Vec<f64>);
     fn load_state(&mut self, state: &[f64]) -> Result<(), String>;

@@ -1,0 +1,160 @@
+//! `CableRobotDrives`: four motor drives between the controller's torque commands and the plant's torques.
+
+use cablerobot::drives::{Drive, DriveParams, DriveState, REFERENCE_DRIVE};
+use cablerobot::scenario::CABLES;
+use cablerobot_fmu_common::{array, GENERATION_TOOL, VERSION};
+use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
+
+#[derive(Debug, Clone)]
+pub struct DrivesVars {
+    u_cmd: [usize; CABLES],
+    q_dot: [usize; CABLES],
+    u: [usize; CABLES],
+    current: [usize; CABLES],
+    voltage: [usize; CABLES],
+    saturated: [usize; CABLES],
+    kt: usize,
+    r: usize,
+    l: usize,
+    bandwidth: usize,
+    vmax: usize,
+    imax: usize,
+    steady_start: usize,
+    solver_step: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct DrivesFmu {
+    drive: Drive,
+    states: [DriveState; CABLES],
+    /// Whether a limit was reached during the last step, per drive.
+    saturated: [bool; CABLES],
+    /// False until initialization ends: until then, with `steady_start`, the state follows the inputs.
+    started: bool,
+    steady_start: bool,
+}
+
+impl DrivesFmu {
+    fn inputs(values: &Values, v: &DrivesVars, i: usize) -> (f64, f64) {
+        (values.real(v.u_cmd[i]), values.real(v.q_dot[i]))
+    }
+
+    /// Until initialization ends, with `steady_start`, the drives hold their current command at the current speed.
+    fn settle_if_not_started(&mut self, values: &Values, v: &DrivesVars) {
+        if !self.started && self.steady_start {
+            for i in 0..CABLES {
+                let (command, speed) = Self::inputs(values, v, i);
+                self.states[i] = self.drive.steady_state(command, speed);
+            }
+        }
+    }
+}
+
+impl Model for DrivesFmu {
+    type Vars = DrivesVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "CableRobotDrives",
+        model_identifier: "CableRobotDrives",
+        description: "Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot's motors",
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
+        start_time: 0.0,
+        stop_time: 20.0,
+        step_size: 1e-4,
+    };
+
+    fn declare(t: &mut TableBuilder) -> DrivesVars {
+        let p = REFERENCE_DRIVE;
+        let u_cmd: [usize; CABLES] = array(t, "u_cmd", |t, n, i| t.input(n, 0.0, Some("N.m"), &format!("torque command of motor {} (the controller's u[{}])", i + 1, i + 1)));
+        let q_dot: [usize; CABLES] = array(t, "qdot", |t, n, i| t.input(n, 0.0, Some("rad/s"), &format!("speed of motor {} (the plant's qdot[{}]), for the back-EMF", i + 1, i + 1)));
+        let both = |i: usize| {
+            let mut d = vec![u_cmd[i], q_dot[i]];
+            d.sort_unstable();
+            d
+        };
+        // The torque and current depend on the inputs only before the first step (the steady start); declared
+        // anyway, as a superset of the dependencies is always correct.
+        let u = array(t, "u", |t, n, i| t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &both(i)));
+        let current = array(t, "current", |t, n, i| t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &both(i)));
+        let voltage = array(t, "voltage", |t, n, i| t.output(n, Some("V"), &format!("armature voltage of motor {}: K_p (i* - i) + K_i z within Vmax", i + 1), &both(i)));
+        let saturated = array(t, "saturated", |t, n, i| {
+            t.output_of(n, Value::Boolean(false), &format!("drive {} met its voltage or current limit during the last step (or does now)", i + 1), &both(i))
+        });
+        let kt = t.parameter("kt", p.torque_constant, Some("N.m/A"), "torque constant k_t at the pulley (= back-EMF constant k_e in V.s/rad)");
+        let r = t.parameter("R", p.resistance, Some("Ohm"), "armature resistance");
+        let l = t.parameter("L", p.inductance, Some("H"), "armature inductance");
+        let bandwidth = t.parameter("bandwidth", p.bandwidth, Some("Hz"), "current-loop bandwidth omega_c / 2 pi (K_p = L omega_c, K_i = R omega_c)");
+        let vmax = t.parameter("Vmax", p.voltage_limit, Some("V"), "voltage limit of the power stage (a huge value for none)");
+        let imax = t.parameter("Imax", p.current_limit, Some("A"), "limit of the current command i* (a huge value for none)");
+        let steady_start = t.parameter_of("steady_start", Value::Boolean(true), "true: start holding the torque command and speed set during initialization (in steady state); false: start at zero current");
+        let solver_step = t.parameter("solver_step", p.substep, Some("s"), "largest sub-step at which entering the voltage limit is checked (the loop is exact between)");
+        DrivesVars { u_cmd, q_dot, u, current, voltage, saturated, kt, r, l, bandwidth, vmax, imax, steady_start, solver_step }
+    }
+
+    fn build(values: &Values, v: &DrivesVars) -> Result<Self, String> {
+        let params = DriveParams {
+            torque_constant: values.real(v.kt),
+            resistance: values.real(v.r),
+            inductance: values.real(v.l),
+            bandwidth: values.real(v.bandwidth),
+            voltage_limit: values.real(v.vmax),
+            current_limit: values.real(v.imax),
+            substep: values.real(v.solver_step),
+        };
+        let drive = Drive::new(params).map_err(|e| e.to_string())?;
+        Ok(DrivesFmu { drive, states: [DriveState::default(); CABLES], saturated: [false; CABLES], started: false, steady_start: values.boolean(v.steady_start) })
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &DrivesVars, _time: f64) -> Result<(), String> {
+        self.settle_if_not_started(values, v);
+        for i in 0..CABLES {
+            let (command, _) = Self::inputs(values, v, i);
+            let state = &self.states[i];
+            let (voltage, voltage_clipped) = self.drive.voltage(state, command);
+            let current_clipped = self.drive.current_command(command).1;
+            values.set_real(v.u[i], self.drive.torque(state));
+            values.set_real(v.current[i], state.current);
+            values.set_real(v.voltage[i], voltage);
+            values.set_boolean(v.saturated[i], self.saturated[i] || voltage_clipped || current_clipped);
+        }
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, values: &Values, v: &DrivesVars) -> Result<(), String> {
+        self.settle_if_not_started(values, v);
+        self.started = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &Values, v: &DrivesVars, time: f64, h: f64) -> Result<(), StepError> {
+        for i in 0..CABLES {
+            let (command, speed) = Self::inputs(values, v, i);
+            if !(command.is_finite() && speed.is_finite()) {
+                return Err(StepError::Error(format!("drive {}: u_cmd[{}] = {command}, qdot[{}] = {speed} at t = {time}: inputs must be finite", i + 1, i + 1, i + 1)));
+            }
+            let report = self.drive.advance(&mut self.states[i], command, speed, h).map_err(|e| StepError::Error(format!("drive {} at t = {}: {e}", i + 1, time + h)))?;
+            self.saturated[i] = report.saturated;
+        }
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        for (s, &saturated) in self.states.iter().zip(&self.saturated) {
+            out.extend([s.current, s.integral, saturated as u8 as f64]);
+        }
+        out.push(self.started as u8 as f64);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        let n = 3 * CABLES + 1;
+        if state.len() != n {
+            return Err(format!("the drives' state has {} numbers, expected {n}", state.len()));
+        }
+        for (i, chunk) in state[..3 * CABLES].chunks_exact(3).enumerate() {
+            self.states[i] = DriveState { current: chunk[0], integral: chunk[1] };
+            self.saturated[i] = chunk[2] != 0.0;
+        }
+        self.started = state[n - 1] != 0.0;
+        Ok(())
+    }
+}

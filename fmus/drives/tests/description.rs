@@ -1,0 +1,17 @@
+//! The checked-in modelDescription/CableRobotDrives.xml is exactly what the variable table generates, and the
+//! GUID is a fingerprint of the description (so any change to a variable changes the GUID).
+
+use CableRobotDrives::DrivesFmu;
+use fmi2_export::example::MassSpring;
+use fmi2_export::testing::{assert_description_checked_in, assert_description_is_sound};
+
+#[test]
+fn drives_description_is_checked_in() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../modelDescription/CableRobotDrives.xml");
+    assert_description_checked_in::<DrivesFmu>(&path, "run `cargo xtask descriptions` and commit the result");
+}
+
+#[test]
+fn guid_fingerprints_the_description_units_are_defined_and_outputs_have_no_start() {
+    assert_description_is_sound::<DrivesFmu, MassSpring>();
+}
