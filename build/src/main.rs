@@ -19,7 +19,7 @@ use fmi2_export::{Definition, Model};
 const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];
 
 const USAGE: &str = "usage: cargo xtask <command>
-  fmu           build both FMUs and the CableRobot.ssp system into target/fmu/
+  fmu           build the FMUs and the CableRobot.ssp and CableRobotWithDrives.ssp systems into target/fmu/
   paper         the main job: build the FMUs, run the paper scenario through cablesim (into out/paper)
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
   descriptions  rewrite modelDescription/*.xml from the variable tables
@@ -83,7 +83,10 @@ impl Packaged {
 
 /// Plant outputs that feed the controller, under the same names on both sides.
 const MEASUREMENTS: [&str; 14] = ["x", "y", "phi", "vx", "vy", "omega", "L1dot[1]", "L1dot[2]", "L1dot[3]", "L1dot[4]", "L2dot[1]", "L2dot[2]", "L2dot[3]", "L2dot[4]"];
-const TORQUES: [&str; 4] = ["u[1]", "u[2]", "u[3]", "u[4]"];
+
+fn indexed(name: &str) -> Vec<String> {
+    (1..=4).map(|i| format!("{name}[{i}]")).collect()
+}
 
 /// The Real parameters both FMUs must agree on (the geometry and the pulley radius), with their start values.
 fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) -> Vec<(String, String)> {
@@ -95,45 +98,149 @@ fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) ->
         .collect()
 }
 
-/// SystemStructure.ssd (SSP 1.0): plant and controller, their connections, one shared parameter set.
-fn system_structure(shared: &[(String, String)]) -> String {
-    let connector = |name: &str, kind: &str| format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name));
-    let component = |name: &str, id: &str, outputs: &[&str], inputs: &[&str]| {
-        let mut c = format!("      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\">\n        <ssd:Connectors>\n");
-        for o in outputs {
-            c += &connector(o, "output");
+/// A component of an SSP system: its FMU, connectors, and own step (an `osp:StepSizeHint`).
+struct Element<'a> {
+    name: &'a str,
+    id: &'a str,
+    outputs: Vec<String>,
+    inputs: Vec<String>,
+    /// Binds geometry.ssv (the plant and the controller).
+    shared: bool,
+    step: Option<f64>,
+}
+
+/// One system to package as `<name>.ssp`: SystemStructure.ssd (SSP 1.0) with its components in stepping order,
+/// their connections, the shared parameter set, and the OSP step annotations that libcosim and cablesim read.
+struct SystemPackage<'a> {
+    name: &'a str,
+    description: &'a str,
+    elements: Vec<Element<'a>>,
+    /// (from component, from connector, to component, to connector).
+    connections: Vec<(&'a str, String, &'a str, String)>,
+    base_step: Option<f64>,
+}
+
+const OSP: &str = "com.opensimulationplatform";
+
+impl SystemPackage<'_> {
+    /// The plant and the controller, both at the FMUs' 1 ms; the plant steps first.
+    fn cable_robot() -> Self {
+        let mut connections = vec![];
+        for m in MEASUREMENTS {
+            connections.push(("plant", m.to_string(), "controller", m.to_string()));
         }
-        for i in inputs {
-            c += &connector(i, "input");
+        for u in indexed("u") {
+            connections.push(("controller", u.clone(), "plant", u));
         }
-        for (p, _) in shared {
-            c += &connector(p, "parameter");
+        SystemPackage {
+            name: "CableRobot",
+            description: "Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first",
+            elements: vec![
+                Element { name: "plant", id: FMUS[0], outputs: MEASUREMENTS.map(String::from).to_vec(), inputs: indexed("u"), shared: true, step: None },
+                Element { name: "controller", id: FMUS[1], outputs: indexed("u"), inputs: MEASUREMENTS.map(String::from).to_vec(), shared: true, step: None },
+            ],
+            connections,
+            base_step: None,
         }
-        c += "        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/geometry.ssv\"/>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n";
-        c
-    };
-    let mut connections = String::new();
-    for m in MEASUREMENTS {
-        connections += &format!("      <ssd:Connection startElement=\"plant\" startConnector=\"{m}\" endElement=\"controller\" endConnector=\"{m}\"/>\n");
     }
-    for u in TORQUES {
-        connections += &format!("      <ssd:Connection startElement=\"controller\" startConnector=\"{u}\" endElement=\"plant\" endConnector=\"{u}\"/>\n");
+
+    /// The controller at 1 ms, the drives and the plant at 0.1 ms: the controller samples the plant, the
+    /// drives turn its torque commands into torques against the motors' back-EMF.
+    fn with_drives() -> Self {
+        let mut connections = vec![];
+        for m in MEASUREMENTS {
+            connections.push(("plant", m.to_string(), "controller", m.to_string()));
+        }
+        for (u, cmd) in indexed("u").into_iter().zip(indexed("u_cmd")) {
+            connections.push(("controller", u.clone(), "drives", cmd));
+            connections.push(("drives", u.clone(), "plant", u));
+        }
+        for q in indexed("qdot") {
+            connections.push(("plant", q.clone(), "drives", q));
+        }
+        let mut plant_outputs = MEASUREMENTS.map(String::from).to_vec();
+        plant_outputs.extend(indexed("qdot"));
+        let mut drive_inputs = indexed("u_cmd");
+        drive_inputs.extend(indexed("qdot"));
+        SystemPackage {
+            name: "CableRobotWithDrives",
+            description: "Elastic cable robot under the composite controller, its torques delivered by four motor drives; stepped controller, drives, plant",
+            elements: vec![
+                Element { name: "controller", id: FMUS[1], outputs: indexed("u"), inputs: MEASUREMENTS.map(String::from).to_vec(), shared: true, step: Some(1e-3) },
+                Element { name: "drives", id: FMUS[2], outputs: indexed("u"), inputs: drive_inputs, shared: false, step: Some(1e-4) },
+                Element { name: "plant", id: FMUS[0], outputs: plant_outputs, inputs: indexed("u"), shared: true, step: Some(1e-4) },
+            ],
+            connections,
+            base_step: Some(1e-4),
+        }
     }
-    format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="CableRobot">
-  <ssd:System name="CableRobot" description="Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first">
+
+    fn system_structure(&self, shared: &[(String, String)]) -> String {
+        let connector = |name: &str, kind: &str| format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name));
+        let mut elements = String::new();
+        for e in &self.elements {
+            elements += &format!("      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}.fmu\">\n        <ssd:Connectors>\n", e.name, e.id);
+            for o in &e.outputs {
+                elements += &connector(o, "output");
+            }
+            for i in &e.inputs {
+                elements += &connector(i, "input");
+            }
+            if e.shared {
+                for (p, _) in shared {
+                    elements += &connector(p, "parameter");
+                }
+            }
+            elements += "        </ssd:Connectors>\n";
+            if e.shared {
+                elements += "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/geometry.ssv\"/>\n        </ssd:ParameterBindings>\n";
+            }
+            if let Some(step) = e.step {
+                elements += &format!("        <ssd:Annotations><ssc:Annotation type=\"{OSP}\"><osp:StepSizeHint value=\"{step:?}\"/></ssc:Annotation></ssd:Annotations>\n");
+            }
+            elements += "      </ssd:Component>\n";
+        }
+        let mut connections = String::new();
+        for (a, av, b, bv) in &self.connections {
+            connections += &format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{}\" endElement=\"{b}\" endConnector=\"{}\"/>\n", escape(av), escape(bv));
+        }
+        let experiment = match self.base_step {
+            None => "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"20\"/>\n".to_string(),
+            Some(base) => format!(
+                "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"20\">\n    <ssd:Annotations><ssc:Annotation type=\"{OSP}\"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{base:?}\"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+            ),
+        };
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="{name}">
+  <ssd:System name="{name}" description="{description}">
     <ssd:Elements>
-{plant}{controller}    </ssd:Elements>
+{elements}    </ssd:Elements>
     <ssd:Connections>
 {connections}    </ssd:Connections>
   </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="20"/>
-</ssd:SystemStructureDescription>
+{experiment}</ssd:SystemStructureDescription>
 "#,
-        plant = component("plant", FMUS[0], &MEASUREMENTS, &TORQUES),
-        controller = component("controller", FMUS[1], &TORQUES, &MEASUREMENTS),
-    )
+            name = self.name,
+            description = escape(self.description),
+        )
+    }
+
+    /// Writes `<out_dir>/<name>.ssp` with the FMUs it uses (from `fmus`, named `<id>.fmu`).
+    fn write(&self, fmus: &[PathBuf], shared: &[(String, String)], out_dir: &Path) -> Result<PathBuf, String> {
+        let mut entries = vec![
+            ("SystemStructure.ssd".to_owned(), self.system_structure(shared).into_bytes()),
+            ("resources/geometry.ssv".to_owned(), geometry_ssv(shared).into_bytes()),
+        ];
+        for e in &self.elements {
+            let name = format!("{}.fmu", e.id);
+            let f = fmus.iter().find(|f| f.file_name().is_some_and(|n| n.to_string_lossy() == name)).ok_or_else(|| format!("{name} was not packaged"))?;
+            entries.push((format!("resources/{name}"), std::fs::read(f).map_err(|e| format!("{}: {e}", f.display()))?));
+        }
+        let ssp = out_dir.join(format!("{}.ssp", self.name));
+        write_zip(&ssp, entries)?;
+        Ok(ssp)
+    }
 }
 
 /// geometry.ssv: the parameter set both components bind.
@@ -165,20 +272,6 @@ fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String>
     }
     zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
     std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-fn package_ssp(fmus: &[PathBuf], shared: &[(String, String)], out_dir: &Path) -> Result<PathBuf, String> {
-    let mut entries = vec![
-        ("SystemStructure.ssd".to_owned(), system_structure(shared).into_bytes()),
-        ("resources/geometry.ssv".to_owned(), geometry_ssv(shared).into_bytes()),
-    ];
-    for f in fmus {
-        let name = f.file_name().expect("an .fmu file").to_string_lossy().into_owned();
-        entries.push((format!("resources/{name}"), std::fs::read(f).map_err(|e| format!("{}: {e}", f.display()))?));
-    }
-    let ssp = out_dir.join("CableRobot.ssp");
-    write_zip(&ssp, entries)?;
-    Ok(ssp)
 }
 
 fn descriptions() -> Result<(), String> {
@@ -219,11 +312,12 @@ fn build_fmus() -> Result<(), String> {
     let packaged: Vec<Packaged> = FMUS.iter().map(|id| Packaged::project(id, &release)).collect::<Result<_, _>>()?;
     let fmus: Vec<PathBuf> = packaged.iter().map(|p| p.write(&out_dir)).collect::<Result<_, _>>()?;
     let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
-    let ssp = package_ssp(&fmus, &shared, &out_dir)?;
+    let ssp = SystemPackage::cable_robot().write(&fmus, &shared, &out_dir)?;
+    let with_drives = SystemPackage::with_drives().write(&fmus, &shared, &out_dir)?;
     let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 co-simulation FMU.</p>";
     let example = Packaged::linked::<MassSpring>("mass_spring", &release, about).write(&examples)?;
     let passthrough = Packaged::linked::<Passthrough>("passthrough", &release, "<p>y = u: for measuring what a master costs per step.</p>").write(&examples)?;
-    for f in fmus.iter().chain([&ssp, &example, &passthrough]) {
+    for f in fmus.iter().chain([&ssp, &with_drives, &example, &passthrough]) {
         println!("wrote {}", f.display());
     }
     Ok(())

@@ -73,9 +73,13 @@ struct RunArgs {
     /// Start time.
     #[arg(long)]
     start: Option<f64>,
-    /// Communication step (default: the first FMU's DefaultExperiment stepSize).
+    /// Communication step, the base step of a multi-rate system (default: the system's osp:FixedStepAlgorithm
+    /// baseStepSize, else the first FMU's DefaultExperiment stepSize).
     #[arg(long)]
     step: Option<f64>,
+    /// One component's own communication step, a multiple of the base step (overrides its osp:StepSizeHint).
+    #[arg(long = "step-of", value_name = "COMPONENT=SECONDS")]
+    step_of: Vec<String>,
     /// Jacobi stepping instead of Gauss-Seidel.
     #[arg(long)]
     jacobi: bool,
@@ -178,7 +182,7 @@ fn run(args: RunArgs) -> Result<()> {
     let first = &args.inputs[0];
     let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
     // The system's own start and stop, and the first FMU's description for the remaining defaults.
-    let (mut components, mut connections, system_start, system_stop, first_description, _system_keepalive);
+    let (mut components, mut connections, system_start, system_stop, system_step, first_description, _system_keepalive);
     if is_system {
         if args.inputs.len() > 1 {
             return Err(Error("give one SSP system, or FMUs only".into()));
@@ -186,7 +190,7 @@ fn run(args: RunArgs) -> Result<()> {
         let system = SspSystem::open(first)?;
         components = system.component_specs();
         connections = system.connection_specs();
-        (system_start, system_stop) = (system.start_time, system.stop_time);
+        (system_start, system_stop, system_step) = (system.start_time, system.stop_time, system.base_step);
         first_description = read_description(&components[0].fmu)?;
         _system_keepalive = Some(system);
     } else {
@@ -210,18 +214,24 @@ fn run(args: RunArgs) -> Result<()> {
                     path.display()
                 )));
             }
-            components.push(ComponentSpec { name, fmu: path.clone(), values: vec![] });
+            components.push(ComponentSpec { name, fmu: path.clone(), values: vec![], step: None });
             descriptions.push(description);
         }
         connections = vec![];
-        (system_start, system_stop) = (None, None);
+        (system_start, system_stop, system_step) = (None, None, None);
         first_description = descriptions.swap_remove(0);
         _system_keepalive = None;
     }
     let de = &first_description.default_experiment;
     let start = args.start.or(system_start).or(de.start_time).unwrap_or(0.0);
     let stop = args.stop.or(system_stop).or(de.stop_time).unwrap_or(start + 1.0);
-    let step = args.step.or(de.step_size).unwrap_or((stop - start) / 500.0);
+    let step = args.step.or(system_step).or(de.step_size).unwrap_or((stop - start) / 500.0);
+    for text in &args.step_of {
+        let (name, seconds) = split_pair(text, "--step-of")?;
+        let component = components.iter_mut().find(|c| c.name == name).ok_or_else(|| Error(format!("--step-of {text}: unknown component {name}")))?;
+        let seconds = seconds.trim().parse::<f64>().map_err(|_| Error(format!("--step-of {text}: \"{seconds}\" is not a number of seconds")))?;
+        component.step = Some(seconds);
+    }
     let single = (components.len() == 1).then(|| components[0].name.clone());
     for c in &args.connections {
         let (from, to) = split_pair(c, "--connect")?;

@@ -63,14 +63,15 @@ impl fmt::Display for RunSummary {
     }
 }
 
-/// The system of `ssp` as a spec (start values from its parameter bindings), 20 s at 1 ms.
+/// The system of `ssp` as a spec (start values from its parameter bindings, steps from its OSP annotations),
+/// 20 s at 1 ms unless the system says otherwise.
 pub fn spec_from_ssp(system: &SspSystem, schedule: Schedule) -> SystemSpec {
     SystemSpec {
         components: system.component_specs(),
         connections: system.connection_specs(),
         start: system.start_time.unwrap_or(0.0),
         stop: system.stop_time.unwrap_or(20.0),
-        step: 1e-3,
+        step: system.base_step.unwrap_or(1e-3),
         schedule,
         outputs: Some(recorded()),
         log_all: false,

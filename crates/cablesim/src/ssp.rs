@@ -16,6 +16,9 @@ pub struct SspComponent {
     pub source: PathBuf,
     /// (variable name, value as text) from the component's parameter bindings.
     pub parameters: Vec<(String, String)>,
+    /// Its communication step: `osp:StepSizeHint` in a `com.opensimulationplatform` annotation, as libcosim
+    /// reads it.
+    pub step_size_hint: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +36,8 @@ pub struct SspSystem {
     pub connections: Vec<SspConnection>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
+    /// The base step: `osp:FixedStepAlgorithm baseStepSize` in the DefaultExperiment's OSP annotation.
+    pub base_step: Option<f64>,
     /// The folder the components' sources are relative to (an extracted `.ssp` is removed on drop).
     pub root: PathBuf,
     _extracted: Option<TempDir>,
@@ -53,12 +58,54 @@ mod raw {
         pub default_experiment: Option<DefaultExperiment>,
     }
 
-    #[derive(Deserialize)]
+    #[derive(Deserialize, Default)]
     pub struct DefaultExperiment {
         #[serde(rename = "@startTime")]
         pub start_time: Option<String>,
         #[serde(rename = "@stopTime")]
         pub stop_time: Option<String>,
+        #[serde(rename = "Annotations")]
+        pub annotations: Option<Annotations>,
+    }
+
+    #[derive(Deserialize, Default)]
+    pub struct Annotations {
+        #[serde(rename = "Annotation", default)]
+        pub annotations: Vec<Annotation>,
+    }
+
+    /// An `ssc:Annotation`; only the OSP one (`type="com.opensimulationplatform"`) is read.
+    #[derive(Deserialize)]
+    pub struct Annotation {
+        #[serde(rename = "@type")]
+        pub kind: Option<String>,
+        #[serde(rename = "StepSizeHint")]
+        pub step_size_hint: Option<StepSizeHint>,
+        #[serde(rename = "Algorithm")]
+        pub algorithm: Option<Algorithm>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct StepSizeHint {
+        #[serde(rename = "@value")]
+        pub value: Option<String>,
+    }
+
+    /// `osp:Algorithm`: its one child names the algorithm.
+    #[derive(Deserialize)]
+    pub struct Algorithm {
+        #[serde(rename = "$value", default)]
+        pub choices: Vec<AlgorithmChoice>,
+    }
+
+    #[derive(Deserialize)]
+    pub enum AlgorithmChoice {
+        FixedStepAlgorithm {
+            #[serde(rename = "@baseStepSize")]
+            base_step_size: Option<String>,
+        },
+        #[serde(other)]
+        Other,
     }
 
     #[derive(Deserialize, Default)]
@@ -86,6 +133,8 @@ mod raw {
         pub source: Option<String>,
         #[serde(rename = "ParameterBindings")]
         pub bindings: Option<ParameterBindings>,
+        #[serde(rename = "Annotations")]
+        pub annotations: Option<Annotations>,
     }
 
     #[derive(Deserialize)]
@@ -176,6 +225,20 @@ mod raw {
     }
 }
 
+/// The annotations of type `com.opensimulationplatform` (the others are another tool's business).
+fn osp_annotations(annotations: Option<raw::Annotations>) -> impl Iterator<Item = raw::Annotation> {
+    annotations.map(|a| a.annotations).unwrap_or_default().into_iter().filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
+}
+
+/// A step in seconds: a number > 0 and finite; otherwise why not.
+fn positive_seconds(text: &str) -> std::result::Result<f64, &'static str> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        Ok(_) => Err("must be > 0 and finite"),
+        Err(_) => Err("is not a number"),
+    }
+}
+
 /// Every component and connection of `system` and its nested systems, in document order.
 fn flatten(system: raw::System, components: &mut Vec<raw::Component>, connections: &mut Vec<raw::Connection>) {
     if let Some(elements) = system.elements {
@@ -192,7 +255,10 @@ fn flatten(system: raw::System, components: &mut Vec<raw::Component>, connection
 impl SspSystem {
     /// The components as the master runs them: each FMU with its bound parameter values as start values.
     pub fn component_specs(&self) -> Vec<ComponentSpec> {
-        self.components.iter().map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone() }).collect()
+        self.components
+            .iter()
+            .map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone(), step: c.step_size_hint })
+            .collect()
     }
 
     pub fn connection_specs(&self) -> Vec<ConnectionSpec> {
@@ -220,13 +286,28 @@ impl SspSystem {
         let what = format!("{}: SystemStructure.ssd", path.display());
         let document: raw::Ssd = from_xml(&xml).context(|| what.clone())?;
         let number = |key: &str, value: Option<String>| value.map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{what}: {key}=\"{v}\" is not a number"))).transpose();
-        let experiment = document.default_experiment.unwrap_or(raw::DefaultExperiment { start_time: None, stop_time: None });
+        let experiment = document.default_experiment.unwrap_or_default();
+        let mut base_step = None;
+        for a in osp_annotations(experiment.annotations) {
+            for choice in a.algorithm.map(|a| a.choices).unwrap_or_default() {
+                match choice {
+                    raw::AlgorithmChoice::FixedStepAlgorithm { base_step_size } => {
+                        let text = base_step_size.ok_or_else(|| fail!("{what}: osp:FixedStepAlgorithm has no baseStepSize"))?;
+                        base_step = Some(positive_seconds(&text).map_err(|why| fail!("{what}: osp:FixedStepAlgorithm baseStepSize=\"{text}\" {why}"))?);
+                    }
+                    raw::AlgorithmChoice::Other => {
+                        return Err(fail!("{what}: the DefaultExperiment asks for an OSP algorithm other than osp:FixedStepAlgorithm, which is the only one cablesim runs"))
+                    }
+                }
+            }
+        }
         let mut system = SspSystem {
             name: document.name.unwrap_or_default(),
             components: vec![],
             connections: vec![],
             start_time: number("startTime", experiment.start_time)?,
             stop_time: number("stopTime", experiment.stop_time)?,
+            base_step,
             root: root.clone(),
             _extracted: extracted,
         };
@@ -246,7 +327,14 @@ impl SspSystem {
                     parameters.extend(set.pairs());
                 }
             }
-            system.components.push(SspComponent { name, source: root.join(source), parameters });
+            let mut step_size_hint = None;
+            for a in osp_annotations(c.annotations) {
+                if let Some(hint) = a.step_size_hint {
+                    let text = hint.value.ok_or_else(|| fail!("{what}: component {name}: osp:StepSizeHint has no value"))?;
+                    step_size_hint = Some(positive_seconds(&text).map_err(|why| fail!("{what}: component {name}: osp:StepSizeHint value=\"{text}\" {why}"))?);
+                }
+            }
+            system.components.push(SspComponent { name, source: root.join(source), parameters, step_size_hint });
         }
         for c in connections {
             let get = |k: &str, v: Option<String>| v.ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"));
@@ -334,5 +422,38 @@ mod tests {
         let bad_ssv = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"><ParameterBindings><ParameterBinding source=\"p.ssv\"/></ParameterBindings></Component></Elements></System></SystemStructureDescription>";
         let err = system(bad_ssv, &[("p.ssv", "<ParameterSet>\n<Parameters>\n</ParameterSet>")]).unwrap_err();
         assert!(err.0.contains("p.ssv") && err.0.contains("near line 3"), "{err}");
+    }
+
+    #[test]
+    fn reads_the_osp_step_annotations_and_refuses_what_it_cannot_honour() {
+        let ssd = |component_annotation: &str, algorithm: &str| {
+            format!(
+                r#"<ssd:SystemStructureDescription xmlns:ssd="d" xmlns:ssc="c" xmlns:osp="o" version="1.0" name="s">
+  <ssd:System name="s"><ssd:Elements>
+    <ssd:Component name="fast" source="f.fmu"/>
+    <ssd:Component name="slow" source="s.fmu">
+      <ssd:Annotations>{component_annotation}<ssc:Annotation type="other.tool"><osp:StepSizeHint value="7"/></ssc:Annotation></ssd:Annotations>
+    </ssd:Component>
+  </ssd:Elements></ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1">
+    <ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm>{algorithm}</osp:Algorithm></ssc:Annotation></ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>"#
+            )
+        };
+        let hint = |v: &str| format!(r#"<ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="{v}"/></ssc:Annotation>"#);
+        let fixed = r#"<osp:FixedStepAlgorithm baseStepSize="1e-4" numWorkerThreads="2"/>"#;
+        let s = system(&ssd(&hint("0.001"), fixed), &[]).unwrap();
+        assert_eq!(s.base_step, Some(1e-4));
+        assert_eq!(s.components.iter().map(|c| c.step_size_hint).collect::<Vec<_>>(), [None, Some(1e-3)], "another tool's annotation is not read");
+        assert_eq!(s.component_specs()[1].step, Some(1e-3));
+        let err = system(&ssd(&hint("soon"), fixed), &[]).unwrap_err();
+        assert!(err.0.contains("component slow: osp:StepSizeHint value=\"soon\" is not a number"), "{err}");
+        let err = system(&ssd(&hint("-1"), fixed), &[]).unwrap_err();
+        assert!(err.0.contains("component slow") && err.0.contains("must be > 0"), "{err}");
+        let err = system(&ssd("", r#"<osp:EccoAlgorithm stepSize="1e-3"/>"#), &[]).unwrap_err();
+        assert!(err.0.contains("only one cablesim runs"), "{err}");
+        let err = system(&ssd("", "<osp:FixedStepAlgorithm/>"), &[]).unwrap_err();
+        assert!(err.0.contains("osp:FixedStepAlgorithm has no baseStepSize"), "{err}");
     }
 }

@@ -31,8 +31,9 @@ pub struct SweepSpec {
     pub system: Option<PathBuf>,
     #[serde(default = "default_stop")]
     pub stop: f64,
-    #[serde(default = "default_step")]
-    pub step: f64,
+    /// The base step (default: the system's `osp:FixedStepAlgorithm baseStepSize`, else 1 ms); components with
+    /// an `osp:StepSizeHint` step at their own multiple of it.
+    pub step: Option<f64>,
     /// From here on the errors count for the metrics.
     #[serde(default = "default_settle")]
     pub settle: f64,
@@ -63,9 +64,6 @@ fn default_true() -> bool {
 
 fn default_stop() -> f64 {
     20.0
-}
-fn default_step() -> f64 {
-    1e-3
 }
 fn default_settle() -> f64 {
     5.0
@@ -144,6 +142,8 @@ pub struct Plan {
     samples: u64,
     components: Vec<ComponentSpec>,
     connections: Vec<super::system::ConnectionSpec>,
+    /// The base step.
+    step: f64,
     /// Kept open: an extracted `.ssp` holds the components' FMUs.
     _system: SspSystem,
 }
@@ -279,14 +279,15 @@ impl Plan {
 
     pub fn new(spec: SweepSpec, default_system: PathBuf) -> Result<Plan> {
         finite("stop", spec.stop)?;
-        if !(spec.step > 0.0 && spec.step.is_finite()) {
-            return Err(fail!("step = {} must be > 0", spec.step));
-        }
         if !(spec.stop > 0.0) {
             return Err(fail!("stop = {} must be > 0", spec.stop));
         }
         let ssp = spec.system.clone().unwrap_or(default_system);
         let system = SspSystem::open(&ssp)?;
+        let step = spec.step.or(system.base_step).unwrap_or(1e-3);
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(fail!("step = {step} must be > 0"));
+        }
         let components = system.component_specs();
         let descriptions: BTreeMap<String, Vec<ScalarVariable>> =
             components.iter().map(|c| read_description(&c.fmu).map(|d| (c.name.clone(), d.variables))).collect::<Result<_>>()?;
@@ -335,7 +336,7 @@ impl Plan {
             (false, None) => 1,
         };
         let grid_points = parameters.iter().map(|p| if let Values::Grid(v) = &p.values { v.len() as u64 } else { 1 }).product();
-        Ok(Plan { ssp, components, connections: system.connection_specs(), spec, parameters, variants, grid_points, samples, _system: system })
+        Ok(Plan { ssp, components, connections: system.connection_specs(), step, spec, parameters, variants, grid_points, samples, _system: system })
     }
 
     pub fn runs(&self) -> u64 {
@@ -403,7 +404,7 @@ impl Plan {
             connections: self.connections.clone(),
             start: 0.0,
             stop: self.spec.stop,
-            step: self.spec.step,
+            step: self.step,
             schedule: Schedule::GaussSeidel,
             outputs: Some(paper::recorded()),
             log_all: false,

@@ -4,6 +4,12 @@
 //! steps, its inputs are set from its sources' current outputs, so it sees the outputs of the components that
 //! stepped before it in this round. Jacobi: at each communication point every connection is propagated
 //! (as many passes as there are components, so chains of direct feedthrough settle), then all step.
+//!
+//! Multi-rate, as libcosim's fixed-step algorithm does it: the system advances by a base step; each component
+//! has its own communication step, an integer multiple d of the base step (its decimation factor), and steps
+//! at the base points k with k % d = 0. A connection is propagated only at the points where both of its ends
+//! are (k % lcm(d_source, d_target) = 0), so a slow component's inputs are sampled where it steps and its
+//! outputs are held in between. With every d = 1 this is the single-rate schedule above.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -27,6 +33,8 @@ pub struct ComponentSpec {
     pub fmu: PathBuf,
     /// (variable, value text): start values and parameter overrides, set before initialization.
     pub values: Vec<(String, String)>,
+    /// The component's communication step, a multiple of the system's (base) step; `None`: the base step.
+    pub step: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +49,7 @@ pub struct SystemSpec {
     pub connections: Vec<ConnectionSpec>,
     pub start: f64,
     pub stop: f64,
+    /// The base step: every component's step is a multiple of it (see [`ComponentSpec::step`]).
     pub step: f64,
     pub schedule: Schedule,
     /// `component.variable` names to record; `None`: every output of every component.
@@ -212,6 +221,30 @@ pub struct RunReport {
     pub discarded: Discarded,
 }
 
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+fn lcm(a: u64, b: u64) -> u64 {
+    a / gcd(a, b) * b
+}
+
+/// A component's step in base steps: its own step over the base step, which must be a whole number; the error
+/// names the component and the nearest step that is.
+fn decimation_factor(component: &ComponentSpec, base: f64) -> Result<u64> {
+    let Some(step) = component.step else { return Ok(1) };
+    let name = &component.name;
+    if !(step > 0.0 && step.is_finite()) {
+        return Err(fail!("component {name}: its step must be > 0 and finite, got {step}"));
+    }
+    let ratio = step / base;
+    let nearest = ratio.round().max(1.0);
+    if (ratio - nearest).abs() > 1e-9 * nearest || nearest > u32::MAX as f64 {
+        return Err(fail!("component {name}: its step {step} s is not a multiple of the base step {base} s; the nearest valid step is {} s", nearest * base));
+    }
+    Ok(nearest as u64)
+}
+
 /// Components that discarded a step: (name, last successful time, message).
 pub type Discarded = Vec<(String, f64, String)>;
 
@@ -220,12 +253,15 @@ struct Link {
     src_var: ScalarVariable,
     dst: usize,
     dst_var: ScalarVariable,
+    /// Propagated at the base points that are multiples of this: lcm of both ends' decimation factors.
+    period: u64,
 }
 
 /// Real links between one pair of components, moved with one fmi2GetReal and one fmi2SetReal.
 struct RealGroup {
     src: usize,
     dst: usize,
+    period: u64,
     src_refs: Vec<u32>,
     dst_refs: Vec<u32>,
     buffer: Vec<f64>,
@@ -256,6 +292,8 @@ fn as_number(v: &Value) -> f64 {
 
 pub struct System {
     slaves: Vec<Slave>,
+    /// Per component: its step in base steps.
+    decimation: Vec<u64>,
     links: Vec<Link>,
     groups: Vec<RealGroup>,
     /// Per component: the Real groups and the other links that feed its inputs (decided once, used every step).
@@ -286,6 +324,7 @@ impl System {
             }
             slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all)?);
         }
+        let decimation = spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
         let index = |name: &str| slaves.iter().position(|s| s.name == name).ok_or_else(|| fail!("connection names an unknown component {name}"));
         let mut links = vec![];
         for c in &spec.connections {
@@ -302,7 +341,7 @@ impl System {
             if dst_var.causality != "input" {
                 return Err(fail!("connection {name}: {}.{} is not an input (causality {})", c.to.0, c.to.1, dst_var.causality));
             }
-            links.push(Link { src, src_var, dst, dst_var });
+            links.push(Link { src, src_var, dst, dst_var, period: lcm(decimation[src], decimation[dst]) });
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {
@@ -312,7 +351,7 @@ impl System {
                     g.dst_refs.push(l.dst_var.value_reference);
                     g.buffer.push(0.0);
                 }
-                None => groups.push(RealGroup { src: l.src, dst: l.dst, src_refs: vec![l.src_var.value_reference], dst_refs: vec![l.dst_var.value_reference], buffer: vec![0.0] }),
+                None => groups.push(RealGroup { src: l.src, dst: l.dst, period: l.period, src_refs: vec![l.src_var.value_reference], dst_refs: vec![l.dst_var.value_reference], buffer: vec![0.0] }),
             }
         }
         links.retain(|l| l.src_var.var_type != VarType::Real);
@@ -323,7 +362,7 @@ impl System {
                 (groups, others)
             })
             .collect();
-        let system = System { slaves, links, groups, inputs, spec };
+        let system = System { slaves, decimation, links, groups, inputs, spec };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
             for (var, text) in &c.values {
                 let v = slave.variable(var).context(|| format!("value for {}.{var}", c.name))?;
@@ -392,31 +431,41 @@ impl System {
         Ok(())
     }
 
-    /// Sets the inputs of component `dst` from their sources' current outputs: one fmi2GetReal and one
-    /// fmi2SetReal per connected pair.
-    fn propagate(&mut self, dst: usize) -> Result<()> {
+    /// Sets the inputs of component `dst` from their sources' current outputs, for the connections due at base
+    /// point `tick` (all of them at 0): one fmi2GetReal and one fmi2SetReal per connected pair.
+    fn propagate(&mut self, dst: usize, tick: u64) -> Result<()> {
         let (groups, links) = &self.inputs[dst];
         for &k in groups {
             let g = &mut self.groups[k];
-            self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
-            self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
+            if tick % g.period == 0 {
+                self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
+                self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
+            }
         }
         for &k in links {
             let l = &self.links[k];
-            let v = self.slaves[l.src].get(&l.src_var)?;
-            self.slaves[l.dst].set(&l.dst_var, &v)?;
+            if tick % l.period == 0 {
+                let v = self.slaves[l.src].get(&l.src_var)?;
+                self.slaves[l.dst].set(&l.dst_var, &v)?;
+            }
         }
         Ok(())
     }
 
-    /// Every connection, as many passes as there are components, so that chains of direct feedthrough settle.
-    fn propagate_all(&mut self) -> Result<()> {
+    /// Every connection due at `tick`, as many passes as there are components, so that chains of direct
+    /// feedthrough settle.
+    fn propagate_all(&mut self, tick: u64) -> Result<()> {
         for _ in 0..self.slaves.len().max(1) {
             for dst in 0..self.slaves.len() {
-                self.propagate(dst)?;
+                self.propagate(dst, tick)?;
             }
         }
         Ok(())
+    }
+
+    /// Each component's communication step in base steps.
+    pub fn decimation(&self) -> &[u64] {
+        &self.decimation
     }
 
     /// The recorded columns' names (`component.variable`, or the variable alone with one component).
@@ -440,7 +489,7 @@ impl System {
         for s in &self.slaves {
             s.enter_initialization_mode()?;
         }
-        self.propagate_all()?;
+        self.propagate_all(0)?;
         for s in &self.slaves {
             s.exit_initialization_mode()?;
         }
@@ -448,6 +497,19 @@ impl System {
         let full_steps = ((span / step) * (1.0 + 1e-12)).floor() as u64;
         let remainder = span - full_steps as f64 * step;
         let variable = self.slaves.iter().all(Slave::can_handle_variable_step);
+        let multi_rate = self.decimation.iter().any(|&d| d > 1);
+        if multi_rate {
+            // A slow component's last step must end at the stop time, like everyone's.
+            for (c, &d) in self.spec.components.iter().zip(&self.decimation) {
+                if d > 1 && (remainder > 1e-9 * step || full_steps % d != 0) {
+                    return Err(fail!(
+                        "component {}: the run from {start} to {stop} s is not a whole number of its steps ({} s); choose a stop time at a multiple of it",
+                        c.name,
+                        d as f64 * step
+                    ));
+                }
+            }
+        }
         let last_short = remainder > 1e-9 * step && variable;
         if remainder > 1e-9 * step && !variable {
             eprintln!("cablesim: stopping at t = {}: not every FMU can take the shorter last step to {stop}", start + full_steps as f64 * step);
@@ -465,7 +527,7 @@ impl System {
         for k in 0..=total {
             let t = if k == total && last_short { stop } else { start + k as f64 * step };
             if jacobi {
-                self.propagate_all()?;
+                self.propagate_all(k)?;
             }
             // Once no component is left stepping there is nothing more to record: this row is the last.
             let last = k == total || all_stopped;
@@ -482,12 +544,14 @@ impl System {
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
             for i in 0..self.slaves.len() {
-                if stopped[i] {
+                let d = self.decimation[i];
+                if stopped[i] || k % d != 0 {
                     continue;
                 }
                 if !jacobi {
-                    self.propagate(i)?;
+                    self.propagate(i, k)?;
                 }
+                let h = if d == 1 { h } else { d as f64 * step };
                 if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
                     stopped[i] = true;
                     let name = &self.slaves[i].name;

@@ -141,8 +141,8 @@ fn pair_spec(connections: Vec<ConnectionSpec>) -> SystemSpec {
     let dir = fmu_dir();
     SystemSpec {
         components: vec![
-            ComponentSpec { name: "plant".into(), fmu: dir.join("CableRobotPlant.fmu"), values: vec![] },
-            ComponentSpec { name: "controller".into(), fmu: dir.join("CableRobotController.fmu"), values: vec![] },
+            ComponentSpec { name: "plant".into(), fmu: dir.join("CableRobotPlant.fmu"), values: vec![], step: None },
+            ComponentSpec { name: "controller".into(), fmu: dir.join("CableRobotController.fmu"), values: vec![], step: None },
         ],
         connections,
         start: 0.0,

@@ -154,7 +154,7 @@ fn master_allocations(spec: SystemSpec, waste: bool) -> (usize, usize) {
 fn the_masters_step_loop_does_not_allocate() {
     let passthrough = fmu_dir().join("examples/Passthrough.fmu");
     let pair = |schedule| SystemSpec {
-        components: ["a", "b"].map(|n| ComponentSpec { name: n.into(), fmu: passthrough.clone(), values: vec![] }).to_vec(),
+        components: ["a", "b"].map(|n| ComponentSpec { name: n.into(), fmu: passthrough.clone(), values: vec![], step: None }).to_vec(),
         connections: vec![
             ConnectionSpec { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()) },
             ConnectionSpec { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()) },
