@@ -1,4 +1,4 @@
-"""Shared fixtures: the two packaged FMUs (built by the test command before pytest runs)."""
+"""Shared fixtures: the packaged FMUs and systems (built by the test command before pytest runs)."""
 
 import os
 import pathlib
@@ -27,6 +27,11 @@ def controller_fmu():
 
 
 @pytest.fixture(scope="session")
+def drives_fmu():
+    return _fmu("CableRobotDrives")
+
+
+@pytest.fixture(scope="session")
 def cablesim():
     exe = ROOT / "target" / "release" / "cablesim"
     if not exe.exists():
@@ -37,6 +42,14 @@ def cablesim():
 @pytest.fixture(scope="session")
 def cable_robot_ssp():
     path = FMU_DIR / "CableRobot.ssp"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def with_drives_ssp():
+    path = FMU_DIR / "CableRobotWithDrives.ssp"
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
     return str(path)

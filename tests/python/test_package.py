@@ -16,7 +16,7 @@ DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives GetRealOutp
 GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus GetStringStatus""".split()
 
 
-@pytest.fixture(params=["plant_fmu", "controller_fmu"])
+@pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"])
 def fmu(request):
     return request.getfixturevalue(request.param)
 
@@ -65,7 +65,9 @@ def test_binary_needs_only_the_c_library(fmu, tmp_path):
 def test_default_experiment_and_capabilities(fmu):
     md = read_model_description(fmu)
     de = md.defaultExperiment
-    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 0.001)
+    # The drives' electrical time constant asks for a finer step than the mechanics.
+    step = 1e-4 if md.coSimulation.modelIdentifier == "CableRobotDrives" else 1e-3
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, step)
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canNotUseMemoryManagementFunctions

@@ -13,7 +13,8 @@ pub use drives::DrivesFmu;
 fmi2_export::export_fmu!(DrivesFmu);
 
 /// The FMU's `documentation/index.html` beyond its variables: what it is and how to connect it.
-pub const ABOUT_HTML: &str = r#"<p>Four motor drives for the <code>cablerobot</code> project's FMUs: each a DC motor's armature circuit
+pub const ABOUT_HTML: &str = r#"<p>Four motor drives for the FMUs of the <code>cablerobot</code> project (M. A. Khosravi and H. D. Taghirad,
+<em>Robust PID Control of Cable-Driven Robots with Elastic Cables</em>), whose plant takes the motor torque as ideal: each a DC motor's armature circuit
 (L di/dt = V &minus; R i &minus; k<sub>e</sub> &omega;) under a PI current loop tuned from its bandwidth
 (K<sub>p</sub> = L &omega;<sub>c</sub>, K<sub>i</sub> = R &omega;<sub>c</sub>), with the current command i* = u_cmd / k<sub>t</sub>
 clipped at Imax and the voltage at Vmax. It delivers the torque k<sub>t</sub> i.</p>
