@@ -81,8 +81,12 @@ struct RunArgs {
     #[arg(long = "step-of", value_name = "COMPONENT=SECONDS")]
     step_of: Vec<String>,
     /// Jacobi stepping instead of Gauss-Seidel.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "sampled")]
     jacobi: bool,
+    /// Jacobi as libcosim and fmpy's simulate_ssp step: every output read before any input is set, so direct
+    /// feedthrough does not settle (to reproduce their runs).
+    #[arg(long)]
+    sampled: bool,
     /// A connection between FMUs given on the command line: from_component.var=to_component.var.
     #[arg(long = "connect", value_name = "A.OUT=B.IN")]
     connections: Vec<String>,
@@ -253,7 +257,13 @@ fn run(args: RunArgs) -> Result<()> {
         start,
         stop,
         step,
-        schedule: if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel },
+        schedule: if args.jacobi {
+            Schedule::Jacobi
+        } else if args.sampled {
+            Schedule::Sampled
+        } else {
+            Schedule::GaussSeidel
+        },
         outputs,
         log_all: args.log,
         progress: true,

@@ -391,6 +391,7 @@ fn write_summary(path: &Path, ssp: &Path, schedule: Schedule, runs: &[RunSummary
         schedule: match schedule {
             Schedule::GaussSeidel => "gauss-seidel",
             Schedule::Jacobi => "jacobi",
+            Schedule::Sampled => "sampled",
         },
         divergence_threshold: DIVERGENCE_THRESHOLD,
         runaway_threshold: RUNAWAY_THRESHOLD,

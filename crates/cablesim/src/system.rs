@@ -3,7 +3,8 @@
 //! Gauss-Seidel (the default): components step one after the other in their order; just before a component
 //! steps, its inputs are set from its sources' current outputs, so it sees the outputs of the components that
 //! stepped before it in this round. Jacobi: at each communication point every connection is propagated
-//! (as many passes as there are components, so chains of direct feedthrough settle), then all step.
+//! (as many passes as there are components, so chains of direct feedthrough settle), then all step. Sampled:
+//! Jacobi as libcosim and fmpy do it, every output read before any input is set, without settling.
 //!
 //! Multi-rate, as libcosim's fixed-step algorithm does it: the system advances by a base step; each component
 //! has its own communication step, an integer multiple d of the base step (its decimation factor), and steps
@@ -25,6 +26,10 @@ use super::slave::{parse_value, Slave, StepOutcome, Value};
 pub enum Schedule {
     GaussSeidel,
     Jacobi,
+    /// Jacobi as libcosim and fmpy's `simulate_ssp` do it: at each communication point every output is read
+    /// before any input is set, so a direct-feedthrough output reaches its targets computed from its previous
+    /// inputs (a one-step delay through it) instead of settling as in [`Schedule::Jacobi`].
+    Sampled,
 }
 
 #[derive(Debug, Clone)]
@@ -463,6 +468,25 @@ impl System {
         Ok(())
     }
 
+    /// The sampled exchange at `tick`: every due connection's source is read first, then every target is set.
+    fn exchange_sampled(&mut self, tick: u64, held: &mut [Option<Value>]) -> Result<()> {
+        for g in self.groups.iter_mut().filter(|g| tick % g.period == 0) {
+            self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
+        }
+        for (l, slot) in self.links.iter().zip(held.iter_mut()).filter(|(l, _)| tick % l.period == 0) {
+            *slot = Some(self.slaves[l.src].get(&l.src_var)?);
+        }
+        for g in self.groups.iter().filter(|g| tick % g.period == 0) {
+            self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
+        }
+        for (l, slot) in self.links.iter().zip(held.iter()).filter(|(l, _)| tick % l.period == 0) {
+            if let Some(v) = slot {
+                self.slaves[l.dst].set(&l.dst_var, v)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Each component's communication step in base steps.
     pub fn decimation(&self) -> &[u64] {
         &self.decimation
@@ -517,6 +541,8 @@ impl System {
         let total = full_steps + last_short as u64;
         let interval = self.spec.output_interval.max(1);
         let jacobi = self.spec.schedule == Schedule::Jacobi;
+        let sampled = self.spec.schedule == Schedule::Sampled;
+        let mut held: Vec<Option<Value>> = vec![None; self.links.len()];
         let mut report = RunReport::default();
         let mut row = vec![0.0; rec.width];
         let mut stopped = vec![false; self.slaves.len()];
@@ -542,13 +568,16 @@ impl System {
             if last {
                 break;
             }
+            if sampled {
+                self.exchange_sampled(k, &mut held)?;
+            }
             let h = if k + 1 == total && last_short { stop - t } else { step };
             for i in 0..self.slaves.len() {
                 let d = self.decimation[i];
                 if stopped[i] || k % d != 0 {
                     continue;
                 }
-                if !jacobi {
+                if !jacobi && !sampled {
                     self.propagate(i, k)?;
                 }
                 let h = if d == 1 { h } else { d as f64 * step };
