@@ -245,7 +245,9 @@ fn decimation_factor(component: &ComponentSpec, base: f64) -> Result<u64> {
     let ratio = step / base;
     let nearest = ratio.round().max(1.0);
     if (ratio - nearest).abs() > 1e-9 * nearest || nearest > u32::MAX as f64 {
-        return Err(fail!("component {name}: its step {step} s is not a multiple of the base step {base} s; the nearest valid step is {} s", nearest * base));
+        // Twelve significant digits: 13 x 1e-4 is 0.0013, not 0.0013000000000000002.
+        let valid: f64 = format!("{:.11e}", nearest * base).parse().expect("a formatted number");
+        return Err(fail!("component {name}: its step {step} s is not a multiple of the base step {base} s; the nearest valid step is {valid} s"));
     }
     Ok(nearest as u64)
 }

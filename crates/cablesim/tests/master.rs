@@ -248,3 +248,93 @@ fn output_interval_records_every_kth_point_and_the_last() {
     let (ok, _, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--output-interval", "0"], &work.0);
     assert!(!ok && stderr.contains("output-interval"), "{stderr}");
 }
+
+fn examples_spec(steps: [Option<f64>; 2], schedule: Schedule) -> SystemSpec {
+    let dir = fmu_dir().join("examples");
+    SystemSpec {
+        components: vec![
+            ComponentSpec { name: "spring".into(), fmu: dir.join("MassSpring.fmu"), values: vec![], step: steps[0] },
+            ComponentSpec { name: "sampler".into(), fmu: dir.join("Passthrough.fmu"), values: vec![], step: steps[1] },
+        ],
+        connections: vec![connect("spring.x", "sampler.u")],
+        start: 0.0,
+        stop: 0.2,
+        step: 1e-3,
+        schedule,
+        outputs: Some(vec!["spring.x".into(), "sampler.y".into()]),
+        log_all: false,
+        progress: false,
+        output_interval: 1,
+    }
+}
+
+#[test]
+fn a_slow_component_samples_its_inputs_where_it_steps_and_holds_them_between() {
+    let mut single = Results::default();
+    System::new(examples_spec([None, None], Schedule::Jacobi)).unwrap().run(&mut single).unwrap();
+    for schedule in [Schedule::Jacobi, Schedule::GaussSeidel, Schedule::Sampled] {
+        let mut system = System::new(examples_spec([None, Some(4e-3)], schedule)).unwrap();
+        assert_eq!(system.decimation(), [1, 4]);
+        let mut multi = Results::default();
+        system.run(&mut multi).unwrap();
+        assert_eq!(multi.times.len(), 201);
+        let (x, y) = (multi.column("spring.x").unwrap(), multi.column("sampler.y").unwrap());
+        assert_eq!(x, single.column("spring.x").unwrap(), "{schedule:?}: the fast component is not affected");
+        for k in 0..x.len() {
+            // Jacobi settles the feedthrough at the sampling point itself, before the row is recorded. Sampled
+            // hands the sample over after the row is recorded. Gauss-Seidel too, and the spring, stepped first,
+            // is then one step further.
+            let sampled_at = match schedule {
+                Schedule::Jacobi => k / 4 * 4,
+                _ if k == 0 => 0,
+                Schedule::Sampled => (k - 1) / 4 * 4,
+                Schedule::GaussSeidel => (k - 1) / 4 * 4 + 1,
+            };
+            assert_eq!(y[k], x[sampled_at], "{schedule:?}, row {k}");
+        }
+    }
+}
+
+#[test]
+fn a_step_that_is_not_a_multiple_of_the_base_step_names_the_component_and_the_nearest_valid_one() {
+    let err = System::new(examples_spec([None, Some(2.6e-3)], Schedule::GaussSeidel)).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("component sampler: its step 0.0026 s is not a multiple of the base step 0.001 s; the nearest valid step is 0.003 s"), "{err}");
+    let err = System::new(examples_spec([Some(1e-4), None], Schedule::GaussSeidel)).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("component spring") && err.contains("the nearest valid step is 0.001 s"), "{err}");
+    let err = System::new(examples_spec([None, Some(-1.0)], Schedule::GaussSeidel)).map(|_| ()).unwrap_err().0;
+    assert!(err.contains("component sampler: its step must be > 0"), "{err}");
+    let spec = SystemSpec { stop: 0.201, ..examples_spec([None, Some(4e-3)], Schedule::GaussSeidel) };
+    let err = System::new(spec).unwrap().run(&mut Results::default()).unwrap_err().0;
+    assert!(err.contains("component sampler: the run from 0 to 0.201 s is not a whole number of its steps (0.004 s)"), "{err}");
+}
+
+#[test]
+fn step_of_and_the_ssp_annotations_set_the_rates_and_a_bad_one_is_an_error_naming_the_component() {
+    let dir = fmu_dir();
+    let w = TempDir::new("multirate").unwrap();
+    let ssp = dir.join("CableRobotWithDrives.ssp");
+    let s = SspSystem::open(&ssp).unwrap();
+    assert_eq!(s.base_step, Some(1e-4));
+    let steps: Vec<(String, Option<f64>)> = s.components.iter().map(|c| (c.name.clone(), c.step_size_hint)).collect();
+    assert_eq!(steps, [("controller".into(), Some(1e-3)), ("drives".into(), Some(1e-4)), ("plant".into(), Some(1e-4))]);
+    let ssp = ssp.to_str().unwrap();
+    let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.00125", "--csv", "r.csv"], &w.0);
+    assert!(!ok && stderr.contains("component controller: its step 0.00125 s is not a multiple of the base step 0.0001 s; the nearest valid step is 0.0013 s"), "{stderr}");
+    let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "motor=0.001"], &w.0);
+    assert!(!ok && stderr.contains("--step-of motor=0.001: unknown component motor"), "{stderr}");
+    let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step", "3e-4", "--csv", "r.csv"], &w.0);
+    assert!(!ok && stderr.contains("component controller: its step 0.001 s is not a multiple of the base step 0.0003 s"), "{stderr}");
+    assert!(!w.0.join("r.csv").exists() && !w.0.join("r.csv.partial").exists());
+    let (ok, stdout, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.002", "--outputs", "controller.u[1]", "--csv", "r.csv"], &w.0);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("101 rows"), "{stdout}");
+    // The controller's torque changes only where it steps (every 20 base steps), and it does change.
+    let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+    let u: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    for (k, pair) in u.windows(2).enumerate() {
+        if (k + 1) % 20 != 1 {
+            assert_eq!(pair[0], pair[1], "row {}", k + 1);
+        }
+    }
+    assert!(u[0] != u[100]);
+}
