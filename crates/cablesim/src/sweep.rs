@@ -667,6 +667,17 @@ fn viridis(f: f64) -> plotters::style::RGBColor {
 /// of the plan's `plot_metric` (log10) with the stability boundary (between cells that diverged and cells that
 /// did not) drawn in black; for random sampling, a histogram of each error and tension metric with the variants
 /// side by side. Returns the files written.
+/// An axis label: three significant digits, without an exponent between 0.01 and 10 000.
+fn short_number(x: f64) -> String {
+    if x == 0.0 || (0.01..1e4).contains(&x.abs()) {
+        let digits = (2 - x.abs().log10().floor() as i32).clamp(0, 4) as usize;
+        let text = format!("{x:.digits$}");
+        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
 pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathBuf>> {
     use plotters::prelude::*;
     super::paper::register_font();
@@ -709,7 +720,7 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
             {
                 let root = BitMapBackend::new(&partial, (900, 760)).into_drawing_area();
                 root.fill(&WHITE).map_err(|e| err(&path, &e))?;
-                let title = format!("{}: log10 {} (grey: diverged or failed; black: stability boundary)", variant.name, plan.spec.plot_metric);
+                let title = format!("{}: log10 {} (grey: diverged or failed; black: stability boundary; white: paper's thresholds met)", variant.name, plan.spec.plot_metric);
                 let mut chart = ChartBuilder::on(&root)
                     .caption(title, ("sans-serif", 18))
                     .margin(15)
@@ -717,7 +728,7 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                     .y_label_area_size(70)
                     .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
                     .map_err(|e| err(&path, &e))?;
-                let label = |log: bool| move |v: &f64| if log { format!("{:.3e}", v.exp()) } else { format!("{v:.3}") };
+                let label = |log: bool| move |v: &f64| short_number(if log { v.exp() } else { *v });
                 chart
                     .configure_mesh()
                     .disable_mesh()
@@ -740,20 +751,24 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                         chart.draw_series(std::iter::once(Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled()))).map_err(|e| err(&path, &e))?;
                     }
                 }
-                // The boundary: every cell edge between a stable and an unstable neighbour.
+                // Boundaries: every cell edge between neighbours that differ in stability (black), and in meeting
+                // the paper's thresholds (white).
                 let is_stable = |i: usize, j: usize| cell(i, j).is_some_and(stable);
-                let mut segments = vec![];
-                for i in 0..xs.len() {
-                    for j in 0..ys.len() {
-                        if i + 1 < xs.len() && is_stable(i, j) != is_stable(i + 1, j) {
-                            segments.push([(ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1])]);
-                        }
-                        if j + 1 < ys.len() && is_stable(i, j) != is_stable(i, j + 1) {
-                            segments.push([(ex[i], ey[j + 1]), (ex[i + 1], ey[j + 1])]);
+                let meets = |i: usize, j: usize| cell(i, j).is_some_and(|r| r.meets);
+                for (inside, colour, width) in [(&is_stable as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&meets, WHITE, 2)] {
+                    let mut segments = vec![];
+                    for i in 0..xs.len() {
+                        for j in 0..ys.len() {
+                            if i + 1 < xs.len() && inside(i, j) != inside(i + 1, j) {
+                                segments.push([(ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1])]);
+                            }
+                            if j + 1 < ys.len() && inside(i, j) != inside(i, j + 1) {
+                                segments.push([(ex[i], ey[j + 1]), (ex[i + 1], ey[j + 1])]);
+                            }
                         }
                     }
+                    chart.draw_series(segments.into_iter().map(|s| PathElement::new(s.to_vec(), colour.stroke_width(width)))).map_err(|e| err(&path, &e))?;
                 }
-                chart.draw_series(segments.into_iter().map(|s| PathElement::new(s.to_vec(), BLACK.stroke_width(3)))).map_err(|e| err(&path, &e))?;
                 root.present().map_err(|e| err(&path, &e))?;
             }
             std::fs::rename(&partial, &path).map_err(|e| fail!("{}: {e}", path.display()))?;
