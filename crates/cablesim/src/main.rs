@@ -47,6 +47,9 @@ struct SweepArgs {
     /// No plots (a chunk of a distributed sweep needs only its rows).
     #[arg(long)]
     no_plots: bool,
+    /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
+    #[arg(long, value_name = "LIB")]
+    preload: Vec<PathBuf>,
 }
 
 #[derive(Args, Default)]
@@ -176,13 +179,19 @@ fn qualified(text: &str, single: Option<&str>, what: &str) -> Result<(String, St
     }
 }
 
-fn run(args: RunArgs) -> Result<()> {
-    for lib in &args.preload {
+/// Loads each library globally, for FMUs that expect it in the process (pythonfmu's need libpython).
+fn preload(libs: &[PathBuf]) -> Result<()> {
+    for lib in libs {
         // SAFETY: loading a library the user named; kept loaded for the whole run.
         let l = unsafe { libloading::os::unix::Library::open(Some(lib), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL) }
             .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
         std::mem::forget(l);
     }
+    Ok(())
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    preload(&args.preload)?;
     let first = &args.inputs[0];
     let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
     // The system's own start and stop, and the first FMU's description for the remaining defaults.
@@ -282,6 +291,7 @@ fn run(args: RunArgs) -> Result<()> {
 fn sweep(args: SweepArgs) -> Result<bool> {
     use cablesim::sweep::{self, Plan, INTERRUPTED};
     use std::sync::atomic::Ordering;
+    preload(&args.preload)?;
     let plan = Plan::from_file(&args.spec, default_ssp())?;
     if args.dry_run {
         println!("{{\"runs\": {}}}", plan.runs());

@@ -115,10 +115,16 @@ impl Slave {
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
         let guid = CString::new(fmu.description.guid.clone()).map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
         let resources = CString::new(fmu.resource_uri()).map_err(|_| fail!("resource path contains a NUL byte"))?;
+        // One fmi2Instantiate at a time in the process: an FMU may set up process-wide state on its first
+        // instantiation without a lock of its own (pythonfmu's initialize CPython so, and two sweep workers
+        // doing it at once abort the process). It costs nothing beside a run.
+        static INSTANTIATING: Mutex<()> = Mutex::new(());
+        let guard = INSTANTIATING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         // SAFETY: all strings are NUL-terminated and outlive the call; callbacks outlives the instance.
         let component = unsafe {
             (fmu.functions.fmi2Instantiate)(name_c.as_ptr(), s::fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, logging_on as s::fmi2Boolean)
         };
+        drop(guard);
         if component.is_null() {
             return Err(fail!("{name}: fmi2Instantiate of {} returned NULL{}", fmu.path.display(), log_suffix(&log)));
         }

@@ -129,6 +129,8 @@ struct Parameter {
     targets: Vec<(String, String)>,
     scale: f64,
     values: Values,
+    /// An Integer variable: its grid values are whole numbers, set as such.
+    integer: bool,
 }
 
 /// A checked sweep: everything a run needs, nothing left to fail for a spec reason once runs start.
@@ -316,17 +318,29 @@ impl Plan {
                 return Err(fail!("{at}.components is empty"));
             }
             let mut scale = 1.0;
+            let mut integer = false;
             for c in &p.components {
                 let var = variable(c, &p.name, &at)?;
-                if var.var_type != fmi2_sys::scalar::VarType::Real {
-                    return Err(fail!("{at}: {c}.{} is {}; only Real parameters can be varied", p.name, var.var_type.name()));
+                match var.var_type {
+                    fmi2_sys::scalar::VarType::Real => {}
+                    fmi2_sys::scalar::VarType::Integer => {
+                        integer = true;
+                        let whole = match &values {
+                            Values::Grid(v) => v.iter().all(|x| x.fract() == 0.0 && x.abs() <= i32::MAX as f64),
+                            _ => false,
+                        };
+                        if !whole || p.relative {
+                            return Err(fail!("{at}: {c}.{} is Integer: give it a grid of whole numbers (not relative, not drawn at random)", p.name));
+                        }
+                    }
+                    other => return Err(fail!("{at}: {c}.{} is {}; only Real and Integer parameters can be varied", p.name, other.name())),
                 }
                 if p.relative {
                     let nominal: f64 = var.start.as_deref().and_then(|s| s.trim().parse().ok()).ok_or_else(|| fail!("{at}: {c}.{} has no nominal start value to be relative to", p.name))?;
                     scale = nominal;
                 }
             }
-            parameters.push(Parameter { label: format!("{}.{}", p.components.join("+"), p.name), targets: p.components.iter().map(|c| (c.clone(), p.name.clone())).collect(), scale, values });
+            parameters.push(Parameter { label: format!("{}.{}", p.components.join("+"), p.name), targets: p.components.iter().map(|c| (c.clone(), p.name.clone())).collect(), scale, values, integer });
         }
         let random = parameters.iter().any(|p| !matches!(p.values, Values::Grid(_)));
         let samples = match (random, spec.samples) {
@@ -396,7 +410,7 @@ impl Plan {
         }
         for (p, &x) in self.parameters.iter().zip(values) {
             for (c, v) in &p.targets {
-                set(c, v, format!("{x:?}"))?;
+                set(c, v, if p.integer { format!("{}", x as i64) } else { format!("{x:?}") })?;
             }
         }
         Ok(SystemSpec {
@@ -669,6 +683,8 @@ fn viridis(f: f64) -> plotters::style::RGBColor {
 /// side by side. Returns the files written.
 /// An axis label: three significant digits, without an exponent between 0.01 and 10 000.
 fn short_number(x: f64) -> String {
+    // Six significant digits first, so that 0.00999999 reads 0.01 and a rounding residue reads 0.
+    let x: f64 = if x.abs() < 1e-12 { 0.0 } else { format!("{x:.5e}").parse().expect("a formatted number") };
     if x == 0.0 || (0.01..1e4).contains(&x.abs()) {
         let digits = (2 - x.abs().log10().floor() as i32).clamp(0, 4) as usize;
         let text = format!("{x:.digits$}");
