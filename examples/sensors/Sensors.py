@@ -17,7 +17,8 @@ import math
 import random
 from collections import deque
 
-from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.enums import Fmi2Status
 
 POSE = ["x", "y", "phi"]
 RATES = ["vx", "vy", "omega"]
@@ -91,14 +92,15 @@ class Sensors(Fmi2Slave):
         return m
 
     def do_step(self, current_time, step_size):
+        # A refused step is a discard (pythonfmu's answer to False), with the reason logged.
         if self.queue is None:
             if not (self.counts > 0 and self.cable_resolution > 0 and self.delay >= 0 and step_size > 0):
                 self.log(f"counts = {self.counts}, cable_resolution = {self.cable_resolution}, delay = {self.delay}: "
-                         "counts and cable_resolution must be > 0 and delay >= 0", debug=False)
+                         "counts and cable_resolution must be > 0 and delay >= 0", status=Fmi2Status.error)
                 return False
             steps = round(self.delay / step_size)
             if abs(steps * step_size - self.delay) > 1e-9 * max(step_size, self.delay):
-                self.log(f"delay = {self.delay} s is not a whole number of steps of {step_size} s", debug=False)
+                self.log(f"delay = {self.delay} s is not a whole number of steps of {step_size} s", status=Fmi2Status.error)
                 return False
             self.random = random.Random(self.seed)
             self.queue = deque([dict(self.measured)] * steps)
