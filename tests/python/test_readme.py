@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from test_master import HERE, libpython, read_csv
@@ -59,7 +60,8 @@ def run_line(line, folder, preload=False):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 6, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 7, CABLESIM_LINES
+    assert any("--step-of" in line for line in CABLESIM_LINES)
     assert any("A.fmu B.fmu" in line for line in CABLESIM_LINES)
     assert any(" sweep " in line for line in CABLESIM_LINES)
     assert len(blocks("python")) == 2
@@ -70,6 +72,12 @@ def test_each_cablesim_line_runs_as_written(scratch, line):
     # The A.fmu/B.fmu placeholders are pythonfmu FMUs here, which need libpython: the README says to preload it.
     result = run_line(line, scratch, preload=" A.fmu " in line)
     assert result.returncode == 0, f"{line}\n{result.stderr}"
+    if "--csv drives.csv" in line:
+        header, rows = read_csv(scratch / "drives.csv")
+        assert header == ["time", "controller.e_y", "drives.voltage[2]"] and len(rows) == 200001
+        # The controller at 2 ms: its error output moves only every 20 base steps.
+        moved = np.nonzero(np.diff(rows[:, 1]))[0]
+        assert len(moved) > 100 and np.all(moved % 20 == 0), moved[:5]
     if " sweep " in line:
         runs = (scratch / "out" / "monte_carlo" / "runs.csv").read_text().splitlines()
         assert len(runs) == 1001
