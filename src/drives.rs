@@ -280,6 +280,30 @@ mod tests {
     }
 
     #[test]
+    fn electrical_energy_balances_resistive_loss_magnetic_energy_and_mechanical_work() {
+        // V i = R i^2 + d(L i^2 / 2)/dt + k_e omega i, summed over 20 ms of changing commands at 2 rad/s.
+        let p = params();
+        let mut d = Drive::new(p).unwrap();
+        let (omega, h) = (2.0, 1e-6);
+        let mut s = d.steady_state(0.5, omega);
+        let start_energy = 0.5 * p.inductance * s.current * s.current;
+        let (mut supplied, mut lost, mut work) = (0.0, 0.0, 0.0);
+        for k in 0..20_000 {
+            let command = [0.5, 4.0, -2.0, 6.0][k / 5000];
+            let before = (d.voltage(&s, command).0, s.current);
+            d.advance(&mut s, command, omega, h).unwrap();
+            let after = (d.voltage(&s, command).0, s.current);
+            // Trapezoids: the step is 0.6 % of the fastest time constant.
+            supplied += 0.5 * h * (before.0 * before.1 + after.0 * after.1);
+            lost += 0.5 * h * p.resistance * (before.1 * before.1 + after.1 * after.1);
+            work += 0.5 * h * p.torque_constant * omega * (before.1 + after.1);
+        }
+        let stored = 0.5 * p.inductance * s.current * s.current - start_energy;
+        let balance = supplied - lost - work - stored;
+        assert!(balance.abs() < 1e-6 * supplied.abs().max(lost), "supplied {supplied}, lost {lost}, work {work}, stored {stored}");
+    }
+
+    #[test]
     fn invalid_parameters_are_named() {
         let err = Drive::new(DriveParams { inductance: 0.0, ..params() }).unwrap_err();
         assert!(err.to_string().contains("L must be"), "{err}");
