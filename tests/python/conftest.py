@@ -9,11 +9,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("CABLEROBOT_FMU_DIR", ROOT / "target" / "fmu"))
 
 
-def _fmu(identifier):
-    path = FMU_DIR / f"{identifier}.fmu"
+def _built(name):
+    path = FMU_DIR / name
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo xtask fmu` first (the README's test command does)")
     return str(path)
+
+
+def _fmu(identifier):
+    return _built(f"{identifier}.fmu")
 
 
 @pytest.fixture(scope="session")
@@ -41,15 +45,9 @@ def cablesim():
 
 @pytest.fixture(scope="session")
 def cable_robot_ssp():
-    path = FMU_DIR / "CableRobot.ssp"
-    if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
-    return str(path)
+    return _built("CableRobot.ssp")
 
 
 @pytest.fixture(scope="session")
 def with_drives_ssp():
-    path = FMU_DIR / "CableRobotWithDrives.ssp"
-    if not path.exists():
-        pytest.fail(f"{path} is missing: run `cargo xtask fmu` first")
-    return str(path)
+    return _built("CableRobotWithDrives.ssp")

@@ -72,3 +72,51 @@ pub fn assert_description_is_sound<M: Model, Other: Model>() {
         }
     }
 }
+
+/// The allowed-state masks: fmi2DoStep before initialization is refused with the standard's "Illegal call
+/// sequence", logged as an error, and changes nothing; initialization then proceeds.
+///
+/// # Panics
+/// When any of that does not hold.
+pub fn assert_illegal_calls_are_refused_without_changing_state<M: Model>() {
+    use crate::instance::states;
+    let (mut i, log) = instance::<M>();
+    assert!(!i.allowed("fmi2DoStep", states::STEP_COMPLETE));
+    assert_eq!(i.state(), states::INSTANTIATED);
+    let (status, category, message) = log.borrow().last().cloned().expect("the refusal is logged");
+    assert_eq!((status, category.as_str(), message.as_str()), (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence."));
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.state(), states::STEP_COMPLETE);
+}
+
+/// FMU-state serialization: an initialized instance is run by `run(instance, steps)` over steps 0..10 (setting
+/// its inputs and stepping), its state serialized, deserialized and set into a fresh instance; both then run
+/// steps 10..20 and end with bit-identical Real `observed`. Truncated bytes, a flipped bit and another model's
+/// definition (`Other`) are refused.
+///
+/// # Panics
+/// When any of that does not hold.
+pub fn assert_state_round_trips<M: Model, Other: Model>(run: impl Fn(&mut Instance<M>, std::ops::Range<usize>), observed: &str) {
+    let (mut i, _) = instance::<M>();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    run(&mut i, 0..10);
+    let definition = Definition::<M>::new();
+    let bytes = crate::state::serialize(&definition, &i.get_fmu_state());
+    let back = crate::state::deserialize(&definition, &bytes).expect("its own state deserializes");
+    assert_eq!(crate::state::serialize(&definition, &back), bytes);
+    let (mut fresh, _) = instance::<M>();
+    fresh.set_fmu_state(&back);
+    run(&mut i, 10..20);
+    run(&mut fresh, 10..20);
+    assert_eq!(real(&mut i, observed).to_bits(), real(&mut fresh, observed).to_bits());
+    for cut in [0, 7, 20, bytes.len() - 1] {
+        assert!(crate::state::deserialize(&definition, &bytes[..cut]).is_err(), "cut at {cut}");
+    }
+    let mut flipped = bytes.clone();
+    flipped[bytes.len() / 2] ^= 0x10;
+    assert!(crate::state::deserialize(&definition, &flipped).err().expect("a flipped bit is refused").contains("checksum"));
+    let other = Definition::<Other>::new();
+    assert!(crate::state::deserialize(&other, &bytes).err().expect("another model's state is refused").contains("another FMU"));
+}

@@ -1,10 +1,15 @@
 //! The CableRobotController model through the export layer's safe core: state machine, Set/Get rules, serialization.
 
 use fmi2_export::instance::{states, Status};
-use fmi2_export::testing::{instance, real, vr};
+use fmi2_export::testing::{assert_illegal_calls_are_refused_without_changing_state, instance, real, vr};
 use fmi2_export::{state, Definition, Value, VarType};
 
 use CableRobotController::ControllerFmu;
+
+#[test]
+fn allowed_state_masks_reject_and_log_without_changing_state() {
+    assert_illegal_calls_are_refused_without_changing_state::<ControllerFmu>();
+}
 
 #[test]
 fn errors_move_to_the_error_state_and_reset_recovers() {

@@ -1,9 +1,9 @@
 //! The CableRobotDrives model through the export layer's safe core: state machine, bad values, serialization.
 
 use fmi2_export::example::MassSpring;
-use fmi2_export::instance::{states, Status};
-use fmi2_export::testing::{instance, real, vr};
-use fmi2_export::{state, Definition, Value};
+use fmi2_export::instance::Status;
+use fmi2_export::testing::{assert_illegal_calls_are_refused_without_changing_state, assert_state_round_trips, instance, real, vr};
+use fmi2_export::Value;
 use CableRobotDrives::DrivesFmu;
 
 fn refs(name: &str) -> Vec<u32> {
@@ -12,14 +12,7 @@ fn refs(name: &str) -> Vec<u32> {
 
 #[test]
 fn allowed_state_masks_reject_and_log_without_changing_state() {
-    let (mut i, log) = instance::<DrivesFmu>();
-    assert!(!i.allowed("fmi2DoStep", states::STEP_COMPLETE));
-    assert_eq!(i.state(), states::INSTANTIATED);
-    let (status, category, message) = log.borrow().last().cloned().unwrap();
-    assert_eq!((status, category.as_str(), message.as_str()), (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence."));
-    assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    assert_eq!(i.state(), states::STEP_COMPLETE);
+    assert_illegal_calls_are_refused_without_changing_state::<DrivesFmu>();
 }
 
 #[test]
@@ -55,33 +48,16 @@ fn steady_start_holds_the_first_command_and_the_torque_follows_a_step_at_the_ban
 
 #[test]
 fn serialized_state_round_trips_and_rejects_damage() {
-    let (mut i, _) = instance::<DrivesFmu>();
-    i.enter_initialization_mode();
-    i.exit_initialization_mode();
-    i.set("fmi2SetReal", &refs("u_cmd"), vec![Value::Real(-3.0); 4]);
-    i.set("fmi2SetReal", &refs("qdot"), vec![Value::Real(2.0); 4]);
-    for k in 0..10 {
-        assert_eq!(i.do_step(k as f64 * 1e-4, 1e-4), Status::Ok);
-    }
-    let definition = Definition::<DrivesFmu>::new();
-    let bytes = state::serialize(&definition, &i.get_fmu_state());
-    let back = state::deserialize(&definition, &bytes).unwrap();
-    assert_eq!(state::serialize(&definition, &back), bytes);
-    let (mut fresh, _) = instance::<DrivesFmu>();
-    fresh.set_fmu_state(&back);
-    i.set("fmi2SetReal", &refs("u_cmd"), vec![Value::Real(-40.0); 4]);
-    fresh.set("fmi2SetReal", &refs("u_cmd"), vec![Value::Real(-40.0); 4]);
-    for k in 10..20 {
-        assert_eq!(i.do_step(k as f64 * 1e-4, 1e-4), Status::Ok);
-        assert_eq!(fresh.do_step(k as f64 * 1e-4, 1e-4), Status::Ok);
-    }
-    assert_eq!(real(&mut i, "current[2]").to_bits(), real(&mut fresh, "current[2]").to_bits());
-    for cut in [0, 7, 20, bytes.len() - 1] {
-        assert!(state::deserialize(&definition, &bytes[..cut]).is_err(), "cut at {cut}");
-    }
-    let mut flipped = bytes.clone();
-    flipped[bytes.len() / 2] ^= 0x10;
-    assert!(state::deserialize(&definition, &flipped).unwrap_err().contains("checksum"));
-    let other = Definition::<MassSpring>::new();
-    assert!(state::deserialize(&other, &bytes).unwrap_err().contains("another FMU"));
+    assert_state_round_trips::<DrivesFmu, MassSpring>(
+        |i, steps| {
+            // At rest, then a command that takes the drives into their limits after the state is saved.
+            let command = if steps.start == 0 { -3.0 } else { -40.0 };
+            i.set("fmi2SetReal", &refs("u_cmd"), vec![Value::Real(command); 4]);
+            i.set("fmi2SetReal", &refs("qdot"), vec![Value::Real(2.0); 4]);
+            for k in steps {
+                assert_eq!(i.do_step(k as f64 * 1e-4, 1e-4), Status::Ok);
+            }
+        },
+        "current[2]",
+    );
 }
