@@ -444,14 +444,14 @@ impl System {
         let (groups, links) = &self.inputs[dst];
         for &k in groups {
             let g = &mut self.groups[k];
-            if tick % g.period == 0 {
+            if tick.is_multiple_of(g.period) {
                 self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
                 self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
             }
         }
         for &k in links {
             let l = &self.links[k];
-            if tick % l.period == 0 {
+            if tick.is_multiple_of(l.period) {
                 let v = self.slaves[l.src].get(&l.src_var)?;
                 self.slaves[l.dst].set(&l.dst_var, &v)?;
             }
@@ -472,16 +472,16 @@ impl System {
 
     /// The sampled exchange at `tick`: every due connection's source is read first, then every target is set.
     fn exchange_sampled(&mut self, tick: u64, held: &mut [Option<Value>]) -> Result<()> {
-        for g in self.groups.iter_mut().filter(|g| tick % g.period == 0) {
+        for g in self.groups.iter_mut().filter(|g| tick.is_multiple_of(g.period)) {
             self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
         }
-        for (l, slot) in self.links.iter().zip(held.iter_mut()).filter(|(l, _)| tick % l.period == 0) {
+        for (l, slot) in self.links.iter().zip(held.iter_mut()).filter(|(l, _)| tick.is_multiple_of(l.period)) {
             *slot = Some(self.slaves[l.src].get(&l.src_var)?);
         }
-        for g in self.groups.iter().filter(|g| tick % g.period == 0) {
+        for g in self.groups.iter().filter(|g| tick.is_multiple_of(g.period)) {
             self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
         }
-        for (l, slot) in self.links.iter().zip(held.iter()).filter(|(l, _)| tick % l.period == 0) {
+        for (l, slot) in self.links.iter().zip(held.iter()).filter(|(l, _)| tick.is_multiple_of(l.period)) {
             if let Some(v) = slot {
                 self.slaves[l.dst].set(&l.dst_var, v)?;
             }
@@ -527,7 +527,7 @@ impl System {
         if multi_rate {
             // A slow component's last step must end at the stop time, like everyone's.
             for (c, &d) in self.spec.components.iter().zip(&self.decimation) {
-                if d > 1 && (remainder > 1e-9 * step || full_steps % d != 0) {
+                if d > 1 && (remainder > 1e-9 * step || !full_steps.is_multiple_of(d)) {
                     return Err(fail!(
                         "component {}: the run from {start} to {stop} s is not a whole number of its steps ({} s); choose a stop time at a multiple of it",
                         c.name,
@@ -576,7 +576,7 @@ impl System {
             let h = if k + 1 == total && last_short { stop - t } else { step };
             for i in 0..self.slaves.len() {
                 let d = self.decimation[i];
-                if stopped[i] || k % d != 0 {
+                if stopped[i] || !k.is_multiple_of(d) {
                     continue;
                 }
                 if !jacobi && !sampled {

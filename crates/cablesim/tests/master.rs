@@ -280,7 +280,7 @@ fn a_slow_component_samples_its_inputs_where_it_steps_and_holds_them_between() {
         assert_eq!(multi.times.len(), 201);
         let (x, y) = (multi.column("spring.x").unwrap(), multi.column("sampler.y").unwrap());
         assert_eq!(x, single.column("spring.x").unwrap(), "{schedule:?}: the fast component is not affected");
-        for k in 0..x.len() {
+        for (k, &yk) in y.iter().enumerate() {
             // Jacobi settles the feedthrough at the sampling point itself, before the row is recorded. Sampled
             // hands the sample over after the row is recorded. Gauss-Seidel too, and the spring, stepped first,
             // is then one step further.
@@ -290,7 +290,7 @@ fn a_slow_component_samples_its_inputs_where_it_steps_and_holds_them_between() {
                 Schedule::Sampled => (k - 1) / 4 * 4,
                 Schedule::GaussSeidel => (k - 1) / 4 * 4 + 1,
             };
-            assert_eq!(y[k], x[sampled_at], "{schedule:?}, row {k}");
+            assert_eq!(yk, x[sampled_at], "{schedule:?}, row {k}");
         }
     }
 }
