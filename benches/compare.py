@@ -2,6 +2,8 @@
 
 1. The paper loop (the composite law, 20 s at 1 ms, CableRobot.ssp): cablesim as a whole process recording one
    column; fmpy's Python loop as in the README (the loop only); libcosim on the SSP (simulate_until only).
+   The drives system (CableRobotWithDrives.ssp: controller at 1 ms, drives and plant at 0.1 ms, 20 s): cablesim
+   and libcosim multi-rate from the file's annotations; fmpy's simulate_ssp, which has one rate, at 0.1 ms.
 2. The master's own cost per step: two Passthrough FMUs (y = u, built with our export layer), one Real each way,
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
@@ -30,6 +32,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 FMU_DIR = ROOT / "target" / "fmu"
 CABLESIM = ROOT / "target" / "release" / "cablesim"
 SSP = FMU_DIR / "CableRobot.ssp"
+DRIVES = FMU_DIR / "CableRobotWithDrives.ssp"
 PASSTHROUGH = FMU_DIR / "examples" / "Passthrough.fmu"
 NS = 1_000_000_000
 
@@ -109,6 +112,21 @@ def libcosim_paper():
     ex = CosimExecution.from_ssp_file(ssp_path=str(SSP), step_size=NS // 1000)
     began = time.perf_counter()
     assert ex.simulate_until(target_time=20 * NS), ex.status()
+    return time.perf_counter() - began
+
+
+def libcosim_drives():
+    from libcosimpy.CosimExecution import CosimExecution
+    ex = CosimExecution.from_ssp_file(ssp_path=str(DRIVES))
+    began = time.perf_counter()
+    assert ex.simulate_until(target_time=20 * NS), ex.status()
+    return time.perf_counter() - began
+
+
+def fmpy_drives():
+    from fmpy.ssp.simulation import simulate_ssp
+    began = time.perf_counter()
+    simulate_ssp(str(DRIVES), stop_time=20.0, step_size=1e-4)
     return time.perf_counter() - began
 
 
@@ -213,6 +231,10 @@ def main():
         cablesim_paper = best(runs, lambda: process(paper, work)[0])
         fmpy_paper = best(runs, fmpy_paper_loop)
         cosim_paper = best(runs, libcosim_paper)
+        cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
+        # The slow ones twice: fmpy's loop takes about half a minute.
+        fmpy_drives_time = best(min(runs, 2), fmpy_drives)
+        cosim_drives = best(min(runs, 2), libcosim_drives)
         short, long = 200_000, 2_000_000
         t_short = best(runs, lambda: process(["run", *pair, "--stop", str(short / 1000)], work)[0])
         t_long = best(runs, lambda: process(["run", *pair, "--stop", str(long / 1000)], work)[0])
@@ -231,6 +253,8 @@ def main():
     print("|---|---|---|---|---|---|")
     print(f"| paper loop, 20 s at 1 ms (cablesim: whole process, one column) | {cablesim_paper:.3f} s | {fmpy_paper:.3f} s | "
           f"{cosim_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x |")
+    print(f"| drives system, 20 s: controller 1 ms, drives and plant 0.1 ms (fmpy: all at 0.1 ms) | {cablesim_drives:.3f} s | "
+          f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | {cosim_drives / cablesim_drives:.1f}x |")
     print(f"| master's cost per step, two Passthrough FMUs, one Real each way | {cablesim_step * 1e6:.3f} us | {fmpy_step * 1e6:.2f} us | "
           f"{cosim_step * 1e6:.2f} us | {fmpy_step / cablesim_step:.0f}x | {cosim_step / cablesim_step:.0f}x |")
     print(f"\ncablesim peak RSS, paper system, every output recorded: {rss_20 / 1024:.1f} MiB for 20 s, "
