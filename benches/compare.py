@@ -7,7 +7,7 @@
 2. The master's own cost per step: two Passthrough FMUs (y = u, built with our export layer), one Real each way,
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
-3. cablesim's peak RSS for 2 000 s against 20 s of the paper system, recording the same columns.
+3. cablesim's peak RSS (its VmHWM) for 2 000 s against 20 s of the paper system, recording the same columns.
 4. A sweep of the 20 s paper scenario (composite law, m and K uncertain): `cablesim sweep` on both cores in runs
    per second; the same runs the way an fmpy user would write them (FMU2Slave loops in two processes); and the
    Dask package on a LocalCluster of one and of two worker processes.
@@ -41,15 +41,34 @@ def best(runs, measure):
     return min(measure() for _ in range(runs))
 
 
-def process(args, cwd):
-    """Wall time and peak RSS (KiB) of one cablesim process."""
+def process(args, cwd, memory=False):
+    """Wall time of one cablesim process, and with `memory` its peak RSS (KiB).
+
+    The peak is the child's own VmHWM, read from /proc while it runs (so that run's time is not a timing):
+    wait4's ru_maxrss would report this Python process's size at the fork instead, as Linux carries the parent's
+    high-water mark across fork and exec."""
     began = time.perf_counter()
     child = subprocess.Popen([str(CABLESIM), *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(child.pid, 0)
+    if not memory:
+        child.wait()
+        elapsed = time.perf_counter() - began
+        if child.returncode != 0:
+            raise SystemExit(f"cablesim {' '.join(args)} failed: {child.stderr.read().decode()}")
+        return elapsed, None
+    peak = 0
+    status_file = pathlib.Path(f"/proc/{child.pid}/status")
+    while child.poll() is None:
+        try:
+            for line in status_file.read_text().splitlines():
+                if line.startswith("VmHWM:"):
+                    peak = max(peak, int(line.split()[1]))
+        except (FileNotFoundError, ProcessLookupError, ValueError):
+            pass
+        time.sleep(0.002)
     elapsed = time.perf_counter() - began
-    if status != 0:
+    if child.returncode != 0:
         raise SystemExit(f"cablesim {' '.join(args)} failed: {child.stderr.read().decode()}")
-    return elapsed, usage.ru_maxrss
+    return elapsed, peak
 
 
 class Slave:
@@ -241,8 +260,8 @@ def main():
         cablesim_step = (t_long - t_short) / (long - short)
         fmpy_step = best(runs, lambda: fmpy_pair_loop(short)) / short
         cosim_step = best(runs, lambda: libcosim_pair(short)) / short
-        rss_20 = min(process(["run", str(SSP), "--stop", "20", "--csv", "rss.csv"], work)[1] for _ in range(3))
-        rss_2000 = min(process(["run", str(SSP), "--stop", "2000", "--csv", "rss.csv"], work)[1] for _ in range(2))
+        rss_20 = max(process(["run", str(SSP), "--stop", "20", "--csv", "rss.csv"], work, memory=True)[1] for _ in range(3))
+        rss_2000 = max(process(["run", str(SSP), "--stop", "2000", "--csv", "rss.csv"], work, memory=True)[1] for _ in range(2))
         sweep_cablesim, sweep_fmpy, sweep_dask1, sweep_dask2 = sweep_rates(work, args.sweep_samples, min(runs, 3))
     finally:
         shutil.rmtree(work, ignore_errors=True)
