@@ -36,27 +36,9 @@ impl Drop for TempDir {
     }
 }
 
-/// Extracts a zip archive into `dir`, refusing entries that would land outside it.
+/// Extracts a whole zip archive into `dir` within the archive limits (see [`super::archive`]).
 pub fn extract_zip(archive: &Path, dir: &Path) -> Result<()> {
-    let file = std::fs::File::open(archive).context(|| format!("{}", archive.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", archive.display()))?;
-    for i in 0..zip.len() {
-        let mut entry = zip.by_index(i).context(|| format!("{}: entry {i}", archive.display()))?;
-        let Some(relative) = entry.enclosed_name() else {
-            return Err(fail!("{}: entry {} points outside the archive", archive.display(), entry.name().unwrap_or_default()));
-        };
-        let target = dir.join(relative);
-        if entry.is_dir() {
-            std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
-            continue;
-        }
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
-        }
-        let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
-        std::io::copy(&mut entry, &mut out).context(|| format!("{}: extracting {}", archive.display(), entry.name().unwrap_or_default()))?;
-    }
-    Ok(())
+    super::archive::extract(archive, dir, &|_| true)
 }
 
 /// Parses an FMU's modelDescription.xml text; errors name `shown`, the FMU as the user gave it.
@@ -72,15 +54,13 @@ fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
 
 /// Reads an FMU's modelDescription.xml (from a `.fmu` or an extracted folder) without extracting or loading it.
 pub fn read_description(path: &Path) -> Result<ModelDescription> {
-    use std::io::Read;
     if path.is_dir() {
         return description_in(path, path);
     }
-    let file = std::fs::File::open(path).map_err(|_| fail!("{}: no such file", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", path.display()))?;
-    let mut entry = zip.by_name("modelDescription.xml").map_err(|_| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
-    let mut xml = String::new();
-    entry.read_to_string(&mut xml).context(|| format!("{}: reading modelDescription.xml", path.display()))?;
+    if !path.exists() {
+        return Err(fail!("{}: no such file", path.display()));
+    }
+    let xml = super::archive::read_entry(path, "modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
     parse_named(&xml, path)
 }
 
@@ -108,14 +88,9 @@ impl Fmu {
         if !path.exists() {
             return Err(fail!("{}: no such file", path.display()));
         }
-        let (root, extracted) = if path.is_dir() {
-            (path.to_path_buf(), None)
-        } else {
-            let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
-            extract_zip(path, &dir.0)?;
-            (dir.0.clone(), Some(dir))
-        };
-        let description = description_in(&root, path)?;
+        // The description first, from the archive itself: a bad one, or one without a binary for this platform,
+        // costs nothing on disk.
+        let description = read_description(path)?;
         if !description.fmi_version.starts_with("2.") {
             return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
         }
@@ -124,6 +99,19 @@ impl Fmu {
             return Err(fail!("{}: {kind}; this master needs <CoSimulation>", path.display()));
         };
         let model_identifier = cs.model_identifier.clone();
+        let binary_entry = format!("binaries/{PLATFORM}/{model_identifier}.so");
+        let (root, extracted) = if path.is_dir() {
+            (path.to_path_buf(), None)
+        } else {
+            if super::archive::read_entry_size(path, &binary_entry)?.is_none() {
+                return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
+            }
+            // Only what an instance uses: the description, this platform's binaries and the resources.
+            let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
+            let platform = format!("binaries/{PLATFORM}/");
+            super::archive::extract(path, &dir.0, &|name| name == "modelDescription.xml" || name.starts_with(&platform) || name.starts_with("resources/"))?;
+            (dir.0.clone(), Some(dir))
+        };
         let binary = root.join("binaries").join(PLATFORM).join(format!("{model_identifier}.so"));
         if !binary.exists() {
             return Err(fail!("{}: no binary for this platform: {} is missing", path.display(), Path::new("binaries").join(PLATFORM).join(format!("{model_identifier}.so")).display()));

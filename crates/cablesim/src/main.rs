@@ -16,6 +16,17 @@ use clap::{Args, Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Most bytes one .fmu or .ssp may unpack to (K, M, G: powers of 1024); checked from the headers before
+    /// anything is written, and again while unpacking.
+    #[arg(long, global = true, value_name = "SIZE", default_value = "1G", value_parser = parse_size)]
+    max_unpacked: u64,
+    /// Most entries one .fmu or .ssp may hold.
+    #[arg(long, global = true, value_name = "N", default_value_t = cablesim::archive::DEFAULT_LIMITS.max_entries)]
+    max_entries: u64,
+}
+
+fn parse_size(text: &str) -> std::result::Result<u64, String> {
+    cablesim::archive::parse_size(text)
 }
 
 #[derive(Subcommand)]
@@ -280,9 +291,20 @@ fn run(args: RunArgs) -> Result<()> {
     };
     let mut system = System::new(spec)?;
     let columns = system.recorded_names()?.len() + 1;
-    // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded.
+    // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded. A run that an FMU
+    // ends with an error keeps its rows as <stem>.incomplete.csv; an interrupted one keeps nothing.
     let mut csv = CsvWriter::create(&args.csv)?;
-    system.run(&mut csv)?;
+    match system.run(&mut csv) {
+        Ok(_) => {}
+        Err(e) if cablesim::interrupt::is_set() => return Err(e),
+        Err(e) => {
+            let kept = args.csv.with_extension("incomplete.csv");
+            return Err(match csv.keep_incomplete(&kept) {
+                Ok(rows) if rows > 0 => Error(format!("{e}\nthe {rows} rows recorded before it are in {} (its last row is the last good time)", kept.display())),
+                _ => e,
+            });
+        }
+    }
     let rows = csv.finish()?;
     println!("wrote {} ({rows} rows, {columns} columns)", args.csv.display());
     Ok(())
@@ -303,8 +325,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         None => 0..plan.runs(),
     };
     std::fs::create_dir_all(&out).map_err(|e| Error(format!("{}: {e}", out.display())))?;
-    // Ctrl-C or SIGTERM: no new runs start; the finished ones are written as usual.
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    // Ctrl-C or SIGTERM (caught since main): no new runs start; the finished ones are written as usual.
     let total = range.end - range.start;
     let began = std::time::Instant::now();
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
@@ -339,6 +360,9 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    cablesim::archive::set_limits(cablesim::archive::Limits { max_unpacked: cli.max_unpacked, max_entries: cli.max_entries });
+    // Ctrl-C and SIGTERM become an error that unwinds: temporary folders and partial CSVs are removed.
+    cablesim::interrupt::install();
     let result = match cli.command {
         None => paper(PaperArgs { out: PathBuf::from("out/paper"), ..Default::default() }),
         Some(Command::Paper(a)) => paper(a),
@@ -351,6 +375,10 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(_) if cablesim::interrupt::is_set() => {
+            eprintln!("cablesim: interrupted; nothing was written under the target names and the temporary files are removed");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("cablesim: {e}");
             ExitCode::FAILURE

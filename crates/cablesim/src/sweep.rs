@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rand::{RngExt, SeedableRng};
 use rand_distr::Distribution;
@@ -475,8 +475,9 @@ fn metric_values(m: &Metrics) -> [f64; 11] {
     ]
 }
 
-/// Set by Ctrl-C (SIGINT) or SIGTERM: runs not yet started are skipped, finished ones are written.
-pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Set by Ctrl-C (SIGINT) or SIGTERM: runs not yet started are skipped, finished ones are written, and the runs
+/// under way stop without a row.
+pub use super::interrupt::INTERRUPTED;
 
 /// One worker's FMUs, opened (extracted and loaded) on its first run and reused for every run after.
 struct Worker {
@@ -536,6 +537,9 @@ impl Plan {
                             return None;
                         }
                         let row = self.run_one(worker, index);
+                        if row.status.ends_with(super::interrupt::MESSAGE) {
+                            return None;
+                        }
                         progress(done.fetch_add(1, Ordering::Relaxed) + 1);
                         Some(row)
                     },

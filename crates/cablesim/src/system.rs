@@ -169,6 +169,19 @@ impl CsvWriter {
         Ok(())
     }
 
+    /// Keeps the rows written so far as `kept` (when a run fails midway: its last row says where it stopped);
+    /// returns their number. If even that cannot be written, nothing is kept.
+    pub fn keep_incomplete(mut self, kept: &Path) -> Result<u64> {
+        let flushed = self.flush();
+        let file = self.out.take().expect("open until finish");
+        drop(file);
+        let done = flushed.and_then(|_| std::fs::rename(&self.partial, kept).map_err(|e| fail!("writing {}: {e}", kept.display())));
+        if done.is_err() {
+            let _ = std::fs::remove_file(&self.partial);
+        }
+        done.map(|_| self.rows)
+    }
+
     /// Flushes and renames the file into place; returns the number of rows written.
     pub fn finish(mut self) -> Result<u64> {
         let flushed = self.flush();
@@ -553,6 +566,11 @@ impl System {
         let show_progress = self.spec.progress && std::io::stderr().is_terminal();
         let mut last_draw = began;
         for k in 0..=total {
+            // Ctrl-C or SIGTERM (once `interrupt::install` has run): the error unwinds through every owner, which
+            // removes the partial CSV and the extracted FMUs. An atomic load every 256 steps costs nothing.
+            if k % 256 == 0 {
+                super::interrupt::check()?;
+            }
             let t = if k == total && last_short { stop } else { start + k as f64 * step };
             if jacobi {
                 self.propagate_all(k)?;

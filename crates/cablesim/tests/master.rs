@@ -175,19 +175,26 @@ fn bad_connections_are_named() {
 }
 
 #[test]
-fn an_fmu_error_mid_run_stops_with_its_log_and_no_csv() {
+fn an_fmu_error_mid_run_stops_with_its_log_and_keeps_the_rows_as_incomplete() {
     let dir = fmu_dir();
     let work = TempDir::new("midrun").unwrap();
     let csv = work.0.join("r.csv");
-    // The integral term overflows after about 2 s: the controller refuses to output a non-finite torque.
+    // The integral term overflows after about 0.1 s: the controller refuses to output a non-finite torque.
     let (ok, _, stderr) = cablesim(
         &["run", dir.join("CableRobotController.fmu").to_str().unwrap(), "--set", "KI=1e308", "--set", "y=-1", "--stop", "5", "--csv", csv.to_str().unwrap()],
         &work.0,
     );
     assert!(!ok, "{stderr}");
     assert!(stderr.contains("returned Error") && stderr.contains("commanded torque u") && stderr.contains("the FMU's log"), "{stderr}");
-    assert!(!csv.exists(), "no half-written CSV");
-    assert!(std::fs::read_dir(&work.0).unwrap().next().is_none(), "nothing left in the output folder");
+    assert!(!csv.exists() && !work.0.join("r.csv.partial").exists(), "nothing under the target name");
+    // The rows up to the last good time are kept, under a name that says so, and the message says where.
+    let kept = work.0.join("r.incomplete.csv");
+    assert!(stderr.contains("rows recorded before it are in") && stderr.contains("r.incomplete.csv"), "{stderr}");
+    let text = std::fs::read_to_string(&kept).unwrap();
+    let last: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert!(text.lines().count() > 100 && last > 0.05 && last < 5.0, "{last}");
+    let failed_at = stderr.split("at t = ").nth(1).and_then(|t| t.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-')).next()).and_then(|t| t.parse::<f64>().ok());
+    assert!(failed_at.is_none_or(|t| (t - last).abs() < 2e-3), "the last row is the last good time: {last} vs {failed_at:?}");
 }
 
 #[test]

@@ -1,0 +1,193 @@
+//! Unpacking `.fmu` and `.ssp` archives without trusting them: every entry is checked before anything is
+//! written (count, names, kind, declared sizes against the limits), and while streaming each entry is cut at its
+//! declared size, since a header can lie. Extraction stops, and the caller's temporary folder goes, on Ctrl-C.
+
+use std::io::Read;
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::error::{fail, Context, Result};
+use super::interrupt;
+
+/// Limits on what one archive may unpack to: large enough for any real FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Total uncompressed bytes.
+    pub max_unpacked: u64,
+    /// Entries (files and folders).
+    pub max_entries: u64,
+}
+
+pub const DEFAULT_LIMITS: Limits = Limits { max_unpacked: 1 << 30, max_entries: 100_000 };
+
+static MAX_UNPACKED: AtomicU64 = AtomicU64::new(DEFAULT_LIMITS.max_unpacked);
+static MAX_ENTRIES: AtomicU64 = AtomicU64::new(DEFAULT_LIMITS.max_entries);
+
+/// The limits every archive of this process is opened with (the command line sets them once).
+pub fn limits() -> Limits {
+    Limits { max_unpacked: MAX_UNPACKED.load(Ordering::Relaxed), max_entries: MAX_ENTRIES.load(Ordering::Relaxed) }
+}
+
+pub fn set_limits(limits: Limits) {
+    MAX_UNPACKED.store(limits.max_unpacked, Ordering::Relaxed);
+    MAX_ENTRIES.store(limits.max_entries, Ordering::Relaxed);
+}
+
+/// A byte count as given on the command line: a number with an optional K, M or G (powers of 1024).
+pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
+    let t = text.trim();
+    let (digits, factor) = match t.char_indices().last() {
+        Some((i, c)) if c.eq_ignore_ascii_case(&'k') => (&t[..i], 1u64 << 10),
+        Some((i, c)) if c.eq_ignore_ascii_case(&'m') => (&t[..i], 1 << 20),
+        Some((i, c)) if c.eq_ignore_ascii_case(&'g') => (&t[..i], 1 << 30),
+        _ => (t, 1),
+    };
+    let n: u64 = digits.trim().parse().map_err(|_| format!("\"{text}\" is not a size (a number of bytes, or with K, M or G)"))?;
+    n.checked_mul(factor).filter(|&b| b > 0).ok_or_else(|| format!("\"{text}\" must be more than 0 and fit in 64 bits"))
+}
+
+fn human(bytes: u64) -> String {
+    match bytes {
+        b if b >= 1 << 30 && b % (1 << 30) == 0 => format!("{} GiB", b >> 30),
+        b if b >= 1 << 20 && b % (1 << 20) == 0 => format!("{} MiB", b >> 20),
+        b if b >= 1 << 10 && b % (1 << 10) == 0 => format!("{} KiB", b >> 10),
+        b => format!("{b} bytes"),
+    }
+}
+
+const SYMLINK: u32 = 0o120000;
+const FILE_TYPE: u32 = 0o170000;
+
+/// One entry to unpack, checked.
+struct Planned {
+    index: usize,
+    relative: std::path::PathBuf,
+    directory: bool,
+    size: u64,
+}
+
+fn entry_name<R: std::io::Read>(entry: &zip::read::ZipFile<'_, R>) -> String {
+    entry.name().map(|n| n.into_owned()).unwrap_or_else(|_| "(an unreadable name)".into())
+}
+
+fn open(archive: &Path) -> Result<zip::ZipArchive<std::fs::File>> {
+    let file = std::fs::File::open(archive).map_err(|e| fail!("{}: {e}", archive.display()))?;
+    zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", archive.display()))
+}
+
+/// Checks every entry of `zip` (nothing is written): count, names inside the archive, no links, and the
+/// declared sizes within the limits. `wanted` selects the entries to unpack (all of them are checked).
+fn plan(zip: &mut zip::ZipArchive<std::fs::File>, archive: &Path, limits: Limits, wanted: &dyn Fn(&str) -> bool) -> Result<Vec<Planned>> {
+    let shown = archive.display();
+    if zip.len() as u64 > limits.max_entries {
+        return Err(fail!("{shown}: the archive has {} entries, more than the limit of {} (--max-entries)", zip.len(), limits.max_entries));
+    }
+    let mut total: u64 = 0;
+    let mut planned = vec![];
+    for index in 0..zip.len() {
+        let entry = zip.by_index_raw(index).map_err(|e| fail!("{shown}: entry {index}: {e}"))?;
+        let name = entry_name(&entry);
+        // The zip crate would take "/tmp/x" as "tmp/x": an absolute name is refused outright.
+        let absolute = name.starts_with(['/', '\\']) || name.as_bytes().get(1) == Some(&b':');
+        let Some(relative) = entry.enclosed_name().filter(|_| !absolute) else {
+            return Err(fail!("{shown}: entry \"{name}\" points outside the archive"));
+        };
+        if entry.unix_mode().is_some_and(|m| m & FILE_TYPE == SYMLINK) {
+            return Err(fail!("{shown}: entry \"{name}\" is a symbolic link, which an FMU or SSP may not hold"));
+        }
+        total = total.saturating_add(entry.size());
+        if total > limits.max_unpacked {
+            return Err(fail!(
+                "{shown}: entry \"{name}\" ({} declared) takes the archive past the limit of {} unpacked (--max-unpacked)",
+                human(entry.size()),
+                human(limits.max_unpacked)
+            ));
+        }
+        if wanted(&name) {
+            planned.push(Planned { index, relative, directory: entry.is_dir(), size: entry.size() });
+        }
+    }
+    Ok(planned)
+}
+
+/// Extracts the entries of `archive` that `wanted` selects into `dir`, after checking every entry; each is
+/// cut at its declared size (an entry that holds more is refused, naming it). Ctrl-C stops it.
+pub fn extract(archive: &Path, dir: &Path, wanted: &dyn Fn(&str) -> bool) -> Result<()> {
+    let limits = limits();
+    let shown = archive.display();
+    let mut zip = open(archive)?;
+    let planned = plan(&mut zip, archive, limits, wanted)?;
+    let mut buffer = vec![0u8; 1 << 16];
+    for p in planned {
+        interrupt::check()?;
+        let target = dir.join(&p.relative);
+        if p.directory {
+            std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
+            continue;
+        }
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
+        }
+        let mut entry = zip.by_index(p.index).map_err(|e| fail!("{shown}: entry {}: {e}", p.relative.display()))?;
+        let name = entry_name(&entry);
+        let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
+        let mut written: u64 = 0;
+        loop {
+            let n = entry.read(&mut buffer).map_err(|e| fail!("{shown}: extracting \"{name}\": {e}"))?;
+            if n == 0 {
+                break;
+            }
+            written += n as u64;
+            if written > p.size {
+                return Err(fail!("{shown}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", human(p.size)));
+            }
+            std::io::Write::write_all(&mut out, &buffer[..n]).map_err(|e| fail!("writing {}: {e}", target.display()))?;
+            interrupt::check()?;
+        }
+    }
+    Ok(())
+}
+
+/// The largest text entry read into memory (a modelDescription.xml of a very large model is tens of MB).
+pub const MAX_TEXT: u64 = 128 << 20;
+
+/// The declared size of entry `name`, after checking the whole archive; `None` if there is no such entry.
+pub fn read_entry_size(archive: &Path, name: &str) -> Result<Option<u64>> {
+    let mut zip = open(archive)?;
+    Ok(plan(&mut zip, archive, limits(), &|n| n == name)?.first().map(|p| p.size))
+}
+
+/// Reads one entry (`modelDescription.xml`) as text without unpacking anything, after checking the whole
+/// archive; cut at its declared size, and at most [`MAX_TEXT`].
+pub fn read_entry(archive: &Path, name: &str) -> Result<Option<String>> {
+    let limits = limits();
+    let mut zip = open(archive)?;
+    let planned = plan(&mut zip, archive, limits, &|n| n == name)?;
+    let Some(p) = planned.into_iter().next() else { return Ok(None) };
+    if p.size > MAX_TEXT {
+        return Err(fail!("{}: {name} declares {}, more than the {} cablesim reads", archive.display(), human(p.size), human(MAX_TEXT)));
+    }
+    let entry = zip.by_index(p.index).map_err(|e| fail!("{}: {name}: {e}", archive.display()))?;
+    let mut bytes = vec![];
+    entry.take(p.size.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| fail!("{}: reading {name}: {e}", archive.display()))?;
+    if bytes.len() as u64 > p.size {
+        return Err(fail!("{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", archive.display(), human(p.size)));
+    }
+    String::from_utf8(bytes).map(Some).map_err(|e| fail!("{}: {name} is not UTF-8 text ({e})", archive.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_read_with_their_suffixes_and_bad_ones_are_named() {
+        assert_eq!(parse_size("1G"), Ok(1 << 30));
+        assert_eq!(parse_size("500m"), Ok(500 << 20));
+        assert_eq!(parse_size("4096"), Ok(4096));
+        assert!(parse_size("lots").unwrap_err().contains("\"lots\" is not a size"));
+        assert!(parse_size("0").is_err() && parse_size("99999999999G").is_err());
+        assert_eq!(human(1 << 30), "1 GiB");
+        assert_eq!(human(1000), "1000 bytes");
+    }
+}
