@@ -141,7 +141,15 @@ fn interrupted_sweep_keeps_its_rows(signal: i32) {
     // the wait, and steady enough that some have finished by then.
     std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 2000\n", ssp().to_str().unwrap())).unwrap();
     let out = dir.0.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim")).arg("sweep").arg(&spec).args(["--out", out.to_str().unwrap(), "--threads", "1", "--no-plots"]).spawn().unwrap();
+    let tmp = dir.0.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim"))
+        .arg("sweep")
+        .arg(&spec)
+        .args(["--out", out.to_str().unwrap(), "--threads", "1", "--no-plots"])
+        .env("TMPDIR", &tmp)
+        .spawn()
+        .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
     unsafe { libc_kill(child.id() as i32, signal) };
     let status = child.wait().unwrap();
@@ -154,6 +162,9 @@ fn interrupted_sweep_keeps_its_rows(signal: i32) {
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["interrupted"], true);
     assert_eq!(summary["runs_finished"].as_u64().unwrap() as usize, rows.len() - 1);
+    assert!(std::fs::read_dir(&tmp).unwrap().next().is_none(), "the extracted FMUs are removed");
+    let names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(names.iter().all(|n| !n.contains("partial")), "{names:?}");
 }
 
 unsafe extern "C" {
