@@ -48,7 +48,8 @@ fn parse_named(xml: &str, shown: &Path) -> Result<ModelDescription> {
 
 /// The description in an extracted FMU folder `root`.
 fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
-    let xml = std::fs::read_to_string(root.join("modelDescription.xml")).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    let bytes = std::fs::read(root.join("modelDescription.xml")).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    let xml = String::from_utf8(bytes).map_err(|e| fail!("{}: modelDescription.xml is not UTF-8 ({e})", shown.display()))?;
     parse_named(&xml, shown)
 }
 

@@ -16,6 +16,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod archive;
+pub mod cli;
 pub mod error;
 pub mod fmu;
 pub mod interrupt;

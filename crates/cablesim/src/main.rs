@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use cablesim::cli::{check_component_name, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
 use cablesim::fmu::read_description;
 use cablesim::paper::run_paper;
@@ -164,32 +165,6 @@ fn component_name(path: &Path) -> Result<String> {
         .ok_or_else(|| Error(format!("{}: cannot name a component after this path; give it one with --name", path.display())))
 }
 
-/// A name must be usable in `component.variable`: no dot, no `=` or `,` (the separators of --connect, --set
-/// and --outputs), not empty.
-fn check_component_name(name: &str, path: &Path) -> Result<()> {
-    if name.is_empty() || name.contains(['.', '=', ',']) || name.trim() != name {
-        return Err(Error(format!(
-            "component name \"{name}\" of {} cannot be used in component.variable (it is empty or has a '.', '=', ',' or surrounding space): give it another with --name",
-            path.display()
-        )));
-    }
-    Ok(())
-}
-
-fn split_pair(text: &str, what: &str) -> Result<(String, String)> {
-    let (a, b) = text.split_once('=').ok_or_else(|| Error(format!("{what} \"{text}\": expected LEFT=RIGHT")))?;
-    Ok((a.trim().to_owned(), b.to_owned()))
-}
-
-fn qualified(text: &str, single: Option<&str>, what: &str) -> Result<(String, String)> {
-    match (text.split_once('.'), single) {
-        // With one FMU a bare variable name is fine; variable names may themselves contain dots.
-        (_, Some(only)) if !text.starts_with(&format!("{only}.")) => Ok((only.to_owned(), text.to_owned())),
-        (Some((c, v)), _) => Ok((c.to_owned(), v.to_owned())),
-        (None, _) => Err(Error(format!("{what} \"{text}\": write component.variable"))),
-    }
-}
-
 /// Loads each library globally, for FMUs that expect it in the process (pythonfmu's need libpython).
 fn preload(libs: &[PathBuf]) -> Result<()> {
     for lib in libs {
@@ -251,9 +226,8 @@ fn run(args: RunArgs) -> Result<()> {
     let stop = args.stop.or(system_stop).or(de.stop_time).unwrap_or(start + 1.0);
     let step = args.step.or(system_step).or(de.step_size).unwrap_or((stop - start) / 500.0);
     for text in &args.step_of {
-        let (name, seconds) = split_pair(text, "--step-of")?;
+        let (name, seconds) = step_of(text)?;
         let component = components.iter_mut().find(|c| c.name == name).ok_or_else(|| Error(format!("--step-of {text}: unknown component {name}")))?;
-        let seconds = seconds.trim().parse::<f64>().map_err(|_| Error(format!("--step-of {text}: \"{seconds}\" is not a number of seconds")))?;
         component.step = Some(seconds);
     }
     let single = (components.len() == 1).then(|| components[0].name.clone());

@@ -282,7 +282,8 @@ impl SspSystem {
             extract_zip(path, &dir.0)?;
             (dir.0.clone(), dir.0.join("SystemStructure.ssd"), Some(dir))
         };
-        let xml = std::fs::read_to_string(&ssd).map_err(|_| fail!("{}: no SystemStructure.ssd", path.display()))?;
+        let bytes = std::fs::read(&ssd).map_err(|_| fail!("{}: no SystemStructure.ssd", path.display()))?;
+        let xml = String::from_utf8(bytes).map_err(|e| fail!("{}: SystemStructure.ssd is not UTF-8 ({e})", path.display()))?;
         let what = format!("{}: SystemStructure.ssd", path.display());
         let document: raw::Ssd = from_xml(&xml).context(|| what.clone())?;
         let number = |key: &str, value: Option<String>| value.map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{what}: {key}=\"{v}\" is not a number"))).transpose();

@@ -173,6 +173,9 @@ fn need(field: &str, v: Option<f64>) -> Result<f64> {
     finite(field, v.ok_or_else(|| fail!("{field} is missing"))?)
 }
 
+/// The most values one parameter's grid may have (each is kept in memory).
+pub const MAX_GRID: u64 = 1_000_000;
+
 impl ParameterSpec {
     fn checked(&self, at: &str) -> Result<Values> {
         let grid = self.values.is_some() || self.start.is_some() || self.stop.is_some() || self.count.is_some();
@@ -192,6 +195,9 @@ impl ParameterSpec {
                         let n = self.count.ok_or_else(|| fail!("{at}.count is missing"))?;
                         if n == 0 {
                             return Err(fail!("{at}.count is 0: the range is empty"));
+                        }
+                        if n > MAX_GRID {
+                            return Err(fail!("{at}.count = {n}: a grid has at most {MAX_GRID} values"));
                         }
                         if self.log && !(a > 0.0 && b > 0.0) {
                             return Err(fail!("{at}: a log grid needs start and stop > 0, got {a} and {b}"));
@@ -349,7 +355,14 @@ impl Plan {
             (_, Some(n)) => n,
             (false, None) => 1,
         };
-        let grid_points = parameters.iter().map(|p| if let Values::Grid(v) = &p.values { v.len() as u64 } else { 1 }).product();
+        let grid_points = parameters
+            .iter()
+            .map(|p| if let Values::Grid(v) = &p.values { v.len() as u64 } else { 1 })
+            .try_fold(1u64, |a, b| a.checked_mul(b))
+            .ok_or_else(|| fail!("the grids multiply to more than 2^64 points"))?;
+        if (variants.len() as u64).checked_mul(grid_points).and_then(|r| r.checked_mul(samples)).is_none() {
+            return Err(fail!("{} variants x {grid_points} grid points x {samples} samples is more than 2^64 runs", variants.len()));
+        }
         Ok(Plan { ssp, components, connections: system.connection_specs(), step, spec, parameters, variants, grid_points, samples, _system: system })
     }
 
