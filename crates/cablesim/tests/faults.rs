@@ -29,7 +29,7 @@ fn a_signal_during_a_run_leaves_no_csv_no_partial_and_no_temporary_folder() {
         let tmp = work.0.join("tmp");
         std::fs::create_dir_all(&tmp).unwrap();
         // 2000 s of the paper system: about 4 s, far longer than the wait.
-        let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim"))
+        let child = Command::new(env!("CARGO_BIN_EXE_cablesim"))
             .args(["run", ssp().to_str().unwrap(), "--stop", "2000", "--csv", "r.csv"])
             .current_dir(&work.0)
             .env("TMPDIR", &tmp)

@@ -112,7 +112,7 @@ fn a_bad_spec_is_refused_before_any_run_with_the_field_named() {
         ("[[parameter]]\nname = \"K\"\nstart = 1.0\nstop = 2.0\ncount = 0\n", "parameter[0] (K).count is 0: the range is empty"),
         // A grid is kept in memory: a count of 4 294 967 296 would ask for 32 GiB before any run.
         ("[[parameter]]\nname = \"K\"\nstart = 1.0\nstop = 2.0\ncount = 4294967296\n", "parameter[0] (K).count = 4294967296: a grid has at most 1000000 values"),
-        (&format!("samples = 18446744073709551615\n[[parameter]]\nname = \"K\"\nstart = 1.0\nstop = 2.0\ncount = 3\n[[parameter]]\nname = \"m\"\ndistribution = \"uniform\"\nlow = 2.0\nhigh = 3.0\n"), "is more than 2^64 runs"),
+        ("samples = 18446744073709551615\n[[parameter]]\nname = \"K\"\nstart = 1.0\nstop = 2.0\ncount = 3\n[[parameter]]\nname = \"m\"\ndistribution = \"uniform\"\nlow = 2.0\nhigh = 3.0\n", "is more than 2^64 runs"),
         ("[[parameter]]\nname = \"K\"\nstart = 1.0\nstop = 2.0\ncount = -3\n", "count"),
         ("[[parameter]]\nname = \"K\"\nvalues = []\n", "parameter[0] (K).values is empty"),
         ("samples = 5\n[[parameter]]\nname = \"K\"\ndistribution = \"cauchy\"\nlow = 1.0\nhigh = 2.0\n", "parameter[0] (K).distribution = \"cauchy\": use uniform, normal or lognormal"),
