@@ -69,6 +69,10 @@ class RawFMU:
             ("fmi2GetRealStatus", c_int, [c_void_p, c_int, POINTER(c_double)]),
             ("fmi2GetBooleanStatus", c_int, [c_void_p, c_int, POINTER(c_int)]),
             ("fmi2GetStatus", c_int, [c_void_p, c_int, POINTER(c_int)]),
+            ("fmi2GetIntegerStatus", c_int, [c_void_p, c_int, POINTER(c_int)]),
+            ("fmi2GetStringStatus", c_int, [c_void_p, c_int, POINTER(c_char_p)]),
+            ("fmi2SetRealInputDerivatives", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int), POINTER(c_double)]),
+            ("fmi2GetRealOutputDerivatives", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int), POINTER(c_double)]),
             ("fmi2GetDirectionalDerivative", c_int, [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t, c_void_p, c_void_p]),
         ]:
             f = getattr(self.lib, name)

@@ -69,7 +69,7 @@ class Runner:
             # Half the time or so, what a master would do next, so that every state is visited often.
             nxt = {INST: self.enter, INIT: self.exit, STEP: self.step, FAILED: self.reset, TERMINATED: self.reset, ERR: self.reset}
             return nxt[self.ref.state]()
-        kind = self.rng.choice(["get", "get", "set", "set", "step", "step", "step", "lifecycle", "lifecycle", "status", "state", "logging", "unsupported"])
+        kind = self.rng.choice(["get", "get", "set", "set", "typed", "typed", "step", "step", "step", "lifecycle", "lifecycle", "status", "state", "logging", "unsupported", "constants"])
         getattr(self, kind)()
 
     def enter(self):
@@ -107,6 +107,47 @@ class Runner:
         self.check("GetReal", status, expected)
         if status == OK and self.ref.state != ERR:
             assert all(math.isfinite(x) for x in out), list(out)
+
+    def typed(self):
+        """Get or Set of an Integer, Boolean or String variable, sometimes through the function of another type."""
+        others = [v for v in self.md.modelVariables if v.type != "Real"]
+        if not others:
+            return self.get()
+        v = self.rng.choice(others)
+        as_type = v.type if self.rng.random() > 0.1 else self.rng.choice(["Integer", "Boolean", "String"])
+        vr = (c_uint * 1)(v.valueReference)
+        if self.rng.random() < 0.5:
+            out = {"Integer": (c_int * 1)(), "Boolean": (c_int * 1)(), "String": (c_char_p * 1)()}[as_type]
+            status = getattr(self.raw, f"Get{as_type}")(self.c, vr, 1, out)
+            if not self.ref.allowed("Get"):
+                expected = ERROR
+            elif as_type != v.type:
+                expected = self.ref.refuse()
+            else:
+                expected = OK
+            return self.check(f"Get{as_type} {v.name}", status, expected)
+        if as_type == "String":
+            text = self.rng.choice([b"min-lift", b"centre"]) if v.name == "distribution" else b"x"
+            value, valid = (c_char_p * 1)(text), v.name == "distribution"
+        elif as_type == "Boolean":
+            value, valid = (c_int * 1)(self.rng.choice([0, 1])), True
+        else:
+            n = self.rng.choice([1, 2, 2, 7, -3])
+            low = float(v.min) if getattr(v, "min", None) is not None else -math.inf
+            high = float(v.max) if getattr(v, "max", None) is not None else math.inf
+            value, valid = (c_int * 1)(n), low <= n <= high
+        status = getattr(self.raw, f"Set{as_type}")(self.c, vr, 1, value)
+        fixed_now = v.causality == "parameter" and v.variability != "tunable" and self.ref.state == STEP
+        if not self.ref.allowed("Set"):
+            expected = ERROR
+        elif as_type != v.type or v.causality in ("output", "local", "independent") or fixed_now or not valid:
+            expected = self.ref.refuse()
+        else:
+            expected = OK
+        self.check(f"Set{as_type} {v.name}", status, expected)
+
+    def constants(self):
+        assert self.raw.GetTypesPlatform() == b"default" and self.raw.GetVersion() == b"2.0"
 
     def value_for(self, v):
         roll = self.rng.random()
@@ -191,7 +232,7 @@ class Runner:
 
     def status(self):
         kind = self.rng.choice([0, 1, 2, 3, 4])  # fmi2DoStepStatus, PendingStatus, LastSuccessfulTime, Terminated, ...
-        which = self.rng.choice(["Status", "Real", "Boolean"])
+        which = self.rng.choice(["Status", "Real", "Boolean", "Integer", "String"])
         if which == "Status":
             status = self.raw.GetStatus(self.c, kind, byref(c_int()))
             expected = DISCARD
@@ -199,9 +240,13 @@ class Runner:
             value = c_double()
             status = self.raw.GetRealStatus(self.c, kind, byref(value))
             expected = OK if kind == 2 else DISCARD
-        else:
+        elif which == "Boolean":
             status = self.raw.GetBooleanStatus(self.c, kind, byref(c_int()))
             expected = OK if kind == 3 else DISCARD
+        elif which == "Integer":
+            status, expected = self.raw.GetIntegerStatus(self.c, kind, byref(c_int())), DISCARD
+        else:
+            status, expected = self.raw.GetStringStatus(self.c, kind, byref(c_char_p())), DISCARD
         self.check(f"Get{which}Status({kind})", status, expected if self.ref.allowed("Status") else ERROR)
         if which == "Real" and status == OK and self.ref.state == STEP:
             assert abs(value.value - self.ref.time) < 1e-12, (value.value, self.ref.time)
@@ -252,11 +297,14 @@ class Runner:
         self.check("SetDebugLogging", status, expected)
 
     def unsupported(self):
-        which = self.rng.choice(["CancelStep", "GetDirectionalDerivative"])
+        which = self.rng.choice(["CancelStep", "GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives"])
         if which == "CancelStep":
             status = self.raw.CancelStep(self.c)
-        else:
+        elif which == "GetDirectionalDerivative":
             status = self.raw.GetDirectionalDerivative(self.c, None, 0, None, 0, None, None)
+        else:
+            vr, order, value = (c_uint * 1)(self.reals[0].valueReference), (c_int * 1)(1), (c_double * 1)(0.5)
+            status = getattr(self.raw, which)(self.c, vr, 1, order, value)
         self.check(which, status, ERROR)
 
     def recover(self):
