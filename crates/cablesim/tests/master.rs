@@ -177,24 +177,30 @@ fn bad_connections_are_named() {
 #[test]
 fn an_fmu_error_mid_run_stops_with_its_log_and_keeps_the_rows_as_incomplete() {
     let dir = fmu_dir();
-    let work = TempDir::new("midrun").unwrap();
-    let csv = work.0.join("r.csv");
-    // The integral term overflows after about 0.1 s: the controller refuses to output a non-finite torque.
-    let (ok, _, stderr) = cablesim(
-        &["run", dir.join("CableRobotController.fmu").to_str().unwrap(), "--set", "KI=1e308", "--set", "y=-1", "--stop", "5", "--csv", csv.to_str().unwrap()],
-        &work.0,
-    );
-    assert!(!ok, "{stderr}");
-    assert!(stderr.contains("returned Error") && stderr.contains("commanded torque u") && stderr.contains("the FMU's log"), "{stderr}");
-    assert!(!csv.exists() && !work.0.join("r.csv.partial").exists(), "nothing under the target name");
-    // The rows up to the last good time are kept, under a name that says so, and the message says where.
-    let kept = work.0.join("r.incomplete.csv");
-    assert!(stderr.contains("rows recorded before it are in") && stderr.contains("r.incomplete.csv"), "{stderr}");
-    let text = std::fs::read_to_string(&kept).unwrap();
-    let last: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
-    assert!(text.lines().count() > 100 && last > 0.05 && last < 5.0, "{last}");
-    let failed_at = stderr.split("at t = ").nth(1).and_then(|t| t.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-')).next()).and_then(|t| t.parse::<f64>().ok());
-    assert!(failed_at.is_none_or(|t| (t - last).abs() < 2e-3), "the last row is the last good time: {last} vs {failed_at:?}");
+    // The integral term overflows sooner the larger KI: the controller refuses to output a non-finite torque, at
+    // a step that differs from run to run.
+    let mut ends = vec![];
+    for ki in ["1e308", "1e307", "1e306"] {
+        let work = TempDir::new("midrun").unwrap();
+        let csv = work.0.join("r.csv");
+        let (ok, _, stderr) = cablesim(
+            &["run", dir.join("CableRobotController.fmu").to_str().unwrap(), "--set", &format!("KI={ki}"), "--set", "y=-1", "--stop", "20", "--csv", csv.to_str().unwrap()],
+            &work.0,
+        );
+        assert!(!ok, "{stderr}");
+        assert!(stderr.contains("returned Error") && stderr.contains("commanded torque u") && stderr.contains("the FMU's log"), "{stderr}");
+        assert!(!csv.exists() && !work.0.join("r.csv.partial").exists(), "nothing under the target name");
+        // The rows up to the last good time are kept, under a name that says so, and the message says where.
+        let kept = work.0.join("r.incomplete.csv");
+        assert!(stderr.contains("rows recorded before it are in") && stderr.contains("r.incomplete.csv"), "{stderr}");
+        let text = std::fs::read_to_string(&kept).unwrap();
+        let last: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+        let failed_at: f64 = stderr.split("fmi2DoStep at t = ").nth(1).and_then(|t| t.split_whitespace().next()).and_then(|t| t.parse().ok()).expect("the failing step's time");
+        assert_eq!(last, failed_at, "the last row is the last good time");
+        assert_eq!(text.lines().count() as f64 - 1.0, (last / 1e-3).round() + 1.0, "every row up to it");
+        ends.push(last);
+    }
+    assert!(ends[0] < ends[1] && ends[1] < ends[2], "{ends:?}");
 }
 
 #[test]
