@@ -161,10 +161,11 @@ class Runner:
     def set(self):
         v = self.rng.choice(self.reals)
         value, finite = self.value_for(v)
-        status = self.raw.SetReal(self.c, (c_uint * 1)(v.valueReference), 1, (c_double * 1)(value))
+        null = self.rng.random() < 0.04
+        status = self.raw.SetReal(self.c, (c_uint * 1)(v.valueReference), 1, None if null else (c_double * 1)(value))
         if not self.ref.allowed("Set"):
             expected = ERROR
-        elif not finite or v.causality in ("output", "local", "independent") or v.variability == "constant":
+        elif null or not finite or v.causality in ("output", "local", "independent") or v.variability == "constant":
             expected = self.ref.refuse()
         elif v.causality == "parameter" and v.variability == "fixed" and self.ref.state == STEP:
             expected = self.ref.refuse()
