@@ -58,9 +58,10 @@ fn human(bytes: u64) -> String {
 const SYMLINK: u32 = 0o120000;
 const FILE_TYPE: u32 = 0o170000;
 
-/// One entry to unpack, checked.
+/// One entry, checked.
 struct Planned {
     index: usize,
+    name: String,
     relative: std::path::PathBuf,
     directory: bool,
     size: u64,
@@ -70,110 +71,129 @@ fn entry_name<R: std::io::Read>(entry: &zip::read::ZipFile<'_, R>) -> String {
     entry.name().map(|n| n.into_owned()).unwrap_or_else(|_| "(an unreadable name)".into())
 }
 
-fn open(archive: &Path) -> Result<zip::ZipArchive<std::fs::File>> {
-    let file = std::fs::File::open(archive).map_err(|e| fail!("{}: {e}", archive.display()))?;
-    zip::ZipArchive::new(file).map_err(|e| fail!("{} is not a zip archive ({e})", archive.display()))
-}
-
-/// Checks every entry of `zip` (nothing is written): count, names inside the archive, no links, and the
-/// declared sizes within the limits. `wanted` selects the entries to unpack (all of them are checked).
-fn plan(zip: &mut zip::ZipArchive<std::fs::File>, archive: &Path, limits: Limits, wanted: &dyn Fn(&str) -> bool) -> Result<Vec<Planned>> {
-    let shown = archive.display();
-    if zip.len() as u64 > limits.max_entries {
-        return Err(fail!("{shown}: the archive has {} entries, more than the limit of {} (--max-entries)", zip.len(), limits.max_entries));
-    }
-    let mut total: u64 = 0;
-    let mut planned = vec![];
-    for index in 0..zip.len() {
-        let entry = zip.by_index_raw(index).map_err(|e| fail!("{shown}: entry {index}: {e}"))?;
-        let name = entry_name(&entry);
-        // The zip crate would take "/tmp/x" as "tmp/x": an absolute name is refused outright.
-        let absolute = name.starts_with(['/', '\\']) || name.as_bytes().get(1) == Some(&b':');
-        let Some(relative) = entry.enclosed_name().filter(|_| !absolute) else {
-            return Err(fail!("{shown}: entry \"{name}\" points outside the archive"));
-        };
-        if entry.unix_mode().is_some_and(|m| m & FILE_TYPE == SYMLINK) {
-            return Err(fail!("{shown}: entry \"{name}\" is a symbolic link, which an FMU or SSP may not hold"));
-        }
-        total = total.saturating_add(entry.size());
-        if total > limits.max_unpacked {
-            return Err(fail!(
-                "{shown}: entry \"{name}\" ({} declared) takes the archive past the limit of {} unpacked (--max-unpacked)",
-                human(entry.size()),
-                human(limits.max_unpacked)
-            ));
-        }
-        if wanted(&name) {
-            planned.push(Planned { index, relative, directory: entry.is_dir(), size: entry.size() });
-        }
-    }
-    Ok(planned)
-}
-
-/// Extracts the entries of `archive` that `wanted` selects into `dir`, after checking every entry; each is
-/// cut at its declared size (an entry that holds more is refused, naming it). Ctrl-C stops it.
-pub fn extract(archive: &Path, dir: &Path, wanted: &dyn Fn(&str) -> bool) -> Result<()> {
-    let limits = limits();
-    let shown = archive.display();
-    let mut zip = open(archive)?;
-    let planned = plan(&mut zip, archive, limits, wanted)?;
-    let mut buffer = vec![0u8; 1 << 16];
-    for p in planned {
-        interrupt::check()?;
-        let target = dir.join(&p.relative);
-        if p.directory {
-            std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
-            continue;
-        }
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
-        }
-        let mut entry = zip.by_index(p.index).map_err(|e| fail!("{shown}: entry {}: {e}", p.relative.display()))?;
-        let name = entry_name(&entry);
-        let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
-        let mut written: u64 = 0;
-        loop {
-            let n = entry.read(&mut buffer).map_err(|e| fail!("{shown}: extracting \"{name}\": {e}"))?;
-            if n == 0 {
-                break;
-            }
-            written += n as u64;
-            if written > p.size {
-                return Err(fail!("{shown}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", human(p.size)));
-            }
-            std::io::Write::write_all(&mut out, &buffer[..n]).map_err(|e| fail!("writing {}: {e}", target.display()))?;
-            interrupt::check()?;
-        }
-    }
-    Ok(())
-}
-
 /// The largest text entry read into memory (a modelDescription.xml of a very large model is tens of MB).
 pub const MAX_TEXT: u64 = 128 << 20;
 
-/// The declared size of entry `name`, after checking the whole archive; `None` if there is no such entry.
-pub fn read_entry_size(archive: &Path, name: &str) -> Result<Option<u64>> {
-    let mut zip = open(archive)?;
-    Ok(plan(&mut zip, archive, limits(), &|n| n == name)?.first().map(|p| p.size))
+/// An archive whose every entry has been checked, with nothing written: the count, names inside the archive
+/// (no `..`, no absolute path), no links, and the declared sizes within the limits. It is then read from or
+/// unpacked, each entry cut at its declared size.
+pub struct Checked {
+    path: std::path::PathBuf,
+    zip: zip::ZipArchive<std::fs::File>,
+    entries: Vec<Planned>,
+}
+
+impl Checked {
+    pub fn open(archive: &Path) -> Result<Checked> {
+        let limits = limits();
+        let shown = archive.display();
+        let file = std::fs::File::open(archive).map_err(|e| fail!("{shown}: {e}"))?;
+        let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{shown} is not a zip archive ({e})"))?;
+        if zip.len() as u64 > limits.max_entries {
+            return Err(fail!("{shown}: the archive has {} entries, more than the limit of {} (--max-entries)", zip.len(), limits.max_entries));
+        }
+        let mut total: u64 = 0;
+        let mut entries = Vec::with_capacity(zip.len());
+        for index in 0..zip.len() {
+            let entry = zip.by_index_raw(index).map_err(|e| fail!("{shown}: entry {index}: {e}"))?;
+            let name = entry_name(&entry);
+            // The zip crate would take "/tmp/x" as "tmp/x": an absolute name is refused outright.
+            let absolute = name.starts_with(['/', '\\']) || name.as_bytes().get(1) == Some(&b':');
+            let Some(relative) = entry.enclosed_name().filter(|_| !absolute) else {
+                return Err(fail!("{shown}: entry \"{name}\" points outside the archive"));
+            };
+            if entry.unix_mode().is_some_and(|m| m & FILE_TYPE == SYMLINK) {
+                return Err(fail!("{shown}: entry \"{name}\" is a symbolic link, which an FMU or SSP may not hold"));
+            }
+            total = total.saturating_add(entry.size());
+            if total > limits.max_unpacked {
+                return Err(fail!(
+                    "{shown}: entry \"{name}\" ({} declared) takes the archive past the limit of {} unpacked (--max-unpacked)",
+                    human(entry.size()),
+                    human(limits.max_unpacked)
+                ));
+            }
+            let (directory, size) = (entry.is_dir(), entry.size());
+            drop(entry);
+            entries.push(Planned { index, name, relative, directory, size });
+        }
+        Ok(Checked { path: archive.to_path_buf(), zip, entries })
+    }
+
+    /// The declared size of entry `name`, if the archive has it.
+    pub fn size_of(&self, name: &str) -> Option<u64> {
+        self.entries.iter().find(|e| e.name == name).map(|e| e.size)
+    }
+
+    fn oversize(&self, name: &str, size: u64) -> super::error::Error {
+        fail!("{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", self.path.display(), human(size))
+    }
+
+    /// Entry `name` as text, without unpacking anything; at most [`MAX_TEXT`].
+    pub fn read_text(&mut self, name: &str) -> Result<Option<String>> {
+        let shown = self.path.display().to_string();
+        let Some((index, size)) = self.entries.iter().find(|e| e.name == name).map(|e| (e.index, e.size)) else { return Ok(None) };
+        if size > MAX_TEXT {
+            return Err(fail!("{shown}: {name} declares {}, more than the {} cablesim reads", human(size), human(MAX_TEXT)));
+        }
+        let entry = self.zip.by_index(index).map_err(|e| fail!("{shown}: {name}: {e}"))?;
+        let mut bytes = vec![];
+        entry.take(size.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| fail!("{shown}: reading {name}: {e}"))?;
+        if bytes.len() as u64 > size {
+            return Err(self.oversize(name, size));
+        }
+        String::from_utf8(bytes).map(Some).map_err(|e| fail!("{shown}: {name} is not UTF-8 text ({e})"))
+    }
+
+    /// Unpacks the entries `wanted` selects into `dir`. Ctrl-C stops it.
+    pub fn extract(&mut self, dir: &Path, wanted: &dyn Fn(&str) -> bool) -> Result<()> {
+        let shown = self.path.display().to_string();
+        let mut buffer = vec![0u8; 1 << 16];
+        for k in 0..self.entries.len() {
+            let (index, size, directory) = (self.entries[k].index, self.entries[k].size, self.entries[k].directory);
+            if !wanted(&self.entries[k].name) {
+                continue;
+            }
+            interrupt::check()?;
+            let target = dir.join(&self.entries[k].relative);
+            if directory {
+                std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
+                continue;
+            }
+            if let Some(parent) = target.parent() {
+                std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
+            }
+            let name = self.entries[k].name.clone();
+            let mut entry = self.zip.by_index(index).map_err(|e| fail!("{shown}: entry {name}: {e}"))?;
+            let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
+            let mut written: u64 = 0;
+            loop {
+                let n = entry.read(&mut buffer).map_err(|e| fail!("{shown}: extracting \"{name}\": {e}"))?;
+                if n == 0 {
+                    break;
+                }
+                written += n as u64;
+                if written > size {
+                    drop(entry);
+                    return Err(self.oversize(&name, size));
+                }
+                std::io::Write::write_all(&mut out, &buffer[..n]).map_err(|e| fail!("writing {}: {e}", target.display()))?;
+                interrupt::check()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Extracts the entries of `archive` that `wanted` selects into `dir`, after checking every entry.
+pub fn extract(archive: &Path, dir: &Path, wanted: &dyn Fn(&str) -> bool) -> Result<()> {
+    Checked::open(archive)?.extract(dir, wanted)
 }
 
 /// Reads one entry (`modelDescription.xml`) as text without unpacking anything, after checking the whole
-/// archive; cut at its declared size, and at most [`MAX_TEXT`].
+/// archive.
 pub fn read_entry(archive: &Path, name: &str) -> Result<Option<String>> {
-    let limits = limits();
-    let mut zip = open(archive)?;
-    let planned = plan(&mut zip, archive, limits, &|n| n == name)?;
-    let Some(p) = planned.into_iter().next() else { return Ok(None) };
-    if p.size > MAX_TEXT {
-        return Err(fail!("{}: {name} declares {}, more than the {} cablesim reads", archive.display(), human(p.size), human(MAX_TEXT)));
-    }
-    let entry = zip.by_index(p.index).map_err(|e| fail!("{}: {name}: {e}", archive.display()))?;
-    let mut bytes = vec![];
-    entry.take(p.size.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| fail!("{}: reading {name}: {e}", archive.display()))?;
-    if bytes.len() as u64 > p.size {
-        return Err(fail!("{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", archive.display(), human(p.size)));
-    }
-    String::from_utf8(bytes).map(Some).map_err(|e| fail!("{}: {name} is not UTF-8 text ({e})", archive.display()))
+    Checked::open(archive)?.read_text(name)
 }
 
 #[cfg(test)]

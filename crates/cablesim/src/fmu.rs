@@ -89,9 +89,15 @@ impl Fmu {
         if !path.exists() {
             return Err(fail!("{}: no such file", path.display()));
         }
-        // The description first, from the archive itself: a bad one, or one without a binary for this platform,
-        // costs nothing on disk.
-        let description = read_description(path)?;
+        // The description first, from the archive itself (checked once, entry by entry): a bad description, or
+        // one without a binary for this platform, costs nothing on disk.
+        let (description, archive) = if path.is_dir() {
+            (description_in(path, path)?, None)
+        } else {
+            let mut archive = super::archive::Checked::open(path)?;
+            let xml = archive.read_text("modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
+            (parse_named(&xml, path)?, Some(archive))
+        };
         if !description.fmi_version.starts_with("2.") {
             return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
         }
@@ -101,17 +107,18 @@ impl Fmu {
         };
         let model_identifier = cs.model_identifier.clone();
         let binary_entry = format!("binaries/{PLATFORM}/{model_identifier}.so");
-        let (root, extracted) = if path.is_dir() {
-            (path.to_path_buf(), None)
-        } else {
-            if super::archive::read_entry_size(path, &binary_entry)?.is_none() {
-                return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
+        let (root, extracted) = match archive {
+            None => (path.to_path_buf(), None),
+            Some(mut archive) => {
+                if archive.size_of(&binary_entry).is_none() {
+                    return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
+                }
+                // Only what an instance uses: the description, this platform's binaries and the resources.
+                let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
+                let platform = format!("binaries/{PLATFORM}/");
+                archive.extract(&dir.0, &|name| name == "modelDescription.xml" || name.starts_with(&platform) || name.starts_with("resources/"))?;
+                (dir.0.clone(), Some(dir))
             }
-            // Only what an instance uses: the description, this platform's binaries and the resources.
-            let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
-            let platform = format!("binaries/{PLATFORM}/");
-            super::archive::extract(path, &dir.0, &|name| name == "modelDescription.xml" || name.starts_with(&platform) || name.starts_with("resources/"))?;
-            (dir.0.clone(), Some(dir))
         };
         let binary = root.join("binaries").join(PLATFORM).join(format!("{model_identifier}.so"));
         if !binary.exists() {
