@@ -190,12 +190,6 @@ pub fn extract(archive: &Path, dir: &Path, wanted: &dyn Fn(&str) -> bool) -> Res
     Checked::open(archive)?.extract(dir, wanted)
 }
 
-/// Reads one entry (`modelDescription.xml`) as text without unpacking anything, after checking the whole
-/// archive.
-pub fn read_entry(archive: &Path, name: &str) -> Result<Option<String>> {
-    Checked::open(archive)?.read_text(name)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

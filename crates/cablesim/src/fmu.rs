@@ -53,6 +53,12 @@ fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
     parse_named(&xml, shown)
 }
 
+/// The description inside a checked `.fmu` archive, read without unpacking anything.
+fn description_of(archive: &mut super::archive::Checked, shown: &Path) -> Result<ModelDescription> {
+    let xml = archive.read_text("modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    parse_named(&xml, shown)
+}
+
 /// Reads an FMU's modelDescription.xml (from a `.fmu` or an extracted folder) without extracting or loading it.
 pub fn read_description(path: &Path) -> Result<ModelDescription> {
     if path.is_dir() {
@@ -61,8 +67,7 @@ pub fn read_description(path: &Path) -> Result<ModelDescription> {
     if !path.exists() {
         return Err(fail!("{}: no such file", path.display()));
     }
-    let xml = super::archive::read_entry(path, "modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
-    parse_named(&xml, path)
+    description_of(&mut super::archive::Checked::open(path)?, path)
 }
 
 /// An FMU ready to instantiate: its files on disk, its description, and its loaded binary.
@@ -95,8 +100,7 @@ impl Fmu {
             (description_in(path, path)?, None)
         } else {
             let mut archive = super::archive::Checked::open(path)?;
-            let xml = archive.read_text("modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", path.display()))?;
-            (parse_named(&xml, path)?, Some(archive))
+            (description_of(&mut archive, path)?, Some(archive))
         };
         if !description.fmi_version.starts_with("2.") {
             return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
@@ -120,9 +124,9 @@ impl Fmu {
                 (dir.0.clone(), Some(dir))
             }
         };
-        let binary = root.join("binaries").join(PLATFORM).join(format!("{model_identifier}.so"));
+        let binary = root.join(&binary_entry);
         if !binary.exists() {
-            return Err(fail!("{}: no binary for this platform: {} is missing", path.display(), Path::new("binaries").join(PLATFORM).join(format!("{model_identifier}.so")).display()));
+            return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
         }
         // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
         let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {

@@ -171,23 +171,22 @@ impl CsvWriter {
 
     /// Keeps the rows written so far as `kept` (when a run fails midway: its last row says where it stopped);
     /// returns their number. If even that cannot be written, nothing is kept.
-    pub fn keep_incomplete(mut self, kept: &Path) -> Result<u64> {
-        let flushed = self.flush();
-        let file = self.out.take().expect("open until finish");
-        drop(file);
-        let done = flushed.and_then(|_| std::fs::rename(&self.partial, kept).map_err(|e| fail!("writing {}: {e}", kept.display())));
-        if done.is_err() {
-            let _ = std::fs::remove_file(&self.partial);
-        }
-        done.map(|_| self.rows)
+    pub fn keep_incomplete(self, kept: &Path) -> Result<u64> {
+        self.close_as(kept)
     }
 
     /// Flushes and renames the file into place; returns the number of rows written.
-    pub fn finish(mut self) -> Result<u64> {
+    pub fn finish(self) -> Result<u64> {
+        let path = self.path.clone();
+        self.close_as(&path)
+    }
+
+    /// Flushes, closes and renames the partial file to `target`; on any failure removes it instead.
+    fn close_as(mut self, target: &Path) -> Result<u64> {
         let flushed = self.flush();
-        let file = self.out.take().expect("open until finish");
+        let file = self.out.take().expect("open until closed");
         drop(file);
-        let done = flushed.and_then(|_| std::fs::rename(&self.partial, &self.path).map_err(|e| fail!("writing {}: {e}", self.path.display())));
+        let done = flushed.and_then(|_| std::fs::rename(&self.partial, target).map_err(|e| fail!("writing {}: {e}", target.display())));
         if done.is_err() {
             let _ = std::fs::remove_file(&self.partial);
         }
@@ -275,6 +274,8 @@ struct Link {
     dst_var: ScalarVariable,
     /// Propagated at the base points that are multiples of this: lcm of both ends' decimation factors.
     period: u64,
+    /// The source's value read by the sampled exchange, until it is set into the target.
+    sample: Option<Value>,
 }
 
 /// Real links between one pair of components, moved with one fmi2GetReal and one fmi2SetReal.
@@ -361,7 +362,7 @@ impl System {
             if dst_var.causality != "input" {
                 return Err(fail!("connection {name}: {}.{} is not an input (causality {})", c.to.0, c.to.1, dst_var.causality));
             }
-            links.push(Link { src, src_var, dst, dst_var, period: lcm(decimation[src], decimation[dst]) });
+            links.push(Link { src, src_var, dst, dst_var, period: lcm(decimation[src], decimation[dst]), sample: None });
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {
@@ -484,18 +485,18 @@ impl System {
     }
 
     /// The sampled exchange at `tick`: every due connection's source is read first, then every target is set.
-    fn exchange_sampled(&mut self, tick: u64, held: &mut [Option<Value>]) -> Result<()> {
+    fn exchange_sampled(&mut self, tick: u64) -> Result<()> {
         for g in self.groups.iter_mut().filter(|g| tick.is_multiple_of(g.period)) {
             self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
         }
-        for (l, slot) in self.links.iter().zip(held.iter_mut()).filter(|(l, _)| tick.is_multiple_of(l.period)) {
-            *slot = Some(self.slaves[l.src].get(&l.src_var)?);
+        for l in self.links.iter_mut().filter(|l| tick.is_multiple_of(l.period)) {
+            l.sample = Some(self.slaves[l.src].get(&l.src_var)?);
         }
         for g in self.groups.iter().filter(|g| tick.is_multiple_of(g.period)) {
             self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
         }
-        for (l, slot) in self.links.iter().zip(held.iter()).filter(|(l, _)| tick.is_multiple_of(l.period)) {
-            if let Some(v) = slot {
+        for l in self.links.iter().filter(|l| tick.is_multiple_of(l.period)) {
+            if let Some(v) = &l.sample {
                 self.slaves[l.dst].set(&l.dst_var, v)?;
             }
         }
@@ -557,7 +558,6 @@ impl System {
         let interval = self.spec.output_interval.max(1);
         let jacobi = self.spec.schedule == Schedule::Jacobi;
         let sampled = self.spec.schedule == Schedule::Sampled;
-        let mut held: Vec<Option<Value>> = vec![None; self.links.len()];
         let mut report = RunReport::default();
         let mut row = vec![0.0; rec.width];
         let mut stopped = vec![false; self.slaves.len()];
@@ -589,7 +589,7 @@ impl System {
                 break;
             }
             if sampled {
-                self.exchange_sampled(k, &mut held)?;
+                self.exchange_sampled(k)?;
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
             for i in 0..self.slaves.len() {
