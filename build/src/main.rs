@@ -98,12 +98,11 @@ fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) ->
         .collect()
 }
 
-/// A component of an SSP system: its FMU, connectors, and own step (an `osp:StepSizeHint`).
+/// A component of an SSP system: its FMU and own step (an `osp:StepSizeHint`); its connectors are those its
+/// connections name.
 struct Element<'a> {
     name: &'a str,
     id: &'a str,
-    outputs: Vec<String>,
-    inputs: Vec<String>,
     /// Binds geometry.ssv (the plant and the controller).
     shared: bool,
     step: Option<f64>,
@@ -136,8 +135,8 @@ impl SystemPackage<'_> {
             name: "CableRobot",
             description: "Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first",
             elements: vec![
-                Element { name: "plant", id: FMUS[0], outputs: MEASUREMENTS.map(String::from).to_vec(), inputs: indexed("u"), shared: true, step: None },
-                Element { name: "controller", id: FMUS[1], outputs: indexed("u"), inputs: MEASUREMENTS.map(String::from).to_vec(), shared: true, step: None },
+                Element { name: "plant", id: FMUS[0], shared: true, step: None },
+                Element { name: "controller", id: FMUS[1], shared: true, step: None },
             ],
             connections,
             base_step: None,
@@ -158,17 +157,13 @@ impl SystemPackage<'_> {
         for q in indexed("qdot") {
             connections.push(("plant", q.clone(), "drives", q));
         }
-        let mut plant_outputs = MEASUREMENTS.map(String::from).to_vec();
-        plant_outputs.extend(indexed("qdot"));
-        let mut drive_inputs = indexed("u_cmd");
-        drive_inputs.extend(indexed("qdot"));
         SystemPackage {
             name: "CableRobotWithDrives",
             description: "Elastic cable robot under the composite controller, its torques delivered by four motor drives; stepped controller, drives, plant",
             elements: vec![
-                Element { name: "controller", id: FMUS[1], outputs: indexed("u"), inputs: MEASUREMENTS.map(String::from).to_vec(), shared: true, step: Some(1e-3) },
-                Element { name: "drives", id: FMUS[2], outputs: indexed("u"), inputs: drive_inputs, shared: false, step: Some(1e-4) },
-                Element { name: "plant", id: FMUS[0], outputs: plant_outputs, inputs: indexed("u"), shared: true, step: Some(1e-4) },
+                Element { name: "controller", id: FMUS[1], shared: true, step: Some(1e-3) },
+                Element { name: "drives", id: FMUS[2], shared: false, step: Some(1e-4) },
+                Element { name: "plant", id: FMUS[0], shared: true, step: Some(1e-4) },
             ],
             connections,
             base_step: Some(1e-4),
@@ -180,10 +175,20 @@ impl SystemPackage<'_> {
         let mut elements = String::new();
         for e in &self.elements {
             elements += &format!("      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}.fmu\">\n        <ssd:Connectors>\n", e.name, e.id);
-            for o in &e.outputs {
+            let mut outputs: Vec<&str> = vec![];
+            let mut inputs: Vec<&str> = vec![];
+            for (a, av, b, bv) in &self.connections {
+                if *a == e.name && !outputs.contains(&av.as_str()) {
+                    outputs.push(av);
+                }
+                if *b == e.name && !inputs.contains(&bv.as_str()) {
+                    inputs.push(bv);
+                }
+            }
+            for o in outputs {
                 elements += &connector(o, "output");
             }
-            for i in &e.inputs {
+            for i in inputs {
                 elements += &connector(i, "input");
             }
             if e.shared {
