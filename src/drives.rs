@@ -89,11 +89,20 @@ impl Drive {
         require_positive("solver_step", params.substep)?;
         for (name, limit) in [("Vmax", params.voltage_limit), ("Imax", params.current_limit)] {
             if !(limit > 0.0) {
-                return Err(ModelError::InvalidParameter { name, value: limit, requirement: "> 0 (infinite: no limit)" });
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value: limit,
+                    requirement: "> 0 (infinite: no limit)",
+                });
             }
         }
         let omega_c = 2.0 * std::f64::consts::PI * params.bandwidth;
-        Ok(Drive { params, kp: params.inductance * omega_c, ki: params.resistance * omega_c, transition: (f64::NAN, Matrix2::zeros()) })
+        Ok(Drive {
+            params,
+            kp: params.inductance * omega_c,
+            ki: params.resistance * omega_c,
+            transition: (f64::NAN, Matrix2::zeros()),
+        })
     }
 
     pub fn params(&self) -> &DriveParams {
@@ -146,7 +155,13 @@ impl Drive {
     }
 
     /// Advances `state` by `h` with the torque command and the speed held.
-    pub fn advance(&mut self, state: &mut DriveState, torque_command: f64, speed: f64, h: f64) -> Result<StepReport, ModelError> {
+    pub fn advance(
+        &mut self,
+        state: &mut DriveState,
+        torque_command: f64,
+        speed: f64,
+        h: f64,
+    ) -> Result<StepReport, ModelError> {
         let p = self.params;
         let (command, mut saturated) = self.current_command(torque_command);
         let n = (h / p.substep).ceil().max(1.0);
@@ -177,7 +192,8 @@ impl Drive {
                 let t = p.inductance / p.resistance * ((state.current - target) / (crossing - target)).ln();
                 state.current = crossing;
                 let rest = (sub - t).clamp(0.0, sub);
-                let x = equilibrium + (self.system_matrix() * rest).exp() * (Vector2::new(state.current, state.integral) - equilibrium);
+                let x = equilibrium
+                    + (self.system_matrix() * rest).exp() * (Vector2::new(state.current, state.integral) - equilibrium);
                 (state.current, state.integral) = (x[0], x[1]);
             } else {
                 let x = equilibrium + phi * (Vector2::new(state.current, state.integral) - equilibrium);
@@ -300,7 +316,10 @@ mod tests {
         }
         let stored = 0.5 * p.inductance * s.current * s.current - start_energy;
         let balance = supplied - lost - work - stored;
-        assert!(balance.abs() < 1e-6 * supplied.abs().max(lost), "supplied {supplied}, lost {lost}, work {work}, stored {stored}");
+        assert!(
+            balance.abs() < 1e-6 * supplied.abs().max(lost),
+            "supplied {supplied}, lost {lost}, work {work}, stored {stored}"
+        );
     }
 
     #[test]

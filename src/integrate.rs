@@ -41,7 +41,11 @@ impl Solver {
                 require_positive("atol", atol)?;
                 // Infinite means no limit beyond the interval itself (each call ends on its t_end anyway).
                 if !(max_step > 0.0) {
-                    return Err(ModelError::InvalidParameter { name: "maximum solver step", value: max_step, requirement: "> 0 (or infinite: no limit)" });
+                    return Err(ModelError::InvalidParameter {
+                        name: "maximum solver step",
+                        value: max_step,
+                        requirement: "> 0 (or infinite: no limit)",
+                    });
                 }
                 Ok(())
             }
@@ -173,8 +177,10 @@ fn dormand_prince<S: OdeSystem>(
         let k2 = system.derivative(t + C2 * h_try, &stage(y, h_try, &[(A21, &k1)]))?;
         let k3 = system.derivative(t + C3 * h_try, &stage(y, h_try, &[(A31, &k1), (A32, &k2)]))?;
         let k4 = system.derivative(t + C4 * h_try, &stage(y, h_try, &[(A41, &k1), (A42, &k2), (A43, &k3)]))?;
-        let k5 = system.derivative(t + C5 * h_try, &stage(y, h_try, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]))?;
-        let k6 = system.derivative(t + h_try, &stage(y, h_try, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]))?;
+        let k5 =
+            system.derivative(t + C5 * h_try, &stage(y, h_try, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]))?;
+        let k6 = system
+            .derivative(t + h_try, &stage(y, h_try, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]))?;
         let y_new = stage(y, h_try, &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
         let t_new = if last { t_end } else { t + h_try };
         let k7 = if y_new.is_finite() { Some(system.derivative(t_new, &y_new)?) } else { None };

@@ -135,7 +135,9 @@ impl<const N: usize> Kinematics<N> {
         }
         match self.null_vector() {
             Some(n) if n.iter().all(|&ni| ni > 1e-9) => Ok(n),
-            Some(n) => Err(ModelError::NotFullyConstrained { pose: pose_arr, null_vector: n.iter().copied().collect() }),
+            Some(n) => {
+                Err(ModelError::NotFullyConstrained { pose: pose_arr, null_vector: n.iter().copied().collect() })
+            }
             None => Err(ModelError::NotFullyConstrained { pose: pose_arr, null_vector: vec![0.0; N] }),
         }
     }

@@ -5,7 +5,8 @@
 use nalgebra::{SVector, Vector2, Vector3};
 
 use crate::control::{
-    CompositeController, ControllerInput, ControllerOutput, ControllerParams, DistributionRule, Reference, TensionBounds,
+    CompositeController, ControllerInput, ControllerOutput, ControllerParams, DistributionRule, Reference,
+    TensionBounds,
 };
 use crate::error::ModelError;
 use crate::geometry::Geometry;
@@ -186,5 +187,15 @@ pub fn run_paper(corrective: bool, observe: impl FnMut(&Sample<CABLES>)) -> Resu
     let plant = ElasticPlant::new(paper_plant_params())?;
     let mut state = plant.initial_state(Vector3::zeros(), PAPER_PRETENSION)?.state;
     let mut controller = CompositeController::new(ControllerParams { corrective, ..paper_controller_params() })?;
-    run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, PAPER_STEP, &PAPER_SOLVER, 5.0, observe)
+    run_closed_loop(
+        &plant,
+        &mut state,
+        &mut controller,
+        &Reference::Paper,
+        20.0,
+        PAPER_STEP,
+        &PAPER_SOLVER,
+        5.0,
+        observe,
+    )
 }

@@ -5,7 +5,9 @@ use cablerobot::control::{CompositeController, ControllerParams, DistributionRul
 use cablerobot::geometry::Geometry;
 use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::kinematics::Kinematics;
-use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams, RigidPlant, RigidState};
+use cablerobot::plant::{
+    CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams, RigidPlant, RigidState,
+};
 use cablerobot::scenario::{self, paper_controller_params, paper_geometry, paper_plant_params, run_closed_loop};
 use cablerobot::ModelError;
 use nalgebra::{SVector, Vector2, Vector3};
@@ -143,7 +145,18 @@ fn centre_distribution_with_the_default_bounds_meets_the_paper_thresholds() {
     let params = ControllerParams { rule: DistributionRule::Centre, ..paper_controller_params() };
     assert_eq!(params.bounds.max, scenario::PAPER_TMAX);
     let mut controller = CompositeController::new(params).unwrap();
-    let summary = run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, scenario::PAPER_STEP, &scenario::PAPER_SOLVER, 5.0, |_| {}).unwrap();
+    let summary = run_closed_loop(
+        &plant,
+        &mut state,
+        &mut controller,
+        &Reference::Paper,
+        20.0,
+        scenario::PAPER_STEP,
+        &scenario::PAPER_SOLVER,
+        5.0,
+        |_| {},
+    )
+    .unwrap();
     let e = summary.max_error_after_settle;
     assert!(summary.diverged_at.is_none() && summary.end_time == 20.0);
     assert!(e.x <= 2e-3 && e.y <= 5e-3 && e.z <= 5e-3, "max |e| after 5 s: {e:?}");
@@ -166,7 +179,10 @@ fn paper_poses(solver: Solver, duration: f64) -> Vec<Vector3<f64>> {
     let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
     let mut controller = CompositeController::new(paper_controller_params()).unwrap();
     let mut ys = vec![];
-    run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, duration, 1e-3, &solver, 0.0, |s| ys.push(s.plant.pose)).unwrap();
+    run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, duration, 1e-3, &solver, 0.0, |s| {
+        ys.push(s.plant.pose)
+    })
+    .unwrap();
     ys
 }
 
@@ -175,7 +191,8 @@ fn dormand_prince_without_a_step_limit_is_valid_and_matches_rk4() {
     let run = |solver: Solver| paper_poses(solver, 20.0);
     let unlimited = Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: f64::INFINITY };
     unlimited.validate().unwrap();
-    let diff = run(Solver::Rk4 { step: 1e-4 }).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
+    let diff =
+        run(Solver::Rk4 { step: 1e-4 }).iter().zip(&run(unlimited)).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
     assert!(diff < 1e-8, "RK4 and Dormand-Prince (no step limit, rtol 1e-8) differ by {diff:e} over 20 s");
     for bad in [0.0, -1.0, f64::NAN] {
         assert!(Solver::DormandPrince { rtol: 1e-8, atol: 1e-10, max_step: bad }.validate().is_err(), "{bad}");
@@ -197,11 +214,20 @@ fn rigid_limit_deviation(stiffness: f64) -> f64 {
     let solver = Solver::Rk4 { step: 1e-4 };
     let rigid = RigidPlant::new(params).unwrap();
     let mut rigid_state = RigidState { pose: Vector3::zeros(), pose_rate: Vector3::zeros() };
-    let mut rigid_controller = CompositeController::new(ControllerParams { corrective: false, ..paper_controller_params() }).unwrap();
+    let mut rigid_controller =
+        CompositeController::new(ControllerParams { corrective: false, ..paper_controller_params() }).unwrap();
     let mut rigid_y = vec![];
-    run_closed_loop(&rigid, &mut rigid_state, &mut rigid_controller, &Reference::Paper, 10.0, 1e-3, &solver, 0.0, |s| {
-        rigid_y.push(s.plant.pose.y)
-    })
+    run_closed_loop(
+        &rigid,
+        &mut rigid_state,
+        &mut rigid_controller,
+        &Reference::Paper,
+        10.0,
+        1e-3,
+        &solver,
+        0.0,
+        |s| rigid_y.push(s.plant.pose.y),
+    )
     .unwrap();
 
     let elastic = ElasticPlant::new(params).unwrap();
@@ -222,7 +248,10 @@ fn rigid_limit_deviation(stiffness: f64) -> f64 {
 #[test]
 fn stiff_cables_approach_the_rigid_model() {
     let deviations: Vec<f64> = [1e3, 1e4, 1e5].iter().map(|&k| rigid_limit_deviation(k)).collect();
-    assert!(deviations[0] > deviations[1] && deviations[1] > deviations[2], "max |y_elastic - y_rigid|: {deviations:?}");
+    assert!(
+        deviations[0] > deviations[1] && deviations[1] > deviations[2],
+        "max |y_elastic - y_rigid|: {deviations:?}"
+    );
 }
 
 fn message(e: ModelError) -> String {
@@ -296,6 +325,17 @@ fn caspr_bar_is_not_stabilised_by_the_paper_gains() {
     let plant = ElasticPlant::new(PlantParams { geometry, ..paper_plant_params() }).unwrap();
     let mut state = plant.initial_state(Vector3::zeros(), 10.0).unwrap().state;
     let mut controller = CompositeController::new(ControllerParams { geometry, ..paper_controller_params() }).unwrap();
-    let summary = run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, 1e-3, &scenario::PAPER_SOLVER, 5.0, |_| {}).unwrap();
+    let summary = run_closed_loop(
+        &plant,
+        &mut state,
+        &mut controller,
+        &Reference::Paper,
+        20.0,
+        1e-3,
+        &scenario::PAPER_SOLVER,
+        5.0,
+        |_| {},
+    )
+    .unwrap();
     assert!(summary.diverged_at.is_some(), "{summary:?}");
 }

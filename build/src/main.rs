@@ -48,7 +48,12 @@ impl Packaged {
             }
             String::from_utf8(out.stdout).map_err(|e| format!("{} {what}: {e}", describe.display()))
         };
-        Ok(Packaged { id: id.into(), binary: release_dir.join(format!("lib{id}.so")), description: print("model-description")?, documentation: print("documentation")? })
+        Ok(Packaged {
+            id: id.into(),
+            binary: release_dir.join(format!("lib{id}.so")),
+            description: print("model-description")?,
+            documentation: print("documentation")?,
+        })
     }
 
     /// A model this tool links directly (the export crate's example), built as `examples/lib<example>.so`.
@@ -82,7 +87,10 @@ impl Packaged {
 }
 
 /// Plant outputs that feed the controller, under the same names on both sides.
-const MEASUREMENTS: [&str; 14] = ["x", "y", "phi", "vx", "vy", "omega", "L1dot[1]", "L1dot[2]", "L1dot[3]", "L1dot[4]", "L2dot[1]", "L2dot[2]", "L2dot[3]", "L2dot[4]"];
+const MEASUREMENTS: [&str; 14] = [
+    "x", "y", "phi", "vx", "vy", "omega", "L1dot[1]", "L1dot[2]", "L1dot[3]", "L1dot[4]", "L2dot[1]", "L2dot[2]",
+    "L2dot[3]", "L2dot[4]",
+];
 
 fn indexed(name: &str) -> Vec<String> {
     (1..=4).map(|i| format!("{name}[{i}]")).collect()
@@ -93,7 +101,11 @@ fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) ->
     plant
         .variables
         .iter()
-        .filter(|v| v.causality == "parameter" && v.var_type == fmi2_export::VarType::Real && controller.variable(&v.name).is_some())
+        .filter(|v| {
+            v.causality == "parameter"
+                && v.var_type == fmi2_export::VarType::Real
+                && controller.variable(&v.name).is_some()
+        })
         .filter_map(|v| Some((v.name.clone(), v.start.clone()?)))
         .collect()
 }
@@ -133,7 +145,8 @@ impl SystemPackage<'_> {
         }
         SystemPackage {
             name: "CableRobot",
-            description: "Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first",
+            description:
+                "Elastic cable robot under the composite controller (Khosravi and Taghirad); the plant is stepped first",
             elements: vec![
                 Element { name: "plant", id: FMUS[0], shared: true, step: None },
                 Element { name: "controller", id: FMUS[1], shared: true, step: None },
@@ -171,7 +184,9 @@ impl SystemPackage<'_> {
     }
 
     fn system_structure(&self, shared: &[(String, String)]) -> String {
-        let connector = |name: &str, kind: &str| format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name));
+        let connector = |name: &str, kind: &str| {
+            format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n", escape(name))
+        };
         let mut elements = String::new();
         for e in &self.elements {
             elements += &format!("      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}.fmu\">\n        <ssd:Connectors>\n", e.name, e.id);
@@ -239,7 +254,10 @@ impl SystemPackage<'_> {
         ];
         for e in &self.elements {
             let name = format!("{}.fmu", e.id);
-            let f = fmus.iter().find(|f| f.file_name().is_some_and(|n| n.to_string_lossy() == name)).ok_or_else(|| format!("{name} was not packaged"))?;
+            let f = fmus
+                .iter()
+                .find(|f| f.file_name().is_some_and(|n| n.to_string_lossy() == name))
+                .ok_or_else(|| format!("{name} was not packaged"))?;
             entries.push((format!("resources/{name}"), std::fs::read(f).map_err(|e| format!("{}: {e}", f.display()))?));
         }
         let ssp = out_dir.join(format!("{}.ssp", self.name));
@@ -252,7 +270,11 @@ impl SystemPackage<'_> {
 fn geometry_ssv(shared: &[(String, String)]) -> String {
     let mut p = String::new();
     for (name, value) in shared {
-        p += &format!("    <ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>\n", escape(name), escape(value));
+        p += &format!(
+            "    <ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>\n",
+            escape(name),
+            escape(value)
+        );
     }
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"geometry\">\n  <ssv:Parameters>\n{p}  </ssv:Parameters>\n</ssv:ParameterSet>\n"
@@ -271,7 +293,8 @@ fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String>
         .unix_permissions(0o644)
         .large_file(false);
     for (name, bytes) in entries {
-        let method = if name.ends_with(".fmu") { zip::CompressionMethod::Stored } else { zip::CompressionMethod::Deflated };
+        let method =
+            if name.ends_with(".fmu") { zip::CompressionMethod::Stored } else { zip::CompressionMethod::Deflated };
         zip.start_file(name.as_str(), options.compression_method(method)).map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(&bytes).map_err(|e| format!("{name}: {e}"))?;
     }
@@ -285,7 +308,8 @@ fn descriptions() -> Result<(), String> {
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     for id in FMUS {
         let path = dir.join(format!("{id}.xml"));
-        std::fs::write(&path, Packaged::project(id, &release)?.description).map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::write(&path, Packaged::project(id, &release)?.description)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -304,7 +328,8 @@ fn build_release() -> Result<PathBuf, String> {
         args.extend(["--package", id]);
     }
     run(&cargo(), &args, "cargo build of the FMU crates")?;
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
     Ok(target.join("release"))
 }
 
@@ -321,7 +346,12 @@ fn build_fmus() -> Result<(), String> {
     let with_drives = SystemPackage::with_drives().write(&fmus, &shared, &out_dir)?;
     let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 co-simulation FMU.</p>";
     let example = Packaged::linked::<MassSpring>("mass_spring", &release, about).write(&examples)?;
-    let passthrough = Packaged::linked::<Passthrough>("passthrough", &release, "<p>y = u: for measuring what a master costs per step.</p>").write(&examples)?;
+    let passthrough = Packaged::linked::<Passthrough>(
+        "passthrough",
+        &release,
+        "<p>y = u: for measuring what a master costs per step.</p>",
+    )
+    .write(&examples)?;
     for f in fmus.iter().chain([&ssp, &with_drives, &example, &passthrough]) {
         println!("wrote {}", f.display());
     }
@@ -350,14 +380,19 @@ fn python_venv() -> Result<PathBuf, String> {
         let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
         run(Path::new(&system), &["-m", "venv", ".venv"], "creating the Python venv")?;
     }
-    run(&python, &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r", "tests/python/requirements.txt"], "pip install")?;
+    run(
+        &python,
+        &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r", "tests/python/requirements.txt"],
+        "pip install",
+    )?;
     Ok(python)
 }
 
 /// The main job: build the FMUs and the system, then run the paper's scenario through cablesim.
 fn paper(extra: &[String]) -> Result<(), String> {
     build_fmus()?;
-    let mut args: Vec<&str> = vec!["run", "--quiet", "--release", "--package", "cablesim", "--bin", "cablesim", "--", "paper"];
+    let mut args: Vec<&str> =
+        vec!["run", "--quiet", "--release", "--package", "cablesim", "--bin", "cablesim", "--", "paper"];
     args.extend(extra.iter().map(String::as_str));
     run(&cargo(), &args, "cablesim paper")
 }

@@ -94,7 +94,9 @@ impl TensionInterval {
         }
         Ok(match rule {
             DistributionRule::MinLift => 0.0f64.clamp(self.lower, self.upper),
-            DistributionRule::Centre if self.lower.is_finite() && self.upper.is_finite() => 0.5 * (self.lower + self.upper),
+            DistributionRule::Centre if self.lower.is_finite() && self.upper.is_finite() => {
+                0.5 * (self.lower + self.upper)
+            }
             // An unbounded side has no midpoint: fall back to the nearest finite bound.
             DistributionRule::Centre => {
                 if self.lower.is_finite() {

@@ -109,7 +109,10 @@ impl<const N: usize> CompositeController<N> {
         let finite = input.pose.iter().chain(input.pose_rate.iter()).all(|v| v.is_finite())
             && input.cable_length_rates.iter().chain(input.motor_length_rates.iter()).all(|v| v.is_finite());
         if !finite {
-            return Err(ModelError::NonFinite { what: "a controller input (pose, rates, L1dot or L2dot)".into(), time: f64::NAN });
+            return Err(ModelError::NonFinite {
+                what: "a controller input (pose, rates, L1dot or L2dot)".into(),
+                time: f64::NAN,
+            });
         }
         let error = input.reference.position - input.pose;
         let error_rate = input.reference.velocity - input.pose_rate;
@@ -125,7 +128,8 @@ impl<const N: usize> CompositeController<N> {
             Ok(lambda) => (lambda, true),
             // Slack cables are the worse failure: keep t_min and accept exceeding t_max.
             Err(_) => {
-                let lift = TensionInterval::of(&tensions_r, &null, &TensionBounds { min: p.bounds.min, max: f64::INFINITY });
+                let lift =
+                    TensionInterval::of(&tensions_r, &null, &TensionBounds { min: p.bounds.min, max: f64::INFINITY });
                 (if lift.lower.is_finite() { lift.lower.max(0.0) } else { 0.0 }, false)
             }
         };
@@ -137,7 +141,10 @@ impl<const N: usize> CompositeController<N> {
             rigid_torques
         };
         if !torques.iter().all(|u| u.is_finite()) {
-            return Err(ModelError::NonFinite { what: "the commanded torque u (gains or inputs too large)".into(), time: f64::NAN });
+            return Err(ModelError::NonFinite {
+                what: "the commanded torque u (gains or inputs too large)".into(),
+                time: f64::NAN,
+            });
         }
         Ok(ControllerOutput {
             torques,

@@ -75,7 +75,13 @@ impl<const N: usize> PlantParams<N> {
     pub fn generalized_load(&self, pose_rate: &Vector3<f64>, disturbance: &Vector3<f64>) -> Vector3<f64> {
         let gravity = Vector3::new(0.0, self.mass * self.gravity, 0.0);
         // tanh only where there is Coulomb friction: three tanh per evaluation are a fifth of a plant step without it.
-        let coulomb = self.coulomb_friction.zip_map(pose_rate, |fs, v| if fs == 0.0 { 0.0 } else { fs * (v / self.coulomb_velocity).tanh() });
+        let coulomb = self.coulomb_friction.zip_map(pose_rate, |fs, v| {
+            if fs == 0.0 {
+                0.0
+            } else {
+                fs * (v / self.coulomb_velocity).tanh()
+            }
+        });
         gravity + self.viscous_friction.component_mul(pose_rate) + coulomb + disturbance
     }
 }

@@ -54,16 +54,27 @@ impl<const N: usize> RigidPlant<N> {
     }
 
     /// N_eq = r N + C_eq xdot + r^-1 J^T D J xdot.
-    pub fn nonlinear_eq(&self, kin: &Kinematics<N>, pose_rate: &Vector3<f64>, disturbance: &Vector3<f64>) -> Vector3<f64> {
+    pub fn nonlinear_eq(
+        &self,
+        kin: &Kinematics<N>,
+        pose_rate: &Vector3<f64>,
+        disturbance: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let p = &self.params;
         p.generalized_load(pose_rate, disturbance) * p.pulley_radius
             + self.coriolis_eq(kin, pose_rate) * pose_rate
             + kin.jacobian.transpose() * (kin.jacobian * pose_rate) * (p.motor_damping / p.pulley_radius)
     }
 
-    fn acceleration(&self, kin: &Kinematics<N>, state: &RigidState, input: &PlantInput<N>) -> Result<Vector3<f64>, ModelError> {
+    fn acceleration(
+        &self,
+        kin: &Kinematics<N>,
+        state: &RigidState,
+        input: &PlantInput<N>,
+    ) -> Result<Vector3<f64>, ModelError> {
         let m_eq = self.mass_matrix_eq(kin);
-        let rhs = kin.jacobian.transpose() * input.torques - self.nonlinear_eq(kin, &state.pose_rate, &input.disturbance);
+        let rhs =
+            kin.jacobian.transpose() * input.torques - self.nonlinear_eq(kin, &state.pose_rate, &input.disturbance);
         m_eq.cholesky()
             .map(|c| c.solve(&rhs))
             .ok_or(ModelError::SingularJacobian { pose: [state.pose.x, state.pose.y, state.pose.z] })

@@ -42,7 +42,10 @@ pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
         Some((i, c)) if c.eq_ignore_ascii_case(&'g') => (&t[..i], 1 << 30),
         _ => (t, 1),
     };
-    let n: u64 = digits.trim().parse().map_err(|_| format!("\"{text}\" is not a size (a number of bytes, or with K, M or G)"))?;
+    let n: u64 = digits
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{text}\" is not a size (a number of bytes, or with K, M or G)"))?;
     n.checked_mul(factor).filter(|&b| b > 0).ok_or_else(|| format!("\"{text}\" must be more than 0 and fit in 64 bits"))
 }
 
@@ -90,7 +93,11 @@ impl Checked {
         let file = std::fs::File::open(archive).map_err(|e| fail!("{shown}: {e}"))?;
         let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{shown} is not a zip archive ({e})"))?;
         if zip.len() as u64 > limits.max_entries {
-            return Err(fail!("{shown}: the archive has {} entries, more than the limit of {} (--max-entries)", zip.len(), limits.max_entries));
+            return Err(fail!(
+                "{shown}: the archive has {} entries, more than the limit of {} (--max-entries)",
+                zip.len(),
+                limits.max_entries
+            ));
         }
         let mut total: u64 = 0;
         let mut entries = Vec::with_capacity(zip.len());
@@ -126,19 +133,32 @@ impl Checked {
     }
 
     fn oversize(&self, name: &str, size: u64) -> super::error::Error {
-        fail!("{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile", self.path.display(), human(size))
+        fail!(
+            "{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile",
+            self.path.display(),
+            human(size)
+        )
     }
 
     /// Entry `name` as text, without unpacking anything; at most [`MAX_TEXT`].
     pub fn read_text(&mut self, name: &str) -> Result<Option<String>> {
         let shown = self.path.display().to_string();
-        let Some((index, size)) = self.entries.iter().find(|e| e.name == name).map(|e| (e.index, e.size)) else { return Ok(None) };
+        let Some((index, size)) = self.entries.iter().find(|e| e.name == name).map(|e| (e.index, e.size)) else {
+            return Ok(None);
+        };
         if size > MAX_TEXT {
-            return Err(fail!("{shown}: {name} declares {}, more than the {} cablesim reads", human(size), human(MAX_TEXT)));
+            return Err(fail!(
+                "{shown}: {name} declares {}, more than the {} cablesim reads",
+                human(size),
+                human(MAX_TEXT)
+            ));
         }
         let entry = self.zip.by_index(index).map_err(|e| fail!("{shown}: {name}: {e}"))?;
         let mut bytes = vec![];
-        entry.take(size.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| fail!("{shown}: reading {name}: {e}"))?;
+        entry
+            .take(size.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(|e| fail!("{shown}: reading {name}: {e}"))?;
         if bytes.len() as u64 > size {
             return Err(self.oversize(name, size));
         }
@@ -177,7 +197,8 @@ impl Checked {
                     drop(entry);
                     return Err(self.oversize(&name, size));
                 }
-                std::io::Write::write_all(&mut out, &buffer[..n]).map_err(|e| fail!("writing {}: {e}", target.display()))?;
+                std::io::Write::write_all(&mut out, &buffer[..n])
+                    .map_err(|e| fail!("writing {}: {e}", target.display()))?;
                 interrupt::check()?;
             }
         }

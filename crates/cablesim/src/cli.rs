@@ -36,6 +36,9 @@ pub fn qualified(text: &str, single: Option<&str>, what: &str) -> Result<(String
 /// `--step-of COMPONENT=SECONDS`: the component and its step.
 pub fn step_of(text: &str) -> Result<(String, f64)> {
     let (name, seconds) = split_pair(text, "--step-of")?;
-    let value = seconds.trim().parse::<f64>().map_err(|_| fail!("--step-of {text}: \"{seconds}\" is not a number of seconds"))?;
+    let value = seconds
+        .trim()
+        .parse::<f64>()
+        .map_err(|_| fail!("--step-of {text}: \"{seconds}\" is not a number of seconds"))?;
     Ok((name, value))
 }

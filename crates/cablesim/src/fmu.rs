@@ -48,14 +48,18 @@ fn parse_named(xml: &str, shown: &Path) -> Result<ModelDescription> {
 
 /// The description in an extracted FMU folder `root`.
 fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
-    let bytes = std::fs::read(root.join("modelDescription.xml")).map_err(|_| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
-    let xml = String::from_utf8(bytes).map_err(|e| fail!("{}: modelDescription.xml is not UTF-8 ({e})", shown.display()))?;
+    let bytes = std::fs::read(root.join("modelDescription.xml"))
+        .map_err(|_| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    let xml =
+        String::from_utf8(bytes).map_err(|e| fail!("{}: modelDescription.xml is not UTF-8 ({e})", shown.display()))?;
     parse_named(&xml, shown)
 }
 
 /// The description inside a checked `.fmu` archive, read without unpacking anything.
 fn description_of(archive: &mut super::archive::Checked, shown: &Path) -> Result<ModelDescription> {
-    let xml = archive.read_text("modelDescription.xml")?.ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
+    let xml = archive
+        .read_text("modelDescription.xml")?
+        .ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
     parse_named(&xml, shown)
 }
 
@@ -88,7 +92,6 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
-
 impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu> {
         if !path.exists() {
@@ -103,7 +106,11 @@ impl Fmu {
             (description_of(&mut archive, path)?, Some(archive))
         };
         if !description.fmi_version.starts_with("2.") {
-            return Err(fail!("{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", path.display(), description.fmi_version));
+            return Err(fail!(
+                "{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs",
+                path.display(),
+                description.fmi_version
+            ));
         }
         let Some(cs) = &description.co_simulation else {
             let kind = if description.model_exchange { "a model-exchange-only FMU" } else { "not a co-simulation FMU" };
@@ -118,9 +125,12 @@ impl Fmu {
                     return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
                 }
                 // Only what an instance uses: the description, this platform's binaries and the resources.
-                let dir = TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
+                let dir =
+                    TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
                 let platform = format!("binaries/{PLATFORM}/");
-                archive.extract(&dir.0, &|name| name == "modelDescription.xml" || name.starts_with(&platform) || name.starts_with("resources/"))?;
+                archive.extract(&dir.0, &|name| {
+                    name == "modelDescription.xml" || name.starts_with(&platform) || name.starts_with("resources/")
+                })?;
                 (dir.0.clone(), Some(dir))
             }
         };
@@ -140,10 +150,20 @@ impl Fmu {
         // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
         // table lives in the same Fmu as the library, which is dropped after every instance (Slave owns the Fmu).
         let functions = unsafe {
-            Fmi2Functions::load(|name| library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol))
+            Fmi2Functions::load(|name| {
+                library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol)
+            })
         }
         .map_err(|missing| fail!("{}: {} does not export {missing}", path.display(), binary.display()))?;
-        Ok(Fmu { path: path.to_path_buf(), root, description, model_identifier, functions, _library: library, _extracted: extracted })
+        Ok(Fmu {
+            path: path.to_path_buf(),
+            root,
+            description,
+            model_identifier,
+            functions,
+            _library: library,
+            _extracted: extracted,
+        })
     }
 
     /// The `file:///` URI of the FMU's resources folder (percent-encoded).

@@ -11,7 +11,6 @@
 //! [`paper`]: which SSP to run, which columns to record, the paper's divergence criterion, and the plots; every
 //! figure it prints comes from the FMUs' outputs.
 
-
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
@@ -25,7 +24,7 @@ pub mod paper;
 pub mod slave;
 pub mod ssp;
 pub mod sweep;
-pub mod xml;
 pub mod system;
+pub mod xml;
 
 pub use error::{Error, Result};

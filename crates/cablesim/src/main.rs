@@ -13,7 +13,11 @@ use cablesim::system::{ComponentSpec, ConnectionSpec, CsvWriter, Schedule, Syste
 use clap::{Args, Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "cablesim", version, about = "FMI 2.0 co-simulation master for the elastic cable robot (and any FMI 2.0 CS FMU)")]
+#[command(
+    name = "cablesim",
+    version,
+    about = "FMI 2.0 co-simulation master for the elastic cable robot (and any FMI 2.0 CS FMU)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -160,17 +164,22 @@ fn paper(args: PaperArgs) -> Result<()> {
 /// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
 fn component_name(path: &Path) -> Result<String> {
     let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
-    name.map(|n| n.to_string_lossy().into_owned())
-        .filter(|n| !n.is_empty())
-        .ok_or_else(|| Error(format!("{}: cannot name a component after this path; give it one with --name", path.display())))
+    name.map(|n| n.to_string_lossy().into_owned()).filter(|n| !n.is_empty()).ok_or_else(|| {
+        Error(format!("{}: cannot name a component after this path; give it one with --name", path.display()))
+    })
 }
 
 /// Loads each library globally, for FMUs that expect it in the process (pythonfmu's need libpython).
 fn preload(libs: &[PathBuf]) -> Result<()> {
     for lib in libs {
         // SAFETY: loading a library the user named; kept loaded for the whole run.
-        let l = unsafe { libloading::os::unix::Library::open(Some(lib), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL) }
-            .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
+        let l = unsafe {
+            libloading::os::unix::Library::open(
+                Some(lib),
+                libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL,
+            )
+        }
+        .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
         std::mem::forget(l);
     }
     Ok(())
@@ -179,7 +188,8 @@ fn preload(libs: &[PathBuf]) -> Result<()> {
 fn run(args: RunArgs) -> Result<()> {
     preload(&args.preload)?;
     let first = &args.inputs[0];
-    let is_system = first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
+    let is_system =
+        first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
     // The system's own start and stop, and the first FMU's description for the remaining defaults.
     let (mut components, mut connections, system_start, system_stop, system_step, first_description, _system_keepalive);
     if is_system {
@@ -196,13 +206,21 @@ fn run(args: RunArgs) -> Result<()> {
         components = vec![];
         let mut descriptions = vec![];
         if args.names.len() > args.inputs.len() {
-            return Err(Error(format!("{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs", args.names.len(), args.inputs.len())));
+            return Err(Error(format!(
+                "{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs",
+                args.names.len(),
+                args.inputs.len()
+            )));
         }
         for (k, path) in args.inputs.iter().enumerate() {
             let description = read_description(path)?;
             let name = match args.names.get(k) {
                 Some(name) => name.clone(),
-                None if args.identifier_names => description.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_else(|| description.model_name.clone()),
+                None if args.identifier_names => description
+                    .co_simulation
+                    .as_ref()
+                    .map(|c| c.model_identifier.clone())
+                    .unwrap_or_else(|| description.model_name.clone()),
                 None => component_name(path)?,
             };
             check_component_name(&name, path)?;
@@ -227,23 +245,37 @@ fn run(args: RunArgs) -> Result<()> {
     let step = args.step.or(system_step).or(de.step_size).unwrap_or((stop - start) / 500.0);
     for text in &args.step_of {
         let (name, seconds) = step_of(text)?;
-        let component = components.iter_mut().find(|c| c.name == name).ok_or_else(|| Error(format!("--step-of {text}: unknown component {name}")))?;
+        let component = components
+            .iter_mut()
+            .find(|c| c.name == name)
+            .ok_or_else(|| Error(format!("--step-of {text}: unknown component {name}")))?;
         component.step = Some(seconds);
     }
     let single = (components.len() == 1).then(|| components[0].name.clone());
     for c in &args.connections {
         let (from, to) = split_pair(c, "--connect")?;
-        connections.push(ConnectionSpec { from: qualified(&from, None, "--connect")?, to: qualified(&to, None, "--connect")? });
+        connections.push(ConnectionSpec {
+            from: qualified(&from, None, "--connect")?,
+            to: qualified(&to, None, "--connect")?,
+        });
     }
     for v in &args.values {
         let (target, value) = split_pair(v, "--set")?;
         let (c, var) = qualified(&target, single.as_deref(), "--set")?;
-        let comp = components.iter_mut().find(|x| x.name == c).ok_or_else(|| Error(format!("--set {v}: unknown component {c}")))?;
+        let comp = components
+            .iter_mut()
+            .find(|x| x.name == c)
+            .ok_or_else(|| Error(format!("--set {v}: unknown component {c}")))?;
         comp.values.push((var, value));
     }
     let outputs = args
         .outputs
-        .map(|names| names.iter().map(|n| qualified(n, single.as_deref(), "--outputs").map(|(c, v)| format!("{c}.{v}"))).collect::<Result<Vec<_>>>())
+        .map(|names| {
+            names
+                .iter()
+                .map(|n| qualified(n, single.as_deref(), "--outputs").map(|(c, v)| format!("{c}.{v}")))
+                .collect::<Result<Vec<_>>>()
+        })
         .transpose()?;
     let spec = SystemSpec {
         components,
@@ -274,7 +306,10 @@ fn run(args: RunArgs) -> Result<()> {
         Err(e) => {
             let kept = args.csv.with_extension("incomplete.csv");
             return Err(match csv.keep_incomplete(&kept) {
-                Ok(rows) if rows > 0 => Error(format!("{e}\nthe {rows} rows recorded before it are in {} (its last row is the last good time)", kept.display())),
+                Ok(rows) if rows > 0 => Error(format!(
+                    "{e}\nthe {rows} rows recorded before it are in {} (its last row is the last good time)",
+                    kept.display()
+                )),
                 _ => e,
             });
         }
@@ -322,7 +357,13 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     sweep::write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
     let plots = if args.no_plots { vec![] } else { sweep::write_plots(&out, &plan, &rows)? };
     let seconds = began.elapsed().as_secs_f64();
-    println!("{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}", rows.len(), rows.len() as f64 / seconds.max(1e-9), out.join("runs.csv").display(), out.join("summary.json").display());
+    println!(
+        "{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}",
+        rows.len(),
+        rows.len() as f64 / seconds.max(1e-9),
+        out.join("runs.csv").display(),
+        out.join("summary.json").display()
+    );
     for p in plots {
         println!("wrote {}", p.display());
     }
@@ -334,7 +375,10 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    cablesim::archive::set_limits(cablesim::archive::Limits { max_unpacked: cli.max_unpacked, max_entries: cli.max_entries });
+    cablesim::archive::set_limits(cablesim::archive::Limits {
+        max_unpacked: cli.max_unpacked,
+        max_entries: cli.max_entries,
+    });
     // Ctrl-C and SIGTERM become an error that unwinds: temporary folders and partial CSVs are removed.
     cablesim::interrupt::install();
     let result = match cli.command {
@@ -350,7 +394,9 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(_) if cablesim::interrupt::is_set() => {
-            eprintln!("cablesim: interrupted; nothing was written under the target names and the temporary files are removed");
+            eprintln!(
+                "cablesim: interrupted; nothing was written under the target names and the temporary files are removed"
+            );
             ExitCode::from(130)
         }
         Err(e) => {

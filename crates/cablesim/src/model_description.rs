@@ -146,9 +146,17 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
         _ => return Err(fail!("no <fmiModelDescription> element")),
     }
     let raw: RawDescription = from_xml(xml)?;
-    let variables = raw.model_variables.map(|m| m.variables).unwrap_or_default().into_iter().map(variable).collect::<Result<_>>()?;
+    let variables = raw
+        .model_variables
+        .map(|m| m.variables)
+        .unwrap_or_default()
+        .into_iter()
+        .map(variable)
+        .collect::<Result<_>>()?;
     let experiment = raw.default_experiment;
-    let field = |get: fn(&RawDefaultExperiment) -> &Option<String>, key: &str| experiment.as_ref().map(|e| real(key, get(e))).transpose().map(Option::flatten);
+    let field = |get: fn(&RawDefaultExperiment) -> &Option<String>, key: &str| {
+        experiment.as_ref().map(|e| real(key, get(e))).transpose().map(Option::flatten)
+    };
     Ok(ModelDescription {
         fmi_version: raw.fmi_version,
         model_name: raw.model_name,
@@ -171,12 +179,19 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
 fn variable(raw: RawScalarVariable) -> Result<ScalarVariable> {
     let name = raw.name.ok_or_else(|| fail!("a ScalarVariable has no name"))?;
     let vr = raw.value_reference.ok_or_else(|| fail!("variable {name} has no valueReference"))?;
-    let value_reference = vr.trim().parse().map_err(|_| fail!("variable {name}: valueReference=\"{vr}\" is not an unsigned integer"))?;
+    let value_reference =
+        vr.trim().parse().map_err(|_| fail!("variable {name}: valueReference=\"{vr}\" is not an unsigned integer"))?;
     // Enumerations are Integers on the C interface.
-    let (var_type, element) = [(VarType::Real, raw.real), (VarType::Integer, raw.integer), (VarType::Boolean, raw.boolean), (VarType::String, raw.string), (VarType::Integer, raw.enumeration)]
-        .into_iter()
-        .find_map(|(t, e)| e.map(|e| (t, e)))
-        .ok_or_else(|| fail!("variable {name} has no type element (Real, Integer, Boolean, String or Enumeration)"))?;
+    let (var_type, element) = [
+        (VarType::Real, raw.real),
+        (VarType::Integer, raw.integer),
+        (VarType::Boolean, raw.boolean),
+        (VarType::String, raw.string),
+        (VarType::Integer, raw.enumeration),
+    ]
+    .into_iter()
+    .find_map(|(t, e)| e.map(|e| (t, e)))
+    .ok_or_else(|| fail!("variable {name} has no type element (Real, Integer, Boolean, String or Enumeration)"))?;
     Ok(ScalarVariable {
         name,
         value_reference,
@@ -222,7 +237,8 @@ mod tests {
 
     #[test]
     fn malformed_xml_names_the_line() {
-        let err = parse("<fmiModelDescription fmiVersion=\"2.0\">\n<ModelVariables>\n</fmiModelDescription>").unwrap_err();
+        let err =
+            parse("<fmiModelDescription fmiVersion=\"2.0\">\n<ModelVariables>\n</fmiModelDescription>").unwrap_err();
         assert!(err.0.contains("malformed XML near line"), "{err}");
     }
 

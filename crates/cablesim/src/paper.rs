@@ -54,7 +54,13 @@ impl fmt::Display for RunSummary {
             writeln!(f, "  ended at t = {t:.3} s: the platform left the workspace (|e| > {RUNAWAY_THRESHOLD})")?;
         }
         let [ex, ey, ep] = self.max_error_after_settle;
-        writeln!(f, "  max |e| after {SETTLE_TIME} s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad", ex * 1e3, ey * 1e3, ep * 1e3)?;
+        writeln!(
+            f,
+            "  max |e| after {SETTLE_TIME} s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad",
+            ex * 1e3,
+            ey * 1e3,
+            ep * 1e3
+        )?;
         writeln!(f, "  cable tension: min {:.2} N, max {:.2} N", self.min_tension, self.max_tension)?;
         for p in &self.files {
             writeln!(f, "  wrote {}", p.display())?;
@@ -84,7 +90,11 @@ pub fn spec_from_ssp(system: &SspSystem, schedule: Schedule) -> SystemSpec {
 /// early when the platform leaves the workspace (some |e| > [`RUNAWAY_THRESHOLD`]).
 pub fn run_into<S: Sink>(system: &SspSystem, corrective: bool, schedule: Schedule, sink: S) -> Result<(RunReport, S)> {
     let mut spec = spec_from_ssp(system, schedule);
-    let controller = spec.components.iter_mut().find(|c| c.name == "controller").ok_or_else(|| fail!("the system has no component named controller"))?;
+    let controller = spec
+        .components
+        .iter_mut()
+        .find(|c| c.name == "controller")
+        .ok_or_else(|| fail!("the system has no component named controller"))?;
     controller.values.push(("corrective".into(), corrective.to_string()));
     run_with(&mut System::new(spec)?, sink, RUNAWAY_THRESHOLD)
 }
@@ -108,7 +118,10 @@ struct Runaway {
 impl Sink for Runaway {
     fn begin(&mut self, names: &[String]) -> Result<()> {
         for (column, (a, _)) in self.columns.iter_mut().zip(AXES) {
-            *column = names.iter().position(|n| *n == format!("controller.e_{a}")).ok_or_else(|| fail!("the run does not record controller.e_{a}"))?;
+            *column = names
+                .iter()
+                .position(|n| *n == format!("controller.e_{a}"))
+                .ok_or_else(|| fail!("the run does not record controller.e_{a}"))?;
         }
         Ok(())
     }
@@ -201,9 +214,19 @@ impl Metrics {
 
 impl Sink for Metrics {
     fn begin(&mut self, names: &[String]) -> Result<()> {
-        let find = |n: String| names.iter().position(|m| *m == n).ok_or_else(|| fail!("the run does not record {n}, which the paper's metrics need"));
+        let find = |n: String| {
+            names
+                .iter()
+                .position(|m| *m == n)
+                .ok_or_else(|| fail!("the run does not record {n}, which the paper's metrics need"))
+        };
         let errors = [find("controller.e_x".into())?, find("controller.e_y".into())?, find("controller.e_phi".into())?];
-        let tensions = [find("plant.tension[1]".into())?, find("plant.tension[2]".into())?, find("plant.tension[3]".into())?, find("plant.tension[4]".into())?];
+        let tensions = [
+            find("plant.tension[1]".into())?,
+            find("plant.tension[2]".into())?,
+            find("plant.tension[3]".into())?,
+            find("plant.tension[4]".into())?,
+        ];
         self.columns = Some((errors, tensions));
         Ok(())
     }
@@ -295,7 +318,9 @@ fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<()>
                 } else {
                     chart.draw_series(LineSeries::new(points, style)).map_err(|e| err(&e))?
                 };
-                drawn.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+                drawn
+                    .label(s.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
             }
             chart
                 .configure_series_labels()
@@ -311,11 +336,15 @@ fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<()>
     std::fs::rename(&partial, path).map_err(|e| fail!("{}: {e}", path.display()))
 }
 
-const COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+const COLORS: [RGBColor; 4] =
+    [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
 
 /// The columns the summary and the plots read: the pose, its reference, the errors and the tensions.
 fn plotted() -> Vec<String> {
-    let mut v: Vec<String> = AXES.iter().flat_map(|(a, _)| [format!("plant.{a}"), format!("controller.{a}_ref"), format!("controller.e_{a}")]).collect();
+    let mut v: Vec<String> = AXES
+        .iter()
+        .flat_map(|(a, _)| [format!("plant.{a}"), format!("controller.{a}_ref"), format!("controller.e_{a}")])
+        .collect();
     v.extend((1..=4).map(|i| format!("plant.tension[{i}]")));
     v
 }
@@ -329,8 +358,18 @@ pub fn write_plots(out: &Path, stem: &str, title: &str, r: &Results) -> Result<V
         .map(|(a, unit)| Panel {
             y_label: format!("{a} [{unit}]"),
             series: vec![
-                Series { label: format!("{a} (plant)"), values: col(&format!("plant.{a}")), color: COLORS[0], dashed: false },
-                Series { label: format!("{a}_d (reference)"), values: col(&format!("controller.{a}_ref")), color: COLORS[1], dashed: true },
+                Series {
+                    label: format!("{a} (plant)"),
+                    values: col(&format!("plant.{a}")),
+                    color: COLORS[0],
+                    dashed: false,
+                },
+                Series {
+                    label: format!("{a}_d (reference)"),
+                    values: col(&format!("controller.{a}_ref")),
+                    color: COLORS[1],
+                    dashed: true,
+                },
             ],
         })
         .collect();
@@ -338,14 +377,30 @@ pub fn write_plots(out: &Path, stem: &str, title: &str, r: &Results) -> Result<V
         .iter()
         .map(|(a, unit)| Panel {
             y_label: format!("e_{a} [{unit}]"),
-            series: vec![Series { label: format!("e_{a} = {a}_d - {a}"), values: col(&format!("controller.e_{a}")), color: COLORS[0], dashed: false }],
+            series: vec![Series {
+                label: format!("e_{a} = {a}_d - {a}"),
+                values: col(&format!("controller.e_{a}")),
+                color: COLORS[0],
+                dashed: false,
+            }],
         })
         .collect();
     let tension = [Panel {
         y_label: "tension [N]".into(),
-        series: (1..=4).map(|i| Series { label: format!("cable {i}"), values: col(&format!("plant.tension[{i}]")), color: COLORS[i - 1], dashed: false }).collect(),
+        series: (1..=4)
+            .map(|i| Series {
+                label: format!("cable {i}"),
+                values: col(&format!("plant.tension[{i}]")),
+                color: COLORS[i - 1],
+                dashed: false,
+            })
+            .collect(),
     }];
-    for (suffix, what, panels) in [("pose", "position and orientation", &pose[..]), ("errors", "tracking errors", &errors[..]), ("tensions", "cable tensions", &tension[..])] {
+    for (suffix, what, panels) in [
+        ("pose", "position and orientation", &pose[..]),
+        ("errors", "tracking errors", &errors[..]),
+        ("tensions", "cable tensions", &tension[..]),
+    ] {
         let path = out.join(format!("{stem}_{suffix}.png"));
         draw(&path, &format!("{title}: {what}"), &r.times, panels)?;
         files.push(path);
@@ -361,10 +416,14 @@ pub fn run_paper(ssp: &Path, out: &Path, schedule: Schedule) -> Result<(Vec<RunS
     std::fs::create_dir_all(out).map_err(|e| fail!("{}: {e}", out.display()))?;
     let stop = system.stop_time.unwrap_or(20.0);
     let mut summaries = vec![];
-    for (corrective, stem, label) in [(false, "fig2_rigid_law", "Fig. 2, rigid law u_r alone"), (true, "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)")] {
+    for (corrective, stem, label) in [
+        (false, "fig2_rigid_law", "Fig. 2, rigid law u_r alone"),
+        (true, "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)"),
+    ] {
         // Every recorded column streams to the CSV; only the plotted ones are kept in memory.
         let csv_path = out.join(format!("{stem}.csv"));
-        let (_, (kept, csv)) = run_into(&system, corrective, schedule, (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?))?;
+        let (_, (kept, csv)) =
+            run_into(&system, corrective, schedule, (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?))?;
         csv.finish()?;
         let mut s = summarize(label, corrective, &kept, stop);
         s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();

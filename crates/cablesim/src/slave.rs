@@ -13,7 +13,14 @@ use super::model_description::{ScalarVariable, VarType};
 
 unsafe extern "C" {
     /// logger.c: formats the printf-style message and calls [`cablesim_log_message`].
-    fn cablesim_logger(environment: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char, message: *const c_char, ...);
+    fn cablesim_logger(
+        environment: *mut c_void,
+        instance: *const c_char,
+        status: c_uint,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    );
     /// The C library's allocator, handed to FMUs as their memory callbacks.
     fn calloc(n: usize, size: usize) -> *mut c_void;
     fn free(p: *mut c_void);
@@ -39,8 +46,20 @@ impl LogSink {
 
 /// Called by logger.c with the message already formatted; `environment` is the instance's [`LogSink`].
 #[unsafe(no_mangle)]
-pub extern "C" fn cablesim_log_message(environment: *mut c_void, instance: *const c_char, status: c_uint, category: *const c_char, message: *const c_char) {
-    let text = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+pub extern "C" fn cablesim_log_message(
+    environment: *mut c_void,
+    instance: *const c_char,
+    status: c_uint,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
     let _ = std::panic::catch_unwind(|| {
         let line = format!("[{}] {} ({}): {}", text(instance), status_name(status), text(category), text(message));
         if environment.is_null() {
@@ -82,7 +101,10 @@ pub enum StepOutcome {
     Completed,
     /// The FMU discarded the step; it stays at `last_successful_time`. `terminated`: it asked the master
     /// to end the simulation (fmi2Terminated), rather than failing to take the step.
-    Discarded { last_successful_time: f64, terminated: bool },
+    Discarded {
+        last_successful_time: f64,
+        terminated: bool,
+    },
 }
 
 pub struct Slave {
@@ -113,7 +135,8 @@ impl Slave {
         let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default() });
         let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
-        let guid = CString::new(fmu.description.guid.clone()).map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
+        let guid = CString::new(fmu.description.guid.clone())
+            .map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
         let resources = CString::new(fmu.resource_uri()).map_err(|_| fail!("resource path contains a NUL byte"))?;
         // One fmi2Instantiate at a time in the process: an FMU may set up process-wide state on its first
         // instantiation without a lock of its own (pythonfmu's initialize CPython so, and two sweep workers
@@ -122,7 +145,15 @@ impl Slave {
         let guard = INSTANTIATING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         // SAFETY: all strings are NUL-terminated and outlive the call; callbacks outlives the instance.
         let component = unsafe {
-            (fmu.functions.fmi2Instantiate)(name_c.as_ptr(), s::fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &*callbacks, 0, logging_on as s::fmi2Boolean)
+            (fmu.functions.fmi2Instantiate)(
+                name_c.as_ptr(),
+                s::fmi2CoSimulation,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                &*callbacks,
+                0,
+                logging_on as s::fmi2Boolean,
+            )
         };
         drop(guard);
         if component.is_null() {
@@ -132,7 +163,10 @@ impl Slave {
     }
 
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
-        self.fmu.description.variable(name).ok_or_else(|| fail!("{} ({}) has no variable named {name}", self.name, self.fmu.path.display()))
+        self.fmu
+            .description
+            .variable(name)
+            .ok_or_else(|| fail!("{} ({}) has no variable named {name}", self.name, self.fmu.path.display()))
     }
 
     pub fn can_handle_variable_step(&self) -> bool {
@@ -148,7 +182,16 @@ impl Slave {
     }
 
     pub fn setup_experiment(&self, start: f64, stop: Option<f64>) -> Result<()> {
-        let st = unsafe { (self.fmu.functions.fmi2SetupExperiment)(self.component, 0, 0.0, start, stop.is_some() as s::fmi2Boolean, stop.unwrap_or(0.0)) };
+        let st = unsafe {
+            (self.fmu.functions.fmi2SetupExperiment)(
+                self.component,
+                0,
+                0.0,
+                start,
+                stop.is_some() as s::fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi2SetupExperiment", st)
     }
 
@@ -168,12 +211,14 @@ impl Slave {
     }
 
     pub fn get_real(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
-        let st = unsafe { (self.fmu.functions.fmi2GetReal)(self.component, refs.as_ptr(), refs.len(), out.as_mut_ptr()) };
+        let st =
+            unsafe { (self.fmu.functions.fmi2GetReal)(self.component, refs.as_ptr(), refs.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", st)
     }
 
     pub fn set_real(&self, refs: &[u32], values: &[f64]) -> Result<()> {
-        let st = unsafe { (self.fmu.functions.fmi2SetReal)(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
+        let st =
+            unsafe { (self.fmu.functions.fmi2SetReal)(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", st)
     }
 
@@ -201,14 +246,24 @@ impl Slave {
                 let mut v: [s::fmi2String; 1] = [std::ptr::null()];
                 let st = unsafe { (self.fmu.functions.fmi2GetString)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
                 self.check("fmi2GetString", st)?;
-                Value::String(if v[0].is_null() { String::new() } else { unsafe { CStr::from_ptr(v[0]) }.to_string_lossy().into_owned() })
+                Value::String(if v[0].is_null() {
+                    String::new()
+                } else {
+                    unsafe { CStr::from_ptr(v[0]) }.to_string_lossy().into_owned()
+                })
             }
         })
     }
 
     pub fn set(&self, var: &ScalarVariable, value: &Value) -> Result<()> {
         if value.var_type() != var.var_type {
-            return Err(fail!("{}.{} is {}, cannot set a {}", self.name, var.name, var.var_type.name(), value.var_type().name()));
+            return Err(fail!(
+                "{}.{} is {}, cannot set a {}",
+                self.name,
+                var.name,
+                var.var_type.name(),
+                value.var_type().name()
+            ));
         }
         let vr = [var.value_reference];
         let b = &self.fmu.functions;
@@ -218,7 +273,8 @@ impl Slave {
                 Value::Integer(i) => (b.fmi2SetInteger)(self.component, vr.as_ptr(), 1, i),
                 Value::Boolean(v) => (b.fmi2SetBoolean)(self.component, vr.as_ptr(), 1, &(*v as s::fmi2Boolean)),
                 Value::String(text) => {
-                    let c = CString::new(text.as_str()).map_err(|_| fail!("{}: string contains a NUL byte", var.name))?;
+                    let c =
+                        CString::new(text.as_str()).map_err(|_| fail!("{}: string contains a NUL byte", var.name))?;
                     (b.fmi2SetString)(self.component, vr.as_ptr(), 1, &c.as_ptr())
                 }
             }
@@ -230,13 +286,19 @@ impl Slave {
         let st = unsafe { (self.fmu.functions.fmi2DoStep)(self.component, t, h, 1) };
         if st == s::fmi2Discard {
             let mut last = f64::NAN;
-            let qs = unsafe { (self.fmu.functions.fmi2GetRealStatus)(self.component, s::fmi2LastSuccessfulTime, &mut last) };
+            let qs =
+                unsafe { (self.fmu.functions.fmi2GetRealStatus)(self.component, s::fmi2LastSuccessfulTime, &mut last) };
             if qs != s::fmi2OK {
                 last = t;
             }
             let mut terminated: s::fmi2Boolean = 0;
-            let ts = unsafe { (self.fmu.functions.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated) };
-            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: ts == s::fmi2OK && terminated != 0 });
+            let ts = unsafe {
+                (self.fmu.functions.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated)
+            };
+            return Ok(StepOutcome::Discarded {
+                last_successful_time: last,
+                terminated: ts == s::fmi2OK && terminated != 0,
+            });
         }
         if st <= s::fmi2Warning {
             return Ok(StepOutcome::Completed);
@@ -252,7 +314,11 @@ impl Slave {
 
 fn log_suffix(log: &LogSink) -> String {
     let tail = log.tail(10);
-    if tail.is_empty() { String::new() } else { format!("\nthe FMU's log:\n{tail}") }
+    if tail.is_empty() {
+        String::new()
+    } else {
+        format!("\nthe FMU's log:\n{tail}")
+    }
 }
 
 impl Drop for Slave {

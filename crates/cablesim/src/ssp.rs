@@ -213,7 +213,11 @@ mod raw {
     impl Parameter {
         /// (name, value text) when the parameter has both.
         pub fn pair(self) -> Option<(String, String)> {
-            let value = [self.real, self.integer, self.boolean, self.string, self.enumeration].into_iter().flatten().next()?.value?;
+            let value = [self.real, self.integer, self.boolean, self.string, self.enumeration]
+                .into_iter()
+                .flatten()
+                .next()?
+                .value?;
             Some((self.name?, value))
         }
     }
@@ -227,7 +231,11 @@ mod raw {
 
 /// The annotations of type `com.opensimulationplatform` (the others are another tool's business).
 fn osp_annotations(annotations: Option<raw::Annotations>) -> impl Iterator<Item = raw::Annotation> {
-    annotations.map(|a| a.annotations).unwrap_or_default().into_iter().filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
+    annotations
+        .map(|a| a.annotations)
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|a| a.kind.as_deref() == Some("com.opensimulationplatform"))
 }
 
 /// A step in seconds: a number > 0 and finite; otherwise why not.
@@ -257,14 +265,22 @@ impl SspSystem {
     pub fn component_specs(&self) -> Vec<ComponentSpec> {
         self.components
             .iter()
-            .map(|c| ComponentSpec { name: c.name.clone(), fmu: c.source.clone(), values: c.parameters.clone(), step: c.step_size_hint })
+            .map(|c| ComponentSpec {
+                name: c.name.clone(),
+                fmu: c.source.clone(),
+                values: c.parameters.clone(),
+                step: c.step_size_hint,
+            })
             .collect()
     }
 
     pub fn connection_specs(&self) -> Vec<ConnectionSpec> {
         self.connections
             .iter()
-            .map(|c| ConnectionSpec { from: (c.start_element.clone(), c.start_connector.clone()), to: (c.end_element.clone(), c.end_connector.clone()) })
+            .map(|c| ConnectionSpec {
+                from: (c.start_element.clone(), c.start_connector.clone()),
+                to: (c.end_element.clone(), c.end_connector.clone()),
+            })
             .collect()
     }
 
@@ -283,10 +299,15 @@ impl SspSystem {
             (dir.0.clone(), dir.0.join("SystemStructure.ssd"), Some(dir))
         };
         let bytes = std::fs::read(&ssd).map_err(|_| fail!("{}: no SystemStructure.ssd", path.display()))?;
-        let xml = String::from_utf8(bytes).map_err(|e| fail!("{}: SystemStructure.ssd is not UTF-8 ({e})", path.display()))?;
+        let xml = String::from_utf8(bytes)
+            .map_err(|e| fail!("{}: SystemStructure.ssd is not UTF-8 ({e})", path.display()))?;
         let what = format!("{}: SystemStructure.ssd", path.display());
         let document: raw::Ssd = from_xml(&xml).context(|| what.clone())?;
-        let number = |key: &str, value: Option<String>| value.map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{what}: {key}=\"{v}\" is not a number"))).transpose();
+        let number = |key: &str, value: Option<String>| {
+            value
+                .map(|v| v.trim().parse::<f64>().map_err(|_| fail!("{what}: {key}=\"{v}\" is not a number")))
+                .transpose()
+        };
         let experiment = document.default_experiment.unwrap_or_default();
         let mut base_step = None;
         for a in osp_annotations(experiment.annotations) {
@@ -321,7 +342,8 @@ impl SspSystem {
             let mut parameters = vec![];
             for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
                 if let Some(src) = binding.source {
-                    let text = std::fs::read_to_string(root.join(&src)).context(|| format!("{what}: parameter file {src}"))?;
+                    let text =
+                        std::fs::read_to_string(root.join(&src)).context(|| format!("{what}: parameter file {src}"))?;
                     parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
                 }
                 if let Some(set) = binding.values.and_then(|v| v.set) {
@@ -331,14 +353,22 @@ impl SspSystem {
             let mut step_size_hint = None;
             for a in osp_annotations(c.annotations) {
                 if let Some(hint) = a.step_size_hint {
-                    let text = hint.value.ok_or_else(|| fail!("{what}: component {name}: osp:StepSizeHint has no value"))?;
-                    step_size_hint = Some(positive_seconds(&text).map_err(|why| fail!("{what}: component {name}: osp:StepSizeHint value=\"{text}\" {why}"))?);
+                    let text =
+                        hint.value.ok_or_else(|| fail!("{what}: component {name}: osp:StepSizeHint has no value"))?;
+                    step_size_hint =
+                        Some(positive_seconds(&text).map_err(|why| {
+                            fail!("{what}: component {name}: osp:StepSizeHint value=\"{text}\" {why}")
+                        })?);
                 }
             }
             system.components.push(SspComponent { name, source: root.join(source), parameters, step_size_hint });
         }
         for c in connections {
-            let get = |k: &str, v: Option<String>| v.ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"));
+            let get = |k: &str, v: Option<String>| {
+                v.ok_or_else(|| {
+                    fail!("{what}: a Connection has no {k} (only connections between components are supported)")
+                })
+            };
             system.connections.push(SspConnection {
                 start_element: get("startElement", c.start_element)?,
                 start_connector: get("startConnector", c.start_connector)?,
@@ -402,7 +432,10 @@ mod tests {
         assert_eq!((s.start_time, s.stop_time), (Some(0.5), Some(3.0)));
         let names: Vec<&str> = s.components.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(names, ["a", "b"]);
-        assert_eq!(s.components[0].parameters, [("on".into(), "true".into()), ("k".into(), "2.5".into()), ("mode".into(), "3".into())]);
+        assert_eq!(
+            s.components[0].parameters,
+            [("on".into(), "true".into()), ("k".into(), "2.5".into()), ("mode".into(), "3".into())]
+        );
         assert!(s.components[1].source.ends_with("resources/b.fmu"));
         assert_eq!(s.connections.len(), 2);
         assert_eq!(s.connections[0].start_element, "b", "nested systems' connections are read where they stand");
@@ -410,7 +443,11 @@ mod tests {
 
     #[test]
     fn errors_name_the_file_the_line_and_what_is_missing() {
-        let err = system("<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System>\n</ssd:SystemStructureDescription>", &[]).unwrap_err();
+        let err = system(
+            "<ssd:SystemStructureDescription xmlns:ssd=\"x\">\n<ssd:System>\n</ssd:SystemStructureDescription>",
+            &[],
+        )
+        .unwrap_err();
         assert!(err.0.contains("SystemStructure.ssd") && err.0.contains("malformed XML near line 3"), "{err}");
         let no_source = "<SystemStructureDescription><System><Elements><Component name=\"a\"/></Elements></System></SystemStructureDescription>";
         assert!(system(no_source, &[]).unwrap_err().0.contains("component a has no source"));
@@ -442,11 +479,19 @@ mod tests {
 </ssd:SystemStructureDescription>"#
             )
         };
-        let hint = |v: &str| format!(r#"<ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="{v}"/></ssc:Annotation>"#);
+        let hint = |v: &str| {
+            format!(
+                r#"<ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="{v}"/></ssc:Annotation>"#
+            )
+        };
         let fixed = r#"<osp:FixedStepAlgorithm baseStepSize="1e-4" numWorkerThreads="2"/>"#;
         let s = system(&ssd(&hint("0.001"), fixed), &[]).unwrap();
         assert_eq!(s.base_step, Some(1e-4));
-        assert_eq!(s.components.iter().map(|c| c.step_size_hint).collect::<Vec<_>>(), [None, Some(1e-3)], "another tool's annotation is not read");
+        assert_eq!(
+            s.components.iter().map(|c| c.step_size_hint).collect::<Vec<_>>(),
+            [None, Some(1e-3)],
+            "another tool's annotation is not read"
+        );
         assert_eq!(s.component_specs()[1].step, Some(1e-3));
         let err = system(&ssd(&hint("soon"), fixed), &[]).unwrap_err();
         assert!(err.0.contains("component slow: osp:StepSizeHint value=\"soon\" is not a number"), "{err}");

@@ -180,7 +180,9 @@ impl ParameterSpec {
     fn checked(&self, at: &str) -> Result<Values> {
         let grid = self.values.is_some() || self.start.is_some() || self.stop.is_some() || self.count.is_some();
         match (&self.distribution, grid) {
-            (Some(_), true) => Err(fail!("{at}: give either a grid (values, or start/stop/count) or a distribution, not both")),
+            (Some(_), true) => {
+                Err(fail!("{at}: give either a grid (values, or start/stop/count) or a distribution, not both"))
+            }
             (None, false) => Err(fail!("{at}: give a grid (values, or start, stop and count) or a distribution")),
             (None, true) => {
                 let values = match &self.values {
@@ -191,7 +193,8 @@ impl ParameterSpec {
                         v.clone()
                     }
                     None => {
-                        let (a, b) = (need(&format!("{at}.start"), self.start)?, need(&format!("{at}.stop"), self.stop)?);
+                        let (a, b) =
+                            (need(&format!("{at}.start"), self.start)?, need(&format!("{at}.stop"), self.stop)?);
                         let n = self.count.ok_or_else(|| fail!("{at}.count is missing"))?;
                         if n == 0 {
                             return Err(fail!("{at}.count is 0: the range is empty"));
@@ -220,8 +223,11 @@ impl ParameterSpec {
                 Ok(Values::Grid(values))
             }
             (Some(d), false) => {
-                let bound = |f: &str, v: Option<f64>, default: f64| v.map(|x| finite(&format!("{at}.{f}"), x)).transpose().map(|x| x.unwrap_or(default));
-                let (low, high) = (bound("low", self.low, f64::NEG_INFINITY)?, bound("high", self.high, f64::INFINITY)?);
+                let bound = |f: &str, v: Option<f64>, default: f64| {
+                    v.map(|x| finite(&format!("{at}.{f}"), x)).transpose().map(|x| x.unwrap_or(default))
+                };
+                let (low, high) =
+                    (bound("low", self.low, f64::NEG_INFINITY)?, bound("high", self.high, f64::INFINITY)?);
                 if !(low < high) {
                     return Err(fail!("{at}: low = {low} must be below high = {high}"));
                 }
@@ -233,19 +239,31 @@ impl ParameterSpec {
                         Ok(Values::Uniform { low, high })
                     }
                     "normal" => {
-                        let (mean, std) = (need(&format!("{at}.mean"), self.mean)?, need(&format!("{at}.std"), self.std)?);
+                        let (mean, std) =
+                            (need(&format!("{at}.mean"), self.mean)?, need(&format!("{at}.std"), self.std)?);
                         if !(std > 0.0) {
                             return Err(fail!("{at}.std = {std} must be > 0"));
                         }
-                        check_truncation(at, rand_distr::Normal::new(mean, std).map_err(|e| fail!("{at}: {e}"))?, low, high)?;
+                        check_truncation(
+                            at,
+                            rand_distr::Normal::new(mean, std).map_err(|e| fail!("{at}: {e}"))?,
+                            low,
+                            high,
+                        )?;
                         Ok(Values::Normal { mean, std, low, high })
                     }
                     "lognormal" => {
-                        let (mu, sigma) = (need(&format!("{at}.mu"), self.mu)?, need(&format!("{at}.sigma"), self.sigma)?);
+                        let (mu, sigma) =
+                            (need(&format!("{at}.mu"), self.mu)?, need(&format!("{at}.sigma"), self.sigma)?);
                         if !(sigma > 0.0) {
                             return Err(fail!("{at}.sigma = {sigma} must be > 0"));
                         }
-                        check_truncation(at, rand_distr::LogNormal::new(mu, sigma).map_err(|e| fail!("{at}: {e}"))?, low, high)?;
+                        check_truncation(
+                            at,
+                            rand_distr::LogNormal::new(mu, sigma).map_err(|e| fail!("{at}: {e}"))?,
+                            low,
+                            high,
+                        )?;
                         Ok(Values::LogNormal { mu, sigma, low, high })
                     }
                     other => Err(fail!("{at}.distribution = \"{other}\": use uniform, normal or lognormal")),
@@ -274,7 +292,9 @@ fn toml_text(value: &toml::Value, at: &str) -> Result<String> {
 }
 
 fn split_target(name: &str, at: &str) -> Result<(String, String)> {
-    name.split_once('.').map(|(c, v)| (c.to_owned(), v.to_owned())).ok_or_else(|| fail!("{at}: \"{name}\" is not component.variable"))
+    name.split_once('.')
+        .map(|(c, v)| (c.to_owned(), v.to_owned()))
+        .ok_or_else(|| fail!("{at}: \"{name}\" is not component.variable"))
 }
 
 impl Plan {
@@ -297,11 +317,17 @@ impl Plan {
             return Err(fail!("step = {step} must be > 0"));
         }
         let components = system.component_specs();
-        let descriptions: BTreeMap<String, Vec<ScalarVariable>> =
-            components.iter().map(|c| read_description(&c.fmu).map(|d| (c.name.clone(), d.variables))).collect::<Result<_>>()?;
+        let descriptions: BTreeMap<String, Vec<ScalarVariable>> = components
+            .iter()
+            .map(|c| read_description(&c.fmu).map(|d| (c.name.clone(), d.variables)))
+            .collect::<Result<_>>()?;
         let variable = |component: &str, name: &str, at: &str| -> Result<ScalarVariable> {
-            let vars = descriptions.get(component).ok_or_else(|| fail!("{at}: the system has no component {component}"))?;
-            vars.iter().find(|v| v.name == name).cloned().ok_or_else(|| fail!("{at}: {component} has no variable {name}"))
+            let vars =
+                descriptions.get(component).ok_or_else(|| fail!("{at}: the system has no component {component}"))?;
+            vars.iter()
+                .find(|v| v.name == name)
+                .cloned()
+                .ok_or_else(|| fail!("{at}: {component} has no variable {name}"))
         };
         let check_fixed = |fixed: &BTreeMap<String, toml::Value>, at: &str| -> Result<()> {
             for (name, value) in fixed {
@@ -312,7 +338,11 @@ impl Plan {
             Ok(())
         };
         check_fixed(&spec.fixed, "fixed")?;
-        let variants = if spec.variants.is_empty() { vec![Variant { name: "nominal".into(), fixed: BTreeMap::new() }] } else { spec.variants.clone() };
+        let variants = if spec.variants.is_empty() {
+            vec![Variant { name: "nominal".into(), fixed: BTreeMap::new() }]
+        } else {
+            spec.variants.clone()
+        };
         for (k, v) in variants.iter().enumerate() {
             check_fixed(&v.fixed, &format!("variant[{k}] ({}).fixed", v.name))?;
         }
@@ -339,14 +369,29 @@ impl Plan {
                             return Err(fail!("{at}: {c}.{} is Integer: give it a grid of whole numbers (not relative, not drawn at random)", p.name));
                         }
                     }
-                    other => return Err(fail!("{at}: {c}.{} is {}; only Real and Integer parameters can be varied", p.name, other.name())),
+                    other => {
+                        return Err(fail!(
+                            "{at}: {c}.{} is {}; only Real and Integer parameters can be varied",
+                            p.name,
+                            other.name()
+                        ))
+                    }
                 }
                 if p.relative {
-                    let nominal: f64 = var.start.as_deref().and_then(|s| s.trim().parse().ok()).ok_or_else(|| fail!("{at}: {c}.{} has no nominal start value to be relative to", p.name))?;
+                    let nominal: f64 =
+                        var.start.as_deref().and_then(|s| s.trim().parse().ok()).ok_or_else(|| {
+                            fail!("{at}: {c}.{} has no nominal start value to be relative to", p.name)
+                        })?;
                     scale = nominal;
                 }
             }
-            parameters.push(Parameter { label: format!("{}.{}", p.components.join("+"), p.name), targets: p.components.iter().map(|c| (c.clone(), p.name.clone())).collect(), scale, values, integer });
+            parameters.push(Parameter {
+                label: format!("{}.{}", p.components.join("+"), p.name),
+                targets: p.components.iter().map(|c| (c.clone(), p.name.clone())).collect(),
+                scale,
+                values,
+                integer,
+            });
         }
         let random = parameters.iter().any(|p| !matches!(p.values, Values::Grid(_)));
         let samples = match (random, spec.samples) {
@@ -361,9 +406,23 @@ impl Plan {
             .try_fold(1u64, |a, b| a.checked_mul(b))
             .ok_or_else(|| fail!("the grids multiply to more than 2^64 points"))?;
         if (variants.len() as u64).checked_mul(grid_points).and_then(|r| r.checked_mul(samples)).is_none() {
-            return Err(fail!("{} variants x {grid_points} grid points x {samples} samples is more than 2^64 runs", variants.len()));
+            return Err(fail!(
+                "{} variants x {grid_points} grid points x {samples} samples is more than 2^64 runs",
+                variants.len()
+            ));
         }
-        Ok(Plan { ssp, components, connections: system.connection_specs(), step, spec, parameters, variants, grid_points, samples, _system: system })
+        Ok(Plan {
+            ssp,
+            components,
+            connections: system.connection_specs(),
+            step,
+            spec,
+            parameters,
+            variants,
+            grid_points,
+            samples,
+            _system: system,
+        })
     }
 
     pub fn runs(&self) -> u64 {
@@ -386,7 +445,8 @@ impl Plan {
         let mut point = rest / self.samples;
         // The draws depend on the grid point and the sample, not on the variant, so variants see the same plants.
         let mut rng = rand::rngs::StdRng::seed_from_u64(splitmix(self.spec.seed ^ splitmix(rest.wrapping_add(1))));
-        let sizes: Vec<u64> = self.parameters.iter().map(|p| if let Values::Grid(v) = &p.values { v.len() as u64 } else { 1 }).collect();
+        let sizes: Vec<u64> =
+            self.parameters.iter().map(|p| if let Values::Grid(v) = &p.values { v.len() as u64 } else { 1 }).collect();
         let mut digits = vec![0u64; sizes.len()];
         for k in (0..sizes.len()).rev() {
             digits[k] = point % sizes[k];
@@ -400,8 +460,12 @@ impl Plan {
                 let v = match &p.values {
                     Values::Grid(v) => v[d as usize],
                     Values::Uniform { low, high } => low + (high - low) * rng.random::<f64>(),
-                    Values::Normal { mean, std, low, high } => truncated(&mut rng, rand_distr::Normal::new(*mean, *std).expect("std > 0"), *low, *high),
-                    Values::LogNormal { mu, sigma, low, high } => truncated(&mut rng, rand_distr::LogNormal::new(*mu, *sigma).expect("sigma > 0"), *low, *high),
+                    Values::Normal { mean, std, low, high } => {
+                        truncated(&mut rng, rand_distr::Normal::new(*mean, *std).expect("std > 0"), *low, *high)
+                    }
+                    Values::LogNormal { mu, sigma, low, high } => {
+                        truncated(&mut rng, rand_distr::LogNormal::new(*mu, *sigma).expect("sigma > 0"), *low, *high)
+                    }
                 };
                 v * p.scale
             })
@@ -413,7 +477,8 @@ impl Plan {
     fn system_spec(&self, variant: usize, values: &[f64]) -> Result<SystemSpec> {
         let mut components = self.components.clone();
         let mut set = |component: &str, variable: &str, text: String| -> Result<()> {
-            let c = components.iter_mut().find(|c| c.name == component).ok_or_else(|| fail!("no component {component}"))?;
+            let c =
+                components.iter_mut().find(|c| c.name == component).ok_or_else(|| fail!("no component {component}"))?;
             c.values.push((variable.to_owned(), text));
             Ok(())
         };
@@ -470,7 +535,19 @@ fn check_truncation(at: &str, d: impl Distribution<f64>, low: f64, high: f64) ->
 }
 
 /// The metric columns of runs.csv, in order.
-pub const METRICS: [&str; 11] = ["diverged", "diverged_at", "end_time", "max_e_x", "max_e_y", "max_e_phi", "rms_e_x", "rms_e_y", "rms_e_phi", "min_tension", "max_tension"];
+pub const METRICS: [&str; 11] = [
+    "diverged",
+    "diverged_at",
+    "end_time",
+    "max_e_x",
+    "max_e_y",
+    "max_e_phi",
+    "rms_e_x",
+    "rms_e_y",
+    "rms_e_phi",
+    "min_tension",
+    "max_tension",
+];
 
 fn metric_values(m: &Metrics) -> [f64; 11] {
     [
@@ -500,7 +577,14 @@ struct Worker {
 impl Plan {
     fn run_one(&self, worker: &mut Worker, index: u64) -> RunRow {
         let (variant, values) = self.values(index);
-        let mut row = RunRow { index, variant: self.variants[variant].name.clone(), values, metrics: None, meets: false, status: String::new() };
+        let mut row = RunRow {
+            index,
+            variant: self.variants[variant].name.clone(),
+            values,
+            metrics: None,
+            meets: false,
+            status: String::new(),
+        };
         let outcome = (|| -> Result<(Metrics, super::system::Discarded)> {
             let spec = self.system_spec(variant, &row.values)?;
             if worker.fmus.is_none() {
@@ -508,7 +592,8 @@ impl Plan {
             }
             let fmus = worker.fmus.as_ref().expect("opened above");
             let mut system = super::system::System::with_fmus(spec, fmus)?;
-            let end_at = if self.spec.stop_at_divergence { paper::DIVERGENCE_THRESHOLD } else { paper::RUNAWAY_THRESHOLD };
+            let end_at =
+                if self.spec.stop_at_divergence { paper::DIVERGENCE_THRESHOLD } else { paper::RUNAWAY_THRESHOLD };
             let (report, metrics) = paper::run_with(&mut system, Metrics::new(self.spec.settle), end_at)?;
             Ok((metrics, report.discarded))
         })();
@@ -537,8 +622,16 @@ impl Plan {
 
     /// Runs `range` of the plan's runs on `threads` threads (0: all cores); returns the finished rows in index
     /// order (fewer than asked if interrupted). `progress` is called with the number of finished runs.
-    pub fn execute(&self, range: std::ops::Range<u64>, threads: usize, progress: &(dyn Fn(u64) + Sync)) -> Result<Vec<RunRow>> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| fail!("starting {threads} threads: {e}"))?;
+    pub fn execute(
+        &self,
+        range: std::ops::Range<u64>,
+        threads: usize,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<RunRow>> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| fail!("starting {threads} threads: {e}"))?;
         let done = AtomicU64::new(0);
         let rows: Vec<Option<RunRow>> = pool.install(|| {
             range
@@ -631,7 +724,12 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
             .iter()
             .enumerate()
             .map(|(k, name)| {
-                let mut values: Vec<f64> = mine.iter().filter_map(|r| r.metrics.as_ref()).map(|m| metric_values(m)[k]).filter(|x| x.is_finite()).collect();
+                let mut values: Vec<f64> = mine
+                    .iter()
+                    .filter_map(|r| r.metrics.as_ref())
+                    .map(|m| metric_values(m)[k])
+                    .filter(|x| x.is_finite())
+                    .collect();
                 values.sort_by(f64::total_cmp);
                 let summary = (!values.is_empty()).then(|| MetricSummary {
                     finite: values.len(),
@@ -655,7 +753,11 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
                 diverged: mine.iter().filter(|r| r.status == "diverged").count(),
                 failed: mine.iter().filter(|r| r.metrics.is_none() || r.status.starts_with("discarded")).count(),
                 meets_paper_thresholds: meets,
-                fraction_meeting_paper_thresholds: if mine.is_empty() { f64::NAN } else { meets as f64 / mine.len() as f64 },
+                fraction_meeting_paper_thresholds: if mine.is_empty() {
+                    f64::NAN
+                } else {
+                    meets as f64 / mine.len() as f64
+                },
                 metrics,
             },
         );
@@ -669,7 +771,14 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
         seed: u64,
         variants: BTreeMap<String, VariantSummary>,
     }
-    let summary = Summary { system: &plan.ssp, runs_planned: plan.runs(), runs_finished: rows.len(), interrupted, seed: plan.spec.seed, variants };
+    let summary = Summary {
+        system: &plan.ssp,
+        runs_planned: plan.runs(),
+        runs_finished: rows.len(),
+        interrupted,
+        seed: plan.spec.seed,
+        variants,
+    };
     let text = serde_json::to_string_pretty(&summary).map_err(|e| fail!("{}: {e}", path.display()))? + "\n";
     write_atomically(path, text.as_bytes())
 }
@@ -677,7 +786,10 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
 /// Parses `A..B` (half-open run indices).
 pub fn parse_range(text: &str, runs: u64) -> Result<std::ops::Range<u64>> {
     let (a, b) = text.split_once("..").ok_or_else(|| fail!("--runs {text}: write A..B"))?;
-    let (a, b): (u64, u64) = (a.trim().parse().map_err(|_| fail!("--runs {text}: {a} is not a run index"))?, b.trim().parse().map_err(|_| fail!("--runs {text}: {b} is not a run index"))?);
+    let (a, b): (u64, u64) = (
+        a.trim().parse().map_err(|_| fail!("--runs {text}: {a} is not a run index"))?,
+        b.trim().parse().map_err(|_| fail!("--runs {text}: {b} is not a run index"))?,
+    );
     if a > b || b > runs {
         return Err(fail!("--runs {text}: the sweep has runs 0..{runs}"));
     }
@@ -686,7 +798,8 @@ pub fn parse_range(text: &str, runs: u64) -> Result<std::ops::Range<u64>> {
 
 /// Viridis, from its five anchor colours, for `f` in [0, 1].
 fn viridis(f: f64) -> plotters::style::RGBColor {
-    const ANCHORS: [(f64, f64, f64); 5] = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    const ANCHORS: [(f64, f64, f64); 5] =
+        [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
     let x = f.clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
     let (i, t) = ((x.floor() as usize).min(ANCHORS.len() - 2), x - x.floor().min((ANCHORS.len() - 2) as f64));
     let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
@@ -705,7 +818,11 @@ fn short_number(x: f64) -> String {
     if x == 0.0 || (0.01..1e4).contains(&x.abs()) {
         let digits = (2 - x.abs().log10().floor() as i32).clamp(0, 4) as usize;
         let text = format!("{x:.digits$}");
-        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            text
+        }
     } else {
         format!("{x:.2e}")
     }
@@ -714,10 +831,18 @@ fn short_number(x: f64) -> String {
 pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathBuf>> {
     use plotters::prelude::*;
     super::paper::register_font();
-    let grids: Vec<(usize, &Vec<f64>)> = plan.parameters.iter().enumerate().filter_map(|(k, p)| if let Values::Grid(v) = &p.values { Some((k, v)) } else { None }).collect();
+    let grids: Vec<(usize, &Vec<f64>)> = plan
+        .parameters
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| if let Values::Grid(v) = &p.values { Some((k, v)) } else { None })
+        .collect();
     let random = grids.len() < plan.parameters.len();
     let err = |path: &Path, e: &dyn std::fmt::Display| fail!("drawing {}: {e}", path.display());
-    let metric = METRICS.iter().position(|m| *m == plan.spec.plot_metric).ok_or_else(|| fail!("plot_metric = \"{}\": use one of {}", plan.spec.plot_metric, METRICS.join(", ")))?;
+    let metric = METRICS
+        .iter()
+        .position(|m| *m == plan.spec.plot_metric)
+        .ok_or_else(|| fail!("plot_metric = \"{}\": use one of {}", plan.spec.plot_metric, METRICS.join(", ")))?;
     let mut files = vec![];
     if !random && grids.len() == 2 && plan.samples == 1 {
         let ((px, xs), (py, ys)) = (grids[0], grids[1]);
@@ -744,16 +869,28 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
         for (vi, variant) in plan.variants.iter().enumerate() {
             let path = out.join(format!("heatmap_{}_{}.png", variant.name, plan.spec.plot_metric));
             let partial = path.with_extension("partial.png");
-            let cell = |i: usize, j: usize| rows.iter().find(|r| r.index == (vi as u64 * plan.grid_points) + (i * ys.len() + j) as u64);
-            let value = |r: &RunRow| r.metrics.as_ref().map(|m| metric_values(m)[metric]).filter(|v| v.is_finite() && *v > 0.0).map(f64::log10);
+            let cell = |i: usize, j: usize| {
+                rows.iter().find(|r| r.index == (vi as u64 * plan.grid_points) + (i * ys.len() + j) as u64)
+            };
+            let value = |r: &RunRow| {
+                r.metrics
+                    .as_ref()
+                    .map(|m| metric_values(m)[metric])
+                    .filter(|v| v.is_finite() && *v > 0.0)
+                    .map(f64::log10)
+            };
             let stable = |r: &RunRow| r.metrics.as_ref().is_some_and(|m| m.diverged_at.is_none()) && r.status == "ok";
-            let logs: Vec<f64> = rows.iter().filter(|r| r.variant == variant.name && stable(r)).filter_map(value).collect();
+            let logs: Vec<f64> =
+                rows.iter().filter(|r| r.variant == variant.name && stable(r)).filter_map(value).collect();
             let (lo, hi) = logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
             let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 1.0, lo + 1.0) };
             {
                 let root = BitMapBackend::new(&partial, (900, 760)).into_drawing_area();
                 root.fill(&WHITE).map_err(|e| err(&path, &e))?;
-                let title = format!("{}: log10 {} (grey: diverged or failed; black: stability boundary; white: paper's thresholds met)", variant.name, plan.spec.plot_metric);
+                let title = format!(
+                    "{}: log10 {} (grey: diverged or failed; black: stability boundary; white: paper's thresholds met)",
+                    variant.name, plan.spec.plot_metric
+                );
                 let mut chart = ChartBuilder::on(&root)
                     .caption(title, ("sans-serif", 18))
                     .margin(15)
@@ -781,14 +918,21 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                             },
                             _ => RGBColor(120, 120, 120),
                         };
-                        chart.draw_series(std::iter::once(Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled()))).map_err(|e| err(&path, &e))?;
+                        chart
+                            .draw_series(std::iter::once(Rectangle::new(
+                                [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                                color.filled(),
+                            )))
+                            .map_err(|e| err(&path, &e))?;
                     }
                 }
                 // Boundaries: every cell edge between neighbours that differ in stability (black), and in meeting
                 // the paper's thresholds (white).
                 let is_stable = |i: usize, j: usize| cell(i, j).is_some_and(stable);
                 let meets = |i: usize, j: usize| cell(i, j).is_some_and(|r| r.meets);
-                for (inside, colour, width) in [(&is_stable as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&meets, WHITE, 2)] {
+                for (inside, colour, width) in
+                    [(&is_stable as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&meets, WHITE, 2)]
+                {
                     let mut segments = vec![];
                     for i in 0..xs.len() {
                         for j in 0..ys.len() {
@@ -800,7 +944,11 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                             }
                         }
                     }
-                    chart.draw_series(segments.into_iter().map(|s| PathElement::new(s.to_vec(), colour.stroke_width(width)))).map_err(|e| err(&path, &e))?;
+                    chart
+                        .draw_series(
+                            segments.into_iter().map(|s| PathElement::new(s.to_vec(), colour.stroke_width(width))),
+                        )
+                        .map_err(|e| err(&path, &e))?;
                 }
                 root.present().map_err(|e| err(&path, &e))?;
             }
@@ -808,7 +956,8 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
             files.push(path);
         }
     } else if random {
-        const COLORS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+        const COLORS: [RGBColor; 4] =
+            [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
         for name in ["max_e_x", "max_e_y", "max_e_phi", "rms_e_y", "min_tension", "max_tension"] {
             let k = METRICS.iter().position(|m| *m == name).expect("a metric");
             let path = out.join(format!("histogram_{name}.png"));
@@ -816,7 +965,18 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
             let series: Vec<(String, Vec<f64>)> = plan
                 .variants
                 .iter()
-                .map(|v| (v.name.clone(), rows.iter().filter(|r| r.variant == v.name).filter_map(|r| r.metrics.as_ref()).map(|m| metric_values(m)[k]).filter(|x| x.is_finite() && *x > 0.0).map(f64::log10).collect()))
+                .map(|v| {
+                    (
+                        v.name.clone(),
+                        rows.iter()
+                            .filter(|r| r.variant == v.name)
+                            .filter_map(|r| r.metrics.as_ref())
+                            .map(|m| metric_values(m)[k])
+                            .filter(|x| x.is_finite() && *x > 0.0)
+                            .map(f64::log10)
+                            .collect(),
+                    )
+                })
                 .collect();
             let all: Vec<f64> = series.iter().flat_map(|(_, v)| v.iter().copied()).collect();
             if all.is_empty() {
@@ -841,13 +1001,22 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                 let root = BitMapBackend::new(&partial, (900, 500)).into_drawing_area();
                 root.fill(&WHITE).map_err(|e| err(&path, &e))?;
                 let mut chart = ChartBuilder::on(&root)
-                    .caption(format!("{name} over {} runs (log10; runs that failed are left out)", rows.len()), ("sans-serif", 18))
+                    .caption(
+                        format!("{name} over {} runs (log10; runs that failed are left out)", rows.len()),
+                        ("sans-serif", 18),
+                    )
                     .margin(15)
                     .x_label_area_size(45)
                     .y_label_area_size(60)
                     .build_cartesian_2d(lo..hi, 0..top + top / 10 + 1)
                     .map_err(|e| err(&path, &e))?;
-                chart.configure_mesh().x_desc(format!("log10 {name}")).y_desc("runs").label_style(("sans-serif", 14)).draw().map_err(|e| err(&path, &e))?;
+                chart
+                    .configure_mesh()
+                    .x_desc(format!("log10 {name}"))
+                    .y_desc("runs")
+                    .label_style(("sans-serif", 14))
+                    .draw()
+                    .map_err(|e| err(&path, &e))?;
                 let n = series.len() as f64;
                 for (s, ((label, _), c)) in series.iter().zip(&counts).enumerate() {
                     let color = COLORS[s % COLORS.len()];
@@ -860,7 +1029,14 @@ pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathB
                         .label(label.as_str())
                         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled()));
                 }
-                chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).label_font(("sans-serif", 15)).background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(|e| err(&path, &e))?;
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font(("sans-serif", 15))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(|e| err(&path, &e))?;
                 root.present().map_err(|e| err(&path, &e))?;
             }
             std::fs::rename(&partial, &path).map_err(|e| fail!("{}: {e}", path.display()))?;

@@ -122,7 +122,10 @@ impl Results {
 impl Sink for Results {
     fn begin(&mut self, names: &[String]) -> Result<()> {
         let wanted: Vec<String> = self.keep.clone().unwrap_or_else(|| names.to_vec());
-        self.indices = wanted.iter().map(|w| names.iter().position(|n| n == w).ok_or_else(|| fail!("{w} is not recorded"))).collect::<Result<_>>()?;
+        self.indices = wanted
+            .iter()
+            .map(|w| names.iter().position(|n| n == w).ok_or_else(|| fail!("{w} is not recorded")))
+            .collect::<Result<_>>()?;
         self.columns = vec![vec![]; wanted.len()];
         self.names = wanted;
         self.times.clear();
@@ -157,7 +160,14 @@ impl CsvWriter {
     pub fn create(path: &Path) -> Result<CsvWriter> {
         let partial = path.with_extension("csv.partial");
         let file = std::fs::File::create(&partial).map_err(|e| fail!("writing {}: {e}", partial.display()))?;
-        Ok(CsvWriter { path: path.to_path_buf(), partial, out: Some(file), buffer: Vec::with_capacity(2 * CSV_CHUNK), rows: 0, digits: zmij::Buffer::new() })
+        Ok(CsvWriter {
+            path: path.to_path_buf(),
+            partial,
+            out: Some(file),
+            buffer: Vec::with_capacity(2 * CSV_CHUNK),
+            rows: 0,
+            digits: zmij::Buffer::new(),
+        })
     }
 
     /// Writes the buffered rows to the file.
@@ -186,7 +196,9 @@ impl CsvWriter {
         let flushed = self.flush();
         let file = self.out.take().expect("open until closed");
         drop(file);
-        let done = flushed.and_then(|_| std::fs::rename(&self.partial, target).map_err(|e| fail!("writing {}: {e}", target.display())));
+        let done = flushed.and_then(|_| {
+            std::fs::rename(&self.partial, target).map_err(|e| fail!("writing {}: {e}", target.display()))
+        });
         if done.is_err() {
             let _ = std::fs::remove_file(&self.partial);
         }
@@ -204,7 +216,10 @@ impl Drop for CsvWriter {
 
 impl Sink for CsvWriter {
     fn begin(&mut self, names: &[String]) -> Result<()> {
-        let header: Vec<String> = std::iter::once("time").chain(names.iter().map(String::as_str)).map(|n| format!("\"{}\"", n.replace('"', "\"\""))).collect();
+        let header: Vec<String> = std::iter::once("time")
+            .chain(names.iter().map(String::as_str))
+            .map(|n| format!("\"{}\"", n.replace('"', "\"\"")))
+            .collect();
         self.buffer.extend_from_slice(header.join(",").as_bytes());
         self.buffer.push(b'\n');
         Ok(())
@@ -239,7 +254,11 @@ pub struct RunReport {
 }
 
 fn gcd(a: u64, b: u64) -> u64 {
-    if b == 0 { a } else { gcd(b, a % b) }
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 fn lcm(a: u64, b: u64) -> u64 {
@@ -345,24 +364,57 @@ impl System {
             }
             slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all)?);
         }
-        let decimation = spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
-        let index = |name: &str| slaves.iter().position(|s| s.name == name).ok_or_else(|| fail!("connection names an unknown component {name}"));
+        let decimation =
+            spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
+        let index = |name: &str| {
+            slaves
+                .iter()
+                .position(|s| s.name == name)
+                .ok_or_else(|| fail!("connection names an unknown component {name}"))
+        };
         let mut links = vec![];
         for c in &spec.connections {
             let (src, dst) = (index(&c.from.0)?, index(&c.to.0)?);
-            let src_var = slaves[src].variable(&c.from.1).context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?.clone();
-            let dst_var = slaves[dst].variable(&c.to.1).context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?.clone();
+            let src_var = slaves[src]
+                .variable(&c.from.1)
+                .context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?
+                .clone();
+            let dst_var = slaves[dst]
+                .variable(&c.to.1)
+                .context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?
+                .clone();
             let name = format!("{}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1);
             if src_var.var_type != dst_var.var_type {
-                return Err(fail!("connection {name}: types differ ({} to {})", src_var.var_type.name(), dst_var.var_type.name()));
+                return Err(fail!(
+                    "connection {name}: types differ ({} to {})",
+                    src_var.var_type.name(),
+                    dst_var.var_type.name()
+                ));
             }
             if src_var.causality != "output" {
-                return Err(fail!("connection {name}: {}.{} is not an output (causality {})", c.from.0, c.from.1, src_var.causality));
+                return Err(fail!(
+                    "connection {name}: {}.{} is not an output (causality {})",
+                    c.from.0,
+                    c.from.1,
+                    src_var.causality
+                ));
             }
             if dst_var.causality != "input" {
-                return Err(fail!("connection {name}: {}.{} is not an input (causality {})", c.to.0, c.to.1, dst_var.causality));
+                return Err(fail!(
+                    "connection {name}: {}.{} is not an input (causality {})",
+                    c.to.0,
+                    c.to.1,
+                    dst_var.causality
+                ));
             }
-            links.push(Link { src, src_var, dst, dst_var, period: lcm(decimation[src], decimation[dst]), sample: None });
+            links.push(Link {
+                src,
+                src_var,
+                dst,
+                dst_var,
+                period: lcm(decimation[src], decimation[dst]),
+                sample: None,
+            });
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {
@@ -372,7 +424,14 @@ impl System {
                     g.dst_refs.push(l.dst_var.value_reference);
                     g.buffer.push(0.0);
                 }
-                None => groups.push(RealGroup { src: l.src, dst: l.dst, period: l.period, src_refs: vec![l.src_var.value_reference], dst_refs: vec![l.dst_var.value_reference], buffer: vec![0.0] }),
+                None => groups.push(RealGroup {
+                    src: l.src,
+                    dst: l.dst,
+                    period: l.period,
+                    src_refs: vec![l.src_var.value_reference],
+                    dst_refs: vec![l.dst_var.value_reference],
+                    buffer: vec![0.0],
+                }),
             }
         }
         links.retain(|l| l.src_var.var_type != VarType::Real);
@@ -403,13 +462,19 @@ impl System {
                 .slaves
                 .iter()
                 .enumerate()
-                .flat_map(|(i, s)| s.fmu.description.outputs().filter(|v| v.var_type != VarType::String).map(move |v| (i, v.clone())))
+                .flat_map(|(i, s)| {
+                    s.fmu.description.outputs().filter(|v| v.var_type != VarType::String).map(move |v| (i, v.clone()))
+                })
                 .collect(),
             Some(names) => names
                 .iter()
                 .map(|n| {
                     let (c, v) = n.split_once('.').ok_or_else(|| fail!("output {n}: write component.variable"))?;
-                    let i = self.slaves.iter().position(|s| s.name == c).ok_or_else(|| fail!("output {n}: unknown component {c}"))?;
+                    let i = self
+                        .slaves
+                        .iter()
+                        .position(|s| s.name == c)
+                        .ok_or_else(|| fail!("output {n}: unknown component {c}"))?;
                     let var = self.slaves[i].variable(v)?.clone();
                     if var.var_type == VarType::String {
                         return Err(fail!("output {n}: String variables cannot be written to the CSV"));
@@ -419,7 +484,10 @@ impl System {
                 .collect::<Result<_>>()?,
         };
         let single = self.slaves.len() == 1;
-        let names = wanted.iter().map(|(i, v)| if single { v.name.clone() } else { format!("{}.{}", self.slaves[*i].name, v.name) }).collect();
+        let names = wanted
+            .iter()
+            .map(|(i, v)| if single { v.name.clone() } else { format!("{}.{}", self.slaves[*i].name, v.name) })
+            .collect();
         let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len() };
         for (col, (i, v)) in wanted.into_iter().enumerate() {
             if v.var_type == VarType::Real {
@@ -429,7 +497,12 @@ impl System {
                         r.columns.push(col);
                         r.values.push(0.0);
                     }
-                    None => rec.reals.push(RecordedReals { slave: i, refs: vec![v.value_reference], columns: vec![col], values: vec![0.0] }),
+                    None => rec.reals.push(RecordedReals {
+                        slave: i,
+                        refs: vec![v.value_reference],
+                        columns: vec![col],
+                        values: vec![0.0],
+                    }),
                 }
             } else {
                 rec.others.push((i, v, col));
@@ -552,7 +625,10 @@ impl System {
         }
         let last_short = remainder > 1e-9 * step && variable;
         if remainder > 1e-9 * step && !variable {
-            eprintln!("cablesim: stopping at t = {}: not every FMU can take the shorter last step to {stop}", start + full_steps as f64 * step);
+            eprintln!(
+                "cablesim: stopping at t = {}: not every FMU can take the shorter last step to {stop}",
+                start + full_steps as f64 * step
+            );
         }
         let total = full_steps + last_short as u64;
         let interval = self.spec.output_interval.max(1);
@@ -605,7 +681,9 @@ impl System {
                     stopped[i] = true;
                     let name = &self.slaves[i].name;
                     let message = if terminated {
-                        format!("{name} asked to end the simulation at t = {last_successful_time} and is no longer stepped")
+                        format!(
+                            "{name} asked to end the simulation at t = {last_successful_time} and is no longer stepped"
+                        )
                     } else {
                         format!("{name} discarded the step from t = {t} and is no longer stepped (last successful time {last_successful_time})")
                     };
@@ -615,7 +693,11 @@ impl System {
                 }
             }
             // The clock is read every 4096 steps only: it costs more than a step of cheap FMUs.
-            if show_progress && k % 4096 == 0 && began.elapsed().as_secs_f64() > 1.0 && last_draw.elapsed().as_millis() >= 100 {
+            if show_progress
+                && k % 4096 == 0
+                && began.elapsed().as_secs_f64() > 1.0
+                && last_draw.elapsed().as_millis() >= 100
+            {
                 last_draw = Instant::now();
                 let done = (k + 1) as f64 / total as f64;
                 let bar = (done * 30.0) as usize;

@@ -47,7 +47,11 @@ fn a_signal_during_a_run_leaves_no_csv_no_partial_and_no_temporary_folder() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(130), "signal {signal}: {stderr}");
         assert!(stderr.contains("interrupted"), "{stderr}");
-        assert!(!work.0.join("r.csv").exists() && !work.0.join("r.csv.partial").exists() && !work.0.join("r.incomplete.csv").exists());
+        assert!(
+            !work.0.join("r.csv").exists()
+                && !work.0.join("r.csv.partial").exists()
+                && !work.0.join("r.incomplete.csv").exists()
+        );
         assert!(empty(&tmp), "signal {signal}: the extracted FMUs are removed");
     }
 }
@@ -68,7 +72,11 @@ fn a_full_disk_during_a_run_is_a_clear_error_and_leaves_nothing_half_written() {
     // 200 s of every output is about 50 MB: it fills the 4 MiB allowed midway.
     let (ok, stderr) = limited(&work.0, 4096, &format!("run {} --stop 200 --csv r.csv", ssp().display()));
     assert!(!ok && stderr.contains("writing r.csv.partial: File too large"), "{stderr}");
-    assert!(!work.0.join("r.csv").exists() && !work.0.join("r.csv.partial").exists() && !work.0.join("r.incomplete.csv").exists());
+    assert!(
+        !work.0.join("r.csv").exists()
+            && !work.0.join("r.csv.partial").exists()
+            && !work.0.join("r.incomplete.csv").exists()
+    );
     // Unpacking the FMUs into a full temporary folder: the same.
     let (ok, stderr) = limited(&work.0, 64, &format!("run {} --stop 1 --csv r.csv", ssp().display()));
     assert!(!ok && stderr.contains("File too large") && stderr.contains("writing"), "{stderr}");
@@ -83,6 +91,9 @@ fn a_full_disk_at_the_end_of_a_sweep_is_a_clear_error_and_leaves_no_partial_file
     // runs.csv for 20 000 short runs is about 5 MB; the FMUs (under 1 MB each) still unpack.
     let (ok, stderr) = limited(&work.0, 2048, &format!("sweep {} --out out --no-plots", spec.display()));
     assert!(!ok && stderr.contains("out/runs.csv: File too large"), "{stderr}");
-    let names: Vec<String> = std::fs::read_dir(work.0.join("out")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = std::fs::read_dir(work.0.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     assert!(names.is_empty(), "nothing half-written in out/: {names:?}");
 }

@@ -12,7 +12,10 @@ use cablesim::fmu::TempDir;
 
 fn base_entries() -> Vec<(String, Vec<u8>)> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu/examples/Passthrough.fmu");
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo xtask fmu` first", path.display()))).unwrap();
+    let mut zip = zip::ZipArchive::new(
+        std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo xtask fmu` first", path.display())),
+    )
+    .unwrap();
     (0..zip.len())
         .map(|i| {
             let mut e = zip.by_index(i).unwrap();
@@ -74,7 +77,11 @@ fn run(archive: &Path, work: &Path, extra: &[&str]) -> (bool, String) {
 fn run_into(archive: &Path, work: &Path, extra: &[&str], csv: &str) -> (bool, String) {
     let tmp = work.join("tmp");
     std::fs::create_dir_all(&tmp).unwrap();
-    let mut command = format!("trap '' XFSZ; ulimit -f 4096; exec '{}' run '{}' --stop 0.01 --csv {csv}", env!("CARGO_BIN_EXE_cablesim"), archive.display());
+    let mut command = format!(
+        "trap '' XFSZ; ulimit -f 4096; exec '{}' run '{}' --stop 0.01 --csv {csv}",
+        env!("CARGO_BIN_EXE_cablesim"),
+        archive.display()
+    );
     for a in extra {
         command += &format!(" {a}");
     }
@@ -120,16 +127,31 @@ fn an_entry_that_holds_more_than_its_header_declares_is_cut_and_refused() {
     declare_size(&fmu, "resources/lie.bin", 1000);
     let (ok, stderr) = run(&fmu, &work.0, &[]);
     assert!(!ok, "{stderr}");
-    assert!(stderr.contains("resources/lie.bin") && !stderr.contains("File too large"), "refused, naming the entry, before 4 MiB were written: {stderr}");
+    assert!(
+        stderr.contains("resources/lie.bin") && !stderr.contains("File too large"),
+        "refused, naming the entry, before 4 MiB were written: {stderr}"
+    );
 }
 
 #[test]
 fn zip_slip_absolute_paths_and_links_are_refused() {
     let work = TempDir::new("hostile-names").unwrap();
     for (file, extra, expected) in [
-        ("slip.fmu", Extra::File("resources/../../evil.txt", b"x".to_vec()), "entry \"resources/../../evil.txt\" points outside the archive"),
-        ("absolute.fmu", Extra::File("/tmp/evil.txt", b"x".to_vec()), "entry \"/tmp/evil.txt\" points outside the archive"),
-        ("link.fmu", Extra::Symlink("resources/passwd", "/etc/passwd"), "entry \"resources/passwd\" is a symbolic link"),
+        (
+            "slip.fmu",
+            Extra::File("resources/../../evil.txt", b"x".to_vec()),
+            "entry \"resources/../../evil.txt\" points outside the archive",
+        ),
+        (
+            "absolute.fmu",
+            Extra::File("/tmp/evil.txt", b"x".to_vec()),
+            "entry \"/tmp/evil.txt\" points outside the archive",
+        ),
+        (
+            "link.fmu",
+            Extra::Symlink("resources/passwd", "/etc/passwd"),
+            "entry \"resources/passwd\" is a symbolic link",
+        ),
     ] {
         let fmu = work.0.join(file);
         write_archive(&fmu, &base_entries(), vec![extra]);
@@ -144,7 +166,8 @@ fn zip_slip_absolute_paths_and_links_are_refused() {
 fn a_huge_entry_count_is_refused_before_anything_is_written() {
     let work = TempDir::new("hostile-count").unwrap();
     let fmu = work.0.join("many.fmu");
-    let extra = (0..100_001).map(|i| Extra::File(Box::leak(format!("resources/{i}").into_boxed_str()), vec![])).collect();
+    let extra =
+        (0..100_001).map(|i| Extra::File(Box::leak(format!("resources/{i}").into_boxed_str()), vec![])).collect();
     write_archive(&fmu, &base_entries(), extra);
     refused(&fmu, &work.0, &[], "entries, more than the limit of 100000 (--max-entries)");
 }
@@ -153,7 +176,8 @@ fn a_huge_entry_count_is_refused_before_anything_is_written() {
 fn a_large_resource_in_an_fmu_without_a_binary_costs_nothing_on_disk() {
     let work = TempDir::new("hostile-nobinary").unwrap();
     let fmu = work.0.join("nobinary.fmu");
-    let entries: Vec<(String, Vec<u8>)> = base_entries().into_iter().filter(|(n, _)| !n.starts_with("binaries/")).collect();
+    let entries: Vec<(String, Vec<u8>)> =
+        base_entries().into_iter().filter(|(n, _)| !n.starts_with("binaries/")).collect();
     write_archive(&fmu, &entries, vec![Extra::File("resources/zeros.bin", vec![0; 16 << 20])]);
     // 16 MiB would pass the 4 MiB file-size limit if it were unpacked before the binary is looked for.
     refused(&fmu, &work.0, &[], "no binary for this platform: binaries/linux64/Passthrough.so is missing");
@@ -164,6 +188,15 @@ fn a_hostile_ssp_is_refused_like_an_fmu() {
     let work = TempDir::new("hostile-ssp").unwrap();
     let ssp = work.0.join("system.ssp");
     let ssd = br#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="s"><ssd:System name="s"><ssd:Elements><ssd:Component name="a" source="resources/a.fmu"/></ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#;
-    write_archive(&ssp, &[("SystemStructure.ssd".into(), ssd.to_vec())], vec![Extra::File("resources/zeros.bin", vec![0; 8 << 20])]);
-    refused(&ssp, &work.0, &["--max-unpacked", "1M"], "entry \"resources/zeros.bin\" (8 MiB declared) takes the archive past the limit of 1 MiB unpacked");
+    write_archive(
+        &ssp,
+        &[("SystemStructure.ssd".into(), ssd.to_vec())],
+        vec![Extra::File("resources/zeros.bin", vec![0; 8 << 20])],
+    );
+    refused(
+        &ssp,
+        &work.0,
+        &["--max-unpacked", "1M"],
+        "entry \"resources/zeros.bin\" (8 MiB declared) takes the archive past the limit of 1 MiB unpacked",
+    );
 }

@@ -19,7 +19,11 @@ fn fmu_dir() -> PathBuf {
 
 fn cablesim(args: &[&str], cwd: &Path) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_cablesim")).args(args).current_dir(cwd).output().expect("run cablesim");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -40,10 +44,17 @@ fn master_reproduces_the_paper_with_both_schedules() {
 fn paper_command_writes_csvs_plots_and_a_summary() {
     let out = TempDir::new("paper-out").unwrap();
     let ssp = fmu_dir().join("CableRobot.ssp");
-    let (ok, stdout, stderr) = cablesim(&["paper", "--ssp", ssp.to_str().unwrap(), "--out", out.0.to_str().unwrap()], &out.0);
+    let (ok, stdout, stderr) =
+        cablesim(&["paper", "--ssp", ssp.to_str().unwrap(), "--out", out.0.to_str().unwrap()], &out.0);
     assert!(ok, "{stderr}");
     assert!(stdout.contains("diverged: yes") && stdout.contains("diverged: no"), "{stdout}");
-    for f in ["fig2_rigid_law.csv", "fig3_composite_law.csv", "fig2_rigid_law_pose.png", "fig3_composite_law_errors.png", "fig3_composite_law_tensions.png"] {
+    for f in [
+        "fig2_rigid_law.csv",
+        "fig3_composite_law.csv",
+        "fig2_rigid_law_pose.png",
+        "fig3_composite_law_errors.png",
+        "fig3_composite_law_tensions.png",
+    ] {
         let p = out.0.join(f);
         assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false), "{} missing or empty", p.display());
     }
@@ -51,13 +62,20 @@ fn paper_command_writes_csvs_plots_and_a_summary() {
     assert!(csv.starts_with("\"time\",\"plant.x\",\"plant.y\""), "{}", &csv[..80]);
     assert_eq!(csv.lines().count(), 20_002);
     // summary.json holds the printed figures, in SI units.
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.0.join("summary.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.0.join("summary.json")).unwrap()).unwrap();
     let runs = json["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
     assert!(runs[0]["diverged_at"].as_f64().is_some_and(|t| t < 10.0) && runs[1]["diverged_at"].is_null(), "{json}");
-    let composite: Vec<f64> = runs[1]["max_error_after_settle"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let composite: Vec<f64> =
+        runs[1]["max_error_after_settle"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
     assert!(composite[0] <= 2e-3 && composite[1] <= 5e-3 && composite[2] <= 5e-3, "{composite:?}");
-    let printed = format!("max |e| after 5 s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad", composite[0] * 1e3, composite[1] * 1e3, composite[2] * 1e3);
+    let printed = format!(
+        "max |e| after 5 s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad",
+        composite[0] * 1e3,
+        composite[1] * 1e3,
+        composite[2] * 1e3
+    );
     assert!(stdout.contains(&printed), "{printed} not in {stdout}");
     assert!(stdout.ends_with(&format!("wrote {}\n", out.0.join("summary.json").display())), "{stdout}");
 }
@@ -67,7 +85,21 @@ fn last_step_is_shortened_to_hit_the_stop_time() {
     let dir = fmu_dir();
     let work = TempDir::new("short").unwrap();
     let csv = work.0.join("r.csv");
-    let (ok, _, stderr) = cablesim(&["run", dir.join("CableRobotPlant.fmu").to_str().unwrap(), "--stop", "0.0105", "--step", "0.001", "--csv", csv.to_str().unwrap(), "--outputs", "y"], &work.0);
+    let (ok, _, stderr) = cablesim(
+        &[
+            "run",
+            dir.join("CableRobotPlant.fmu").to_str().unwrap(),
+            "--stop",
+            "0.0105",
+            "--step",
+            "0.001",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--outputs",
+            "y",
+        ],
+        &work.0,
+    );
     assert!(ok, "{stderr}");
     let text = std::fs::read_to_string(&csv).unwrap();
     let last = text.lines().last().unwrap();
@@ -142,7 +174,12 @@ fn pair_spec(connections: Vec<ConnectionSpec>) -> SystemSpec {
     SystemSpec {
         components: vec![
             ComponentSpec { name: "plant".into(), fmu: dir.join("CableRobotPlant.fmu"), values: vec![], step: None },
-            ComponentSpec { name: "controller".into(), fmu: dir.join("CableRobotController.fmu"), values: vec![], step: None },
+            ComponentSpec {
+                name: "controller".into(),
+                fmu: dir.join("CableRobotController.fmu"),
+                values: vec![],
+                step: None,
+            },
         ],
         connections,
         start: 0.0,
@@ -168,7 +205,8 @@ fn bad_connections_are_named() {
     assert!(err.contains("plant") && err.contains("nonsense"), "{err}");
     let err = System::new(pair_spec(vec![connect("robot.x", "controller.x")])).map(|_| ()).unwrap_err().0;
     assert!(err.contains("unknown component robot"), "{err}");
-    let err = System::new(pair_spec(vec![connect("controller.tensions_feasible", "plant.u[1]")])).map(|_| ()).unwrap_err().0;
+    let err =
+        System::new(pair_spec(vec![connect("controller.tensions_feasible", "plant.u[1]")])).map(|_| ()).unwrap_err().0;
     assert!(err.contains("types differ (Boolean to Real)"), "{err}");
     let err = System::new(pair_spec(vec![connect("controller.x", "plant.u[1]")])).map(|_| ()).unwrap_err().0;
     assert!(err.contains("is not an output"), "{err}");
@@ -184,18 +222,39 @@ fn an_fmu_error_mid_run_stops_with_its_log_and_keeps_the_rows_as_incomplete() {
         let work = TempDir::new("midrun").unwrap();
         let csv = work.0.join("r.csv");
         let (ok, _, stderr) = cablesim(
-            &["run", dir.join("CableRobotController.fmu").to_str().unwrap(), "--set", &format!("KI={ki}"), "--set", "y=-1", "--stop", "20", "--csv", csv.to_str().unwrap()],
+            &[
+                "run",
+                dir.join("CableRobotController.fmu").to_str().unwrap(),
+                "--set",
+                &format!("KI={ki}"),
+                "--set",
+                "y=-1",
+                "--stop",
+                "20",
+                "--csv",
+                csv.to_str().unwrap(),
+            ],
             &work.0,
         );
         assert!(!ok, "{stderr}");
-        assert!(stderr.contains("returned Error") && stderr.contains("commanded torque u") && stderr.contains("the FMU's log"), "{stderr}");
+        assert!(
+            stderr.contains("returned Error")
+                && stderr.contains("commanded torque u")
+                && stderr.contains("the FMU's log"),
+            "{stderr}"
+        );
         assert!(!csv.exists() && !work.0.join("r.csv.partial").exists(), "nothing under the target name");
         // The rows up to the last good time are kept, under a name that says so, and the message says where.
         let kept = work.0.join("r.incomplete.csv");
         assert!(stderr.contains("rows recorded before it are in") && stderr.contains("r.incomplete.csv"), "{stderr}");
         let text = std::fs::read_to_string(&kept).unwrap();
         let last: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
-        let failed_at: f64 = stderr.split("fmi2DoStep at t = ").nth(1).and_then(|t| t.split_whitespace().next()).and_then(|t| t.parse().ok()).expect("the failing step's time");
+        let failed_at: f64 = stderr
+            .split("fmi2DoStep at t = ")
+            .nth(1)
+            .and_then(|t| t.split_whitespace().next())
+            .and_then(|t| t.parse().ok())
+            .expect("the failing step's time");
         assert_eq!(last, failed_at, "the last row is the last good time");
         assert_eq!(text.lines().count() as f64 - 1.0, (last / 1e-3).round() + 1.0, "every row up to it");
         ends.push(last);
@@ -207,7 +266,8 @@ fn an_fmu_error_mid_run_stops_with_its_log_and_keeps_the_rows_as_incomplete() {
 fn a_discarding_fmu_stops_stepping_with_its_last_successful_time() {
     let mut spec = pair_spec(vec![]);
     spec.components.truncate(1);
-    spec.components[0].values = vec![("K".into(), "1e9".into()), ("solver".into(), "1".into()), ("solver_step".into(), "1e-3".into())];
+    spec.components[0].values =
+        vec![("K".into(), "1e9".into()), ("solver".into(), "1".into()), ("solver_step".into(), "1e-3".into())];
     spec.stop = 2.0;
     let r = System::new(spec).unwrap().run(&mut Results::default()).unwrap();
     let (name, last, message) = &r.discarded[0];
@@ -220,7 +280,8 @@ fn a_long_runs_streamed_csv_is_complete_and_equals_a_short_run_in_memory() {
     let work = TempDir::new("long-run").unwrap();
     let ssp = fmu_dir().join("CableRobot.ssp");
     let csv = work.0.join("long.csv");
-    let (ok, stdout, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--stop", "20", "--csv", csv.to_str().unwrap()], &work.0);
+    let (ok, stdout, stderr) =
+        cablesim(&["run", ssp.to_str().unwrap(), "--stop", "20", "--csv", csv.to_str().unwrap()], &work.0);
     assert!(ok, "{stderr}");
     assert!(stdout.contains("20001 rows"), "{stdout}");
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -232,7 +293,12 @@ fn a_long_runs_streamed_csv_is_complete_and_equals_a_short_run_in_memory() {
     assert!(rows.iter().all(|r| r.len() == header.len()), "every row is complete");
 
     let system = SspSystem::open(&ssp).unwrap();
-    let spec = SystemSpec { outputs: None, stop: 2.0, progress: false, ..cablesim::paper::spec_from_ssp(&system, Schedule::GaussSeidel) };
+    let spec = SystemSpec {
+        outputs: None,
+        stop: 2.0,
+        progress: false,
+        ..cablesim::paper::spec_from_ssp(&system, Schedule::GaussSeidel)
+    };
     let mut short = Results::default();
     System::new(spec).unwrap().run(&mut short).unwrap();
     assert_eq!(short.names, header[1..]);
@@ -250,9 +316,28 @@ fn output_interval_records_every_kth_point_and_the_last() {
     let work = TempDir::new("interval").unwrap();
     let ssp = fmu_dir().join("CableRobot.ssp");
     let csv = work.0.join("r.csv");
-    let (ok, _, stderr) = cablesim(&["run", ssp.to_str().unwrap(), "--stop", "1.0005", "--output-interval", "100", "--outputs", "plant.y", "--csv", csv.to_str().unwrap()], &work.0);
+    let (ok, _, stderr) = cablesim(
+        &[
+            "run",
+            ssp.to_str().unwrap(),
+            "--stop",
+            "1.0005",
+            "--output-interval",
+            "100",
+            "--outputs",
+            "plant.y",
+            "--csv",
+            csv.to_str().unwrap(),
+        ],
+        &work.0,
+    );
     assert!(ok, "{stderr}");
-    let times: Vec<f64> = std::fs::read_to_string(&csv).unwrap().lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    let times: Vec<f64> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
     let expected: Vec<f64> = (0..=10).map(|k| k as f64 * 0.1).chain([1.0005]).collect();
     assert_eq!(times.len(), expected.len(), "{times:?}");
     for (t, e) in times.iter().zip(&expected) {
@@ -318,7 +403,10 @@ fn a_step_that_is_not_a_multiple_of_the_base_step_names_the_component_and_the_ne
     assert!(err.contains("component sampler: its step must be > 0"), "{err}");
     let spec = SystemSpec { stop: 0.201, ..examples_spec([None, Some(4e-3)], Schedule::GaussSeidel) };
     let err = System::new(spec).unwrap().run(&mut Results::default()).unwrap_err().0;
-    assert!(err.contains("component sampler: the run from 0 to 0.201 s is not a whole number of its steps (0.004 s)"), "{err}");
+    assert!(
+        err.contains("component sampler: the run from 0 to 0.201 s is not a whole number of its steps (0.004 s)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -331,14 +419,32 @@ fn step_of_and_the_ssp_annotations_set_the_rates_and_a_bad_one_is_an_error_namin
     let steps: Vec<(String, Option<f64>)> = s.components.iter().map(|c| (c.name.clone(), c.step_size_hint)).collect();
     assert_eq!(steps, [("controller".into(), Some(1e-3)), ("drives".into(), Some(1e-4)), ("plant".into(), Some(1e-4))]);
     let ssp = ssp.to_str().unwrap();
-    let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.00125", "--csv", "r.csv"], &w.0);
+    let (ok, _, stderr) =
+        cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.00125", "--csv", "r.csv"], &w.0);
     assert!(!ok && stderr.contains("component controller: its step 0.00125 s is not a multiple of the base step 0.0001 s; the nearest valid step is 0.0013 s"), "{stderr}");
     let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "motor=0.001"], &w.0);
     assert!(!ok && stderr.contains("--step-of motor=0.001: unknown component motor"), "{stderr}");
     let (ok, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step", "3e-4", "--csv", "r.csv"], &w.0);
-    assert!(!ok && stderr.contains("component controller: its step 0.001 s is not a multiple of the base step 0.0003 s"), "{stderr}");
+    assert!(
+        !ok && stderr.contains("component controller: its step 0.001 s is not a multiple of the base step 0.0003 s"),
+        "{stderr}"
+    );
     assert!(!w.0.join("r.csv").exists() && !w.0.join("r.csv.partial").exists());
-    let (ok, stdout, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.002", "--outputs", "controller.u[1]", "--csv", "r.csv"], &w.0);
+    let (ok, stdout, stderr) = cablesim(
+        &[
+            "run",
+            ssp,
+            "--stop",
+            "0.01",
+            "--step-of",
+            "controller=0.002",
+            "--outputs",
+            "controller.u[1]",
+            "--csv",
+            "r.csv",
+        ],
+        &w.0,
+    );
     assert!(ok, "{stderr}");
     assert!(stdout.contains("101 rows"), "{stdout}");
     // The controller's torque changes only where it steps (every 20 base steps), and it does change.

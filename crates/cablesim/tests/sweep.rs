@@ -17,8 +17,18 @@ fn ssp() -> PathBuf {
 fn sweep(dir: &Path, toml: &str, args: &[&str]) -> (bool, String, String) {
     let spec = dir.join("spec.toml");
     std::fs::write(&spec, format!("system = {:?}\n{toml}", ssp().to_str().unwrap())).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_cablesim")).arg("sweep").arg(&spec).args(args).current_dir(dir).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_cablesim"))
+        .arg("sweep")
+        .arg(&spec)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 const MONTE_CARLO: &str = r#"
@@ -78,13 +88,15 @@ fn a_seed_gives_bit_identical_runs_with_one_and_two_threads_and_in_chunks() {
     let mut chunks = String::new();
     for (k, range) in ["0..5", "5..12"].iter().enumerate() {
         let out = dir.0.join(format!("chunk{k}"));
-        let (ok, _, stderr) = sweep(&dir.0, MONTE_CARLO, &["--out", out.to_str().unwrap(), "--runs", range, "--no-plots"]);
+        let (ok, _, stderr) =
+            sweep(&dir.0, MONTE_CARLO, &["--out", out.to_str().unwrap(), "--runs", range, "--no-plots"]);
         assert!(ok, "{stderr}");
         let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
         chunks += if k == 0 { &text } else { text.split_once('\n').unwrap().1 };
     }
     assert_eq!(chunks, outputs[0]);
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.0.join("t1/summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.0.join("t1/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["variants"]["rigid"]["runs"], 6);
     assert!(dir.0.join("t1/histogram_max_e_y.png").exists());
 }
@@ -142,7 +154,14 @@ fn interrupted_sweep_keeps_its_rows(signal: i32) {
     let spec = dir.0.join("spec.toml");
     // 2000 runs of the 20 s composite loop take about 30 ms each on one thread: a minute in all, far longer than
     // the wait, and steady enough that some have finished by then.
-    std::fs::write(&spec, format!("system = {:?}\nstop = 20.0\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 2000\n", ssp().to_str().unwrap())).unwrap();
+    std::fs::write(
+        &spec,
+        format!(
+            "system = {:?}\nstop = 20.0\n[[parameter]]\nname = \"m\"\nstart = 2.0\nstop = 3.0\ncount = 2000\n",
+            ssp().to_str().unwrap()
+        ),
+    )
+    .unwrap();
     let out = dir.0.join("out");
     let tmp = dir.0.join("tmp");
     std::fs::create_dir_all(&tmp).unwrap();
@@ -162,11 +181,13 @@ fn interrupted_sweep_keeps_its_rows(signal: i32) {
     assert!(rows.len() > 1 && rows.len() < 2001, "{} rows", rows.len() - 1);
     let width = rows[0].split(',').count();
     assert!(rows.iter().all(|r| r.split(',').count() == width && r.ends_with('"')), "every row complete:\n{text}");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["interrupted"], true);
     assert_eq!(summary["runs_finished"].as_u64().unwrap() as usize, rows.len() - 1);
     assert!(std::fs::read_dir(&tmp).unwrap().next().is_none(), "the extracted FMUs are removed");
-    let names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert!(names.iter().all(|n| !n.contains("partial")), "{names:?}");
 }
 

@@ -37,7 +37,11 @@ pub fn format_real(v: f64) -> String {
     if v.is_nan() {
         "NaN".into()
     } else if v.is_infinite() {
-        if v > 0.0 { "INF".into() } else { "-INF".into() }
+        if v > 0.0 {
+            "INF".into()
+        } else {
+            "-INF".into()
+        }
     } else {
         let s = format!("{v:?}");
         s.strip_suffix(".0").map(str::to_owned).unwrap_or(s)
@@ -120,10 +124,8 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
     if !used.is_empty() {
         x.open("UnitDefinitions", &[]);
         for name in used {
-            let &(_, kg, m, s, a, rad) = UNITS
-                .iter()
-                .find(|u| u.0 == name)
-                .unwrap_or_else(|| panic!("unit {name} has no definition in UNITS"));
+            let &(_, kg, m, s, a, rad) =
+                UNITS.iter().find(|u| u.0 == name).unwrap_or_else(|| panic!("unit {name} has no definition in UNITS"));
             x.open("Unit", &[("name", name.into())]);
             let exps: Vec<(&str, String)> = [("kg", kg), ("m", m), ("s", s), ("A", a), ("rad", rad)]
                 .iter()

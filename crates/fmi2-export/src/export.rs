@@ -7,8 +7,10 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 pub use fmi2_sys as sys;
-use sys::{fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status,
-    fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference};
+use sys::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status,
+    fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+};
 
 use super::instance::{states::*, Instance, LogFn, Snapshot, Status};
 use super::variables::{Value, VarType};
@@ -78,7 +80,12 @@ unsafe fn c_str<'a>(p: fmi2String) -> Option<&'a str> {
 }
 
 /// Runs `body` on the instance behind `c` if `function` is allowed in its state; no panic escapes.
-unsafe fn guard<M: Model>(c: fmi2Component, function: &str, mask: u8, body: impl FnOnce(&mut Instance<M>) -> Status) -> fmi2Status {
+unsafe fn guard<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    mask: u8,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> fmi2Status {
     if c.is_null() {
         return ERROR;
     }
@@ -172,7 +179,12 @@ pub unsafe fn instantiate<M: Model>(
         let definition = super::Definition::<M>::new();
         match unsafe { c_str(guid) } {
             Some(g) if g == definition.guid() => {}
-            Some(g) => return refuse(format!("GUID {g} does not match this FMU's {} (modelDescription.xml and binary differ)", definition.guid())),
+            Some(g) => {
+                return refuse(format!(
+                    "GUID {g} does not match this FMU's {} (modelDescription.xml and binary differ)",
+                    definition.guid()
+                ))
+            }
             None => return refuse("fmuGUID is NULL".into()),
         }
         if fmu_type != sys::fmi2CoSimulation {
@@ -183,7 +195,11 @@ pub unsafe fn instantiate<M: Model>(
             Some(uri) => {
                 let dir = resource_dir(uri);
                 if dir.is_none() {
-                    log(Status::Warning, "logStatusWarning", &format!("fmi2Instantiate: ignoring resource location {uri}: not a file: URI"));
+                    log(
+                        Status::Warning,
+                        "logStatusWarning",
+                        &format!("fmi2Instantiate: ignoring resource location {uri}: not a file: URI"),
+                    );
                 }
                 dir
             }
@@ -204,7 +220,12 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 
 /// # Safety
 /// The arguments of `fmi2SetDebugLogging`.
-pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SetDebugLogging", ANY_BUT_FATAL, |inst| {
             let Some(ptrs) = slice(categories, n) else { return null_arrays(inst, "fmi2SetDebugLogging", n) };
@@ -216,8 +237,19 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: 
 
 /// # Safety
 /// `c` from `instantiate::<M>`.
-pub unsafe fn setup_experiment<M: Model>(c: fmi2Component, _tol_defined: fmi2Boolean, _tol: fmi2Real, start: fmi2Real, stop_defined: fmi2Boolean, stop: fmi2Real) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2SetupExperiment", INSTANTIATED, |i| i.setup_experiment(start, (stop_defined != 0).then_some(stop))) }
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    _tol_defined: fmi2Boolean,
+    _tol: fmi2Real,
+    start: fmi2Real,
+    stop_defined: fmi2Boolean,
+    stop: fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, "fmi2SetupExperiment", INSTANTIATED, |i| {
+            i.setup_experiment(start, (stop_defined != 0).then_some(stop))
+        })
+    }
 }
 
 /// # Safety
@@ -245,10 +277,20 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Shared body of the four fmi2GetXxx functions: `write` stores one value into the output array.
-unsafe fn get<M: Model, T>(c: fmi2Component, function: &str, vr: *const fmi2ValueReference, nvr: usize, out: *mut T, ty: VarType, write: impl Fn(&Value, &mut T, &mut Vec<CString>)) -> fmi2Status {
+unsafe fn get<M: Model, T>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    out: *mut T,
+    ty: VarType,
+    write: impl Fn(&Value, &mut T, &mut Vec<CString>),
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, function, GET, |inst| {
-            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, nvr)) else { return null_arrays(inst, function, nvr) };
+            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, nvr)) else {
+                return null_arrays(inst, function, nvr);
+            };
             // Only strings need the cache that keeps them alive until the next call.
             let mut cache = if ty == VarType::String { std::mem::take(&mut inst.string_cache) } else { Vec::new() };
             cache.clear();
@@ -262,10 +304,19 @@ unsafe fn get<M: Model, T>(c: fmi2Component, function: &str, vr: *const fmi2Valu
 }
 
 /// Shared body of the four fmi2SetXxx functions: `read` converts one C value, or explains why it cannot.
-unsafe fn set<M: Model, T: Copy>(c: fmi2Component, function: &str, vr: *const fmi2ValueReference, nvr: usize, values: *const T, read: impl Fn(T) -> Result<Value, String>) -> fmi2Status {
+unsafe fn set<M: Model, T: Copy>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    values: *const T,
+    read: impl Fn(T) -> Result<Value, String>,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, function, SET, |inst| {
-            let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, nvr)) else { return null_arrays(inst, function, nvr) };
+            let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, nvr)) else {
+                return null_arrays(inst, function, nvr);
+            };
             // Every value converts first (a NULL string is refused before anything is written); then the values
             // are converted again as they are checked and set, which for numbers allocates nothing.
             if let Some(message) = vals.iter().find_map(|&v| read(v).err()) {
@@ -278,25 +329,63 @@ unsafe fn set<M: Model, T: Copy>(c: fmi2Component, function: &str, vr: *const fm
 
 /// # Safety
 /// The arguments of `fmi2GetReal`.
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, out: *mut fmi2Real) -> fmi2Status {
-    unsafe { get::<M, _>(c, "fmi2GetReal", vr, nvr, out, VarType::Real, |v, o, _| if let Value::Real(x) = v { *o = *x }) }
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    out: *mut fmi2Real,
+) -> fmi2Status {
+    unsafe {
+        get::<M, _>(c, "fmi2GetReal", vr, nvr, out, VarType::Real, |v, o, _| {
+            if let Value::Real(x) = v {
+                *o = *x
+            }
+        })
+    }
 }
 
 /// # Safety
 /// The arguments of `fmi2GetInteger`.
-pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, out: *mut fmi2Integer) -> fmi2Status {
-    unsafe { get::<M, _>(c, "fmi2GetInteger", vr, nvr, out, VarType::Integer, |v, o, _| if let Value::Integer(x) = v { *o = *x }) }
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    out: *mut fmi2Integer,
+) -> fmi2Status {
+    unsafe {
+        get::<M, _>(c, "fmi2GetInteger", vr, nvr, out, VarType::Integer, |v, o, _| {
+            if let Value::Integer(x) = v {
+                *o = *x
+            }
+        })
+    }
 }
 
 /// # Safety
 /// The arguments of `fmi2GetBoolean`.
-pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, out: *mut fmi2Boolean) -> fmi2Status {
-    unsafe { get::<M, _>(c, "fmi2GetBoolean", vr, nvr, out, VarType::Boolean, |v, o, _| if let Value::Boolean(x) = v { *o = *x as fmi2Boolean }) }
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    out: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        get::<M, _>(c, "fmi2GetBoolean", vr, nvr, out, VarType::Boolean, |v, o, _| {
+            if let Value::Boolean(x) = v {
+                *o = *x as fmi2Boolean
+            }
+        })
+    }
 }
 
 /// # Safety
 /// The arguments of `fmi2GetString`; the strings stay valid until the next call on this instance.
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, out: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    out: *mut fmi2String,
+) -> fmi2Status {
     unsafe {
         get::<M, _>(c, "fmi2GetString", vr, nvr, out, VarType::String, |v, o, cache| {
             if let Value::String(s) = v {
@@ -309,25 +398,45 @@ pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
 
 /// # Safety
 /// The arguments of `fmi2SetReal`.
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, v: *const fmi2Real) -> fmi2Status {
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    v: *const fmi2Real,
+) -> fmi2Status {
     unsafe { set::<M, _>(c, "fmi2SetReal", vr, nvr, v, |x| Ok(Value::Real(x))) }
 }
 
 /// # Safety
 /// The arguments of `fmi2SetInteger`.
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, v: *const fmi2Integer) -> fmi2Status {
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    v: *const fmi2Integer,
+) -> fmi2Status {
     unsafe { set::<M, _>(c, "fmi2SetInteger", vr, nvr, v, |x| Ok(Value::Integer(x))) }
 }
 
 /// # Safety
 /// The arguments of `fmi2SetBoolean`.
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, v: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    v: *const fmi2Boolean,
+) -> fmi2Status {
     unsafe { set::<M, _>(c, "fmi2SetBoolean", vr, nvr, v, |x| Ok(Value::Boolean(x != 0))) }
 }
 
 /// # Safety
 /// The arguments of `fmi2SetString`.
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, v: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    v: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         set::<M, _>(c, "fmi2SetString", vr, nvr, v, |p| match c_str(p) {
             Some(s) => Ok(Value::String(s.to_owned())),
@@ -338,14 +447,23 @@ pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
 
 /// # Safety
 /// `c` from `instantiate::<M>`.
-pub unsafe fn do_step<M: Model>(c: fmi2Component, current: fmi2Real, h: fmi2Real, _no_prior: fmi2Boolean) -> fmi2Status {
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current: fmi2Real,
+    h: fmi2Real,
+    _no_prior: fmi2Boolean,
+) -> fmi2Status {
     unsafe { guard::<M>(c, "fmi2DoStep", STEP_COMPLETE, |i| i.do_step(current, h)) }
 }
 
 /// # Safety
 /// `c` from `instantiate::<M>`.
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2CancelStep", STEP_COMPLETE, |i| i.reject("fmi2CancelStep", "no asynchronous step is running (canRunAsynchronuously is false)")) }
+    unsafe {
+        guard::<M>(c, "fmi2CancelStep", STEP_COMPLETE, |i| {
+            i.reject("fmi2CancelStep", "no asynchronous step is running (canRunAsynchronuously is false)")
+        })
+    }
 }
 
 /// Puts `snapshot` behind `*state`: into the master's earlier state if it passes one (the standard allows
@@ -407,7 +525,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 
 /// # Safety
 /// `state` from this FMU; `size` a valid pointer.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SerializedFMUstateSize", ANY_BUT_FATAL, |inst| {
             if state.is_null() || size.is_null() {
@@ -421,7 +543,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
 
 /// # Safety
 /// `state` from this FMU; `buffer` holds `size` bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, buffer: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    buffer: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2SerializeFMUstate", ANY_BUT_FATAL, |inst| {
             const F: &str = "fmi2SerializeFMUstate";
@@ -430,7 +557,13 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
             }
             let bytes = super::state::serialize(&inst.definition, &*(state as *const Snapshot<M>));
             if bytes.len() != size {
-                return inst.reject(F, &format!("buffer has {size} bytes, the state needs {} (ask fmi2SerializedFMUstateSize)", bytes.len()));
+                return inst.reject(
+                    F,
+                    &format!(
+                        "buffer has {size} bytes, the state needs {} (ask fmi2SerializedFMUstateSize)",
+                        bytes.len()
+                    ),
+                );
             }
             std::ptr::copy_nonoverlapping(bytes.as_ptr(), buffer as *mut u8, size);
             Status::Ok
@@ -440,7 +573,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
 
 /// # Safety
 /// `buffer` holds `size` bytes; `state` a valid pointer.
-pub unsafe fn de_serialize_fmu_state<M: Model>(c: fmi2Component, buffer: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn de_serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    buffer: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2DeSerializeFMUstate", ANY_BUT_FATAL, |inst| {
             const F: &str = "fmi2DeSerializeFMUstate";
@@ -476,7 +614,11 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
 
 /// # Safety
 /// `c` from `instantiate::<M>`; `value` a valid pointer.
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         guard::<M>(c, "fmi2GetBooleanStatus", STATUS, |_| {
             if kind == sys::fmi2Terminated && !value.is_null() {
@@ -499,7 +641,11 @@ pub unsafe fn no_status<M: Model>(c: fmi2Component, function: &str) -> fmi2Statu
 /// # Safety
 /// `c` from `instantiate::<M>`. A capability this FMU does not declare.
 pub unsafe fn unsupported<M: Model>(c: fmi2Component, function: &str, capability: &str) -> fmi2Status {
-    unsafe { guard::<M>(c, function, ANY_BUT_FATAL, |i| i.reject(function, &format!("not supported ({capability} is not declared in modelDescription.xml)"))) }
+    unsafe {
+        guard::<M>(c, function, ANY_BUT_FATAL, |i| {
+            i.reject(function, &format!("not supported ({capability} is not declared in modelDescription.xml)"))
+        })
+    }
 }
 
 /// Exports the 34 FMI 2.0 co-simulation functions for model type `$model` from a cdylib.
@@ -513,110 +659,365 @@ macro_rules! export_fmu {
             type M = $model;
 
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char { x::types_platform() }
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                x::types_platform()
+            }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char { x::version() }
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                x::version()
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: s::fmi2Component, on: s::fmi2Boolean, n: usize, cat: *const s::fmi2String) -> s::fmi2Status { unsafe { x::set_debug_logging::<M>(c, on, n, cat) } }
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: s::fmi2Component,
+                on: s::fmi2Boolean,
+                n: usize,
+                cat: *const s::fmi2String,
+            ) -> s::fmi2Status {
+                unsafe { x::set_debug_logging::<M>(c, on, n, cat) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Instantiate(name: s::fmi2String, ty: s::fmi2Type, guid: s::fmi2String, res: s::fmi2String, f: *const s::fmi2CallbackFunctions, visible: s::fmi2Boolean, log: s::fmi2Boolean) -> s::fmi2Component { unsafe { x::instantiate::<M>(name, ty, guid, res, f, visible, log) } }
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: s::fmi2String,
+                ty: s::fmi2Type,
+                guid: s::fmi2String,
+                res: s::fmi2String,
+                f: *const s::fmi2CallbackFunctions,
+                visible: s::fmi2Boolean,
+                log: s::fmi2Boolean,
+            ) -> s::fmi2Component {
+                unsafe { x::instantiate::<M>(name, ty, guid, res, f, visible, log) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: s::fmi2Component) { unsafe { x::free_instance::<M>(c) } }
+            pub unsafe extern "C" fn fmi2FreeInstance(c: s::fmi2Component) {
+                unsafe { x::free_instance::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: s::fmi2Component, td: s::fmi2Boolean, tol: s::fmi2Real, start: s::fmi2Real, sd: s::fmi2Boolean, stop: s::fmi2Real) -> s::fmi2Status { unsafe { x::setup_experiment::<M>(c, td, tol, start, sd, stop) } }
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: s::fmi2Component,
+                td: s::fmi2Boolean,
+                tol: s::fmi2Real,
+                start: s::fmi2Real,
+                sd: s::fmi2Boolean,
+                stop: s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::setup_experiment::<M>(c, td, tol, start, sd, stop) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: s::fmi2Component) -> s::fmi2Status { unsafe { x::enter_initialization_mode::<M>(c) } }
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::enter_initialization_mode::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: s::fmi2Component) -> s::fmi2Status { unsafe { x::exit_initialization_mode::<M>(c) } }
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::exit_initialization_mode::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Terminate(c: s::fmi2Component) -> s::fmi2Status { unsafe { x::terminate::<M>(c) } }
+            pub unsafe extern "C" fn fmi2Terminate(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::terminate::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Reset(c: s::fmi2Component) -> s::fmi2Status { unsafe { x::reset::<M>(c) } }
+            pub unsafe extern "C" fn fmi2Reset(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::reset::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *mut s::fmi2Real) -> s::fmi2Status { unsafe { x::get_real::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *mut s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::get_real::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *mut s::fmi2Integer) -> s::fmi2Status { unsafe { x::get_integer::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *mut s::fmi2Integer,
+            ) -> s::fmi2Status {
+                unsafe { x::get_integer::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *mut s::fmi2Boolean) -> s::fmi2Status { unsafe { x::get_boolean::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *mut s::fmi2Boolean,
+            ) -> s::fmi2Status {
+                unsafe { x::get_boolean::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *mut s::fmi2String) -> s::fmi2Status { unsafe { x::get_string::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2GetString(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *mut s::fmi2String,
+            ) -> s::fmi2Status {
+                unsafe { x::get_string::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *const s::fmi2Real) -> s::fmi2Status { unsafe { x::set_real::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *const s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::set_real::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *const s::fmi2Integer) -> s::fmi2Status { unsafe { x::set_integer::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *const s::fmi2Integer,
+            ) -> s::fmi2Status {
+                unsafe { x::set_integer::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *const s::fmi2Boolean) -> s::fmi2Status { unsafe { x::set_boolean::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *const s::fmi2Boolean,
+            ) -> s::fmi2Status {
+                unsafe { x::set_boolean::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(c: s::fmi2Component, vr: *const s::fmi2ValueReference, n: usize, v: *const s::fmi2String) -> s::fmi2Status { unsafe { x::set_string::<M>(c, vr, n, v) } }
+            pub unsafe extern "C" fn fmi2SetString(
+                c: s::fmi2Component,
+                vr: *const s::fmi2ValueReference,
+                n: usize,
+                v: *const s::fmi2String,
+            ) -> s::fmi2Status {
+                unsafe { x::set_string::<M>(c, vr, n, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: s::fmi2Component, st: *mut s::fmi2FMUstate) -> s::fmi2Status { unsafe { x::get_fmu_state::<M>(c, st) } }
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: s::fmi2Component, st: *mut s::fmi2FMUstate) -> s::fmi2Status {
+                unsafe { x::get_fmu_state::<M>(c, st) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: s::fmi2Component, st: s::fmi2FMUstate) -> s::fmi2Status { unsafe { x::set_fmu_state::<M>(c, st) } }
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: s::fmi2Component, st: s::fmi2FMUstate) -> s::fmi2Status {
+                unsafe { x::set_fmu_state::<M>(c, st) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: s::fmi2Component, st: *mut s::fmi2FMUstate) -> s::fmi2Status { unsafe { x::free_fmu_state::<M>(c, st) } }
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: s::fmi2Component, st: *mut s::fmi2FMUstate) -> s::fmi2Status {
+                unsafe { x::free_fmu_state::<M>(c, st) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: s::fmi2Component, st: s::fmi2FMUstate, size: *mut usize) -> s::fmi2Status { unsafe { x::serialized_fmu_state_size::<M>(c, st, size) } }
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: s::fmi2Component,
+                st: s::fmi2FMUstate,
+                size: *mut usize,
+            ) -> s::fmi2Status {
+                unsafe { x::serialized_fmu_state_size::<M>(c, st, size) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: s::fmi2Component, st: s::fmi2FMUstate, b: *mut s::fmi2Byte, size: usize) -> s::fmi2Status { unsafe { x::serialize_fmu_state::<M>(c, st, b, size) } }
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: s::fmi2Component,
+                st: s::fmi2FMUstate,
+                b: *mut s::fmi2Byte,
+                size: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::serialize_fmu_state::<M>(c, st, b, size) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: s::fmi2Component, b: *const s::fmi2Byte, size: usize, st: *mut s::fmi2FMUstate) -> s::fmi2Status { unsafe { x::de_serialize_fmu_state::<M>(c, b, size, st) } }
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: s::fmi2Component,
+                b: *const s::fmi2Byte,
+                size: usize,
+                st: *mut s::fmi2FMUstate,
+            ) -> s::fmi2Status {
+                unsafe { x::de_serialize_fmu_state::<M>(c, b, size, st) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: s::fmi2Component, _u: *const s::fmi2ValueReference, _nu: usize, _k: *const s::fmi2ValueReference, _nk: usize, _dk: *const s::fmi2Real, _du: *mut s::fmi2Real) -> s::fmi2Status { unsafe { x::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative") } }
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: s::fmi2Component,
+                _u: *const s::fmi2ValueReference,
+                _nu: usize,
+                _k: *const s::fmi2ValueReference,
+                _nk: usize,
+                _dk: *const s::fmi2Real,
+                _du: *mut s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative") }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: s::fmi2Component, _vr: *const s::fmi2ValueReference, _n: usize, _o: *const s::fmi2Integer, _v: *const s::fmi2Real) -> s::fmi2Status { unsafe { x::unsupported::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs") } }
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: s::fmi2Component,
+                _vr: *const s::fmi2ValueReference,
+                _n: usize,
+                _o: *const s::fmi2Integer,
+                _v: *const s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::unsupported::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs") }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: s::fmi2Component, _vr: *const s::fmi2ValueReference, _n: usize, _o: *const s::fmi2Integer, _v: *mut s::fmi2Real) -> s::fmi2Status { unsafe { x::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder") } }
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: s::fmi2Component,
+                _vr: *const s::fmi2ValueReference,
+                _n: usize,
+                _o: *const s::fmi2Integer,
+                _v: *mut s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder") }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(c: s::fmi2Component, t: s::fmi2Real, h: s::fmi2Real, np: s::fmi2Boolean) -> s::fmi2Status { unsafe { x::do_step::<M>(c, t, h, np) } }
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: s::fmi2Component,
+                t: s::fmi2Real,
+                h: s::fmi2Real,
+                np: s::fmi2Boolean,
+            ) -> s::fmi2Status {
+                unsafe { x::do_step::<M>(c, t, h, np) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2CancelStep(c: s::fmi2Component) -> s::fmi2Status { unsafe { x::cancel_step::<M>(c) } }
+            pub unsafe extern "C" fn fmi2CancelStep(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::cancel_step::<M>(c) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: s::fmi2Component, _k: s::fmi2StatusKind, _v: *mut s::fmi2Status) -> s::fmi2Status { unsafe { x::no_status::<M>(c, "fmi2GetStatus") } }
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: s::fmi2Component,
+                _k: s::fmi2StatusKind,
+                _v: *mut s::fmi2Status,
+            ) -> s::fmi2Status {
+                unsafe { x::no_status::<M>(c, "fmi2GetStatus") }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: s::fmi2Component, k: s::fmi2StatusKind, v: *mut s::fmi2Real) -> s::fmi2Status { unsafe { x::get_real_status::<M>(c, k, v) } }
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: s::fmi2Component,
+                k: s::fmi2StatusKind,
+                v: *mut s::fmi2Real,
+            ) -> s::fmi2Status {
+                unsafe { x::get_real_status::<M>(c, k, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: s::fmi2Component, _k: s::fmi2StatusKind, _v: *mut s::fmi2Integer) -> s::fmi2Status { unsafe { x::no_status::<M>(c, "fmi2GetIntegerStatus") } }
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: s::fmi2Component,
+                _k: s::fmi2StatusKind,
+                _v: *mut s::fmi2Integer,
+            ) -> s::fmi2Status {
+                unsafe { x::no_status::<M>(c, "fmi2GetIntegerStatus") }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: s::fmi2Component, k: s::fmi2StatusKind, v: *mut s::fmi2Boolean) -> s::fmi2Status { unsafe { x::get_boolean_status::<M>(c, k, v) } }
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: s::fmi2Component,
+                k: s::fmi2StatusKind,
+                v: *mut s::fmi2Boolean,
+            ) -> s::fmi2Status {
+                unsafe { x::get_boolean_status::<M>(c, k, v) }
+            }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: s::fmi2Component, _k: s::fmi2StatusKind, _v: *mut s::fmi2String) -> s::fmi2Status { unsafe { x::no_status::<M>(c, "fmi2GetStringStatus") } }
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: s::fmi2Component,
+                _k: s::fmi2StatusKind,
+                _v: *mut s::fmi2String,
+            ) -> s::fmi2Status {
+                unsafe { x::no_status::<M>(c, "fmi2GetStringStatus") }
+            }
 
             // Each function against the standard's typedef: a signature drift is a compile error.
             const _: [(); 34] = [
-                { let _: s::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform; },
-                { let _: s::fmi2GetVersionTYPE = fmi2GetVersion; },
-                { let _: s::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging; },
-                { let _: s::fmi2InstantiateTYPE = fmi2Instantiate; },
-                { let _: s::fmi2FreeInstanceTYPE = fmi2FreeInstance; },
-                { let _: s::fmi2SetupExperimentTYPE = fmi2SetupExperiment; },
-                { let _: s::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode; },
-                { let _: s::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode; },
-                { let _: s::fmi2TerminateTYPE = fmi2Terminate; },
-                { let _: s::fmi2ResetTYPE = fmi2Reset; },
-                { let _: s::fmi2GetRealTYPE = fmi2GetReal; },
-                { let _: s::fmi2GetIntegerTYPE = fmi2GetInteger; },
-                { let _: s::fmi2GetBooleanTYPE = fmi2GetBoolean; },
-                { let _: s::fmi2GetStringTYPE = fmi2GetString; },
-                { let _: s::fmi2SetRealTYPE = fmi2SetReal; },
-                { let _: s::fmi2SetIntegerTYPE = fmi2SetInteger; },
-                { let _: s::fmi2SetBooleanTYPE = fmi2SetBoolean; },
-                { let _: s::fmi2SetStringTYPE = fmi2SetString; },
-                { let _: s::fmi2GetFMUstateTYPE = fmi2GetFMUstate; },
-                { let _: s::fmi2SetFMUstateTYPE = fmi2SetFMUstate; },
-                { let _: s::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate; },
-                { let _: s::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize; },
-                { let _: s::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate; },
-                { let _: s::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate; },
-                { let _: s::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative; },
-                { let _: s::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives; },
-                { let _: s::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives; },
-                { let _: s::fmi2DoStepTYPE = fmi2DoStep; },
-                { let _: s::fmi2CancelStepTYPE = fmi2CancelStep; },
-                { let _: s::fmi2GetStatusTYPE = fmi2GetStatus; },
-                { let _: s::fmi2GetRealStatusTYPE = fmi2GetRealStatus; },
-                { let _: s::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus; },
-                { let _: s::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus; },
-                { let _: s::fmi2GetStringStatusTYPE = fmi2GetStringStatus; },
+                {
+                    let _: s::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
+                },
+                {
+                    let _: s::fmi2GetVersionTYPE = fmi2GetVersion;
+                },
+                {
+                    let _: s::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
+                },
+                {
+                    let _: s::fmi2InstantiateTYPE = fmi2Instantiate;
+                },
+                {
+                    let _: s::fmi2FreeInstanceTYPE = fmi2FreeInstance;
+                },
+                {
+                    let _: s::fmi2SetupExperimentTYPE = fmi2SetupExperiment;
+                },
+                {
+                    let _: s::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
+                },
+                {
+                    let _: s::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
+                },
+                {
+                    let _: s::fmi2TerminateTYPE = fmi2Terminate;
+                },
+                {
+                    let _: s::fmi2ResetTYPE = fmi2Reset;
+                },
+                {
+                    let _: s::fmi2GetRealTYPE = fmi2GetReal;
+                },
+                {
+                    let _: s::fmi2GetIntegerTYPE = fmi2GetInteger;
+                },
+                {
+                    let _: s::fmi2GetBooleanTYPE = fmi2GetBoolean;
+                },
+                {
+                    let _: s::fmi2GetStringTYPE = fmi2GetString;
+                },
+                {
+                    let _: s::fmi2SetRealTYPE = fmi2SetReal;
+                },
+                {
+                    let _: s::fmi2SetIntegerTYPE = fmi2SetInteger;
+                },
+                {
+                    let _: s::fmi2SetBooleanTYPE = fmi2SetBoolean;
+                },
+                {
+                    let _: s::fmi2SetStringTYPE = fmi2SetString;
+                },
+                {
+                    let _: s::fmi2GetFMUstateTYPE = fmi2GetFMUstate;
+                },
+                {
+                    let _: s::fmi2SetFMUstateTYPE = fmi2SetFMUstate;
+                },
+                {
+                    let _: s::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
+                },
+                {
+                    let _: s::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
+                },
+                {
+                    let _: s::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
+                },
+                {
+                    let _: s::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
+                },
+                {
+                    let _: s::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
+                },
+                {
+                    let _: s::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
+                },
+                {
+                    let _: s::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
+                },
+                {
+                    let _: s::fmi2DoStepTYPE = fmi2DoStep;
+                },
+                {
+                    let _: s::fmi2CancelStepTYPE = fmi2CancelStep;
+                },
+                {
+                    let _: s::fmi2GetStatusTYPE = fmi2GetStatus;
+                },
+                {
+                    let _: s::fmi2GetRealStatusTYPE = fmi2GetRealStatus;
+                },
+                {
+                    let _: s::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
+                },
+                {
+                    let _: s::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
+                },
+                {
+                    let _: s::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+                },
             ];
         };
     };

@@ -83,7 +83,13 @@ impl<M: Model> Snapshot<M> {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(definition: Definition<M>, name: &str, logging_on: bool, resource_dir: Option<PathBuf>, log: LogFn) -> Self {
+    pub fn new(
+        definition: Definition<M>,
+        name: &str,
+        logging_on: bool,
+        resource_dir: Option<PathBuf>,
+        log: LogFn,
+    ) -> Self {
         let instance = Instance {
             core: Snapshot::instantiated(&definition),
             definition,
@@ -158,7 +164,10 @@ impl<M: Model> Instance<M> {
                 Some(i) => self.categories[i] = on,
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
-                    return self.fail("fmi2SetDebugLogging", &format!("unknown log category \"{c}\" (known: {})", known.join(", ")));
+                    return self.fail(
+                        "fmi2SetDebugLogging",
+                        &format!("unknown log category \"{c}\" (known: {})", known.join(", ")),
+                    );
                 }
             }
         }
@@ -249,7 +258,8 @@ impl<M: Model> Instance<M> {
                     ))
                 }
                 Some(v) if v.var_type() != ty => {
-                    let message = format!("value reference {vr} ({}) is {}, not {}", v.name, v.var_type().name(), ty.name());
+                    let message =
+                        format!("value reference {vr} ({}) is {}, not {}", v.name, v.var_type().name(), ty.name());
                     return Err(self.fail(function, &message));
                 }
                 Some(_) => {}
@@ -260,7 +270,13 @@ impl<M: Model> Instance<M> {
 
     /// Hands the current value of each of `refs` to `write` (index in `refs`, value), recomputing outputs first
     /// where inputs changed since the last step. Allocates nothing: the exported fmi2GetXxx functions use it.
-    pub fn get_each(&mut self, function: &str, refs: &[u32], ty: VarType, mut write: impl FnMut(usize, &Value)) -> Status {
+    pub fn get_each(
+        &mut self,
+        function: &str,
+        refs: &[u32],
+        ty: VarType,
+        mut write: impl FnMut(usize, &Value),
+    ) -> Status {
         if let Err(status) = self.check_refs(function, refs, ty) {
             return status;
         }
@@ -313,7 +329,9 @@ impl<M: Model> Instance<M> {
                 Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
                     Some(format!("{} = {x} is outside [{:?}, {:?}]", v.name, v.min, v.max))
                 }
-                Value::Integer(i) if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) => {
+                Value::Integer(i)
+                    if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) =>
+                {
                     Some(format!("{} = {i} is outside [{:?}, {:?}]", v.name, v.min, v.max))
                 }
                 _ => None,
@@ -354,12 +372,14 @@ impl<M: Model> Instance<M> {
         }
         let time = self.core.time;
         if !current.is_finite() || (current - time).abs() > time_tolerance(time) {
-            return self.fail(F, &format!("currentCommunicationPoint = {current} does not match the FMU's time {time}"));
+            return self
+                .fail(F, &format!("currentCommunicationPoint = {current} does not match the FMU's time {time}"));
         }
         let end = current + h;
         if let Some(stop) = self.core.stop_time {
             if end > stop + time_tolerance(stop) {
-                return self.fail(F, &format!("the step to {end} passes the stop time {stop} given in fmi2SetupExperiment"));
+                return self
+                    .fail(F, &format!("the step to {end} passes the stop time {stop} given in fmi2SetupExperiment"));
             }
         }
         // The step needs the model, not its outputs: they are computed once, after the step.
@@ -381,7 +401,11 @@ impl<M: Model> Instance<M> {
             }
             Err(StepError::Discard(message)) => {
                 core.state = STEP_FAILED;
-                self.log(Status::Discard, "logStatusWarning", &format!("{F}: step from t = {current} discarded: {message}"));
+                self.log(
+                    Status::Discard,
+                    "logStatusWarning",
+                    &format!("{F}: step from t = {current} discarded: {message}"),
+                );
                 Status::Discard
             }
             Err(StepError::Error(message)) => self.fail(F, &message),

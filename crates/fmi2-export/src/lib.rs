@@ -26,7 +26,6 @@
 //! while instantiated, Get of any variable in initialization mode and after Terminate, direct-feedthrough
 //! outputs recomputed on Get after Set, a NULL resource location and an undefined stop time accepted.
 
-
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 

@@ -68,9 +68,11 @@ struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            format!("serialized state is truncated: needs more than {} bytes", self.bytes.len())
-        })?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| format!("serialized state is truncated: needs more than {} bytes", self.bytes.len()))?;
         let s = &self.bytes[self.at..end];
         self.at = end;
         Ok(s)
@@ -92,7 +94,10 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
     }
     let (payload, sum) = bytes.split_at(bytes.len() - 8);
     if fnv64(payload) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
-        return Err(format!("the serialized state is corrupt or has the wrong size ({} bytes): checksum mismatch", bytes.len()));
+        return Err(format!(
+            "the serialized state is corrupt or has the wrong size ({} bytes): checksum mismatch",
+            bytes.len()
+        ));
     }
     let mut r = Reader { bytes: payload, at: MAGIC.len() };
     let guid_len = r.u32()? as usize;
@@ -123,12 +128,20 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
             2 => Value::Boolean(r.u8()? != 0),
             3 => {
                 let n = r.u32()? as usize;
-                Value::String(String::from_utf8(r.take(n)?.to_vec()).map_err(|_| "a string in the serialized state is not UTF-8")?)
+                Value::String(
+                    String::from_utf8(r.take(n)?.to_vec())
+                        .map_err(|_| "a string in the serialized state is not UTF-8")?,
+                )
             }
             tag => return Err(format!("the serialized state has an unknown value tag {tag}")),
         };
         if value.var_type() != v.var_type() {
-            return Err(format!("the serialized value of {} is {}, not {}", v.name, value.var_type().name(), v.var_type().name()));
+            return Err(format!(
+                "the serialized value of {} is {}, not {}",
+                v.name,
+                value.var_type().name(),
+                v.var_type().name()
+            ));
         }
         *values.slot(vr) = value;
     }

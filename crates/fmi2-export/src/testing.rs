@@ -15,7 +15,13 @@ pub type Log = Rc<RefCell<Vec<(Status, String, String)>>>;
 pub fn instance<M: Model>() -> (Instance<M>, Log) {
     let log: Log = Rc::default();
     let sink = log.clone();
-    let i = Instance::<M>::new(Definition::<M>::new(), "test", false, None, Box::new(move |s, c, m| sink.borrow_mut().push((s, c.to_owned(), m.to_owned()))));
+    let i = Instance::<M>::new(
+        Definition::<M>::new(),
+        "test",
+        false,
+        None,
+        Box::new(move |s, c, m| sink.borrow_mut().push((s, c.to_owned(), m.to_owned()))),
+    );
     (i, log)
 }
 
@@ -24,7 +30,11 @@ pub fn instance<M: Model>() -> (Instance<M>, Log) {
 /// # Panics
 /// When `M` has no such variable.
 pub fn vr<M: Model>(name: &str) -> u32 {
-    Definition::<M>::new().table.iter().position(|v| v.name == name).unwrap_or_else(|| panic!("{} has no variable {name}", M::INFO.model_identifier)) as u32
+    Definition::<M>::new()
+        .table
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{} has no variable {name}", M::INFO.model_identifier)) as u32
 }
 
 /// The current value of the Real variable `name`.
@@ -61,14 +71,21 @@ pub fn assert_description_is_sound<M: Model, Other: Model>() {
     assert!(xml.contains(&format!("guid=\"{}\"", ours.guid())));
     let mut changed = Definition::<M>::new();
     changed.table[0].description.push('!');
-    assert_ne!(crate::description::fingerprint(&crate::description::write::<M>(&changed.table, "")), ours.guid(), "the GUID ignores a variable's text");
+    assert_ne!(
+        crate::description::fingerprint(&crate::description::write::<M>(&changed.table, "")),
+        ours.guid(),
+        "the GUID ignores a variable's text"
+    );
     assert!(!xml.contains("<InitialUnknowns/>"));
     for unit in xml.split("unit=\"").skip(1).map(|s| &s[..s.find('"').expect("a closing quote")]) {
         assert!(xml.contains(&format!("<Unit name=\"{unit}\">")), "unit {unit} is not in UnitDefinitions");
     }
     for block in xml.split("<ScalarVariable").skip(1) {
         if block.contains("causality=\"output\"") {
-            assert!(!block.split("</ScalarVariable>").next().expect("split yields one part").contains("start="), "{block}");
+            assert!(
+                !block.split("</ScalarVariable>").next().expect("split yields one part").contains("start="),
+                "{block}"
+            );
         }
     }
 }
@@ -84,7 +101,10 @@ pub fn assert_illegal_calls_are_refused_without_changing_state<M: Model>() {
     assert!(!i.allowed("fmi2DoStep", states::STEP_COMPLETE));
     assert_eq!(i.state(), states::INSTANTIATED);
     let (status, category, message) = log.borrow().last().cloned().expect("the refusal is logged");
-    assert_eq!((status, category.as_str(), message.as_str()), (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence."));
+    assert_eq!(
+        (status, category.as_str(), message.as_str()),
+        (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence.")
+    );
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(i.state(), states::STEP_COMPLETE);
@@ -97,7 +117,10 @@ pub fn assert_illegal_calls_are_refused_without_changing_state<M: Model>() {
 ///
 /// # Panics
 /// When any of that does not hold.
-pub fn assert_state_round_trips<M: Model, Other: Model>(run: impl Fn(&mut Instance<M>, std::ops::Range<usize>), observed: &str) {
+pub fn assert_state_round_trips<M: Model, Other: Model>(
+    run: impl Fn(&mut Instance<M>, std::ops::Range<usize>),
+    observed: &str,
+) {
     let (mut i, _) = instance::<M>();
     i.enter_initialization_mode();
     i.exit_initialization_mode();
@@ -116,7 +139,13 @@ pub fn assert_state_round_trips<M: Model, Other: Model>(run: impl Fn(&mut Instan
     }
     let mut flipped = bytes.clone();
     flipped[bytes.len() / 2] ^= 0x10;
-    assert!(crate::state::deserialize(&definition, &flipped).err().expect("a flipped bit is refused").contains("checksum"));
+    assert!(crate::state::deserialize(&definition, &flipped)
+        .err()
+        .expect("a flipped bit is refused")
+        .contains("checksum"));
     let other = Definition::<Other>::new();
-    assert!(crate::state::deserialize(&other, &bytes).err().expect("another model's state is refused").contains("another FMU"));
+    assert!(crate::state::deserialize(&other, &bytes)
+        .err()
+        .expect("another model's state is refused")
+        .contains("another FMU"));
 }

@@ -48,11 +48,7 @@ pub struct TableBuilder {
 
 impl TableBuilder {
     fn push(&mut self, v: Variable) -> usize {
-        assert!(
-            !self.variables.iter().any(|w| w.name == v.name),
-            "variable {} declared twice",
-            v.name
-        );
+        assert!(!self.variables.iter().any(|w| w.name == v.name), "variable {} declared twice", v.name);
         self.variables.push(v);
         self.variables.len() - 1
     }
@@ -95,7 +91,13 @@ impl TableBuilder {
     }
 
     /// A calculated output that depends directly on the inputs `dependencies`.
-    pub fn output(&mut self, name: &str, unit: Option<&'static str>, description: &str, dependencies: &[usize]) -> usize {
+    pub fn output(
+        &mut self,
+        name: &str,
+        unit: Option<&'static str>,
+        description: &str,
+        dependencies: &[usize],
+    ) -> usize {
         let vr = self.declare(name, Causality::Output, Variability::Continuous, Value::Real(0.0), unit, description);
         self.variables[vr].dependencies = dependencies.to_vec();
         vr

@@ -20,7 +20,10 @@ fn calls_outside_their_state_are_illegal_and_logged() {
     assert!(!i.allowed("fmi2DoStep", states::STEP_COMPLETE));
     assert_eq!(i.state(), states::INSTANTIATED);
     let (status, category, message) = log.borrow().last().cloned().unwrap();
-    assert_eq!((status, category.as_str(), message.as_str()), (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence."));
+    assert_eq!(
+        (status, category.as_str(), message.as_str()),
+        (Status::Error, "logStatusError", "fmi2DoStep: Illegal call sequence.")
+    );
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.state(), states::INITIALIZATION_MODE);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
@@ -53,7 +56,11 @@ fn fixed_parameters_are_set_before_initialization_only_and_bad_values_are_named(
     assert_eq!(i.set("fmi2SetReal", &[m], vec![Value::Real(-1.0)]), Status::Ok);
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Error, "a negative mass is refused when the model is built");
-    assert!(log_negative.borrow().last().unwrap().2.contains("parameter m must be finite and > 0, got -1"), "{:?}", log_negative.borrow());
+    assert!(
+        log_negative.borrow().last().unwrap().2.contains("parameter m must be finite and > 0, got -1"),
+        "{:?}",
+        log_negative.borrow()
+    );
     let mut i = initialized();
     assert_eq!(i.set("fmi2SetReal", &[k], vec![Value::Real(9.0)]), Status::Error);
     drop(log);
@@ -86,7 +93,16 @@ struct Gain(f64);
 
 impl Model for Gain {
     type Vars = (usize, usize);
-    const INFO: ModelInfo = ModelInfo { model_name: "Gain", model_identifier: "Gain", description: "y = 2 u", version: "1", generation_tool: "test", start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Gain",
+        model_identifier: "Gain",
+        description: "y = 2 u",
+        version: "1",
+        generation_tool: "test",
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.1,
+    };
     fn declare(t: &mut TableBuilder) -> (usize, usize) {
         let u = t.input("u", 0.0, None, "input");
         (u, t.output("y", None, "2 u", &[u]))

@@ -233,7 +233,9 @@ pub fn c_type(rust: &str) -> String {
         "c_uint" => "unsigned int".into(),
         "f64" => "double".into(),
         "usize" => "size_t".into(),
-        fmi if fmi.starts_with("fmi2") && fmi.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => format!("ours_{fmi}"),
+        fmi if fmi.starts_with("fmi2") && fmi.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') => {
+            format!("ours_{fmi}")
+        }
         other => panic!("fmi2-sys: no C rendering for the Rust type `{other}`"),
     }
 }
@@ -263,7 +265,9 @@ fn c_return(f: &FunctionType) -> String {
 /// lists (`OURS_BASE_TYPES`, `OURS_CONSTANTS`, `OURS_CALLBACK_TYPES`, `OURS_CALLBACK_FIELDS`, `OURS_FUNCTIONS`)
 /// that a test uses to compare each item with the standard's headers.
 pub fn c_declaration() -> String {
-    let mut c = String::from("/* The fmi2-sys declaration rendered as C, every name prefixed ours_. */\n#include <stddef.h>\n\n");
+    let mut c = String::from(
+        "/* The fmi2-sys declaration rendered as C, every name prefixed ours_. */\n#include <stddef.h>\n\n",
+    );
     for (name, ty) in BASE_TYPES {
         c += &format!("typedef {} ours_{name};\n", c_type(ty));
     }
@@ -327,7 +331,9 @@ mod tests {
         let err = unsafe { Fmi2Functions::load(|_| None) }.unwrap_err();
         assert_eq!(err, "fmi2GetTypesPlatform");
         extern "C" fn dummy() {}
-        let err = unsafe { Fmi2Functions::load(|name| (name.to_bytes() != b"fmi2DoStep").then_some(dummy as *const c_void)) }.unwrap_err();
+        let err =
+            unsafe { Fmi2Functions::load(|name| (name.to_bytes() != b"fmi2DoStep").then_some(dummy as *const c_void)) }
+                .unwrap_err();
         assert_eq!(err, "fmi2DoStep");
     }
 }

@@ -23,11 +23,23 @@ pub struct GeometryVars {
 }
 
 /// `name[i].x` and `name[i].y` for each cable, in metres, starting at `points`.
-fn declare_points(t: &mut TableBuilder, name: &str, symbol: &str, kind: &str, frame: &str, points: &[Vector2<f64>; CABLES]) -> [[usize; 2]; CABLES] {
+fn declare_points(
+    t: &mut TableBuilder,
+    name: &str,
+    symbol: &str,
+    kind: &str,
+    frame: &str,
+    points: &[Vector2<f64>; CABLES],
+) -> [[usize; 2]; CABLES] {
     std::array::from_fn(|i| {
         std::array::from_fn(|k| {
             let axis = ["x", "y"][k];
-            t.parameter(&format!("{name}[{}].{axis}", i + 1), points[i][k], Some("m"), &format!("{symbol}_{n}, {kind} of cable {n} in the {frame} frame", n = i + 1))
+            t.parameter(
+                &format!("{name}[{}].{axis}", i + 1),
+                points[i][k],
+                Some("m"),
+                &format!("{symbol}_{n}, {kind} of cable {n} in the {frame} frame", n = i + 1),
+            )
         })
     })
 }
@@ -45,7 +57,11 @@ pub fn geometry(values: &Values, vars: &GeometryVars) -> Result<Geometry<CABLES>
 }
 
 /// Declares `name[1]..name[n]` with one call each to `declare(table, name_i, i)`.
-pub fn array<const K: usize>(t: &mut TableBuilder, name: &str, mut declare: impl FnMut(&mut TableBuilder, &str, usize) -> usize) -> [usize; K] {
+pub fn array<const K: usize>(
+    t: &mut TableBuilder,
+    name: &str,
+    mut declare: impl FnMut(&mut TableBuilder, &str, usize) -> usize,
+) -> [usize; K] {
     std::array::from_fn(|i| declare(t, &format!("{name}[{}]", i + 1), i))
 }
 

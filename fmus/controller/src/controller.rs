@@ -3,10 +3,12 @@
 
 use nalgebra::{SVector, Vector3};
 
-use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
-use cablerobot::control::{CompositeController, ControllerInput, ControllerParams, DistributionRule, Reference, ReferenceSample, TensionBounds};
-use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
+use cablerobot::control::{
+    CompositeController, ControllerInput, ControllerParams, DistributionRule, Reference, ReferenceSample, TensionBounds,
+};
 use cablerobot::scenario::{paper_controller_params, CABLES};
+use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
+use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
 #[derive(Debug, Clone)]
 pub struct ControllerVars {
@@ -84,41 +86,132 @@ impl Model for ControllerFmu {
 
     fn declare(t: &mut TableBuilder) -> ControllerVars {
         let c = paper_controller_params();
-        let pose: [usize; 3] = std::array::from_fn(|i| t.input(AXES[i].0, 0.0, Some(AXES[i].2), &format!("measured platform {}", AXES[i].0)));
-        let pose_rate: [usize; 3] = std::array::from_fn(|i| t.input(AXES[i].1, 0.0, Some(AXES[i].3), &format!("measured d{}/dt", AXES[i].0)));
-        let l1_dot: [usize; CABLES] = array(t, "L1dot", |t, n, i| t.input(n, 0.0, Some("m/s"), &format!("measured dL1_{}/dt (cable side)", i + 1)));
-        let l2_dot: [usize; CABLES] = array(t, "L2dot", |t, n, i| t.input(n, 0.0, Some("m/s"), &format!("measured dL2_{}/dt = r qdot (motor side)", i + 1)));
-        let reference_position: [usize; 3] = std::array::from_fn(|i| t.input(&format!("{}d", AXES[i].0), 0.0, Some(AXES[i].2), &format!("external reference {}_d (used when reference = 2)", AXES[i].0)));
-        let reference_velocity: [usize; 3] = std::array::from_fn(|i| t.input(&format!("{}d", AXES[i].1), 0.0, Some(AXES[i].3), &format!("external reference d{}_d/dt (used when reference = 2)", AXES[i].0)));
-        let all_pose_inputs: Vec<usize> = pose.iter().chain(&pose_rate).chain(&reference_position).chain(&reference_velocity).copied().collect();
+        let pose: [usize; 3] = std::array::from_fn(|i| {
+            t.input(AXES[i].0, 0.0, Some(AXES[i].2), &format!("measured platform {}", AXES[i].0))
+        });
+        let pose_rate: [usize; 3] =
+            std::array::from_fn(|i| t.input(AXES[i].1, 0.0, Some(AXES[i].3), &format!("measured d{}/dt", AXES[i].0)));
+        let l1_dot: [usize; CABLES] = array(t, "L1dot", |t, n, i| {
+            t.input(n, 0.0, Some("m/s"), &format!("measured dL1_{}/dt (cable side)", i + 1))
+        });
+        let l2_dot: [usize; CABLES] = array(t, "L2dot", |t, n, i| {
+            t.input(n, 0.0, Some("m/s"), &format!("measured dL2_{}/dt = r qdot (motor side)", i + 1))
+        });
+        let reference_position: [usize; 3] = std::array::from_fn(|i| {
+            t.input(
+                &format!("{}d", AXES[i].0),
+                0.0,
+                Some(AXES[i].2),
+                &format!("external reference {}_d (used when reference = 2)", AXES[i].0),
+            )
+        });
+        let reference_velocity: [usize; 3] = std::array::from_fn(|i| {
+            t.input(
+                &format!("{}d", AXES[i].1),
+                0.0,
+                Some(AXES[i].3),
+                &format!("external reference d{}_d/dt (used when reference = 2)", AXES[i].0),
+            )
+        });
+        let all_pose_inputs: Vec<usize> =
+            pose.iter().chain(&pose_rate).chain(&reference_position).chain(&reference_velocity).copied().collect();
         let u = array(t, "u", |t, n, i| {
             let mut deps = all_pose_inputs.clone();
             deps.extend([l1_dot[i], l2_dot[i]]);
             deps.sort_unstable();
             t.output(n, Some("N.m"), &format!("motor torque u_{} = u_r + Kd (L1dot - L2dot)", i + 1), &deps)
         });
-        let error = std::array::from_fn(|i| t.output(&format!("e_{}", AXES[i].0), Some(AXES[i].2), &format!("tracking error {}_d - {}", AXES[i].0, AXES[i].0), &[pose[i], reference_position[i]]));
-        let reference_out = std::array::from_fn(|i| t.output(&format!("{}_ref", AXES[i].0), Some(AXES[i].2), &format!("the reference {}_d in use", AXES[i].0), &[reference_position[i]]));
-        let commanded_tension = array(t, "tension_cmd", |t, n, i| t.output(n, Some("N"), &format!("tension the rigid law commands in cable {}: t_r + lambda n", i + 1), &all_pose_inputs));
-        let lambda = t.output("lambda", Some("N"), "internal force lambda along the null vector n of J^T (Q = -lambda n)", &all_pose_inputs);
-        let feasible = t.output_of("tensions_feasible", Value::Boolean(true), "false when no lambda keeps every commanded tension within [tmin, tmax]", &all_pose_inputs);
+        let error = std::array::from_fn(|i| {
+            t.output(
+                &format!("e_{}", AXES[i].0),
+                Some(AXES[i].2),
+                &format!("tracking error {}_d - {}", AXES[i].0, AXES[i].0),
+                &[pose[i], reference_position[i]],
+            )
+        });
+        let reference_out = std::array::from_fn(|i| {
+            t.output(
+                &format!("{}_ref", AXES[i].0),
+                Some(AXES[i].2),
+                &format!("the reference {}_d in use", AXES[i].0),
+                &[reference_position[i]],
+            )
+        });
+        let commanded_tension = array(t, "tension_cmd", |t, n, i| {
+            t.output(
+                n,
+                Some("N"),
+                &format!("tension the rigid law commands in cable {}: t_r + lambda n", i + 1),
+                &all_pose_inputs,
+            )
+        });
+        let lambda = t.output(
+            "lambda",
+            Some("N"),
+            "internal force lambda along the null vector n of J^T (Q = -lambda n)",
+            &all_pose_inputs,
+        );
+        let feasible = t.output_of(
+            "tensions_feasible",
+            Value::Boolean(true),
+            "false when no lambda keeps every commanded tension within [tmin, tmax]",
+            &all_pose_inputs,
+        );
         let kp = t.parameter("KP", c.kp.x, None, "proportional gain (K_P = KP I)");
         let kv = t.parameter("KV", c.kv.x, None, "derivative gain (K_V = KV I)");
         let ki = t.parameter("KI", c.ki.x, None, "integral gain (K_I = KI I)");
         let kd = t.parameter("Kd", c.kd, None, "corrective-term gain (K_d = Kd I)");
-        let tmin = t.parameter("tmin", c.bounds.min, Some("N"), "smallest tension the internal force keeps in every cable");
-        let tmax = t.parameter("tmax", c.bounds.max, Some("N"), "largest commanded tension (the cables' and motors' rating; centre keeps cables near (tmin + tmax) / 2)");
-        let corrective = t.parameter_of("corrective", Value::Boolean(c.corrective), "add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)");
+        let tmin =
+            t.parameter("tmin", c.bounds.min, Some("N"), "smallest tension the internal force keeps in every cable");
+        let tmax = t.parameter(
+            "tmax",
+            c.bounds.max,
+            Some("N"),
+            "largest commanded tension (the cables' and motors' rating; centre keeps cables near (tmin + tmax) / 2)",
+        );
+        let corrective = t.parameter_of(
+            "corrective",
+            Value::Boolean(c.corrective),
+            "add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)",
+        );
         // The gains, bounds and the corrective switch may be changed between steps; the integral is kept.
         for vr in [kp, kv, ki, kd, tmin, tmax, corrective] {
             t.tunable(vr);
         }
         let r = t.parameter("r", c.pulley_radius, Some("m"), "pulley radius");
         let geometry = declare_geometry(t);
-        let reference = t.parameter_of("reference", Value::Integer(REFERENCE_PAPER), "1: the paper's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad");
+        let reference = t.parameter_of(
+            "reference",
+            Value::Integer(REFERENCE_PAPER),
+            "1: the paper's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad",
+        );
         t.range(reference, Some(1.0), Some(2.0));
         let distribution = t.parameter_of("distribution", Value::String("min-lift".into()), "how lambda is chosen: \"min-lift\" (only when a cable would go below tmin) or \"centre\" (middle of the feasible interval)");
-        ControllerVars { pose, pose_rate, l1_dot, l2_dot, reference_position, reference_velocity, u, error, reference_out, commanded_tension, lambda, feasible, kp, kv, ki, kd, tmin, tmax, corrective, r, geometry, reference, distribution }
+        ControllerVars {
+            pose,
+            pose_rate,
+            l1_dot,
+            l2_dot,
+            reference_position,
+            reference_velocity,
+            u,
+            error,
+            reference_out,
+            commanded_tension,
+            lambda,
+            feasible,
+            kp,
+            kv,
+            ki,
+            kd,
+            tmin,
+            tmax,
+            corrective,
+            r,
+            geometry,
+            reference,
+            distribution,
+        }
     }
 
     fn build(values: &Values, v: &ControllerVars) -> Result<Self, String> {
@@ -130,7 +223,9 @@ impl Model for ControllerFmu {
         let external_reference = match values.integer(v.reference) {
             REFERENCE_PAPER => false,
             REFERENCE_EXTERNAL => true,
-            other => return Err(format!("parameter reference = {other}: use 1 (paper trajectory) or 2 (external inputs)")),
+            other => {
+                return Err(format!("parameter reference = {other}: use 1 (paper trajectory) or 2 (external inputs)"))
+            }
         };
         let params = ControllerParams {
             geometry: geometry(values, &v.geometry)?,
@@ -168,7 +263,10 @@ impl Model for ControllerFmu {
         let error = input.reference.position - input.pose;
         self.controller.advance_integral(&error, h);
         if !self.controller.integral().iter().all(|x| x.is_finite()) {
-            return Err(StepError::Error(format!("the integral of the tracking error is not finite at t = {}", time + h)));
+            return Err(StepError::Error(format!(
+                "the integral of the tracking error is not finite at t = {}",
+                time + h
+            )));
         }
         Ok(())
     }

@@ -47,7 +47,8 @@ fn tunable_gains_are_retuned_between_steps_and_the_integral_is_kept() {
     let (mut i, log) = instance::<ControllerFmu>();
     i.enter_initialization_mode();
     i.exit_initialization_mode();
-    let (y, kp, ki, r) = (vr::<ControllerFmu>("y"), vr::<ControllerFmu>("KP"), vr::<ControllerFmu>("KI"), vr::<ControllerFmu>("r"));
+    let (y, kp, ki, r) =
+        (vr::<ControllerFmu>("y"), vr::<ControllerFmu>("KP"), vr::<ControllerFmu>("KI"), vr::<ControllerFmu>("r"));
     i.set("fmi2SetReal", &[y], vec![Value::Real(-0.01)]);
     for k in 0..100 {
         assert_eq!(i.do_step(k as f64 * 1e-3, 1e-3), Status::Ok);

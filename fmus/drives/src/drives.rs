@@ -65,8 +65,17 @@ impl Model for DrivesFmu {
 
     fn declare(t: &mut TableBuilder) -> DrivesVars {
         let p = REFERENCE_DRIVE;
-        let u_cmd: [usize; CABLES] = array(t, "u_cmd", |t, n, i| t.input(n, 0.0, Some("N.m"), &format!("torque command of motor {} (the controller's u[{}])", i + 1, i + 1)));
-        let q_dot: [usize; CABLES] = array(t, "qdot", |t, n, i| t.input(n, 0.0, Some("rad/s"), &format!("speed of motor {} (the plant's qdot[{}]), for the back-EMF", i + 1, i + 1)));
+        let u_cmd: [usize; CABLES] = array(t, "u_cmd", |t, n, i| {
+            t.input(n, 0.0, Some("N.m"), &format!("torque command of motor {} (the controller's u[{}])", i + 1, i + 1))
+        });
+        let q_dot: [usize; CABLES] = array(t, "qdot", |t, n, i| {
+            t.input(
+                n,
+                0.0,
+                Some("rad/s"),
+                &format!("speed of motor {} (the plant's qdot[{}]), for the back-EMF", i + 1, i + 1),
+            )
+        });
         let both = |i: usize| {
             let mut d = vec![u_cmd[i], q_dot[i]];
             d.sort_unstable();
@@ -74,21 +83,69 @@ impl Model for DrivesFmu {
         };
         // The torque and current depend on the inputs only before the first step (the steady start); declared
         // anyway, as a superset of the dependencies is always correct.
-        let u = array(t, "u", |t, n, i| t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &both(i)));
-        let current = array(t, "current", |t, n, i| t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &both(i)));
-        let voltage = array(t, "voltage", |t, n, i| t.output(n, Some("V"), &format!("armature voltage of motor {}: K_p (i* - i) + K_i z within Vmax", i + 1), &both(i)));
-        let saturated = array(t, "saturated", |t, n, i| {
-            t.output_of(n, Value::Boolean(false), &format!("drive {} met its voltage or current limit during the last step (or does now)", i + 1), &both(i))
+        let u = array(t, "u", |t, n, i| {
+            t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &both(i))
         });
-        let kt = t.parameter("kt", p.torque_constant, Some("N.m/A"), "torque constant k_t at the pulley (= back-EMF constant k_e in V.s/rad)");
+        let current = array(t, "current", |t, n, i| {
+            t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &both(i))
+        });
+        let voltage = array(t, "voltage", |t, n, i| {
+            t.output(
+                n,
+                Some("V"),
+                &format!("armature voltage of motor {}: K_p (i* - i) + K_i z within Vmax", i + 1),
+                &both(i),
+            )
+        });
+        let saturated = array(t, "saturated", |t, n, i| {
+            t.output_of(
+                n,
+                Value::Boolean(false),
+                &format!("drive {} met its voltage or current limit during the last step (or does now)", i + 1),
+                &both(i),
+            )
+        });
+        let kt = t.parameter(
+            "kt",
+            p.torque_constant,
+            Some("N.m/A"),
+            "torque constant k_t at the pulley (= back-EMF constant k_e in V.s/rad)",
+        );
         let r = t.parameter("R", p.resistance, Some("Ohm"), "armature resistance");
         let l = t.parameter("L", p.inductance, Some("H"), "armature inductance");
-        let bandwidth = t.parameter("bandwidth", p.bandwidth, Some("Hz"), "current-loop bandwidth omega_c / 2 pi (K_p = L omega_c, K_i = R omega_c)");
-        let vmax = t.parameter("Vmax", p.voltage_limit, Some("V"), "voltage limit of the power stage (a huge value for none)");
-        let imax = t.parameter("Imax", p.current_limit, Some("A"), "limit of the current command i* (a huge value for none)");
+        let bandwidth = t.parameter(
+            "bandwidth",
+            p.bandwidth,
+            Some("Hz"),
+            "current-loop bandwidth omega_c / 2 pi (K_p = L omega_c, K_i = R omega_c)",
+        );
+        let vmax =
+            t.parameter("Vmax", p.voltage_limit, Some("V"), "voltage limit of the power stage (a huge value for none)");
+        let imax =
+            t.parameter("Imax", p.current_limit, Some("A"), "limit of the current command i* (a huge value for none)");
         let steady_start = t.parameter_of("steady_start", Value::Boolean(true), "true: start holding the torque command and speed set during initialization (in steady state); false: start at zero current");
-        let solver_step = t.parameter("solver_step", p.substep, Some("s"), "largest sub-step at which entering the voltage limit is checked (the loop is exact between)");
-        DrivesVars { u_cmd, q_dot, u, current, voltage, saturated, kt, r, l, bandwidth, vmax, imax, steady_start, solver_step }
+        let solver_step = t.parameter(
+            "solver_step",
+            p.substep,
+            Some("s"),
+            "largest sub-step at which entering the voltage limit is checked (the loop is exact between)",
+        );
+        DrivesVars {
+            u_cmd,
+            q_dot,
+            u,
+            current,
+            voltage,
+            saturated,
+            kt,
+            r,
+            l,
+            bandwidth,
+            vmax,
+            imax,
+            steady_start,
+            solver_step,
+        }
     }
 
     fn build(values: &Values, v: &DrivesVars) -> Result<Self, String> {
@@ -102,7 +159,13 @@ impl Model for DrivesFmu {
             substep: values.real(v.solver_step),
         };
         let drive = Drive::new(params).map_err(|e| e.to_string())?;
-        Ok(DrivesFmu { drive, states: [DriveState::default(); CABLES], saturated: [false; CABLES], started: false, steady_start: values.boolean(v.steady_start) })
+        Ok(DrivesFmu {
+            drive,
+            states: [DriveState::default(); CABLES],
+            saturated: [false; CABLES],
+            started: false,
+            steady_start: values.boolean(v.steady_start),
+        })
     }
 
     fn update_outputs(&mut self, values: &mut Values, v: &DrivesVars, _time: f64) -> Result<(), String> {
@@ -130,9 +193,17 @@ impl Model for DrivesFmu {
         for i in 0..CABLES {
             let (command, speed) = Self::inputs(values, v, i);
             if !(command.is_finite() && speed.is_finite()) {
-                return Err(StepError::Error(format!("drive {}: u_cmd[{}] = {command}, qdot[{}] = {speed} at t = {time}: inputs must be finite", i + 1, i + 1, i + 1)));
+                return Err(StepError::Error(format!(
+                    "drive {}: u_cmd[{}] = {command}, qdot[{}] = {speed} at t = {time}: inputs must be finite",
+                    i + 1,
+                    i + 1,
+                    i + 1
+                )));
             }
-            let report = self.drive.advance(&mut self.states[i], command, speed, h).map_err(|e| StepError::Error(format!("drive {} at t = {}: {e}", i + 1, time + h)))?;
+            let report = self
+                .drive
+                .advance(&mut self.states[i], command, speed, h)
+                .map_err(|e| StepError::Error(format!("drive {} at t = {}: {e}", i + 1, time + h)))?;
             self.saturated[i] = report.saturated;
         }
         Ok(())

@@ -2,7 +2,9 @@
 
 use fmi2_export::example::MassSpring;
 use fmi2_export::instance::Status;
-use fmi2_export::testing::{assert_illegal_calls_are_refused_without_changing_state, assert_state_round_trips, instance, real, vr};
+use fmi2_export::testing::{
+    assert_illegal_calls_are_refused_without_changing_state, assert_state_round_trips, instance, real, vr,
+};
 use fmi2_export::Value;
 use CableRobotDrives::DrivesFmu;
 

@@ -3,11 +3,11 @@
 
 use nalgebra::{SVector, Vector3};
 
-use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
-use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
 use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION, PAPER_SOLVER};
+use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
+use fmi2_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
 /// |x| or |y| beyond which the platform is taken to have diverged (m): far outside any frame.
 const DIVERGED: f64 = 1e3;
@@ -71,41 +71,118 @@ impl Model for PlantFmu {
 
     fn declare(t: &mut TableBuilder) -> PlantVars {
         let p = paper_plant_params();
-        let u = array(t, "u", |t, n, i| t.input(n, 0.0, Some("N.m"), &format!("motor torque u_{} (hold cable {} at tension tau with u = -r tau)", i + 1, i + 1)));
-        let td = array(t, "Td", |t, n, i| t.input(n, 0.0, Some(["N", "N", "N.m"][i]), &format!("disturbance T_d on {}", AXES[i].0)));
-        let pose = std::array::from_fn(|i| t.output(AXES[i].0, Some(AXES[i].2), &format!("platform pose {}", AXES[i].0), &[]));
-        let pose_rate = std::array::from_fn(|i| t.output(AXES[i].1, Some(AXES[i].3), &format!("platform rate d{}/dt", AXES[i].0), &[]));
-        let l1 = array(t, "L1", |t, n, i| t.output(n, Some("m"), &format!("length of cable {} between anchor and platform", i + 1), &[]));
-        let l1_dot = array(t, "L1dot", |t, n, i| t.output(n, Some("m/s"), &format!("dL1_{}/dt = J_{} xdot", i + 1, i + 1), &[]));
-        let l2 = array(t, "L2", |t, n, i| t.output(n, Some("m"), &format!("cable length at motor {}: L0 + r q", i + 1), &[]));
+        let u = array(t, "u", |t, n, i| {
+            t.input(
+                n,
+                0.0,
+                Some("N.m"),
+                &format!("motor torque u_{} (hold cable {} at tension tau with u = -r tau)", i + 1, i + 1),
+            )
+        });
+        let td = array(t, "Td", |t, n, i| {
+            t.input(n, 0.0, Some(["N", "N", "N.m"][i]), &format!("disturbance T_d on {}", AXES[i].0))
+        });
+        let pose =
+            std::array::from_fn(|i| t.output(AXES[i].0, Some(AXES[i].2), &format!("platform pose {}", AXES[i].0), &[]));
+        let pose_rate = std::array::from_fn(|i| {
+            t.output(AXES[i].1, Some(AXES[i].3), &format!("platform rate d{}/dt", AXES[i].0), &[])
+        });
+        let l1 = array(t, "L1", |t, n, i| {
+            t.output(n, Some("m"), &format!("length of cable {} between anchor and platform", i + 1), &[])
+        });
+        let l1_dot =
+            array(t, "L1dot", |t, n, i| t.output(n, Some("m/s"), &format!("dL1_{}/dt = J_{} xdot", i + 1, i + 1), &[]));
+        let l2 = array(t, "L2", |t, n, i| {
+            t.output(n, Some("m"), &format!("cable length at motor {}: L0 + r q", i + 1), &[])
+        });
         let l2_dot = array(t, "L2dot", |t, n, i| t.output(n, Some("m/s"), &format!("dL2_{}/dt = r qdot", i + 1), &[]));
         let q = array(t, "q", |t, n, i| t.output(n, Some("rad"), &format!("angle of motor {}", i + 1), &[]));
         let q_dot = array(t, "qdot", |t, n, i| t.output(n, Some("rad/s"), &format!("rate of motor {}", i + 1), &[]));
-        let tension = array(t, "tension", |t, n, i| t.output(n, Some("N"), &format!("tension of cable {}", i + 1), &[]));
+        let tension =
+            array(t, "tension", |t, n, i| t.output(n, Some("N"), &format!("tension of cable {}", i + 1), &[]));
         let m = t.parameter("m", p.mass, Some("kg"), "platform mass");
         let iz = t.parameter("Iz", p.inertia_z, Some("kg.m2"), "platform inertia about its centre of mass");
         let im = t.parameter("Im", p.motor_inertia, Some("kg.m2"), "inertia of each motor");
         let r = t.parameter("r", p.pulley_radius, Some("m"), "pulley radius");
         let k = t.parameter("K", p.stiffness, Some("N/m"), "axial stiffness of each cable");
         let d = t.parameter("D", p.motor_damping, Some("N.m.s/rad"), "viscous damping of each motor");
-        let fd = array(t, "Fd", |t, n, i| t.parameter(n, 0.0, Some(["N.s/m", "N.s/m", "N.m.s/rad"][i]), &format!("viscous friction on {}", AXES[i].0)));
-        let fs = array(t, "Fs", |t, n, i| t.parameter(n, 0.0, Some(["N", "N", "N.m"][i]), &format!("Coulomb friction on {}, smoothed as Fs tanh(v / vs)", AXES[i].0)));
+        let fd = array(t, "Fd", |t, n, i| {
+            t.parameter(n, 0.0, Some(["N.s/m", "N.s/m", "N.m.s/rad"][i]), &format!("viscous friction on {}", AXES[i].0))
+        });
+        let fs = array(t, "Fs", |t, n, i| {
+            t.parameter(
+                n,
+                0.0,
+                Some(["N", "N", "N.m"][i]),
+                &format!("Coulomb friction on {}, smoothed as Fs tanh(v / vs)", AXES[i].0),
+            )
+        });
         let vs = t.parameter("vs", p.coulomb_velocity, None, "velocity scale of the Coulomb friction smoothing");
         let g = t.parameter("g", p.gravity, Some("m/s2"), "gravity along -y");
         let geometry = declare_geometry(t);
-        let pose0 = std::array::from_fn(|i| t.parameter(&format!("{}0", AXES[i].0), 0.0, Some(AXES[i].2), &format!("initial {} (at rest)", AXES[i].0)));
-        let pretension = t.parameter("pretension", PAPER_PRETENSION, Some("N"), "smallest cable tension of the initial static tension distribution");
-        let unilateral = t.parameter_of("unilateral", Value::Boolean(true), "true: a cable cannot push (tension >= 0); false: the paper's bilateral spring");
+        let pose0 = std::array::from_fn(|i| {
+            t.parameter(&format!("{}0", AXES[i].0), 0.0, Some(AXES[i].2), &format!("initial {} (at rest)", AXES[i].0))
+        });
+        let pretension = t.parameter(
+            "pretension",
+            PAPER_PRETENSION,
+            Some("N"),
+            "smallest cable tension of the initial static tension distribution",
+        );
+        let unilateral = t.parameter_of(
+            "unilateral",
+            Value::Boolean(true),
+            "true: a cable cannot push (tension >= 0); false: the paper's bilateral spring",
+        );
         let defaults = match PAPER_SOLVER {
             Solver::DormandPrince { rtol, atol, .. } => (rtol, atol),
             Solver::Rk4 { .. } => unreachable!("the default solver is Dormand-Prince"),
         };
-        let solver = t.parameter_of("solver", Value::Integer(2), "internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)");
+        let solver = t.parameter_of(
+            "solver",
+            Value::Integer(2),
+            "internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)",
+        );
         t.range(solver, Some(1.0), Some(2.0));
-        let solver_step = t.parameter("solver_step", 1e-4, Some("s"), "largest RK4 step (the communication step is divided into equal steps)");
+        let solver_step = t.parameter(
+            "solver_step",
+            1e-4,
+            Some("s"),
+            "largest RK4 step (the communication step is divided into equal steps)",
+        );
         let rtol = t.parameter("rtol", defaults.0, None, "Dormand-Prince relative tolerance");
         let atol = t.parameter("atol", defaults.1, None, "Dormand-Prince absolute tolerance");
-        PlantVars { u, td, pose, pose_rate, l1, l1_dot, l2, l2_dot, q, q_dot, tension, m, iz, im, r, k, d, fd, fs, vs, g, geometry, pose0, pretension, unilateral, solver, solver_step, rtol, atol }
+        PlantVars {
+            u,
+            td,
+            pose,
+            pose_rate,
+            l1,
+            l1_dot,
+            l2,
+            l2_dot,
+            q,
+            q_dot,
+            tension,
+            m,
+            iz,
+            im,
+            r,
+            k,
+            d,
+            fd,
+            fs,
+            vs,
+            g,
+            geometry,
+            pose0,
+            pretension,
+            unilateral,
+            solver,
+            solver_step,
+            rtol,
+            atol,
+        }
     }
 
     fn build(values: &Values, v: &PlantVars) -> Result<Self, String> {
@@ -125,7 +202,9 @@ impl Model for PlantFmu {
         };
         let solver = match values.integer(v.solver) {
             1 => Solver::Rk4 { step: values.real(v.solver_step) },
-            2 => Solver::DormandPrince { rtol: values.real(v.rtol), atol: values.real(v.atol), max_step: f64::INFINITY },
+            2 => {
+                Solver::DormandPrince { rtol: values.real(v.rtol), atol: values.real(v.atol), max_step: f64::INFINITY }
+            }
             other => return Err(format!("parameter solver = {other}: use 1 (RK4) or 2 (Dormand-Prince)")),
         };
         solver.validate().map_err(|e| e.to_string())?;

@@ -83,7 +83,15 @@ fn export_calls_allocate_nothing<M: Model>(input: &str, output: &str) {
     let vr = |name: &str| definition.table.iter().position(|v| v.name == name).unwrap() as u32;
     let (u, y) = ([vr(input)], [vr(output)]);
     unsafe {
-        let c = export::instantiate::<M>(c"alloc".as_ptr(), sys::fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        let c = export::instantiate::<M>(
+            c"alloc".as_ptr(),
+            sys::fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
         assert!(!c.is_null(), "{}", sink.tail(5));
         assert_eq!(export::enter_initialization_mode::<M>(c), OK);
         assert_eq!(export::exit_initialization_mode::<M>(c), OK);
@@ -96,7 +104,12 @@ fn export_calls_allocate_nothing<M: Model>(input: &str, output: &str) {
             assert_eq!(export::get_real::<M>(c, y.as_ptr(), 1, value.as_mut_ptr()), OK);
         }
         let allocated = allocations() - before;
-        assert_eq!(allocated, 0, "{} allocated {allocated} times in 1000 rounds of SetReal, DoStep, GetReal", M::INFO.model_identifier);
+        assert_eq!(
+            allocated,
+            0,
+            "{} allocated {allocated} times in 1000 rounds of SetReal, DoStep, GetReal",
+            M::INFO.model_identifier
+        );
         export::free_instance::<M>(c);
     }
 }
@@ -154,7 +167,9 @@ fn master_allocations(spec: SystemSpec, waste: bool) -> (usize, usize) {
 fn the_masters_step_loop_does_not_allocate() {
     let passthrough = fmu_dir().join("examples/Passthrough.fmu");
     let pair = |schedule| SystemSpec {
-        components: ["a", "b"].map(|n| ComponentSpec { name: n.into(), fmu: passthrough.clone(), values: vec![], step: None }).to_vec(),
+        components: ["a", "b"]
+            .map(|n| ComponentSpec { name: n.into(), fmu: passthrough.clone(), values: vec![], step: None })
+            .to_vec(),
         connections: vec![
             ConnectionSpec { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()) },
             ConnectionSpec { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()) },

@@ -12,7 +12,16 @@ struct Bomb;
 
 impl Model for Bomb {
     type Vars = usize;
-    const INFO: ModelInfo = ModelInfo { model_name: "Bomb", model_identifier: "Bomb", description: "panics in DoStep", version: "1", generation_tool: "test", start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Bomb",
+        model_identifier: "Bomb",
+        description: "panics in DoStep",
+        version: "1",
+        generation_tool: "test",
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.1,
+    };
     fn declare(t: &mut TableBuilder) -> usize {
         t.output("y", None, "always 1", &[])
     }
@@ -38,7 +47,15 @@ fn a_panicking_model_returns_fmi2_error_with_a_message() {
     let cb = callbacks(&sink);
     let guid = CString::new(Definition::<Bomb>::new().guid()).unwrap();
     unsafe {
-        let c = export::instantiate::<Bomb>(c"bomb".as_ptr(), sys::fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        let c = export::instantiate::<Bomb>(
+            c"bomb".as_ptr(),
+            sys::fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
         assert!(!c.is_null(), "{}", sink.tail(5));
         assert_eq!(export::enter_initialization_mode::<Bomb>(c), OK);
         assert_eq!(export::exit_initialization_mode::<Bomb>(c), OK);

@@ -54,7 +54,10 @@ fn bounded<T>(input_len: usize, case: impl FnOnce() -> T) -> T {
     let elapsed = began.elapsed();
     let grown = PEAK.with(Cell::get) - base;
     assert!(elapsed < Duration::from_secs(10), "a case took {elapsed:?}");
-    assert!(grown <= (64 * input_len + (64 << 20)) as isize, "a {input_len}-byte input allocated {grown} bytes at its peak");
+    assert!(
+        grown <= (64 * input_len + (64 << 20)) as isize,
+        "a {input_len}-byte input allocated {grown} bytes at its peak"
+    );
     out
 }
 
@@ -79,11 +82,26 @@ impl Rng {
         self.0.wrapping_mul(0x2545F4914F6CDD1D)
     }
     fn below(&mut self, n: usize) -> usize {
-        if n == 0 { 0 } else { (self.next() % n as u64) as usize }
+        if n == 0 {
+            0
+        } else {
+            (self.next() % n as u64) as usize
+        }
     }
 }
 
-const ODD_NUMBERS: [&str; 10] = ["1e999999", "-1e308", "NaN", "-0", "99999999999999999999999", "0x10", "1e-320", "4294967296", "-2147483649", "1.7976931348623157e309"];
+const ODD_NUMBERS: [&str; 10] = [
+    "1e999999",
+    "-1e308",
+    "NaN",
+    "-0",
+    "99999999999999999999999",
+    "0x10",
+    "1e-320",
+    "4294967296",
+    "-2147483649",
+    "1.7976931348623157e309",
+];
 
 /// One to four random mutations of `input`.
 fn mutate(input: &[u8], seed: u64) -> Vec<u8> {
@@ -124,10 +142,14 @@ fn mutate(input: &[u8], seed: u64) -> Vec<u8> {
             }
             6 => {
                 // A number replaced by a huge or odd one.
-                let starts: Vec<usize> = (0..out.len()).filter(|&i| out[i].is_ascii_digit() && (i == 0 || !out[i - 1].is_ascii_alphanumeric())).collect();
+                let starts: Vec<usize> = (0..out.len())
+                    .filter(|&i| out[i].is_ascii_digit() && (i == 0 || !out[i - 1].is_ascii_alphanumeric()))
+                    .collect();
                 if !starts.is_empty() {
                     let at = starts[rng.below(starts.len())];
-                    let end = (at..out.len()).find(|&i| !(out[i].is_ascii_digit() || out[i] == b'.' || out[i] == b'e' || out[i] == b'-')).unwrap_or(out.len());
+                    let end = (at..out.len())
+                        .find(|&i| !(out[i].is_ascii_digit() || out[i] == b'.' || out[i] == b'e' || out[i] == b'-'))
+                        .unwrap_or(out.len());
                     out.splice(at..end, ODD_NUMBERS[rng.below(ODD_NUMBERS.len())].bytes());
                 }
             }
@@ -171,7 +193,10 @@ fn ssp_dir() -> &'static Path {
 }
 
 fn descriptions() -> Vec<Vec<u8>> {
-    ["CableRobotPlant", "CableRobotController", "CableRobotDrives"].iter().map(|id| std::fs::read(root().join(format!("modelDescription/{id}.xml"))).unwrap()).collect()
+    ["CableRobotPlant", "CableRobotController", "CableRobotDrives"]
+        .iter()
+        .map(|id| std::fs::read(root().join(format!("modelDescription/{id}.xml"))).unwrap())
+        .collect()
 }
 
 /// A scratch folder per test thread, reused across cases.

@@ -21,7 +21,12 @@ fn jacobi_through_the_fmus_equals_the_core_library_loop() {
     cablerobot::scenario::run_paper(true, |s| core.push((s.plant.pose, s.plant.tensions))).unwrap();
     let system = SspSystem::open(&fmu_dir().join("CableRobot.ssp")).unwrap();
     let r = run_once(&system, true, Schedule::Jacobi).unwrap();
-    let (x, y, phi, t1) = (r.column("plant.x").unwrap(), r.column("plant.y").unwrap(), r.column("plant.phi").unwrap(), r.column("plant.tension[1]").unwrap());
+    let (x, y, phi, t1) = (
+        r.column("plant.x").unwrap(),
+        r.column("plant.y").unwrap(),
+        r.column("plant.phi").unwrap(),
+        r.column("plant.tension[1]").unwrap(),
+    );
     assert_eq!(core.len(), r.times.len());
     let mut worst: f64 = 0.0;
     for (k, (pose, tension)) in core.iter().enumerate() {
