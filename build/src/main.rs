@@ -6,6 +6,12 @@
 //! Every FMU crate carries the same 34 `fmi2*` symbols, so no binary can link two of them: each FMU's
 //! description and documentation come from its `<crate>-describe` example, which links only that crate.
 
+// `!(x > 0.0)` is deliberate: unlike `x <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod paper;
+mod robot;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -20,7 +26,7 @@ const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotD
 
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build the FMUs and the CableRobot.ssp and CableRobotWithDrives.ssp systems into target/fmu/
-  paper         the main job: build the FMUs, run the paper scenario through cablesim (into out/paper)
+  paper         the main job: build the FMUs, run the paper scenario (examples/paper/figures.toml) into out/paper
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
   descriptions  rewrite modelDescription/*.xml from the variable tables
   bench         build everything, then time cablesim against fmpy and libcosim (benches/compare.py)";
@@ -102,7 +108,7 @@ fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) ->
         .variables
         .iter()
         .filter(|v| {
-            v.causality == "parameter"
+            v.causality == fmi2_export::Causality::Parameter
                 && v.var_type == fmi2_export::VarType::Real
                 && controller.variable(&v.name).is_some()
         })
@@ -333,8 +339,9 @@ fn build_release() -> Result<PathBuf, String> {
     Ok(target.join("release"))
 }
 
-/// Writes the two .fmu files and the .ssp into target/fmu/, and the example FMU into target/fmu/examples/.
-fn build_fmus() -> Result<(), String> {
+/// Writes the .fmu files and the .ssp systems into target/fmu/, and the example FMUs into target/fmu/examples/;
+/// returns that folder.
+fn build_fmus() -> Result<PathBuf, String> {
     let release = build_release()?;
     let out_dir = release.parent().expect("the release folder is inside the target folder").join("fmu");
     let examples = out_dir.join("examples");
@@ -355,7 +362,7 @@ fn build_fmus() -> Result<(), String> {
     for f in fmus.iter().chain([&ssp, &with_drives, &example, &passthrough]) {
         println!("wrote {}", f.display());
     }
-    Ok(())
+    Ok(out_dir)
 }
 
 fn run(program: &Path, args: &[&str], what: &str) -> Result<(), String> {
@@ -388,13 +395,30 @@ fn python_venv() -> Result<PathBuf, String> {
     Ok(python)
 }
 
-/// The main job: build the FMUs and the system, then run the paper's scenario through cablesim.
+/// The main job: build the FMUs and the system, then run the paper's scenario (`examples/paper/figures.toml`)
+/// through cablesim's library. Options: `--out DIR` (default `out/paper`), `--jacobi`, `--spec FILE`.
 fn paper(extra: &[String]) -> Result<(), String> {
-    build_fmus()?;
-    let mut args: Vec<&str> =
-        vec!["run", "--quiet", "--release", "--package", "cablesim", "--bin", "cablesim", "--", "paper"];
-    args.extend(extra.iter().map(String::as_str));
-    run(&cargo(), &args, "cablesim paper")
+    let mut out = PathBuf::from("out/paper");
+    let mut spec = workspace_root().join("examples/paper/figures.toml");
+    let mut jacobi = false;
+    let mut args = extra.iter();
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
+            "--spec" => spec = PathBuf::from(args.next().ok_or("--spec needs a file")?),
+            "--jacobi" => jacobi = true,
+            other => return Err(format!("paper: unknown option {other} (use --out DIR, --spec FILE, --jacobi)")),
+        }
+    }
+    let fmu_dir = build_fmus()?;
+    // The spec names the system under ./target; a CARGO_TARGET_DIR elsewhere holds the one just built.
+    let system = fmu_dir.join("CableRobot.ssp");
+    let (summaries, json) = paper::run_paper(&spec, Some(&system), &out, jacobi).map_err(|e| e.to_string())?;
+    for summary in summaries {
+        println!("{summary}");
+    }
+    println!("wrote {}", json.display());
+    Ok(())
 }
 
 /// Every test: the Rust tests of the workspace, then the packaged FMUs from the outside with pytest.
@@ -420,7 +444,7 @@ fn bench(extra: &[String]) -> Result<(), String> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => build_fmus(),
+        Some("fmu") => build_fmus().map(drop),
         Some("descriptions") => descriptions(),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),

@@ -6,7 +6,7 @@ use std::io::Read;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::error::{fail, Context, Result};
+use super::error::{fail, Error, IoContext, Result};
 use super::interrupt;
 
 /// Limits on what one archive may unpack to: large enough for any real FMU.
@@ -88,9 +88,13 @@ pub struct Checked {
 
 impl Checked {
     pub fn open(archive: &Path) -> Result<Checked> {
+        Checked::open_as(archive, &archive.display().to_string())
+    }
+
+    /// [`Checked::open`], its messages naming the archive `shown` (the user's name for it).
+    pub fn open_as(archive: &Path, shown: &str) -> Result<Checked> {
         let limits = limits();
-        let shown = archive.display();
-        let file = std::fs::File::open(archive).map_err(|e| fail!("{shown}: {e}"))?;
+        let file = std::fs::File::open(archive).map_err(|e| Error::io(shown, e))?;
         let mut zip = zip::ZipArchive::new(file).map_err(|e| fail!("{shown} is not a zip archive ({e})"))?;
         if zip.len() as u64 > limits.max_entries {
             return Err(fail!(
@@ -124,7 +128,7 @@ impl Checked {
             drop(entry);
             entries.push(Planned { index, name, relative, directory, size });
         }
-        Ok(Checked { path: archive.to_path_buf(), zip, entries })
+        Ok(Checked { path: shown.into(), zip, entries })
     }
 
     /// The declared size of entry `name`, if the archive has it.
@@ -177,15 +181,15 @@ impl Checked {
             interrupt::check()?;
             let target = dir.join(&self.entries[k].relative);
             if directory {
-                std::fs::create_dir_all(&target).context(|| format!("{}", target.display()))?;
+                std::fs::create_dir_all(&target).at(&target)?;
                 continue;
             }
             if let Some(parent) = target.parent() {
-                std::fs::create_dir_all(parent).context(|| format!("{}", parent.display()))?;
+                std::fs::create_dir_all(parent).at(parent)?;
             }
             let name = self.entries[k].name.clone();
             let mut entry = self.zip.by_index(index).map_err(|e| fail!("{shown}: entry {name}: {e}"))?;
-            let mut out = std::fs::File::create(&target).context(|| format!("{}", target.display()))?;
+            let mut out = std::fs::File::create(&target).at(&target)?;
             let mut written: u64 = 0;
             loop {
                 let n = entry.read(&mut buffer).map_err(|e| fail!("{shown}: extracting \"{name}\": {e}"))?;

@@ -1,33 +1,229 @@
-//! The master's error: a message that names the file, component, variable or function that failed.
+//! The master's errors, as values that keep the facts: the instance, function, status and log of a failed FMI
+//! call, the file, the spec field or the command-line option at fault. Callers decide by matching on them
+//! ([`Error::root`], [`Error::is_interrupted`], [`Error::fmi_failure`]); the text is only for people.
 
 use std::fmt;
+use std::path::PathBuf;
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct Error(pub String);
+/// An FMI status, as the master reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+    Pending,
+    /// A number outside the standard's enumeration.
+    Unknown(u32),
+}
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+impl Status {
+    pub fn from_raw(status: u32) -> Status {
+        match status {
+            0 => Status::Ok,
+            1 => Status::Warning,
+            2 => Status::Discard,
+            3 => Status::Error,
+            4 => Status::Fatal,
+            5 => Status::Pending,
+            n => Status::Unknown(n),
+        }
     }
 }
 
-impl std::error::Error for Error {}
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Status::Ok => f.write_str("OK"),
+            Status::Warning => f.write_str("Warning"),
+            Status::Discard => f.write_str("Discard"),
+            Status::Error => f.write_str("Error"),
+            Status::Fatal => f.write_str("Fatal"),
+            Status::Pending => f.write_str("Pending"),
+            Status::Unknown(n) => write!(f, "status {n}"),
+        }
+    }
+}
+
+/// The last lines of an FMU's log, as shown under a failed call.
+pub const LOG_LINES_SHOWN: usize = 10;
+
+fn log_suffix(log: &[String]) -> String {
+    if log.is_empty() {
+        String::new()
+    } else {
+        format!("\nthe FMU's log:\n{}", log[log.len().saturating_sub(LOG_LINES_SHOWN)..].join("\n"))
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// An FMI function returned a status worse than Warning (or NULL from fmi2Instantiate).
+    #[error("{instance}: {function} returned {status}{}", log_suffix(.log))]
+    Fmi { instance: String, function: String, status: Status, log: Vec<String> },
+    /// fmi2Instantiate returned NULL.
+    #[error("{instance}: fmi2Instantiate of {} returned NULL{}", .fmu.display(), log_suffix(.log))]
+    NotInstantiated { instance: String, fmu: PathBuf, log: Vec<String> },
+    /// Ctrl-C or SIGTERM came during the work.
+    #[error("interrupted")]
+    Interrupted,
+    /// A file could not be read or written.
+    #[error("{}: {source}", .path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    /// A field of a spec file (a study, a sweep) is wrong; `field` is its path in the file (`parameter[0].count`).
+    #[error("{}: {field}: {message}", .file.display())]
+    Spec { file: PathBuf, field: String, message: String },
+    /// A command-line option's value is wrong; `option` is the option as written (`--set`).
+    #[error("{option} {value}: {message}")]
+    Option { option: String, value: String, message: String },
+    /// Anything else the input gets wrong, said in words.
+    #[error("{0}")]
+    Invalid(String),
+    /// What was being done when `source` happened.
+    #[error("{context}: {source}")]
+    Context { context: String, source: Box<Error> },
+}
+
+impl Error {
+    /// The innermost error, under every [`Error::Context`].
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::Context { source, .. } => source.root(),
+            other => other,
+        }
+    }
+
+    pub fn is_interrupted(&self) -> bool {
+        matches!(self.root(), Error::Interrupted)
+    }
+
+    /// The failed FMI call underneath, if that is what this is: (instance, function, status, log lines).
+    pub fn fmi_failure(&self) -> Option<(&str, &str, Status, &[String])> {
+        match self.root() {
+            Error::Fmi { instance, function, status, log } => Some((instance, function, *status, log)),
+            _ => None,
+        }
+    }
+
+    /// The message in one line: the context and what failed, without the FMU's log.
+    pub fn headline(&self) -> String {
+        match self {
+            Error::Fmi { instance, function, status, .. } => format!("{instance}: {function} returned {status}"),
+            Error::NotInstantiated { instance, fmu, .. } => {
+                format!("{instance}: fmi2Instantiate of {} returned NULL", fmu.display())
+            }
+            Error::Context { context, source } => format!("{context}: {}", source.headline()),
+            other => other.to_string().lines().next().unwrap_or_default().to_owned(),
+        }
+    }
+
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Error {
+        Error::Io { path: path.into(), source }
+    }
+
+    pub fn option(option: &str, value: &str, message: impl Into<String>) -> Error {
+        Error::Option { option: option.into(), value: value.into(), message: message.into() }
+    }
+
+    /// This error with `context` said in front of it.
+    pub fn within(self, context: impl Into<String>) -> Error {
+        Error::Context { context: context.into(), source: Box::new(self) }
+    }
+
+    /// A [`Error::Spec`] for `file` from an error said about one of its fields, or else with the error as
+    /// the message.
+    pub fn in_spec(self, file: impl Into<PathBuf>) -> Error {
+        match self {
+            Error::Spec { field, message, .. } => Error::Spec { file: file.into(), field, message },
+            other => other.within(file.into().display().to_string()),
+        }
+    }
+}
 
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Builds an [`Error`] from a format string.
+/// Builds an [`Error::Invalid`] from a format string.
 macro_rules! fail {
-    ($($arg:tt)*) => { $crate::error::Error(format!($($arg)*)) };
+    ($($arg:tt)*) => { $crate::error::Error::Invalid(format!($($arg)*)) };
 }
 pub(crate) use fail;
 
-/// Adds context (what was being done) in front of an error's message.
+/// Builds an [`Error::Spec`] (with the file filled in later, by [`Error::in_spec`]) from a field and a message.
+macro_rules! spec_error {
+    ($field:expr, $($arg:tt)*) => {
+        $crate::error::Error::Spec { file: std::path::PathBuf::new(), field: $field.to_string(), message: format!($($arg)*) }
+    };
+}
+pub(crate) use spec_error;
+
+/// Adds what was being done in front of an error.
 pub trait Context<T> {
     fn context(self, what: impl FnOnce() -> String) -> Result<T>;
 }
 
-impl<T, E: fmt::Display> Context<T> for std::result::Result<T, E> {
+impl<T> Context<T> for Result<T> {
     fn context(self, what: impl FnOnce() -> String) -> Result<T> {
-        self.map_err(|e| Error(format!("{}: {e}", what())))
+        self.map_err(|e| e.within(what()))
+    }
+}
+
+/// Wraps an I/O error with the path it happened on.
+pub trait IoContext<T> {
+    fn at(self, path: &std::path::Path) -> Result<T>;
+}
+
+impl<T> IoContext<T> for std::io::Result<T> {
+    fn at(self, path: &std::path::Path) -> Result<T> {
+        self.map_err(|e| Error::io(path, e))
+    }
+}
+
+/// Writes `bytes` to `path` through `<path>.partial`, renamed into place once whole: a reader never sees a
+/// half-written file, and a failure leaves neither.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    std::fs::write(&partial, bytes).and_then(|_| std::fs::rename(&partial, path)).map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        Error::io(path, e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_root_and_the_facts_are_found_under_any_context() {
+        let e = Error::Fmi {
+            instance: "a".into(),
+            function: "fmi2DoStep".into(),
+            status: Status::Error,
+            log: vec!["why".into()],
+        };
+        let wrapped = e.within("component a").within("run 3");
+        assert_eq!(
+            wrapped.fmi_failure().map(|f| (f.0, f.1, f.2, f.3.len())),
+            Some(("a", "fmi2DoStep", Status::Error, 1))
+        );
+        assert_eq!(wrapped.to_string(), "run 3: component a: a: fmi2DoStep returned Error\nthe FMU's log:\nwhy");
+        assert!(Error::Interrupted.within("x").is_interrupted());
+        assert!(!fail!("no").is_interrupted());
+    }
+
+    #[test]
+    fn a_failed_atomic_write_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("cablesim-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("a.json");
+        write_atomically(&target, b"1").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"1");
+        let missing = dir.join("no/such/folder.json");
+        assert!(matches!(write_atomically(&missing, b"1"), Err(Error::Io { .. })));
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use fmi2_sys::Fmi2Functions;
 
-use super::error::{fail, Context, Result};
+use super::error::{fail, Context, IoContext, Result};
 use super::model_description::{parse, ModelDescription};
 
 /// The platform folder of binaries on this machine.
@@ -25,7 +25,7 @@ impl TempDir {
             std::process::id(),
             COUNTER.fetch_add(1, Ordering::Relaxed)
         ));
-        std::fs::create_dir_all(&dir).context(|| format!("creating {}", dir.display()))?;
+        std::fs::create_dir_all(&dir).at(&dir)?;
         Ok(TempDir(dir))
     }
 }
@@ -65,18 +65,29 @@ fn description_of(archive: &mut super::archive::Checked, shown: &Path) -> Result
 
 /// Reads an FMU's modelDescription.xml (from a `.fmu` or an extracted folder) without extracting or loading it.
 pub fn read_description(path: &Path) -> Result<ModelDescription> {
+    read_description_as(path, &path.display().to_string())
+}
+
+/// [`read_description`], its errors naming the FMU `shown` (an FMU inside an SSP is shown as the SSP's entry).
+pub fn read_description_as(path: &Path, shown: &str) -> Result<ModelDescription> {
+    let shown_path = Path::new(shown);
     if path.is_dir() {
-        return description_in(path, path);
+        return description_in(path, shown_path);
     }
     if !path.exists() {
-        return Err(fail!("{}: no such file", path.display()));
+        return Err(fail!("{shown}: no such file"));
     }
-    description_of(&mut super::archive::Checked::open(path)?, path)
+    description_of(&mut super::archive::Checked::open_as(path, shown)?, shown_path)
 }
+
+/// How pythonfmu FMUs are told apart: they ship the name of their Python module here.
+const PYTHONFMU_MARKER: &str = "resources/slavemodule.txt";
 
 /// An FMU ready to instantiate: its files on disk, its description, and its loaded binary.
 pub struct Fmu {
     pub path: PathBuf,
+    /// The FMU as messages name it: the user's file, never a temporary folder.
+    pub shown: String,
     pub root: PathBuf,
     pub description: ModelDescription,
     pub model_identifier: String,
@@ -94,27 +105,29 @@ impl std::fmt::Debug for Fmu {
 
 impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu> {
+        Fmu::open_as(path, &path.display().to_string())
+    }
+
+    /// Opens the FMU at `path`, which messages call `shown` (an FMU inside an SSP is shown as the SSP's entry).
+    pub fn open_as(path: &Path, shown: &str) -> Result<Fmu> {
         if !path.exists() {
-            return Err(fail!("{}: no such file", path.display()));
+            return Err(fail!("{shown}: no such file"));
         }
         // The description first, from the archive itself (checked once, entry by entry): a bad description, or
         // one without a binary for this platform, costs nothing on disk.
+        let shown_path = Path::new(shown);
         let (description, archive) = if path.is_dir() {
-            (description_in(path, path)?, None)
+            (description_in(path, shown_path)?, None)
         } else {
-            let mut archive = super::archive::Checked::open(path)?;
-            (description_of(&mut archive, path)?, Some(archive))
+            let mut archive = super::archive::Checked::open_as(path, shown)?;
+            (description_of(&mut archive, shown_path)?, Some(archive))
         };
         if !description.fmi_version.starts_with("2.") {
-            return Err(fail!(
-                "{}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs",
-                path.display(),
-                description.fmi_version
-            ));
+            return Err(fail!("{shown}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", description.fmi_version));
         }
         let Some(cs) = &description.co_simulation else {
             let kind = if description.model_exchange { "a model-exchange-only FMU" } else { "not a co-simulation FMU" };
-            return Err(fail!("{}: {kind}; this master needs <CoSimulation>", path.display()));
+            return Err(fail!("{shown}: {kind}; this master needs <CoSimulation>"));
         };
         let model_identifier = cs.model_identifier.clone();
         let binary_entry = format!("binaries/{PLATFORM}/{model_identifier}.so");
@@ -122,7 +135,7 @@ impl Fmu {
             None => (path.to_path_buf(), None),
             Some(mut archive) => {
                 if archive.size_of(&binary_entry).is_none() {
-                    return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
+                    return Err(fail!("{shown}: no binary for this platform: {binary_entry} is missing"));
                 }
                 // Only what an instance uses: the description, this platform's binaries and the resources.
                 let dir =
@@ -136,16 +149,18 @@ impl Fmu {
         };
         let binary = root.join(&binary_entry);
         if !binary.exists() {
-            return Err(fail!("{}: no binary for this platform: {binary_entry} is missing", path.display()));
+            return Err(fail!("{shown}: no binary for this platform: {binary_entry} is missing"));
         }
         // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
         let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
-            let hint = if e.to_string().contains("undefined symbol: _Py") {
+            let hint = if root.join(PYTHONFMU_MARKER).exists() {
                 " (a pythonfmu FMU needs libpython loaded first: cablesim run --preload libpython3.X.so, or LD_PRELOAD)"
             } else {
                 ""
             };
-            fail!("{}: cannot load {}: {e}{hint}", path.display(), binary.display())
+            // The loader's message names the file it loaded, in a folder of ours: say the entry instead.
+            let why = e.to_string().replace(&format!("{}/", root.display()), "");
+            fail!("{shown}: cannot load its binary {binary_entry}: {why}{hint}")
         })?;
         // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
         // table lives in the same Fmu as the library, which is dropped after every instance (Slave owns the Fmu).
@@ -154,9 +169,10 @@ impl Fmu {
                 library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol)
             })
         }
-        .map_err(|missing| fail!("{}: {} does not export {missing}", path.display(), binary.display()))?;
+        .map_err(|missing| fail!("{shown}: {binary_entry} does not export {missing}"))?;
         Ok(Fmu {
             path: path.to_path_buf(),
+            shown: shown.to_owned(),
             root,
             description,
             model_identifier,

@@ -4,13 +4,10 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Once;
 
-use super::error::{fail, Result};
+use super::error::{Error, Result};
 
 /// Set by Ctrl-C or SIGTERM once [`install`] has run.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// The message of the error an interrupted run returns.
-pub const MESSAGE: &str = "interrupted";
 
 /// Catches SIGINT and SIGTERM from now on (once per process; later calls do nothing).
 pub fn install() {
@@ -24,10 +21,10 @@ pub fn is_set() -> bool {
     INTERRUPTED.load(Ordering::Relaxed)
 }
 
-/// `Err("interrupted")` once a signal came.
+/// [`Error::Interrupted`] once a signal came.
 pub fn check() -> Result<()> {
     if is_set() {
-        Err(fail!("{MESSAGE}"))
+        Err(Error::Interrupted)
     } else {
         Ok(())
     }

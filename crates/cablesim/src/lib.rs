@@ -1,15 +1,15 @@
-//! cablesim: a small FMI 2.0 co-simulation master, as a library and the `cablesim` binary.
+//! cablesim: an FMI 2.0 co-simulation master, as a library and the `cablesim` binary. It knows no model: what
+//! it runs, records and measures is said by the user, on the command line or in a study spec.
 //!
-//! What it is: it runs any FMI 2.0 co-simulation FMU, ours or not. [`fmu`] opens an `.fmu` (or an extracted
-//! folder), reads its description ([`model_description`]) and loads its binary with all 34 functions through
-//! `libloading` and [`fmi2_sys`]; [`slave`] wraps one instance in safe calls whose errors name the instance,
-//! the function and the FMU's own log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and steps
-//! them (Gauss-Seidel, Jacobi or sampled, each component at its own rate) and writes FMI cross-check CSVs;
-//! [`archive`] unpacks archives within limits, and [`interrupt`] turns Ctrl-C into an error that cleans up.
+//! [`fmu`] opens an `.fmu` (or an extracted folder), reads its description ([`model_description`]) and loads
+//! its binary with all 34 functions through `libloading` and [`fmi2_sys`]; [`slave`] wraps one instance in safe
+//! calls whose errors ([`error`]) keep the instance, the function, the status and the FMU's log; [`ssp`] reads
+//! SSP 1.0 systems; [`system`] connects components and steps them (Gauss-Seidel, Jacobi or sampled, each
+//! component at its own rate) into [`sinks`] (memory, streamed CSV); [`study`] runs a system many times from a
+//! spec (grids, random draws, variants) and measures, judges and plots each run; [`archive`] unpacks archives
+//! within limits, and [`interrupt`] turns Ctrl-C into an error that cleans up.
 //!
-//! What it is not: no model exchange, no FMI 1.0 or 3.0, and no physics. Its one piece of robot knowledge is
-//! [`paper`]: which SSP to run, which columns to record, the paper's divergence criterion, and the plots; every
-//! figure it prints comes from the FMUs' outputs.
+//! What it is not: no model exchange, no FMI 1.0 or 3.0, no physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -18,12 +18,15 @@ pub mod archive;
 pub mod cli;
 pub mod error;
 pub mod fmu;
+pub mod info;
 pub mod interrupt;
 pub mod model_description;
-pub mod paper;
+pub mod names;
+pub mod plot;
+pub mod sinks;
 pub mod slave;
 pub mod ssp;
-pub mod sweep;
+pub mod study;
 pub mod system;
 pub mod xml;
 

@@ -1,26 +1,33 @@
-//! cablesim: an FMI 2.0 co-simulation master. `cablesim paper` (the default) runs the paper's scenario on
-//! the project's FMUs; `cablesim run` runs any FMU, several FMUs, or an SSP system.
+//! cablesim: an FMI 2.0 co-simulation master. `cablesim run` runs one FMU, several connected FMUs or an SSP
+//! system; `cablesim sweep` runs a study spec; `cablesim info` lists an FMU's or a system's variables.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
-use cablesim::cli::{check_component_name, qualified, split_pair, step_of};
+use cablesim::cli::{check_component_name, finite_time, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
-use cablesim::fmu::read_description;
-use cablesim::paper::run_paper;
+use cablesim::fmu::{read_description, read_description_as};
+use cablesim::info::{is_system, listings, table};
+use cablesim::sinks::CsvWriter;
 use cablesim::ssp::SspSystem;
-use cablesim::system::{ComponentSpec, ConnectionSpec, CsvWriter, Schedule, System, SystemSpec};
+use cablesim::study::output::{status_counts, write_runs, write_summary};
+use cablesim::study::plots::write_plots;
+use cablesim::study::{parse_range, Plan, RunStatus};
+use cablesim::system::{ComponentSpec, ConnectionSpec, Event, OnDiscard, Outputs, Schedule, System, SystemSpec};
 use clap::{Args, Parser, Subcommand};
 
 #[derive(Parser)]
 #[command(
     name = "cablesim",
     version,
-    about = "FMI 2.0 co-simulation master for the elastic cable robot (and any FMI 2.0 CS FMU)"
+    about = "An FMI 2.0 co-simulation master: runs FMUs and SSP systems, and studies of them from a spec",
+    arg_required_else_help = true
 )]
 struct Cli {
     #[command(subcommand)]
-    command: Option<Command>,
+    command: Command,
     /// Most bytes one .fmu or .ssp may unpack to (K, M, G: powers of 1024); checked from the headers before
     /// anything is written, and again while unpacking.
     #[arg(long, global = true, value_name = "SIZE", default_value = "1G", value_parser = parse_size)]
@@ -36,24 +43,39 @@ fn parse_size(text: &str) -> std::result::Result<u64, String> {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the paper's scenario (Figs. 2-4) on the CableRobot system: CSVs, PNG plots and a summary.
-    Paper(PaperArgs),
     /// Run one FMU, several connected FMUs, or an SSP system (.ssp, a folder with SystemStructure.ssd, or .ssd).
     Run(RunArgs),
-    /// Many runs of a system with parameters on a grid or drawn at random (SPEC.toml): runs.csv, summary.json, plots.
+    /// Run a study (SPEC.toml): a system many times, parameters on a grid or drawn at random, each run measured
+    /// and judged as the spec says; writes runs.csv, summary.json and plots.
     Sweep(SweepArgs),
+    /// List the variables of an FMU or of every component of an SSP system.
+    Info(InfoArgs),
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// .fmu files, extracted FMU folders or SSP systems.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
 }
 
 #[derive(Args)]
 struct SweepArgs {
-    /// The sweep: system, stop time, fixed values, variants, varied parameters, samples, seed (TOML).
+    /// The study: system, run, fixed values, variants, varied parameters, metrics, pass criteria, plots (TOML).
     spec: PathBuf,
     /// Folder for runs.csv, summary.json and the plots.
-    #[arg(long, required_unless_present = "dry_run")]
+    #[arg(long, required_unless_present_any = ["dry_run", "resolved"])]
     out: Option<PathBuf>,
+    /// The SSP system, instead of the spec's.
+    #[arg(long)]
+    system: Option<PathBuf>,
     /// Check the spec and print the number of runs as JSON ({"runs": N}), without running any.
     #[arg(long)]
     dry_run: bool,
+    /// Print the spec with what it includes merged in and the system's path made absolute (what a cluster's
+    /// workers are sent), without running anything.
+    #[arg(long)]
+    resolved: bool,
     /// Only the runs with indices A..B (half-open), for splitting a sweep over machines.
     #[arg(long, value_name = "A..B")]
     runs: Option<String>,
@@ -63,25 +85,16 @@ struct SweepArgs {
     /// No plots (a chunk of a distributed sweep needs only its rows).
     #[arg(long)]
     no_plots: bool,
+    /// Exit 0 even when runs failed or were discarded (they are rows of runs.csv either way).
+    #[arg(long)]
+    allow_failures: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
 }
 
-#[derive(Args, Default)]
-struct PaperArgs {
-    /// The CableRobot system (default: target/fmu/CableRobot.ssp, beside this executable's target folder).
-    #[arg(long)]
-    ssp: Option<PathBuf>,
-    /// Folder for the CSVs and plots.
-    #[arg(long, default_value = "out/paper")]
-    out: PathBuf,
-    /// Jacobi stepping instead of Gauss-Seidel.
-    #[arg(long)]
-    jacobi: bool,
-}
-
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct RunArgs {
     /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
     #[arg(required = true)]
@@ -112,7 +125,8 @@ struct RunArgs {
     /// A start value or parameter: component.var=value (or var=value with one FMU).
     #[arg(long = "set", value_name = "C.VAR=VALUE")]
     values: Vec<String>,
-    /// Variables to record, comma separated component.var (default: every output).
+    /// Variables to record, comma separated component.var, each possibly a pattern (`plant.tension[*]`;
+    /// default: every output).
     #[arg(long, value_delimiter = ',')]
     outputs: Option<Vec<String>>,
     /// The result CSV, written as the run goes (via <csv>.partial, renamed once the run has succeeded).
@@ -131,41 +145,20 @@ struct RunArgs {
     /// Name components after their FMU's modelIdentifier instead of their file.
     #[arg(long)]
     identifier_names: bool,
+    /// When a component discards a step, hold it and go on with the others, and exit 0 (by default the run
+    /// ends there, its rows are kept as <stem>.incomplete.csv and the exit status is 1).
+    #[arg(long)]
+    allow_discard: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
-}
-
-fn default_ssp() -> PathBuf {
-    let local = PathBuf::from("target/fmu/CableRobot.ssp");
-    if local.exists() {
-        return local;
-    }
-    std::env::current_exe()
-        .ok()
-        .and_then(|exe| exe.parent().and_then(Path::parent).map(|target| target.join("fmu/CableRobot.ssp")))
-        .unwrap_or(local)
-}
-
-fn paper(args: PaperArgs) -> Result<()> {
-    let ssp = args.ssp.unwrap_or_else(default_ssp);
-    if !ssp.exists() {
-        return Err(Error(format!("{}: no such file (build it with `cargo xtask fmu`)", ssp.display())));
-    }
-    let schedule = if args.jacobi { Schedule::Jacobi } else { Schedule::GaussSeidel };
-    let (summaries, json) = run_paper(&ssp, &args.out, schedule)?;
-    for summary in summaries {
-        println!("{summary}");
-    }
-    println!("wrote {}", json.display());
-    Ok(())
 }
 
 /// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
 fn component_name(path: &Path) -> Result<String> {
     let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
     name.map(|n| n.to_string_lossy().into_owned()).filter(|n| !n.is_empty()).ok_or_else(|| {
-        Error(format!("{}: cannot name a component after this path; give it one with --name", path.display()))
+        Error::Invalid(format!("{}: cannot name a component after this path; give it one with --name", path.display()))
     })
 }
 
@@ -179,170 +172,238 @@ fn preload(libs: &[PathBuf]) -> Result<()> {
                 libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL,
             )
         }
-        .map_err(|e| Error(format!("--preload {}: {e}", lib.display())))?;
+        .map_err(|e| Error::option("--preload", &lib.display().to_string(), e.to_string()))?;
         std::mem::forget(l);
     }
     Ok(())
 }
 
-fn run(args: RunArgs) -> Result<()> {
-    preload(&args.preload)?;
-    let first = &args.inputs[0];
-    let is_system =
-        first.extension().is_some_and(|e| e == "ssp" || e == "ssd") || first.join("SystemStructure.ssd").exists();
-    // The system's own start and stop, and the first FMU's description for the remaining defaults.
-    let (mut components, mut connections, system_start, system_stop, system_step, first_description, _system_keepalive);
-    if is_system {
-        if args.inputs.len() > 1 {
-            return Err(Error("give one SSP system, or FMUs only".into()));
+/// The components named on the command line, one per FMU.
+fn fmu_components(args: &RunArgs) -> Result<Vec<ComponentSpec>> {
+    if args.names.len() > args.inputs.len() {
+        return Err(Error::Invalid(format!(
+            "{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs",
+            args.names.len(),
+            args.inputs.len()
+        )));
+    }
+    let mut components: Vec<ComponentSpec> = vec![];
+    for (k, path) in args.inputs.iter().enumerate() {
+        if is_system(path) {
+            return Err(Error::Invalid(format!("{}: give one SSP system, or FMUs only", path.display())));
         }
-        let system = SspSystem::open(first)?;
-        components = system.component_specs();
-        connections = system.connection_specs();
-        (system_start, system_stop, system_step) = (system.start_time, system.stop_time, system.base_step);
-        first_description = read_description(&components[0].fmu)?;
-        _system_keepalive = Some(system);
-    } else {
-        components = vec![];
-        let mut descriptions = vec![];
-        if args.names.len() > args.inputs.len() {
-            return Err(Error(format!(
-                "{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs",
-                args.names.len(),
-                args.inputs.len()
+        let name = match args.names.get(k) {
+            Some(name) => name.clone(),
+            None if args.identifier_names => {
+                let d = read_description(path)?;
+                d.co_simulation.map(|c| c.model_identifier).unwrap_or(d.model_name)
+            }
+            None => component_name(path)?,
+        };
+        check_component_name(&name, &path.display().to_string())?;
+        if let Some(other) = components.iter().find(|c| c.name == name) {
+            return Err(Error::Invalid(format!(
+                "{} and {} would both be component \"{name}\": name each FMU with --name, in the order of the FMUs (e.g. --name {name} --name {name}2)",
+                other.fmu.display(),
+                path.display()
             )));
         }
-        for (k, path) in args.inputs.iter().enumerate() {
-            let description = read_description(path)?;
-            let name = match args.names.get(k) {
-                Some(name) => name.clone(),
-                None if args.identifier_names => description
-                    .co_simulation
-                    .as_ref()
-                    .map(|c| c.model_identifier.clone())
-                    .unwrap_or_else(|| description.model_name.clone()),
-                None => component_name(path)?,
-            };
-            check_component_name(&name, path)?;
-            if let Some(other) = components.iter().find(|c: &&ComponentSpec| c.name == name) {
-                return Err(Error(format!(
-                    "{} and {} would both be component \"{name}\": name each FMU with --name, in the order of the FMUs (e.g. --name {name} --name {name}2)",
-                    other.fmu.display(),
-                    path.display()
-                )));
-            }
-            components.push(ComponentSpec { name, fmu: path.clone(), values: vec![], step: None });
-            descriptions.push(description);
-        }
-        connections = vec![];
-        (system_start, system_stop, system_step) = (None, None, None);
-        first_description = descriptions.swap_remove(0);
-        _system_keepalive = None;
+        components.push(ComponentSpec::new(&name, path));
     }
-    let de = &first_description.default_experiment;
-    let start = args.start.or(system_start).or(de.start_time).unwrap_or(0.0);
-    let stop = args.stop.or(system_stop).or(de.stop_time).unwrap_or(start + 1.0);
-    let step = args.step.or(system_step).or(de.step_size).unwrap_or((stop - start) / 500.0);
+    Ok(components)
+}
+
+/// The system `run` runs: from its SSP or its FMUs, with the options' connections, values and outputs.
+fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
+    let first = &args.inputs[0];
+    let (mut components, mut connections, system) = if is_system(first) {
+        if args.inputs.len() > 1 {
+            return Err(Error::Invalid("give one SSP system, or FMUs only".into()));
+        }
+        let system = SspSystem::open(first)?;
+        (system.component_specs(), system.connection_specs(), Some(system))
+    } else {
+        (fmu_components(args)?, vec![], None)
+    };
+    let description = read_description_as(&components[0].fmu, &components[0].shown)?;
+    let de = &description.default_experiment;
+    let sys = system.as_ref();
+    let start = args.start.or(sys.and_then(|s| s.start_time)).or(de.start_time).unwrap_or(0.0);
+    let stop = args.stop.or(sys.and_then(|s| s.stop_time)).or(de.stop_time).unwrap_or(start + 1.0);
+    let step = args.step.or(sys.and_then(|s| s.base_step)).or(de.step_size).unwrap_or((stop - start) / 500.0);
+    let (start, stop) = (finite_time("--start", start)?, finite_time("--stop", stop)?);
+    if !(step > 0.0 && step.is_finite()) {
+        return Err(Error::option("--step", &step.to_string(), "the step must be a number of seconds > 0"));
+    }
+    let names: Vec<String> = components.iter().map(|c| c.name.clone()).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
     for text in &args.step_of {
         let (name, seconds) = step_of(text)?;
-        let component = components
-            .iter_mut()
-            .find(|c| c.name == name)
-            .ok_or_else(|| Error(format!("--step-of {text}: unknown component {name}")))?;
+        let component = components.iter_mut().find(|c| c.name == name).ok_or_else(|| {
+            Error::option(
+                "--step-of",
+                text,
+                format!("no component is named {name}{}", cablesim::names::did_you_mean(&name, names.iter().copied())),
+            )
+        })?;
         component.step = Some(seconds);
     }
-    let single = (components.len() == 1).then(|| components[0].name.clone());
     for c in &args.connections {
         let (from, to) = split_pair(c, "--connect")?;
-        connections.push(ConnectionSpec {
-            from: qualified(&from, None, "--connect")?,
-            to: qualified(&to, None, "--connect")?,
-        });
+        let (a, b) = (qualified(&from, &names, "--connect", c)?, qualified(&to, &names, "--connect", c)?);
+        connections.push(ConnectionSpec::new((&a.0, &a.1), (&b.0, &b.1), &format!("--connect {c}")));
     }
     for v in &args.values {
         let (target, value) = split_pair(v, "--set")?;
-        let (c, var) = qualified(&target, single.as_deref(), "--set")?;
-        let comp = components
-            .iter_mut()
-            .find(|x| x.name == c)
-            .ok_or_else(|| Error(format!("--set {v}: unknown component {c}")))?;
-        comp.values.push((var, value));
+        let (c, var) = qualified(&target, &names, "--set", v)?;
+        let component = components.iter_mut().find(|x| x.name == c).expect("qualified names a component");
+        component.set(&var, &value, &format!("--set {v}"));
     }
-    let outputs = args
-        .outputs
-        .map(|names| {
-            names
-                .iter()
-                .map(|n| qualified(n, single.as_deref(), "--outputs").map(|(c, v)| format!("{c}.{v}")))
-                .collect::<Result<Vec<_>>>()
-        })
-        .transpose()?;
+    let outputs = match &args.outputs {
+        None => None,
+        Some(list) => {
+            let qualify = |n: &String| qualified(n, &names, "--outputs", n.trim()).map(|(c, v)| format!("{c}.{v}"));
+            Some(Outputs { names: list.iter().map(qualify).collect::<Result<_>>()?, origin: "--outputs".into() })
+        }
+    };
+    let schedule = match (args.jacobi, args.sampled) {
+        (true, _) => Schedule::Jacobi,
+        (_, true) => Schedule::Sampled,
+        _ => Schedule::GaussSeidel,
+    };
+    let on_discard = if args.allow_discard { OnDiscard::HoldComponent } else { OnDiscard::EndRun };
     let spec = SystemSpec {
         components,
         connections,
         start,
         stop,
         step,
-        schedule: if args.jacobi {
-            Schedule::Jacobi
-        } else if args.sampled {
-            Schedule::Sampled
-        } else {
-            Schedule::GaussSeidel
-        },
+        schedule,
         outputs,
         log_all: args.log,
-        progress: true,
         output_interval: args.output_interval,
+        on_discard,
     };
+    Ok((spec, system))
+}
+
+/// Prints discards and, on a terminal, a progress bar once a run takes over a second.
+struct Reporter {
+    began: Instant,
+    last_draw: Instant,
+    terminal: bool,
+    drawn: bool,
+}
+
+impl Reporter {
+    fn new() -> Reporter {
+        let now = Instant::now();
+        Reporter { began: now, last_draw: now, terminal: std::io::stderr().is_terminal(), drawn: false }
+    }
+
+    fn event(&mut self, event: &Event) {
+        match event {
+            Event::Discarded(d) => eprintln!("{}cablesim: {d}", if self.drawn { "\n" } else { "" }),
+            Event::EndsEarly { at, stop } => {
+                eprintln!("cablesim: stopping at t = {at}: not every FMU can take the shorter last step to {stop}")
+            }
+            Event::Progress { time, fraction } => {
+                if self.terminal
+                    && self.began.elapsed().as_secs_f64() > 1.0
+                    && self.last_draw.elapsed().as_millis() >= 100
+                {
+                    self.last_draw = Instant::now();
+                    let bar = ((fraction * 30.0) as usize).min(30);
+                    eprint!(
+                        "\r[{}{}] {:5.1}%  t = {time:.3} s",
+                        "#".repeat(bar),
+                        " ".repeat(30 - bar),
+                        fraction * 100.0
+                    );
+                    self.drawn = true;
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if self.drawn {
+            eprintln!("\r[{}] 100.0%", "#".repeat(30));
+        }
+    }
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    preload(&args.preload)?;
+    let (spec, _system) = run_spec(&args)?;
     let mut system = System::new(spec)?;
     let columns = system.recorded_names()?.len() + 1;
     // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded. A run that an FMU
-    // ends with an error keeps its rows as <stem>.incomplete.csv; an interrupted one keeps nothing.
+    // ends with an error or a discard keeps its rows as <stem>.incomplete.csv; an interrupted one keeps nothing.
     let mut csv = CsvWriter::create(&args.csv)?;
-    match system.run(&mut csv) {
-        Ok(_) => {}
-        Err(e) if cablesim::interrupt::is_set() => return Err(e),
-        Err(e) => {
-            let kept = args.csv.with_extension("incomplete.csv");
-            return Err(match csv.keep_incomplete(&kept) {
-                Ok(rows) if rows > 0 => Error(format!(
-                    "{e}\nthe {rows} rows recorded before it are in {} (its last row is the last good time)",
-                    kept.display()
-                )),
-                _ => e,
-            });
-        }
+    let mut reporter = Reporter::new();
+    let outcome = system.run(&mut csv, &mut |e| reporter.event(e));
+    reporter.finish();
+    let kept = args.csv.with_extension("incomplete.csv");
+    let keep = |csv: CsvWriter, e: Error| match csv.keep_incomplete(&kept) {
+        Ok(rows) if rows > 0 => e.within(format!(
+            "the {rows} rows recorded before it are in {} (its last row is the last good time)",
+            kept.display()
+        )),
+        _ => e,
+    };
+    let report = match outcome {
+        Err(e) if e.is_interrupted() => return Err(e),
+        Err(e) => return Err(keep(csv, e)),
+        Ok(report) => report,
+    };
+    if let (Some(d), false) = (report.discarded.first(), args.allow_discard) {
+        return Err(keep(
+            csv,
+            Error::Invalid(format!(
+                "{d}: the run ended at t = {} (--allow-discard goes on without it)",
+                report.end_time
+            )),
+        ));
     }
     let rows = csv.finish()?;
     println!("wrote {} ({rows} rows, {columns} columns)", args.csv.display());
     Ok(())
 }
 
+/// Runs a study; `Ok(false)` when it was interrupted (the finished runs are written).
 fn sweep(args: SweepArgs) -> Result<bool> {
-    use cablesim::sweep::{self, Plan, INTERRUPTED};
+    use cablesim::interrupt::INTERRUPTED;
     use std::sync::atomic::Ordering;
     preload(&args.preload)?;
-    let plan = Plan::from_file(&args.spec, default_ssp())?;
+    if args.resolved {
+        let mut spec = cablesim::study::spec::StudySpec::from_file(&args.spec)?;
+        if let Some(s) = &args.system {
+            spec.system = Some(s.clone());
+        }
+        print!("{}", spec.to_toml()?);
+        return Ok(true);
+    }
+    let plan = Plan::from_file(&args.spec, args.system.as_deref())?;
     if args.dry_run {
         println!("{{\"runs\": {}}}", plan.runs());
         return Ok(true);
     }
     let out = args.out.clone().expect("clap requires --out without --dry-run");
     let range = match &args.runs {
-        Some(text) => sweep::parse_range(text, plan.runs())?,
+        Some(text) => parse_range(text, plan.runs())?,
         None => 0..plan.runs(),
     };
-    std::fs::create_dir_all(&out).map_err(|e| Error(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     // Ctrl-C or SIGTERM (caught since main): no new runs start; the finished ones are written as usual.
     let total = range.end - range.start;
-    let began = std::time::Instant::now();
-    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let began = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
     let last = std::sync::Mutex::new(began);
     let progress = |done: u64| {
         let Ok(mut last) = last.lock() else { return };
         if terminal && (last.elapsed().as_millis() >= 200 || done == total) {
-            *last = std::time::Instant::now();
+            *last = Instant::now();
             let rate = done as f64 / began.elapsed().as_secs_f64().max(1e-9);
             let eta = (total - done) as f64 / rate.max(1e-9);
             eprint!("\r{done}/{total} runs, {rate:.0} runs/s, ETA {eta:.0} s   ");
@@ -353,24 +414,43 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         eprintln!();
     }
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
-    sweep::write_runs(&out.join("runs.csv"), &plan, &rows)?;
-    sweep::write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
-    let plots = if args.no_plots { vec![] } else { sweep::write_plots(&out, &plan, &rows)? };
+    write_runs(&out.join("runs.csv"), &plan, &rows)?;
+    write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
+    let plots = if args.no_plots { vec![] } else { write_plots(&out, &plan, &rows)? };
     let seconds = began.elapsed().as_secs_f64();
+    let passing = rows.iter().filter(|r| r.passes).count();
     println!(
-        "{} runs in {seconds:.1} s ({:.0} runs/s); wrote {} and {}",
+        "{} runs in {seconds:.1} s ({:.0} runs/s): {}; {passing} pass",
         rows.len(),
         rows.len() as f64 / seconds.max(1e-9),
-        out.join("runs.csv").display(),
-        out.join("summary.json").display()
+        status_counts(&rows)
     );
+    println!("wrote {} and {}", out.join("runs.csv").display(), out.join("summary.json").display());
     for p in plots {
         println!("wrote {}", p.display());
     }
     if interrupted {
         eprintln!("cablesim: interrupted: {} of {total} runs finished and written", rows.len());
+        return Ok(false);
     }
-    Ok(!interrupted)
+    let bad = rows.iter().filter(|r| matches!(r.status, RunStatus::Failed | RunStatus::Discarded)).count();
+    if bad > 0 && !args.allow_failures {
+        let first = rows.iter().find(|r| matches!(r.status, RunStatus::Failed | RunStatus::Discarded)).expect("one");
+        return Err(Error::Invalid(format!(
+            "{bad} of {} runs failed or were discarded (the first, run {}: {}); their rows say why (--allow-failures exits 0)",
+            rows.len(),
+            first.index,
+            first.reason
+        )));
+    }
+    Ok(true)
+}
+
+fn info(args: InfoArgs) -> Result<()> {
+    for path in &args.inputs {
+        print!("{}", table(&listings(path)?));
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -382,10 +462,9 @@ fn main() -> ExitCode {
     // Ctrl-C and SIGTERM become an error that unwinds: temporary folders and partial CSVs are removed.
     cablesim::interrupt::install();
     let result = match cli.command {
-        None => paper(PaperArgs { out: PathBuf::from("out/paper"), ..Default::default() }),
-        Some(Command::Paper(a)) => paper(a),
-        Some(Command::Run(a)) => run(a),
-        Some(Command::Sweep(a)) => match sweep(a) {
+        Command::Run(a) => run(a),
+        Command::Info(a) => info(a),
+        Command::Sweep(a) => match sweep(a) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(130),
             Err(e) => Err(e),
@@ -393,7 +472,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(_) if cablesim::interrupt::is_set() => {
+        Err(e) if e.is_interrupted() || cablesim::interrupt::is_set() => {
             eprintln!(
                 "cablesim: interrupted; nothing was written under the target names and the temporary files are removed"
             );

@@ -5,18 +5,21 @@ use serde::Deserialize;
 
 use super::error::{fail, Result};
 use super::xml::{from_xml, root_element};
-pub use fmi2_sys::scalar::VarType;
+pub use fmi2_sys::scalar::{Causality, VarType, Variability};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarVariable {
     pub name: String,
     pub value_reference: u32,
-    pub causality: String,
-    pub variability: String,
+    pub causality: Causality,
+    pub variability: Variability,
     pub initial: Option<String>,
     /// Enumerations are Integers on the C interface.
     pub var_type: VarType,
     pub start: Option<String>,
+    /// The unit: the variable's own, or its declared type's.
+    pub unit: Option<String>,
+    pub description: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -50,7 +53,7 @@ impl ModelDescription {
     }
 
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.variables.iter().filter(|v| v.causality == "output")
+        self.variables.iter().filter(|v| v.causality == Causality::Output)
     }
 }
 
@@ -71,8 +74,24 @@ struct RawDescription {
     model_exchange: Option<serde::de::IgnoredAny>,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<RawDefaultExperiment>,
+    #[serde(rename = "TypeDefinitions")]
+    type_definitions: Option<RawTypeDefinitions>,
     #[serde(rename = "ModelVariables")]
     model_variables: Option<RawModelVariables>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    types: Vec<RawSimpleType>,
+}
+
+#[derive(Deserialize)]
+struct RawSimpleType {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RawTypeElement>,
 }
 
 #[derive(Deserialize)]
@@ -113,6 +132,8 @@ struct RawScalarVariable {
     variability: Option<String>,
     #[serde(rename = "@initial")]
     initial: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
     #[serde(rename = "Real")]
     real: Option<RawTypeElement>,
     #[serde(rename = "Integer")]
@@ -129,6 +150,10 @@ struct RawScalarVariable {
 struct RawTypeElement {
     #[serde(rename = "@start")]
     start: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
 }
 
 fn flag(value: &Option<String>) -> bool {
@@ -146,12 +171,20 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
         _ => return Err(fail!("no <fmiModelDescription> element")),
     }
     let raw: RawDescription = from_xml(xml)?;
+    // The units of declared Real types, for variables that take theirs from the type.
+    let type_units: Vec<(String, String)> = raw
+        .type_definitions
+        .map(|t| t.types)
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|t| Some((t.name?, t.real?.unit?)))
+        .collect();
     let variables = raw
         .model_variables
         .map(|m| m.variables)
         .unwrap_or_default()
         .into_iter()
-        .map(variable)
+        .map(|v| variable(v, &type_units))
         .collect::<Result<_>>()?;
     let experiment = raw.default_experiment;
     let field = |get: fn(&RawDefaultExperiment) -> &Option<String>, key: &str| {
@@ -176,7 +209,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
     })
 }
 
-fn variable(raw: RawScalarVariable) -> Result<ScalarVariable> {
+fn variable(raw: RawScalarVariable, type_units: &[(String, String)]) -> Result<ScalarVariable> {
     let name = raw.name.ok_or_else(|| fail!("a ScalarVariable has no name"))?;
     let vr = raw.value_reference.ok_or_else(|| fail!("variable {name} has no valueReference"))?;
     let value_reference =
@@ -192,14 +225,33 @@ fn variable(raw: RawScalarVariable) -> Result<ScalarVariable> {
     .into_iter()
     .find_map(|(t, e)| e.map(|e| (t, e)))
     .ok_or_else(|| fail!("variable {name} has no type element (Real, Integer, Boolean, String or Enumeration)"))?;
+    let causality = match raw.causality.as_deref().map(str::trim) {
+        None => Causality::Local,
+        Some(word) => Causality::from_word(word).ok_or_else(|| {
+            fail!("variable {name}: causality=\"{word}\" is none of the standard's (parameter, calculatedParameter, input, output, local, independent)")
+        })?,
+    };
+    let variability = match raw.variability.as_deref().map(str::trim) {
+        None => Variability::Continuous,
+        Some(word) => Variability::from_word(word).ok_or_else(|| {
+            fail!("variable {name}: variability=\"{word}\" is none of the standard's (constant, fixed, tunable, discrete, continuous)")
+        })?,
+    };
+    let declared_unit = || {
+        let declared = element.declared_type.as_deref()?;
+        type_units.iter().find(|(t, _)| t == declared).map(|(_, u)| u.clone())
+    };
+    let unit = element.unit.clone().or_else(declared_unit);
     Ok(ScalarVariable {
         name,
         value_reference,
-        causality: raw.causality.unwrap_or_else(|| "local".into()),
-        variability: raw.variability.unwrap_or_else(|| "continuous".into()),
+        causality,
+        variability,
         initial: raw.initial,
         var_type,
         start: element.start,
+        unit,
+        description: raw.description,
     })
 }
 
@@ -239,21 +291,24 @@ mod tests {
     fn malformed_xml_names_the_line() {
         let err =
             parse("<fmiModelDescription fmiVersion=\"2.0\">\n<ModelVariables>\n</fmiModelDescription>").unwrap_err();
-        assert!(err.0.contains("malformed XML near line"), "{err}");
+        assert!(err.to_string().contains("malformed XML near line"), "{err}");
     }
 
     #[test]
     fn prefixes_are_ignored_and_bad_attributes_are_named() {
         let prefixed = r#"<fmi:fmiModelDescription xmlns:fmi="urn:x" fmiVersion="2.0" modelName="m" guid="g"><fmi:ModelVariables><fmi:ScalarVariable name="x" valueReference="1"><fmi:Boolean start="true"/></fmi:ScalarVariable></fmi:ModelVariables></fmi:fmiModelDescription>"#;
         let md = parse(prefixed).unwrap();
-        assert_eq!((md.variables[0].var_type, md.variables[0].causality.as_str()), (VarType::Boolean, "local"));
+        assert_eq!((md.variables[0].var_type, md.variables[0].causality), (VarType::Boolean, Causality::Local));
         let bad_vr = r#"<fmiModelDescription><ModelVariables><ScalarVariable name="x" valueReference="-1"><Real/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
-        assert!(parse(bad_vr).unwrap_err().0.contains("variable x: valueReference=\"-1\" is not an unsigned integer"));
+        assert!(parse(bad_vr)
+            .unwrap_err()
+            .to_string()
+            .contains("variable x: valueReference=\"-1\" is not an unsigned integer"));
         let no_type = r#"<fmiModelDescription><ModelVariables><ScalarVariable name="x" valueReference="1"/></ModelVariables></fmiModelDescription>"#;
-        assert!(parse(no_type).unwrap_err().0.contains("variable x has no type element"));
+        assert!(parse(no_type).unwrap_err().to_string().contains("variable x has no type element"));
         let bad_step = r#"<fmiModelDescription><DefaultExperiment stepSize="fast"/></fmiModelDescription>"#;
-        assert!(parse(bad_step).unwrap_err().0.contains("stepSize=\"fast\" is not a number"));
-        assert!(parse("<other/>").unwrap_err().0.contains("no <fmiModelDescription> element"));
-        assert!(parse("").unwrap_err().0.contains("no <fmiModelDescription> element"));
+        assert!(parse(bad_step).unwrap_err().to_string().contains("stepSize=\"fast\" is not a number"));
+        assert!(parse("<other/>").unwrap_err().to_string().contains("no <fmiModelDescription> element"));
+        assert!(parse("").unwrap_err().to_string().contains("no <fmiModelDescription> element"));
     }
 }

@@ -7,9 +7,10 @@ use std::sync::Mutex;
 
 use fmi2_sys as s;
 
-use super::error::{fail, Error, Result};
+use super::error::{fail, Error, Result, Status, LOG_LINES_SHOWN};
 use super::fmu::Fmu;
 use super::model_description::{ScalarVariable, VarType};
+use super::names::did_you_mean;
 
 unsafe extern "C" {
     /// logger.c: formats the printf-style message and calls [`cablesim_log_message`].
@@ -26,11 +27,7 @@ unsafe extern "C" {
     fn free(p: *mut c_void);
 }
 
-fn status_name(status: c_uint) -> &'static str {
-    ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"].get(status as usize).copied().unwrap_or("unknown status")
-}
-
-/// Where one instance's log goes: printed (warnings and worse always, everything with `--log`) and kept.
+/// Where one instance's log goes: kept, and printed as it comes (warnings, or everything with `--log`).
 #[derive(Debug, Default)]
 pub struct LogSink {
     pub echo_all: bool,
@@ -38,9 +35,10 @@ pub struct LogSink {
 }
 
 impl LogSink {
-    pub fn tail(&self, n: usize) -> String {
+    /// The last `n` lines.
+    pub fn tail(&self, n: usize) -> Vec<String> {
         let lines = self.lines.lock().map(|l| l.clone()).unwrap_or_default();
-        lines[lines.len().saturating_sub(n)..].join("\n")
+        lines[lines.len().saturating_sub(n)..].to_vec()
     }
 }
 
@@ -61,14 +59,15 @@ pub extern "C" fn cablesim_log_message(
         }
     };
     let _ = std::panic::catch_unwind(|| {
-        let line = format!("[{}] {} ({}): {}", text(instance), status_name(status), text(category), text(message));
+        let line = format!("[{}] {} ({}): {}", text(instance), Status::from_raw(status), text(category), text(message));
         if environment.is_null() {
             eprintln!("{line}");
             return;
         }
         // SAFETY: the environment is the Box<LogSink> owned by the Slave that instantiated this FMU.
         let sink = unsafe { &*(environment as *const LogSink) };
-        if sink.echo_all || status >= s::fmi2Warning {
+        // Errors are not echoed: they come back in the error (or the discard) that reports the failed call.
+        if sink.echo_all || status == s::fmi2Warning {
             eprintln!("{line}");
         }
         if let Ok(mut lines) = sink.lines.lock() {
@@ -157,16 +156,20 @@ impl Slave {
         };
         drop(guard);
         if component.is_null() {
-            return Err(fail!("{name}: fmi2Instantiate of {} returned NULL{}", fmu.path.display(), log_suffix(&log)));
+            return Err(Error::NotInstantiated {
+                instance: name.to_owned(),
+                fmu: fmu.path.clone(),
+                log: log.tail(LOG_LINES_SHOWN),
+            });
         }
         Ok(Slave { name: name.to_owned(), fmu, component, log, _callbacks: callbacks, _name_c: name_c })
     }
 
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
-        self.fmu
-            .description
-            .variable(name)
-            .ok_or_else(|| fail!("{} ({}) has no variable named {name}", self.name, self.fmu.path.display()))
+        self.fmu.description.variable(name).ok_or_else(|| {
+            let names = self.fmu.description.variables.iter().map(|v| v.name.as_str());
+            fail!("{} ({}) has no variable {name}{}", self.name, self.fmu.shown, did_you_mean(name, names))
+        })
     }
 
     pub fn can_handle_variable_step(&self) -> bool {
@@ -177,7 +180,12 @@ impl Slave {
         if status <= s::fmi2Warning {
             Ok(())
         } else {
-            Err(fail!("{}: {function} returned {}{}", self.name, status_name(status), log_suffix(&self.log)))
+            Err(Error::Fmi {
+                instance: self.name.clone(),
+                function: function.to_owned(),
+                status: Status::from_raw(status),
+                log: self.log.tail(LOG_LINES_SHOWN),
+            })
         }
     }
 
@@ -307,17 +315,9 @@ impl Slave {
         self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
     }
 
-    pub fn log_tail(&self, n: usize) -> String {
+    /// The last `n` lines of the instance's log.
+    pub fn log_tail(&self, n: usize) -> Vec<String> {
         self.log.tail(n)
-    }
-}
-
-fn log_suffix(log: &LogSink) -> String {
-    let tail = log.tail(10);
-    if tail.is_empty() {
-        String::new()
-    } else {
-        format!("\nthe FMU's log:\n{tail}")
     }
 }
 
@@ -325,11 +325,5 @@ impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: the component came from this binding and is freed exactly once.
         unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) };
-    }
-}
-
-impl From<Error> for String {
-    fn from(e: Error) -> String {
-        e.0
     }
 }

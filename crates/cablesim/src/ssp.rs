@@ -14,6 +14,8 @@ pub struct SspComponent {
     pub name: String,
     /// The FMU, resolved against the system's folder.
     pub source: PathBuf,
+    /// The source as the SSD writes it (`resources/plant.fmu`).
+    pub entry: String,
     /// (variable name, value as text) from the component's parameter bindings.
     pub parameters: Vec<(String, String)>,
     /// Its communication step: `osp:StepSizeHint` in a `com.opensimulationplatform` annotation, as libcosim
@@ -31,6 +33,8 @@ pub struct SspConnection {
 
 #[derive(Debug)]
 pub struct SspSystem {
+    /// The system as the user named it (its file or folder).
+    pub path: PathBuf,
     pub name: String,
     pub components: Vec<SspComponent>,
     pub connections: Vec<SspConnection>,
@@ -265,11 +269,19 @@ impl SspSystem {
     pub fn component_specs(&self) -> Vec<ComponentSpec> {
         self.components
             .iter()
-            .map(|c| ComponentSpec {
-                name: c.name.clone(),
-                fmu: c.source.clone(),
-                values: c.parameters.clone(),
-                step: c.step_size_hint,
+            .map(|c| {
+                let mut spec = ComponentSpec {
+                    name: c.name.clone(),
+                    fmu: c.source.clone(),
+                    shown: format!("{}: {}", self.path.display(), c.entry),
+                    step: c.step_size_hint,
+                    ..ComponentSpec::default()
+                };
+                let origin = format!("{}: the parameter binding of {}", self.path.display(), c.name);
+                for (variable, value) in &c.parameters {
+                    spec.set(variable, value, &format!("{origin}.{variable}"));
+                }
+                spec
             })
             .collect()
     }
@@ -277,9 +289,12 @@ impl SspSystem {
     pub fn connection_specs(&self) -> Vec<ConnectionSpec> {
         self.connections
             .iter()
-            .map(|c| ConnectionSpec {
-                from: (c.start_element.clone(), c.start_connector.clone()),
-                to: (c.end_element.clone(), c.end_connector.clone()),
+            .map(|c| {
+                ConnectionSpec::new(
+                    (&c.start_element, &c.start_connector),
+                    (&c.end_element, &c.end_connector),
+                    &self.path.display().to_string(),
+                )
             })
             .collect()
     }
@@ -324,6 +339,7 @@ impl SspSystem {
             }
         }
         let mut system = SspSystem {
+            path: path.to_path_buf(),
             name: document.name.unwrap_or_default(),
             components: vec![],
             connections: vec![],
@@ -338,12 +354,12 @@ impl SspSystem {
         for c in components {
             let name = c.name.ok_or_else(|| fail!("{what}: a Component has no name"))?;
             let source = c.source.ok_or_else(|| fail!("{what}: component {name} has no source"))?;
-            let source = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
+            let entry = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
             let mut parameters = vec![];
             for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
                 if let Some(src) = binding.source {
-                    let text =
-                        std::fs::read_to_string(root.join(&src)).context(|| format!("{what}: parameter file {src}"))?;
+                    let text = std::fs::read_to_string(root.join(&src))
+                        .map_err(|e| fail!("{what}: parameter file {src}: {e}"))?;
                     parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
                 }
                 if let Some(set) = binding.values.and_then(|v| v.set) {
@@ -361,7 +377,8 @@ impl SspSystem {
                         })?);
                 }
             }
-            system.components.push(SspComponent { name, source: root.join(source), parameters, step_size_hint });
+            let source = root.join(&entry);
+            system.components.push(SspComponent { name, source, entry, parameters, step_size_hint });
         }
         for c in connections {
             let get = |k: &str, v: Option<String>| {
@@ -448,18 +465,21 @@ mod tests {
             &[],
         )
         .unwrap_err();
-        assert!(err.0.contains("SystemStructure.ssd") && err.0.contains("malformed XML near line 3"), "{err}");
+        assert!(
+            err.to_string().contains("SystemStructure.ssd") && err.to_string().contains("malformed XML near line 3"),
+            "{err}"
+        );
         let no_source = "<SystemStructureDescription><System><Elements><Component name=\"a\"/></Elements></System></SystemStructureDescription>";
-        assert!(system(no_source, &[]).unwrap_err().0.contains("component a has no source"));
+        assert!(system(no_source, &[]).unwrap_err().to_string().contains("component a has no source"));
         let half = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"/></Elements><Connections><Connection startElement=\"a\" startConnector=\"y\" endConnector=\"u\"/></Connections></System></SystemStructureDescription>";
-        assert!(system(half, &[]).unwrap_err().0.contains("a Connection has no endElement"));
+        assert!(system(half, &[]).unwrap_err().to_string().contains("a Connection has no endElement"));
         let empty = "<SystemStructureDescription><System/></SystemStructureDescription>";
-        assert!(system(empty, &[]).unwrap_err().0.contains("the system has no components"));
+        assert!(system(empty, &[]).unwrap_err().to_string().contains("the system has no components"));
         let time = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"/></Elements></System><DefaultExperiment stopTime=\"soon\"/></SystemStructureDescription>";
-        assert!(system(time, &[]).unwrap_err().0.contains("stopTime=\"soon\" is not a number"));
+        assert!(system(time, &[]).unwrap_err().to_string().contains("stopTime=\"soon\" is not a number"));
         let bad_ssv = "<SystemStructureDescription><System><Elements><Component name=\"a\" source=\"a.fmu\"><ParameterBindings><ParameterBinding source=\"p.ssv\"/></ParameterBindings></Component></Elements></System></SystemStructureDescription>";
         let err = system(bad_ssv, &[("p.ssv", "<ParameterSet>\n<Parameters>\n</ParameterSet>")]).unwrap_err();
-        assert!(err.0.contains("p.ssv") && err.0.contains("near line 3"), "{err}");
+        assert!(err.to_string().contains("p.ssv") && err.to_string().contains("near line 3"), "{err}");
     }
 
     #[test]
@@ -494,12 +514,12 @@ mod tests {
         );
         assert_eq!(s.component_specs()[1].step, Some(1e-3));
         let err = system(&ssd(&hint("soon"), fixed), &[]).unwrap_err();
-        assert!(err.0.contains("component slow: osp:StepSizeHint value=\"soon\" is not a number"), "{err}");
+        assert!(err.to_string().contains("component slow: osp:StepSizeHint value=\"soon\" is not a number"), "{err}");
         let err = system(&ssd(&hint("-1"), fixed), &[]).unwrap_err();
-        assert!(err.0.contains("component slow") && err.0.contains("must be > 0"), "{err}");
+        assert!(err.to_string().contains("component slow") && err.to_string().contains("must be > 0"), "{err}");
         let err = system(&ssd("", r#"<osp:EccoAlgorithm stepSize="1e-3"/>"#), &[]).unwrap_err();
-        assert!(err.0.contains("only one cablesim runs"), "{err}");
+        assert!(err.to_string().contains("only one cablesim runs"), "{err}");
         let err = system(&ssd("", "<osp:FixedStepAlgorithm/>"), &[]).unwrap_err();
-        assert!(err.0.contains("osp:FixedStepAlgorithm has no baseStepSize"), "{err}");
+        assert!(err.to_string().contains("osp:FixedStepAlgorithm has no baseStepSize"), "{err}");
     }
 }

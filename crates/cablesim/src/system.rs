@@ -12,18 +12,19 @@
 //! are (k % lcm(d_source, d_target) = 0), so a slow component's inputs are sampled where it steps and its
 //! outputs are held in between. With every d = 1 this is the single-rate schedule above.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
-use std::time::Instant;
 
 use super::error::{fail, Context, Result};
 use super::fmu::Fmu;
-use super::model_description::{ScalarVariable, VarType};
+use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType};
+use super::names::{did_you_mean, select};
+use super::sinks::Sink;
 use super::slave::{parse_value, Slave, StepOutcome, Value};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Schedule {
+    #[default]
     GaussSeidel,
     Jacobi,
     /// Jacobi as libcosim and fmpy's `simulate_ssp` do it: at each communication point every output is read
@@ -32,23 +33,87 @@ pub enum Schedule {
     Sampled,
 }
 
-#[derive(Debug, Clone)]
+impl Schedule {
+    pub fn word(self) -> &'static str {
+        match self {
+            Schedule::GaussSeidel => "gauss-seidel",
+            Schedule::Jacobi => "jacobi",
+            Schedule::Sampled => "sampled",
+        }
+    }
+}
+
+/// A start value or parameter override, set before initialization, with where it came from (an option, a
+/// parameter binding, a spec field) so that an error can say which.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    pub variable: String,
+    pub value: String,
+    pub origin: String,
+}
+
+#[derive(Debug, Clone, Default)]
 pub struct ComponentSpec {
     pub name: String,
     pub fmu: PathBuf,
-    /// (variable, value text): start values and parameter overrides, set before initialization.
-    pub values: Vec<(String, String)>,
+    /// The FMU as errors show it: the user's file (`CableRobot.ssp: resources/CableRobotPlant.fmu`), never a
+    /// temporary folder.
+    pub shown: String,
+    pub values: Vec<Setting>,
     /// The component's communication step, a multiple of the system's (base) step; `None`: the base step.
     pub step: Option<f64>,
+}
+
+impl ComponentSpec {
+    /// A component of the FMU at `fmu`, shown as that path.
+    pub fn new(name: &str, fmu: &Path) -> ComponentSpec {
+        ComponentSpec { name: name.into(), fmu: fmu.into(), shown: fmu.display().to_string(), ..Default::default() }
+    }
+
+    /// Adds a setting; `origin` says where it came from.
+    pub fn set(&mut self, variable: &str, value: &str, origin: &str) {
+        self.values.push(Setting { variable: variable.into(), value: value.into(), origin: origin.into() });
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConnectionSpec {
     pub from: (String, String),
     pub to: (String, String),
+    /// Where it was declared (`--connect a.y=b.u`, `CableRobot.ssp`).
+    pub origin: String,
 }
 
-#[derive(Debug, Clone)]
+impl ConnectionSpec {
+    pub fn new(from: (&str, &str), to: (&str, &str), origin: &str) -> ConnectionSpec {
+        ConnectionSpec { from: (from.0.into(), from.1.into()), to: (to.0.into(), to.1.into()), origin: origin.into() }
+    }
+}
+
+impl std::fmt::Display for ConnectionSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{} -> {}.{}", self.from.0, self.from.1, self.to.0, self.to.1)
+    }
+}
+
+/// What a run does when a component discards a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OnDiscard {
+    /// The run ends at the last time every component reached (the run is incomplete).
+    #[default]
+    EndRun,
+    /// That component is no longer stepped and holds its outputs; the others go on.
+    HoldComponent,
+}
+
+/// The variables to record: names or patterns (`plant.tension[*]`), and where they were asked for (for errors).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Outputs {
+    pub names: Vec<String>,
+    pub origin: String,
+}
+
+#[derive(Debug, Clone, Default)]
 pub struct SystemSpec {
     pub components: Vec<ComponentSpec>,
     pub connections: Vec<ConnectionSpec>,
@@ -57,188 +122,62 @@ pub struct SystemSpec {
     /// The base step: every component's step is a multiple of it (see [`ComponentSpec::step`]).
     pub step: f64,
     pub schedule: Schedule,
-    /// `component.variable` names to record; `None`: every output of every component.
-    pub outputs: Option<Vec<String>>,
+    /// What to record; `None`: every output of every component.
+    pub outputs: Option<Outputs>,
     /// Print every log message of the FMUs (not just warnings and errors).
     pub log_all: bool,
-    /// Show a progress bar when stderr is a terminal and the run takes over a second.
-    pub progress: bool,
-    /// Record every k-th communication point (1: all of them); the first and the last are always recorded.
+    /// Record every k-th communication point (0 or 1: all of them); the first and the last are always recorded.
     pub output_interval: u64,
+    pub on_discard: OnDiscard,
 }
 
 /// Opens the FMU of every component of `spec`, in order (names checked once, in [`System::with_fmus`]).
 pub fn open_fmus(spec: &SystemSpec) -> Result<Vec<Rc<Fmu>>> {
-    spec.components.iter().map(|c| Fmu::open(&c.fmu).context(|| format!("component {}", c.name)).map(Rc::new)).collect()
+    spec.components
+        .iter()
+        .map(|c| Fmu::open_as(&c.fmu, &c.shown).context(|| format!("component {}", c.name)).map(Rc::new))
+        .collect()
 }
 
-/// Where a run's recorded rows go, as the run goes.
-pub trait Sink {
-    /// The recorded columns' names (without `time`), once before the first row.
-    fn begin(&mut self, names: &[String]) -> Result<()>;
-    /// One recorded communication point. `Ok(false)` ends the run at this time (normally: the FMUs are
-    /// terminated); an error ends it with that error.
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool>;
+/// What a run tells its observer as it goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event<'a> {
+    /// A component discarded a step (see [`SystemSpec::on_discard`]).
+    Discarded(&'a Discard),
+    /// Not every FMU can take the shorter last step to the stop time: the run ends at `at`.
+    EndsEarly { at: f64, stop: f64 },
+    /// Every 4096 steps: the time reached and the fraction of the run done.
+    Progress { time: f64, fraction: f64 },
 }
 
-/// Both sinks get every row; the run goes on while both want it to.
-impl<A: Sink, B: Sink> Sink for (A, B) {
-    fn begin(&mut self, names: &[String]) -> Result<()> {
-        self.0.begin(names)?;
-        self.1.begin(names)
-    }
-
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
-        let a = self.0.row(time, values)?;
-        let b = self.1.row(time, values)?;
-        Ok(a && b)
-    }
+/// A component that discarded a step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discard {
+    pub component: String,
+    /// The start of the step it refused.
+    pub time: f64,
+    pub last_successful_time: f64,
+    /// It asked to end the simulation (fmi2Terminated) rather than failing to take the step.
+    pub terminated: bool,
+    /// The last lines the FMU logged: why.
+    pub log: Vec<String>,
 }
 
-/// Recorded rows in memory, one vector per column (so no allocation per row): all columns, or only those
-/// named in [`Results::keeping`].
-#[derive(Debug, Clone, Default)]
-pub struct Results {
-    pub names: Vec<String>,
-    pub times: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
-    keep: Option<Vec<String>>,
-    /// For each kept column, its index in the recorded row.
-    indices: Vec<usize>,
-}
-
-impl Results {
-    /// Keeps only the named columns (the others are still recorded, for the sinks beside this one).
-    pub fn keeping(names: &[String]) -> Results {
-        Results { keep: Some(names.to_vec()), ..Results::default() }
-    }
-
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        let i = self.names.iter().position(|n| n == name)?;
-        Some(&self.columns[i])
-    }
-}
-
-impl Sink for Results {
-    fn begin(&mut self, names: &[String]) -> Result<()> {
-        let wanted: Vec<String> = self.keep.clone().unwrap_or_else(|| names.to_vec());
-        self.indices = wanted
-            .iter()
-            .map(|w| names.iter().position(|n| n == w).ok_or_else(|| fail!("{w} is not recorded")))
-            .collect::<Result<_>>()?;
-        self.columns = vec![vec![]; wanted.len()];
-        self.names = wanted;
-        self.times.clear();
-        Ok(())
-    }
-
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
-        self.times.push(time);
-        for (column, &i) in self.columns.iter_mut().zip(&self.indices) {
-            column.push(values[i]);
+impl std::fmt::Display for Discard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.terminated {
+            write!(f, "{} asked to end the simulation at t = {}", self.component, self.last_successful_time)?;
+        } else {
+            write!(
+                f,
+                "{} discarded the step from t = {} (last successful time {})",
+                self.component, self.time, self.last_successful_time
+            )?;
         }
-        Ok(true)
-    }
-}
-
-/// The FMI cross-check CSV (first column `time`, quoted names), streamed through a buffer into
-/// `<path>.partial` and renamed to `path` only by [`CsvWriter::finish`]; dropped unfinished, it removes the
-/// partial file, so a failed run leaves nothing half-written under either name.
-pub struct CsvWriter {
-    path: PathBuf,
-    partial: PathBuf,
-    out: Option<std::fs::File>,
-    /// Rows not yet written: filled in place and written in 64 KiB pieces (one copy, not two).
-    buffer: Vec<u8>,
-    rows: u64,
-    digits: zmij::Buffer,
-}
-
-const CSV_CHUNK: usize = 1 << 16;
-
-impl CsvWriter {
-    pub fn create(path: &Path) -> Result<CsvWriter> {
-        let partial = path.with_extension("csv.partial");
-        let file = std::fs::File::create(&partial).map_err(|e| fail!("writing {}: {e}", partial.display()))?;
-        Ok(CsvWriter {
-            path: path.to_path_buf(),
-            partial,
-            out: Some(file),
-            buffer: Vec::with_capacity(2 * CSV_CHUNK),
-            rows: 0,
-            digits: zmij::Buffer::new(),
-        })
-    }
-
-    /// Writes the buffered rows to the file.
-    fn flush(&mut self) -> Result<()> {
-        use std::io::Write;
-        let out = self.out.as_mut().expect("open until finish or drop");
-        out.write_all(&self.buffer).map_err(|e| fail!("writing {}: {e}", self.partial.display()))?;
-        self.buffer.clear();
-        Ok(())
-    }
-
-    /// Keeps the rows written so far as `kept` (when a run fails midway: its last row says where it stopped);
-    /// returns their number. If even that cannot be written, nothing is kept.
-    pub fn keep_incomplete(self, kept: &Path) -> Result<u64> {
-        self.close_as(kept)
-    }
-
-    /// Flushes and renames the file into place; returns the number of rows written.
-    pub fn finish(self) -> Result<u64> {
-        let path = self.path.clone();
-        self.close_as(&path)
-    }
-
-    /// Flushes, closes and renames the partial file to `target`; on any failure removes it instead.
-    fn close_as(mut self, target: &Path) -> Result<u64> {
-        let flushed = self.flush();
-        let file = self.out.take().expect("open until closed");
-        drop(file);
-        let done = flushed.and_then(|_| {
-            std::fs::rename(&self.partial, target).map_err(|e| fail!("writing {}: {e}", target.display()))
-        });
-        if done.is_err() {
-            let _ = std::fs::remove_file(&self.partial);
+        match self.log.last() {
+            Some(why) => write!(f, ": {why}"),
+            None => Ok(()),
         }
-        done.map(|_| self.rows)
-    }
-}
-
-impl Drop for CsvWriter {
-    fn drop(&mut self) {
-        if self.out.take().is_some() {
-            let _ = std::fs::remove_file(&self.partial);
-        }
-    }
-}
-
-impl Sink for CsvWriter {
-    fn begin(&mut self, names: &[String]) -> Result<()> {
-        let header: Vec<String> = std::iter::once("time")
-            .chain(names.iter().map(String::as_str))
-            .map(|n| format!("\"{}\"", n.replace('"', "\"\"")))
-            .collect();
-        self.buffer.extend_from_slice(header.join(",").as_bytes());
-        self.buffer.push(b'\n');
-        Ok(())
-    }
-
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
-        // zmij's shortest round-trip formatting (five times std's speed here), straight into the buffer: a row
-        // costs no allocation and one copy.
-        self.buffer.extend_from_slice(self.digits.format(time).as_bytes());
-        for &v in values {
-            self.buffer.push(b',');
-            self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
-        }
-        self.buffer.push(b'\n');
-        self.rows += 1;
-        if self.buffer.len() >= CSV_CHUNK {
-            self.flush()?;
-        }
-        Ok(true)
     }
 }
 
@@ -250,7 +189,16 @@ pub struct RunReport {
     /// The last recorded time.
     pub end_time: f64,
     /// Components that discarded a step.
-    pub discarded: Discarded,
+    pub discarded: Vec<Discard>,
+    /// The run reached its stop time (no discard ended it, no sink stopped it).
+    pub complete: bool,
+}
+
+/// The index of the component named `name`; the error offers the nearest names.
+fn component_index(slaves: &[Slave], name: &str) -> Result<usize> {
+    slaves.iter().position(|s| s.name == name).ok_or_else(|| {
+        fail!("no component is named {name}{}", did_you_mean(name, slaves.iter().map(|s| s.name.as_str())))
+    })
 }
 
 fn gcd(a: u64, b: u64) -> u64 {
@@ -282,9 +230,6 @@ fn decimation_factor(component: &ComponentSpec, base: f64) -> Result<u64> {
     }
     Ok(nearest as u64)
 }
-
-/// Components that discarded a step: (name, last successful time, message).
-pub type Discarded = Vec<(String, f64, String)>;
 
 struct Link {
     src: usize,
@@ -351,8 +296,13 @@ impl System {
     /// [`System::new`] with the components' FMUs already open (`fmus[i]` for `spec.components[i]`): a fresh
     /// instance of each, without extracting or loading anything again.
     pub fn with_fmus(spec: SystemSpec, fmus: &[Rc<Fmu>]) -> Result<System> {
+        for (what, t) in [("start", spec.start), ("stop", spec.stop)] {
+            if !t.is_finite() {
+                return Err(fail!("the {what} time must be a finite number, got {t}"));
+            }
+        }
         if !(spec.step > 0.0 && spec.step.is_finite()) {
-            return Err(fail!("the communication step must be > 0, got {}", spec.step));
+            return Err(fail!("the communication step must be > 0 and finite, got {}", spec.step));
         }
         if !(spec.stop >= spec.start) {
             return Err(fail!("the stop time {} is before the start time {}", spec.stop, spec.start));
@@ -366,55 +316,9 @@ impl System {
         }
         let decimation =
             spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
-        let index = |name: &str| {
-            slaves
-                .iter()
-                .position(|s| s.name == name)
-                .ok_or_else(|| fail!("connection names an unknown component {name}"))
-        };
         let mut links = vec![];
         for c in &spec.connections {
-            let (src, dst) = (index(&c.from.0)?, index(&c.to.0)?);
-            let src_var = slaves[src]
-                .variable(&c.from.1)
-                .context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?
-                .clone();
-            let dst_var = slaves[dst]
-                .variable(&c.to.1)
-                .context(|| format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1))?
-                .clone();
-            let name = format!("{}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1);
-            if src_var.var_type != dst_var.var_type {
-                return Err(fail!(
-                    "connection {name}: types differ ({} to {})",
-                    src_var.var_type.name(),
-                    dst_var.var_type.name()
-                ));
-            }
-            if src_var.causality != "output" {
-                return Err(fail!(
-                    "connection {name}: {}.{} is not an output (causality {})",
-                    c.from.0,
-                    c.from.1,
-                    src_var.causality
-                ));
-            }
-            if dst_var.causality != "input" {
-                return Err(fail!(
-                    "connection {name}: {}.{} is not an input (causality {})",
-                    c.to.0,
-                    c.to.1,
-                    dst_var.causality
-                ));
-            }
-            links.push(Link {
-                src,
-                src_var,
-                dst,
-                dst_var,
-                period: lcm(decimation[src], decimation[dst]),
-                sample: None,
-            });
+            links.push(Self::link(&slaves, c, &decimation).context(|| format!("{}: connection {c}", c.origin))?);
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {
@@ -444,45 +348,70 @@ impl System {
             .collect();
         let system = System { slaves, decimation, links, groups, inputs, spec };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
-            for (var, text) in &c.values {
-                let v = slave.variable(var).context(|| format!("value for {}.{var}", c.name))?;
-                parse_value(v, text).context(|| format!("value for {}.{var}", c.name))?;
+            for s in &c.values {
+                slave.variable(&s.variable).and_then(|v| parse_value(v, &s.value)).context(|| s.origin.clone())?;
             }
         }
+        system.recorder().map(drop)?;
         Ok(system)
+    }
+
+    /// The link of connection `c`, checked: both ends exist, the source is an output, the target an input, and
+    /// their types agree.
+    fn link(slaves: &[Slave], c: &ConnectionSpec, decimation: &[u64]) -> Result<Link> {
+        let (src, dst) = (component_index(slaves, &c.from.0)?, component_index(slaves, &c.to.0)?);
+        let src_var = slaves[src].variable(&c.from.1)?.clone();
+        let dst_var = slaves[dst].variable(&c.to.1)?.clone();
+        if src_var.var_type != dst_var.var_type {
+            return Err(fail!("types differ ({} to {})", src_var.var_type.name(), dst_var.var_type.name()));
+        }
+        if src_var.causality != Causality::Output {
+            return Err(fail!("{}.{} is not an output (causality {})", c.from.0, c.from.1, src_var.causality.word()));
+        }
+        if dst_var.causality != Causality::Input {
+            return Err(fail!("{}.{} is not an input (causality {})", c.to.0, c.to.1, dst_var.causality.word()));
+        }
+        let period = lcm(decimation[src], decimation[dst]);
+        Ok(Link { src, src_var, dst, dst_var, period, sample: None })
     }
 
     pub fn slaves(&self) -> &[Slave] {
         &self.slaves
     }
 
-    fn recorder(&self) -> Result<(Recorder, Vec<String>)> {
-        let wanted: Vec<(usize, ScalarVariable)> = match &self.spec.outputs {
-            None => self
+    /// The variables `text` names (see [`select`]), as (component index, variable).
+    pub fn select(&self, text: &str) -> Result<Vec<(usize, ScalarVariable)>> {
+        let components: Vec<(&str, &ModelDescription)> =
+            self.slaves.iter().map(|s| (s.name.as_str(), &s.fmu.description)).collect();
+        select(text, &components)
+    }
+
+    /// Every output of every component, or what `outputs` names (patterns expanded, each variable once, in the
+    /// order named).
+    fn recorded(&self) -> Result<Vec<(usize, ScalarVariable)>> {
+        let Some(outputs) = &self.spec.outputs else {
+            return Ok(self
                 .slaves
                 .iter()
                 .enumerate()
                 .flat_map(|(i, s)| {
                     s.fmu.description.outputs().filter(|v| v.var_type != VarType::String).map(move |v| (i, v.clone()))
                 })
-                .collect(),
-            Some(names) => names
-                .iter()
-                .map(|n| {
-                    let (c, v) = n.split_once('.').ok_or_else(|| fail!("output {n}: write component.variable"))?;
-                    let i = self
-                        .slaves
-                        .iter()
-                        .position(|s| s.name == c)
-                        .ok_or_else(|| fail!("output {n}: unknown component {c}"))?;
-                    let var = self.slaves[i].variable(v)?.clone();
-                    if var.var_type == VarType::String {
-                        return Err(fail!("output {n}: String variables cannot be written to the CSV"));
-                    }
-                    Ok((i, var))
-                })
-                .collect::<Result<_>>()?,
+                .collect());
         };
+        let mut wanted: Vec<(usize, ScalarVariable)> = vec![];
+        for name in &outputs.names {
+            for found in self.select(name).context(|| format!("{} {name}", outputs.origin))? {
+                if !wanted.iter().any(|w| w.0 == found.0 && w.1.name == found.1.name) {
+                    wanted.push(found);
+                }
+            }
+        }
+        Ok(wanted)
+    }
+
+    fn recorder(&self) -> Result<(Recorder, Vec<String>)> {
+        let wanted = self.recorded()?;
         let single = self.slaves.len() == 1;
         let names = wanted
             .iter()
@@ -586,17 +515,14 @@ impl System {
         Ok(self.recorder()?.1)
     }
 
-    /// Initializes, steps to the stop time, terminates; every recorded row goes to `sink` as the run goes
-    /// (every `output_interval`-th communication point, and the last). The step loop allocates nothing.
-    pub fn run(&mut self, sink: &mut impl Sink) -> Result<RunReport> {
-        let (mut rec, names) = self.recorder()?;
-        sink.begin(&names)?;
-        let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
+    /// Sets every component's start values, initializes it, and settles the connections at the start time.
+    fn initialize(&mut self) -> Result<()> {
+        let (start, stop) = (self.spec.start, self.spec.stop);
         for (slave, c) in self.slaves.iter().zip(&self.spec.components) {
             slave.setup_experiment(start, Some(stop))?;
-            for (var, text) in &c.values {
-                let v = slave.variable(var)?;
-                slave.set(v, &parse_value(v, text)?)?;
+            for s in &c.values {
+                let v = slave.variable(&s.variable)?;
+                slave.set(v, &parse_value(v, &s.value)?).context(|| s.origin.clone())?;
             }
         }
         for s in &self.slaves {
@@ -606,41 +532,76 @@ impl System {
         for s in &self.slaves {
             s.exit_initialization_mode()?;
         }
+        Ok(())
+    }
+
+    /// The number of base steps to the stop time, and whether the last one is shortened to land on it.
+    fn steps(&self) -> Result<(u64, bool)> {
+        let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
         let span = stop - start;
         let full_steps = ((span / step) * (1.0 + 1e-12)).floor() as u64;
         let remainder = span - full_steps as f64 * step;
-        let variable = self.slaves.iter().all(Slave::can_handle_variable_step);
-        let multi_rate = self.decimation.iter().any(|&d| d > 1);
-        if multi_rate {
-            // A slow component's last step must end at the stop time, like everyone's.
-            for (c, &d) in self.spec.components.iter().zip(&self.decimation) {
-                if d > 1 && (remainder > 1e-9 * step || !full_steps.is_multiple_of(d)) {
-                    return Err(fail!(
-                        "component {}: the run from {start} to {stop} s is not a whole number of its steps ({} s); choose a stop time at a multiple of it",
-                        c.name,
-                        d as f64 * step
-                    ));
-                }
+        let uneven = remainder > 1e-9 * step;
+        // A slow component's last step must end at the stop time, like everyone's.
+        for (c, &d) in self.spec.components.iter().zip(&self.decimation) {
+            if d > 1 && (uneven || !full_steps.is_multiple_of(d)) {
+                return Err(fail!(
+                    "component {}: the run from {start} to {stop} s is not a whole number of its steps ({} s); choose a stop time at a multiple of it",
+                    c.name,
+                    d as f64 * step
+                ));
             }
         }
-        let last_short = remainder > 1e-9 * step && variable;
-        if remainder > 1e-9 * step && !variable {
-            eprintln!(
-                "cablesim: stopping at t = {}: not every FMU can take the shorter last step to {stop}",
-                start + full_steps as f64 * step
-            );
+        let last_short = uneven && self.slaves.iter().all(Slave::can_handle_variable_step);
+        Ok((full_steps + last_short as u64, last_short))
+    }
+
+    /// Steps every component due at base point `k` from `t` by `h` (a slow component by its own step); a
+    /// component that discards is held from then on and added to `discards`. Whether any did.
+    fn step_components(
+        &mut self,
+        k: u64,
+        t: f64,
+        h: f64,
+        held: &mut [bool],
+        discards: &mut Vec<Discard>,
+    ) -> Result<bool> {
+        let gauss_seidel = self.spec.schedule == Schedule::GaussSeidel;
+        let before = discards.len();
+        for (i, held) in held.iter_mut().enumerate() {
+            let d = self.decimation[i];
+            if *held || !k.is_multiple_of(d) {
+                continue;
+            }
+            if gauss_seidel {
+                self.propagate(i, k)?;
+            }
+            let h = if d == 1 { h } else { d as f64 * self.spec.step };
+            if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
+                *held = true;
+                let (component, log) = (self.slaves[i].name.clone(), self.slaves[i].log_tail(3));
+                discards.push(Discard { component, time: t, last_successful_time, terminated, log });
+            }
         }
-        let total = full_steps + last_short as u64;
+        Ok(discards.len() > before)
+    }
+
+    /// Initializes, steps to the stop time, terminates; every recorded row goes to `sink` as the run goes
+    /// (every `output_interval`-th communication point, and the last), and `observer` hears of discards and
+    /// progress. A sink that returns `false` ends the run at that row. The step loop allocates nothing.
+    pub fn run(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
+        let (mut rec, names) = self.recorder()?;
+        sink.begin(&names)?;
+        self.initialize()?;
+        let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
+        let (total, last_short) = self.steps()?;
+        if !last_short && start + total as f64 * step < stop - 1e-9 * step {
+            observer(&Event::EndsEarly { at: start + total as f64 * step, stop });
+        }
         let interval = self.spec.output_interval.max(1);
-        let jacobi = self.spec.schedule == Schedule::Jacobi;
-        let sampled = self.spec.schedule == Schedule::Sampled;
-        let mut report = RunReport::default();
+        let mut report = RunReport { complete: true, ..RunReport::default() };
         let mut row = vec![0.0; rec.width];
-        let mut stopped = vec![false; self.slaves.len()];
-        let mut all_stopped = false;
-        let began = Instant::now();
-        let show_progress = self.spec.progress && std::io::stderr().is_terminal();
-        let mut last_draw = began;
+        let mut held = vec![false; self.slaves.len()];
         for k in 0..=total {
             // Ctrl-C or SIGTERM (once `interrupt::install` has run): the error unwinds through every owner, which
             // removes the partial CSV and the extracted FMUs. An atomic load every 256 steps costs nothing.
@@ -648,67 +609,43 @@ impl System {
                 super::interrupt::check()?;
             }
             let t = if k == total && last_short { stop } else { start + k as f64 * step };
-            if jacobi {
+            if self.spec.schedule == Schedule::Jacobi {
                 self.propagate_all(k)?;
             }
             // Once no component is left stepping there is nothing more to record: this row is the last.
-            let last = k == total || all_stopped;
+            let last = k == total || held.iter().all(|&h| h);
             if k % interval == 0 || last {
                 self.record(&mut rec, &mut row)?;
                 report.rows += 1;
                 report.end_time = t;
                 if !sink.row(t, &row)? {
+                    report.complete = false;
                     break;
                 }
             }
             if last {
                 break;
             }
-            if sampled {
+            if self.spec.schedule == Schedule::Sampled {
                 self.exchange_sampled(k)?;
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
-            for i in 0..self.slaves.len() {
-                let d = self.decimation[i];
-                if stopped[i] || !k.is_multiple_of(d) {
-                    continue;
+            let known = report.discarded.len();
+            if self.step_components(k, t, h, &mut held, &mut report.discarded)? {
+                for d in &report.discarded[known..] {
+                    observer(&Event::Discarded(d));
                 }
-                if !jacobi && !sampled {
-                    self.propagate(i, k)?;
-                }
-                let h = if d == 1 { h } else { d as f64 * step };
-                if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
-                    stopped[i] = true;
-                    let name = &self.slaves[i].name;
-                    let message = if terminated {
-                        format!(
-                            "{name} asked to end the simulation at t = {last_successful_time} and is no longer stepped"
-                        )
-                    } else {
-                        format!("{name} discarded the step from t = {t} and is no longer stepped (last successful time {last_successful_time})")
-                    };
-                    eprintln!("cablesim: {message}");
-                    report.discarded.push((self.slaves[i].name.clone(), last_successful_time, message));
-                    all_stopped = stopped.iter().all(|&s| s);
+                report.complete = false;
+                if self.spec.on_discard == OnDiscard::EndRun {
+                    break;
                 }
             }
-            // The clock is read every 4096 steps only: it costs more than a step of cheap FMUs.
-            if show_progress
-                && k % 4096 == 0
-                && began.elapsed().as_secs_f64() > 1.0
-                && last_draw.elapsed().as_millis() >= 100
-            {
-                last_draw = Instant::now();
-                let done = (k + 1) as f64 / total as f64;
-                let bar = (done * 30.0) as usize;
-                eprint!("\r[{}{}] {:5.1}%  t = {:.3} s", "#".repeat(bar), " ".repeat(30 - bar), done * 100.0, t + h);
+            if k % 4096 == 0 {
+                observer(&Event::Progress { time: t + h, fraction: (k + 1) as f64 / total as f64 });
             }
         }
-        if show_progress && began.elapsed().as_secs_f64() > 1.0 {
-            eprintln!("\r[{}] 100.0%  t = {stop:.3} s", "#".repeat(30));
-        }
-        for (s, stopped) in self.slaves.iter().zip(&stopped) {
-            if !stopped {
+        for (s, held) in self.slaves.iter().zip(&held) {
+            if !held {
                 s.terminate()?;
             }
         }

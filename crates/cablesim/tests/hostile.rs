@@ -2,27 +2,21 @@
 //! absolute path, a symbolic link, a huge entry count, and a large resource in an FMU without a binary. Each is
 //! refused with a message naming the entry and the limit, under a 4 MiB file-size limit (`ulimit -f`, so a
 //! write past it would fail with another message), with the temporary folder left empty and nothing written
-//! under the CSV's name. Needs `cargo xtask fmu` first (the base is the Passthrough example FMU).
+//! under the CSV's name. The base is the export crate's Passthrough example.
 
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod common;
 
 use cablesim::fmu::TempDir;
 
 fn base_entries() -> Vec<(String, Vec<u8>)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu/examples/Passthrough.fmu");
-    let mut zip = zip::ZipArchive::new(
-        std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo xtask fmu` first", path.display())),
-    )
-    .unwrap();
-    (0..zip.len())
-        .map(|i| {
-            let mut e = zip.by_index(i).unwrap();
-            let mut bytes = vec![];
-            e.read_to_end(&mut bytes).unwrap();
-            (e.name().unwrap().into_owned(), bytes)
-        })
+    let root = common::example_fmu("Passthrough");
+    ["modelDescription.xml", "binaries/linux64/Passthrough.so"]
+        .iter()
+        .map(|name| (name.to_string(), std::fs::read(root.join(name)).unwrap()))
         .collect()
 }
 

@@ -4,7 +4,7 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
-use super::variables::{Causality, Value, Variability, Variable};
+use super::variables::{Causality, Value, Variable};
 use super::{Model, LOG_CATEGORIES};
 
 /// SI base-unit exponents of the units the models use: (name, kg, m, s, A, rad).
@@ -45,23 +45,6 @@ pub fn format_real(v: f64) -> String {
     } else {
         let s = format!("{v:?}");
         s.strip_suffix(".0").map(str::to_owned).unwrap_or(s)
-    }
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
     }
 }
 
@@ -158,8 +141,8 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
         if !v.description.is_empty() {
             attrs.push(("description", v.description.clone()));
         }
-        attrs.push(("causality", causality(v.causality).into()));
-        attrs.push(("variability", variability(v.variability).into()));
+        attrs.push(("causality", v.causality.word().into()));
+        attrs.push(("variability", v.variability.word().into()));
         x.open("ScalarVariable", &attrs);
         let mut type_attrs: Vec<(&str, String)> = vec![];
         if let Some(unit) = v.unit {

@@ -327,12 +327,12 @@ impl<M: Model> Instance<M> {
             .or_else(|| match value {
                 Value::Real(x) if !x.is_finite() => Some(format!("{} = {x} is not finite", v.name)),
                 Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
-                    Some(format!("{} = {x} is outside [{:?}, {:?}]", v.name, v.min, v.max))
+                    Some(format!("{} = {x} is outside {}", v.name, range_text(v.min, v.max)))
                 }
                 Value::Integer(i)
                     if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) =>
                 {
-                    Some(format!("{} = {i} is outside [{:?}, {:?}]", v.name, v.min, v.max))
+                    Some(format!("{} = {i} is outside {}", v.name, range_text(v.min, v.max)))
                 }
                 _ => None,
             });
@@ -418,5 +418,15 @@ impl<M: Model> Instance<M> {
 
     pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) {
         self.core = snapshot.clone();
+    }
+}
+
+/// A variable's allowed range in words: "[1, 2]", "[0, +inf)", "(-inf, 5]".
+fn range_text(min: Option<f64>, max: Option<f64>) -> String {
+    match (min, max) {
+        (Some(a), Some(b)) => format!("[{a}, {b}]"),
+        (Some(a), None) => format!("[{a}, +inf)"),
+        (None, Some(b)) => format!("(-inf, {b}]"),
+        (None, None) => "(-inf, +inf)".into(),
     }
 }

@@ -2,22 +2,9 @@
 //! through it and [`super::description`] writes modelDescription.xml from it. Value references are the
 //! table indices, unique across types.
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-pub use fmi2_sys::scalar::{Value, VarType};
+/// The standard's causalities and variabilities, shared with the master; a model declares parameters, inputs and
+/// outputs (the [`TableBuilder`] offers no other).
+pub use fmi2_sys::scalar::{Causality, Value, VarType, Variability};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {

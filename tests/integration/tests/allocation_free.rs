@@ -6,15 +6,16 @@
 use std::alloc::{GlobalAlloc, Layout, System as SystemAllocator};
 use std::cell::Cell;
 use std::ffi::CString;
-use std::path::Path;
 
 use cablerobot::control::{CompositeController, ControllerInput, Reference};
 use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::plant::{ElasticPlant, Plant, PlantInput};
 use cablerobot::scenario::{paper_controller_params, paper_plant_params};
+use cablerobot_integration_tests::fmu_dir;
+use cablesim::sinks::{CsvWriter, Sink};
 use cablesim::slave::{callbacks, LogSink};
 use cablesim::ssp::SspSystem;
-use cablesim::system::{ComponentSpec, ConnectionSpec, CsvWriter, Schedule, Sink, System, SystemSpec};
+use cablesim::system::{ComponentSpec, ConnectionSpec, Outputs, Schedule, System, SystemSpec};
 use fmi2_export::example::{MassSpring, Passthrough};
 use fmi2_export::export::{self, sys, OK};
 use fmi2_export::{Definition, Model};
@@ -92,7 +93,7 @@ fn export_calls_allocate_nothing<M: Model>(input: &str, output: &str) {
             0,
             0,
         );
-        assert!(!c.is_null(), "{}", sink.tail(5));
+        assert!(!c.is_null(), "{}", sink.tail(5).join("\n"));
         assert_eq!(export::enter_initialization_mode::<M>(c), OK);
         assert_eq!(export::exit_initialization_mode::<M>(c), OK);
         let mut value = [0.0];
@@ -146,17 +147,11 @@ impl Sink for CountRows {
     }
 }
 
-fn fmu_dir() -> std::path::PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
-    assert!(dir.join("examples/Passthrough.fmu").exists(), "{} is missing: run `cargo xtask fmu` first", dir.display());
-    dir
-}
-
 /// Allocations of the master between the first and the last row of a run of `spec`, streamed to a CSV.
 fn master_allocations(spec: SystemSpec, waste: bool) -> (usize, usize) {
     let csv = std::env::temp_dir().join(format!("cablesim-alloc-{}-{waste}.csv", std::process::id()));
     let mut sinks = (CsvWriter::create(&csv).unwrap(), CountRows { first: None, last: 0, rows: 0, waste });
-    System::new(spec).unwrap().run(&mut sinks).unwrap();
+    System::new(spec).unwrap().run(&mut sinks, &mut |_| {}).unwrap();
     let (writer, count) = sinks;
     writer.finish().unwrap();
     std::fs::remove_file(&csv).unwrap();
@@ -167,21 +162,16 @@ fn master_allocations(spec: SystemSpec, waste: bool) -> (usize, usize) {
 fn the_masters_step_loop_does_not_allocate() {
     let passthrough = fmu_dir().join("examples/Passthrough.fmu");
     let pair = |schedule| SystemSpec {
-        components: ["a", "b"]
-            .map(|n| ComponentSpec { name: n.into(), fmu: passthrough.clone(), values: vec![], step: None })
-            .to_vec(),
+        components: ["a", "b"].map(|n| ComponentSpec::new(n, &passthrough)).to_vec(),
         connections: vec![
-            ConnectionSpec { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()) },
-            ConnectionSpec { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()) },
+            ConnectionSpec::new(("a", "y"), ("b", "u"), "the test"),
+            ConnectionSpec::new(("b", "y"), ("a", "u"), "the test"),
         ],
-        start: 0.0,
         stop: 20.0,
         step: 1e-3,
         schedule,
-        outputs: Some(vec!["a.y".into()]),
-        log_all: false,
-        progress: false,
-        output_interval: 1,
+        outputs: Some(Outputs { names: vec!["a.y".into()], origin: "the test".into() }),
+        ..SystemSpec::default()
     };
     for schedule in [Schedule::GaussSeidel, Schedule::Jacobi] {
         let (allocated, rows) = master_allocations(pair(schedule), false);
@@ -192,8 +182,13 @@ fn the_masters_step_loop_does_not_allocate() {
     assert!(wasted >= rows - 1, "the counter sees one allocation per row: {wasted} in {rows} rows");
     // The paper's system: every output of both FMUs recorded.
     let ssp = SspSystem::open(&fmu_dir().join("CableRobot.ssp")).unwrap();
-    let spec = SystemSpec { outputs: None, ..cablesim::paper::spec_from_ssp(&ssp, Schedule::GaussSeidel) };
-    let spec = SystemSpec { stop: 2.0, progress: false, ..spec };
+    let spec = SystemSpec {
+        components: ssp.component_specs(),
+        connections: ssp.connection_specs(),
+        stop: 2.0,
+        step: 1e-3,
+        ..SystemSpec::default()
+    };
     let (allocated, rows) = master_allocations(spec, false);
     assert_eq!((allocated, rows), (0, 2001));
 }

@@ -56,18 +56,18 @@ fn a_panicking_model_returns_fmi2_error_with_a_message() {
             0,
             0,
         );
-        assert!(!c.is_null(), "{}", sink.tail(5));
+        assert!(!c.is_null(), "{}", sink.tail(5).join("\n"));
         assert_eq!(export::enter_initialization_mode::<Bomb>(c), OK);
         assert_eq!(export::exit_initialization_mode::<Bomb>(c), OK);
         assert_eq!(export::do_step::<Bomb>(c, 0.0, 0.1, 1), ERROR);
-        let log = sink.tail(5);
+        let log = sink.tail(5).join("\n");
         assert!(log.contains("fmi2DoStep: internal error") && log.contains("boom in do_step"), "{log}");
         // The instance is now in the error state: Get still answers, stepping is refused.
         let mut y = [0.0];
         assert_eq!(export::get_real::<Bomb>(c, [0u32].as_ptr(), 1, y.as_mut_ptr()), OK);
         assert_eq!(y[0], 1.0);
         assert_eq!(export::do_step::<Bomb>(c, 0.0, 0.1, 1), ERROR);
-        assert!(sink.tail(1).contains("Illegal call sequence"));
+        assert!(sink.tail(1).join("\n").contains("Illegal call sequence"));
         export::free_instance::<Bomb>(c);
     }
 }

@@ -3,7 +3,8 @@
 //! Inputs are the real files we ship (the descriptions, the SSP, the sweep specs, a serialized plant state)
 //! mutated at random: bit flips, inserted and deleted bytes, truncation, swapped lines, duplicated slices, huge
 //! or odd numbers in place of numbers, deep nesting and invalid UTF-8; and, for the parsers, arbitrary strings.
-//! The property, for every case: no panic, no hang (a case under 10 s, generously), no allocation out of
+//! The property, for every case: no panic, no hang (a watchdog ends the test process with a failure once a case
+//! has run 10 s, generously), no allocation out of
 //! proportion to the input (a peak of live heap within 64 times the input plus 64 MiB), and an error that
 //! names the file (or the option) when the input is refused.
 //!
@@ -13,7 +14,7 @@
 use std::alloc::{GlobalAlloc, Layout, System as SystemAllocator};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 use cablesim::fmu::TempDir;
@@ -45,15 +46,40 @@ unsafe impl GlobalAlloc for Peak {
 #[global_allocator]
 static GLOBAL: Peak = Peak;
 
-/// Runs `case` and checks the bounds: time, and the peak of live heap above where it started.
+/// The longest a case may run before the watchdog calls it a hang.
+const HANG: Duration = Duration::from_secs(10);
+
+thread_local! {
+    /// This test thread's case deadline, watched by a thread of its own: a case that hangs cannot report
+    /// itself, so the watchdog fails the test process while the case is still running.
+    static DEADLINE: Arc<Mutex<Option<(Instant, usize)>>> = {
+        let deadline = Arc::new(Mutex::new(None::<(Instant, usize)>));
+        let watched = Arc::clone(&deadline);
+        std::thread::spawn(move || loop {
+            std::thread::sleep(Duration::from_millis(100));
+            if Arc::strong_count(&watched) == 1 {
+                return;
+            }
+            if let Some((at, len)) = *watched.lock().unwrap_or_else(|p| p.into_inner()) {
+                if Instant::now() > at {
+                    eprintln!("a fuzz case of a {len}-byte input is still running after {HANG:?}: a hang");
+                    std::process::exit(101);
+                }
+            }
+        });
+        deadline
+    };
+}
+
+/// Runs `case` under the watchdog and checks the peak of live heap above where it started.
 fn bounded<T>(input_len: usize, case: impl FnOnce() -> T) -> T {
     let base = LIVE.with(Cell::get);
     PEAK.with(|p| p.set(base));
-    let began = Instant::now();
+    let arm = |value| DEADLINE.with(|d| *d.lock().unwrap_or_else(|p| p.into_inner()) = value);
+    arm(Some((Instant::now() + HANG, input_len)));
     let out = case();
-    let elapsed = began.elapsed();
+    arm(None);
     let grown = PEAK.with(Cell::get) - base;
-    assert!(elapsed < Duration::from_secs(10), "a case took {elapsed:?}");
     assert!(
         grown <= (64 * input_len + (64 << 20)) as isize,
         "a {input_len}-byte input allocated {grown} bytes at its peak"
@@ -227,7 +253,7 @@ proptest! {
         DIR.with(|dir| {
             std::fs::write(dir.join("modelDescription.xml"), &input).unwrap();
             if let Err(e) = bounded(input.len(), || cablesim::fmu::read_description(dir)) {
-                names(&e.0, "modelDescription.xml");
+                names(&e.to_string(), "modelDescription.xml");
             }
         });
         if let Ok(text) = std::str::from_utf8(&input) {
@@ -245,7 +271,8 @@ proptest! {
             std::fs::copy(ssp_dir().join("resources/geometry.ssv"), dir.join("resources/geometry.ssv")).unwrap();
             std::fs::write(dir.join("SystemStructure.ssd"), &input).unwrap();
             if let Err(e) = bounded(input.len(), || cablesim::ssp::SspSystem::open(dir)) {
-                assert!(e.0.contains("SystemStructure.ssd") || e.0.contains("geometry.ssv"), "names no file: {}", e.0);
+                let e = e.to_string();
+                assert!(e.contains("SystemStructure.ssd") || e.contains("geometry.ssv"), "names no file: {e}");
             }
         });
     }
@@ -260,7 +287,7 @@ proptest! {
             std::fs::copy(ssp_dir().join("SystemStructure.ssd"), dir.join("SystemStructure.ssd")).unwrap();
             std::fs::write(dir.join("resources/geometry.ssv"), &input).unwrap();
             if let Err(e) = bounded(input.len(), || cablesim::ssp::SspSystem::open(dir)) {
-                names(&e.0, "geometry.ssv");
+                names(&e.to_string(), "geometry.ssv");
             }
         });
     }
@@ -301,15 +328,15 @@ proptest! {
         let mutated = String::from_utf8_lossy(&mutate(b"controller.KP=250", seed)).into_owned();
         for t in [text.as_str(), mutated.as_str()] {
             bounded(t.len(), || {
-                if let Err(e) = split_pair(t, "--set") { names(&e.0, "--set"); }
-                if let Err(e) = qualified(t, None, "--connect") { names(&e.0, "--connect"); }
-                let _ = qualified(t, Some("plant"), "--outputs");
-                if let Err(e) = step_of(t) { names(&e.0, "--step-of"); }
-                let _ = check_component_name(t, Path::new("x.fmu"));
+                if let Err(e) = split_pair(t, "--set") { names(&e.to_string(), "--set"); }
+                if let Err(e) = qualified(t, &["plant", "controller"], "--connect", t) { names(&e.to_string(), "--connect"); }
+                let _ = qualified(t, &["plant"], "--outputs", t);
+                if let Err(e) = step_of(t) { names(&e.to_string(), "--step-of"); }
+                let _ = check_component_name(t, "x.fmu");
                 let _ = cablesim::archive::parse_size(t);
                 let md = cablesim::model_description::parse(std::str::from_utf8(&descriptions()[0]).unwrap()).unwrap();
                 for v in md.variables.iter().take(40) {
-                    if let Err(e) = cablesim::slave::parse_value(v, t) { names(&e.0, &v.name); }
+                    if let Err(e) = cablesim::slave::parse_value(v, t) { names(&e.to_string(), &v.name); }
                 }
             });
         }
@@ -321,13 +348,19 @@ proptest! {
         let specs = ["monte_carlo", "stability_K_Kd", "stability_KP_Kd", "drives_bandwidth_voltage", "sensors_resolution_delay"];
         let text = std::fs::read_to_string(root().join(format!("examples/sweeps/{}.toml", specs[which]))).unwrap();
         // Every spec runs against the extracted CableRobot.ssp (the others' systems are not built here).
-        let text: String = text.lines().filter(|l| !l.starts_with("system")).map(|l| format!("{l}\n")).collect();
+        // The paper spec they include is found where it is.
+        let paper = root().join("examples/paper/paper.toml");
+        let text: String = text
+            .lines()
+            .filter(|l| !l.starts_with("system"))
+            .map(|l| if l.starts_with("include") { format!("include = {:?}\n", paper.to_str().unwrap()) } else { format!("{l}\n") })
+            .collect();
         let input = mutate(text.as_bytes(), seed);
         DIR.with(|dir| {
             let path = dir.join("spec.toml");
             std::fs::write(&path, &input).unwrap();
-            if let Err(e) = bounded(input.len(), || cablesim::sweep::Plan::from_file(&path, ssp_dir().to_path_buf())) {
-                names(&e.0, "spec.toml");
+            if let Err(e) = bounded(input.len(), || cablesim::study::Plan::from_file(&path, Some(ssp_dir()))) {
+                names(&e.to_string(), "spec.toml");
             }
         });
     }

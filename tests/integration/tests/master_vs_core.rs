@@ -1,17 +1,8 @@
 //! The master's Jacobi closed loop through the FMUs against the core library's own closed loop. Needs
 //! `cargo xtask fmu` first (the test command runs it).
 
-use std::path::Path;
-
-use cablesim::paper::run_once;
-use cablesim::ssp::SspSystem;
+use cablerobot_integration_tests::{paper_plan, paper_run};
 use cablesim::system::Schedule;
-
-fn fmu_dir() -> std::path::PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu");
-    assert!(dir.join("CableRobot.ssp").exists(), "{} is missing: run `cargo xtask fmu` first", dir.display());
-    dir
-}
 
 #[test]
 fn jacobi_through_the_fmus_equals_the_core_library_loop() {
@@ -19,8 +10,7 @@ fn jacobi_through_the_fmus_equals_the_core_library_loop() {
     // Only rounding differs: the FMU integrates to t_k + h, the core loop to (k + 1) h.
     let mut core = vec![];
     cablerobot::scenario::run_paper(true, |s| core.push((s.plant.pose, s.plant.tensions))).unwrap();
-    let system = SspSystem::open(&fmu_dir().join("CableRobot.ssp")).unwrap();
-    let r = run_once(&system, true, Schedule::Jacobi).unwrap();
+    let (r, _) = paper_run(&paper_plan(Schedule::Jacobi), "composite");
     let (x, y, phi, t1) = (
         r.column("plant.x").unwrap(),
         r.column("plant.y").unwrap(),

@@ -1,0 +1,300 @@
+//! `cargo xtask paper`: the paper's two runs (`examples/paper/figures.toml`: the rigid law alone, Fig. 2, and the
+//! composite law, Figs. 3-4) through cablesim's library, measured as the spec says, with the figures' layouts
+//! (pose against reference, tracking errors, cable tensions), the robot drawn, and a summary. cablesim itself
+//! knows none of this: the runs, metrics and bounds are the spec's, the drawings are here.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use cablesim::error::{write_atomically, Error, Result};
+use cablesim::plot::{drawing_error, png, COLORS};
+use cablesim::sinks::{CsvWriter, Results};
+use cablesim::study::metrics::Measured;
+use cablesim::study::Plan;
+use cablesim::system::open_fmus;
+use plotters::prelude::*;
+
+use crate::robot;
+
+const AXES: [(&str, &str); 3] = [("x", "m"), ("y", "m"), ("phi", "rad")];
+
+/// One run as the main job prints it (and writes to `summary.json`, in SI units).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunSummary {
+    pub label: String,
+    pub corrective: bool,
+    pub diverged_at: Option<f64>,
+    /// The run was ended because the platform left the workspace.
+    pub ended_at: Option<f64>,
+    pub max_error_after_settle: [f64; 3],
+    pub min_tension: f64,
+    pub max_tension: f64,
+    pub files: Vec<PathBuf>,
+    #[serde(skip)]
+    settle: f64,
+    #[serde(skip)]
+    divergence: f64,
+    #[serde(skip)]
+    runaway: f64,
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{} (corrective term {}):", self.label, if self.corrective { "on" } else { "off" })?;
+        match self.diverged_at {
+            Some(t) => writeln!(f, "  diverged: yes, |e| > {} at t = {t:.3} s", self.divergence)?,
+            None => writeln!(f, "  diverged: no")?,
+        }
+        if let Some(t) = self.ended_at {
+            writeln!(f, "  ended at t = {t:.3} s: the platform left the workspace (|e| > {})", self.runaway)?;
+        }
+        let [ex, ey, ep] = self.max_error_after_settle;
+        writeln!(
+            f,
+            "  max |e| after {} s: x {:.3} mm, y {:.3} mm, phi {:.3} mrad",
+            self.settle,
+            ex * 1e3,
+            ey * 1e3,
+            ep * 1e3
+        )?;
+        writeln!(f, "  cable tension: min {:.2} N, max {:.2} N", self.min_tension, self.max_tension)?;
+        for p in &self.files {
+            writeln!(f, "  wrote {}", p.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The value of the spec's metric `name` in a run, NaN when the run did not measure it.
+fn metric(plan: &Plan, measured: &Measured, name: &str) -> Result<Option<f64>> {
+    let k = plan
+        .metrics
+        .iter()
+        .position(|m| m.name == name)
+        .ok_or_else(|| Error::Invalid(format!("{}: the paper job needs the metric {name}", plan.file.display())))?;
+    Ok(measured.values[k])
+}
+
+/// The bound of the spec's `first_time_past` metric `name`.
+fn bound(plan: &Plan, name: &str) -> f64 {
+    plan.metrics.iter().find(|m| m.name == name).and_then(|m| m.bound).unwrap_or(f64::NAN)
+}
+
+fn summarize(plan: &Plan, label: &str, corrective: bool, measured: &Measured) -> Result<RunSummary> {
+    let m = |name: &str| metric(plan, measured, name);
+    let settle = plan.metrics.iter().find(|m| m.name == "max_e_x").and_then(|m| m.after).unwrap_or(0.0);
+    Ok(RunSummary {
+        label: label.into(),
+        corrective,
+        diverged_at: m("diverged_at")?,
+        ended_at: measured.stopped_at,
+        max_error_after_settle: [m("max_e_x")?, m("max_e_y")?, m("max_e_phi")?].map(|v| v.unwrap_or(f64::NAN)),
+        min_tension: m("min_tension")?.unwrap_or(f64::NAN),
+        max_tension: m("max_tension")?.unwrap_or(f64::NAN),
+        files: vec![],
+        settle,
+        divergence: bound(plan, "diverged_at"),
+        runaway: bound(plan, "left_workspace_at"),
+    })
+}
+
+struct Series<'a> {
+    label: String,
+    values: &'a [f64],
+    color: RGBColor,
+    dashed: bool,
+}
+
+struct Panel<'a> {
+    y_label: String,
+    series: Vec<Series<'a>>,
+}
+
+/// Draws stacked panels against time into a PNG.
+fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<PathBuf> {
+    let err = |e: &dyn fmt::Display| drawing_error(path, e);
+    png(path, (1100, 300 * panels.len() as u32 + 60), |root| {
+        let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;
+        let t0 = times.first().copied().unwrap_or(0.0);
+        let t1 = times.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
+        for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for s in &panel.series {
+                for &v in s.values.iter().filter(|v| v.is_finite()) {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            if !(hi > lo) {
+                lo -= 1.0;
+                hi += 1.0;
+            }
+            let pad = 0.08 * (hi - lo);
+            let mut chart = ChartBuilder::on(area)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(80)
+                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc("t [s]")
+                .y_desc(panel.y_label.as_str())
+                .label_style(("sans-serif", 15))
+                .axis_desc_style(("sans-serif", 17))
+                .draw()
+                .map_err(|e| err(&e))?;
+            for s in &panel.series {
+                let color = s.color;
+                let points = times.iter().copied().zip(s.values.iter().copied()).filter(|(_, v)| v.is_finite());
+                let style = color.stroke_width(2);
+                let drawn = if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(|e| err(&e))?
+                } else {
+                    chart.draw_series(LineSeries::new(points, style)).map_err(|e| err(&e))?
+                };
+                drawn
+                    .label(s.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font(("sans-serif", 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| err(&e))?;
+        }
+        Ok(())
+    })
+}
+
+/// The columns the plots and the drawing read.
+fn plotted() -> Vec<String> {
+    let mut v: Vec<String> = AXES
+        .iter()
+        .flat_map(|(a, _)| [format!("plant.{a}"), format!("controller.{a}_ref"), format!("controller.e_{a}")])
+        .collect();
+    v.extend((1..=4).map(|i| format!("plant.tension[{i}]")));
+    v
+}
+
+/// Draws the pose, error and tension plots of one run into `out`; returns their paths.
+pub fn write_plots(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec<PathBuf>> {
+    let col = |n: &str| r.column(n).ok_or_else(|| Error::Invalid(format!("the paper run does not record {n}")));
+    let mut pose = vec![];
+    let mut errors = vec![];
+    for (a, unit) in AXES {
+        pose.push(Panel {
+            y_label: format!("{a} [{unit}]"),
+            series: vec![
+                Series {
+                    label: format!("{a} (plant)"),
+                    values: col(&format!("plant.{a}"))?,
+                    color: COLORS[0],
+                    dashed: false,
+                },
+                Series {
+                    label: format!("{a}_d (reference)"),
+                    values: col(&format!("controller.{a}_ref"))?,
+                    color: COLORS[1],
+                    dashed: true,
+                },
+            ],
+        });
+        errors.push(Panel {
+            y_label: format!("e_{a} [{unit}]"),
+            series: vec![Series {
+                label: format!("e_{a} = {a}_d - {a}"),
+                values: col(&format!("controller.e_{a}"))?,
+                color: COLORS[0],
+                dashed: false,
+            }],
+        });
+    }
+    let tension = [Panel {
+        y_label: "tension [N]".into(),
+        series: (1..=4)
+            .map(|i| {
+                let values = col(&format!("plant.tension[{i}]"))?;
+                Ok(Series { label: format!("cable {i}"), values, color: COLORS[i - 1], dashed: false })
+            })
+            .collect::<Result<_>>()?,
+    }];
+    let mut files = vec![];
+    for (suffix, what, panels) in [
+        ("pose", "position and orientation", &pose[..]),
+        ("errors", "tracking errors", &errors[..]),
+        ("tensions", "cable tensions", &tension[..]),
+    ] {
+        files.push(draw(&out.join(format!("{stem}_{suffix}.png")), &format!("{title}: {what}"), &r.times, panels)?);
+    }
+    Ok(files)
+}
+
+/// The paper's runs, in the spec's variant order: (variant, file stem, label).
+const RUNS: [(&str, &str, &str); 2] = [
+    ("rigid", "fig2_rigid_law", "Fig. 2, rigid law u_r alone"),
+    ("composite", "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)"),
+];
+
+/// The main job: both runs of `spec` on `system` (the spec's own if `None`), files into `out`; returns the
+/// summaries and the path of `summary.json`.
+pub fn run_paper(spec: &Path, system: Option<&Path>, out: &Path, jacobi: bool) -> Result<(Vec<RunSummary>, PathBuf)> {
+    let mut plan = Plan::from_file(spec, system)?;
+    if jacobi {
+        plan.schedule = cablesim::system::Schedule::Jacobi;
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let geometry = robot::Geometry::of(&plan)?;
+    let mut summaries = vec![];
+    for (variant, stem, label) in RUNS {
+        let index = plan.variants.iter().position(|v| v.name == variant).ok_or_else(|| {
+            Error::Invalid(format!("{}: the paper job needs a variant named {variant}", spec.display()))
+        })?;
+        let (_, values) = plan.values(index as u64);
+        let fmus = open_fmus(&plan.system_spec(index, &values)?)?;
+        // Every recorded column streams to the CSV; only the plotted ones are kept in memory.
+        let csv_path = out.join(format!("{stem}.csv"));
+        let mut sinks = (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?);
+        let (_, measured) = plan.run_into(&fmus, index as u64, &mut sinks)?;
+        let (kept, csv) = sinks;
+        csv.finish()?;
+        let corrective =
+            plan.variants[index].fixed.get("controller.corrective").and_then(|v| v.as_bool()).unwrap_or(true);
+        let mut s = summarize(&plan, label, corrective, &measured)?;
+        s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();
+        s.files.extend(robot::draw(out, stem, label, &geometry, &kept)?);
+        summaries.push(s);
+    }
+    let json = out.join("summary.json");
+    write_summary(&json, &plan, &summaries)?;
+    Ok((summaries, json))
+}
+
+/// `summary.json`: what was run and each run's figures.
+fn write_summary(path: &Path, plan: &Plan, runs: &[RunSummary]) -> Result<()> {
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        spec: &'a Path,
+        ssp: &'a Path,
+        schedule: &'a str,
+        divergence_threshold: f64,
+        runaway_threshold: f64,
+        settle_time: f64,
+        runs: &'a [RunSummary],
+    }
+    let first = runs.first().expect("two runs");
+    let summary = Summary {
+        spec: &plan.file,
+        ssp: &plan.ssp,
+        schedule: plan.schedule.word(),
+        divergence_threshold: first.divergence,
+        runaway_threshold: first.runaway,
+        settle_time: first.settle,
+        runs,
+    };
+    let text = serde_json::to_string_pretty(&summary).expect("plain data") + "\n";
+    write_atomically(path, text.as_bytes())
+}

@@ -1,0 +1,154 @@
+//! Variable names as users write them: patterns (`plant.tension[*]`), and the names nearest to a misspelt one
+//! ("did you mean"), for every place that takes a name (`--set`, `--outputs`, connections, specs).
+
+use crate::error::{fail, Result};
+use crate::model_description::{ModelDescription, ScalarVariable, VarType};
+
+/// The variables `text` names among `components` (name, description): `component.variable`, the variable part
+/// possibly a pattern (`plant.tension[*]`, which skips String variables); a String variable only when named
+/// exactly and `strings` allows it. Errors offer the nearest names.
+pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Vec<(usize, ScalarVariable)>> {
+    let names = || components.iter().map(|c| c.0);
+    let (component, variable) = split_qualified(text, names()).ok_or_else(|| {
+        let first = text.split('.').next().unwrap_or(text);
+        fail!("{text}: no component is named {first}{}; write component.variable", did_you_mean(first, names()))
+    })?;
+    let i = names().position(|c| c == component).expect("split_qualified found it");
+    let description = components[i].1;
+    if !is_pattern(variable) {
+        let var = description.variable(variable).ok_or_else(|| {
+            fail!(
+                "{component} has no variable {variable}{}",
+                did_you_mean(variable, description.variables.iter().map(|v| v.name.as_str()))
+            )
+        })?;
+        if var.var_type == VarType::String {
+            return Err(fail!("{text} is a String variable, which cannot be written to the CSV"));
+        }
+        return Ok(vec![(i, var.clone())]);
+    }
+    let found: Vec<(usize, ScalarVariable)> = description
+        .variables
+        .iter()
+        .filter(|v| v.var_type != VarType::String && matches(variable, &v.name))
+        .map(|v| (i, v.clone()))
+        .collect();
+    if found.is_empty() {
+        return Err(fail!("the pattern {variable} matches no variable of {component}"));
+    }
+    Ok(found)
+}
+
+/// Whether `name` matches `pattern`, where `*` stands for any run of characters (none included) and `?` for
+/// exactly one; every other character stands for itself (so `[` and `]` in `u[1]` need no escaping).
+pub fn matches(pattern: &str, name: &str) -> bool {
+    let (p, n): (Vec<char>, Vec<char>) = (pattern.chars().collect(), name.chars().collect());
+    // Iterative glob matching with one backtrack point: linear in practice, never exponential.
+    let (mut i, mut j, mut star, mut mark) = (0, 0, None, 0);
+    while j < n.len() {
+        if i < p.len() && (p[i] == '?' || p[i] == n[j]) {
+            i += 1;
+            j += 1;
+        } else if i < p.len() && p[i] == '*' {
+            star = Some(i);
+            mark = j;
+            i += 1;
+        } else if let Some(s) = star {
+            i = s + 1;
+            mark += 1;
+            j = mark;
+        } else {
+            return false;
+        }
+    }
+    p[i..].iter().all(|&c| c == '*')
+}
+
+/// `component.variable` split after the longest component name that `text` starts with (followed by a dot):
+/// component names may hold dots themselves (`Modelica.Blocks.Examples.PID_Controller`), and so may variable
+/// names (`body.mass`).
+pub fn split_qualified<'t, 'c>(
+    text: &'t str,
+    components: impl IntoIterator<Item = &'c str>,
+) -> Option<(&'t str, &'t str)> {
+    components
+        .into_iter()
+        .filter(|c| text.len() > c.len() && text.starts_with(c) && text.as_bytes()[c.len()] == b'.')
+        .max_by_key(|c| c.len())
+        .map(|c| (&text[..c.len()], &text[c.len() + 1..]))
+}
+
+pub fn is_pattern(text: &str) -> bool {
+    text.contains(['*', '?'])
+}
+
+/// The edit distance between `a` and `b` (insertions, deletions, substitutions), case-insensitive.
+fn distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.to_lowercase().chars().collect(), b.to_lowercase().chars().collect());
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut current = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            current[j + 1] = (previous[j] + usize::from(ca != cb)).min(previous[j + 1] + 1).min(current[j] + 1);
+        }
+        previous = current;
+    }
+    previous[b.len()]
+}
+
+/// Up to three of `candidates` nearest to `wanted` (all at the smallest distance found), if that distance is
+/// within a third of its length (at least 2 edits).
+pub fn nearest<'a>(wanted: &str, candidates: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let limit = (wanted.chars().count() / 3).max(2);
+    let mut scored: Vec<(usize, &str)> =
+        candidates.into_iter().map(|c| (distance(wanted, c), c)).filter(|(d, _)| *d <= limit).collect();
+    scored.sort();
+    scored.dedup_by(|a, b| a.1 == b.1);
+    let best = scored.first().map_or(0, |s| s.0);
+    scored.into_iter().take_while(|s| s.0 == best).take(3).map(|(_, c)| c).collect()
+}
+
+/// " (did you mean a, b?)", or nothing when no candidate is near.
+pub fn did_you_mean<'a>(wanted: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let near = nearest(wanted, candidates);
+    if near.is_empty() {
+        String::new()
+    } else {
+        format!(" (did you mean {}?)", near.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn patterns_match_runs_and_single_characters_and_brackets_literally() {
+        assert!(matches("tension[*]", "tension[1]"));
+        assert!(matches("*", ""));
+        assert!(matches("L?dot[2]", "L1dot[2]"));
+        assert!(matches("a*b*c", "aXXbYYc"));
+        assert!(!matches("tension[*]", "tension"));
+        assert!(!matches("L?dot", "Ldot"));
+        assert!(matches("x", "x") && !matches("x", "xy"));
+    }
+
+    #[test]
+    fn qualified_names_split_after_the_longest_component_name() {
+        let components = ["a", "a.b", "plant"];
+        assert_eq!(split_qualified("a.b.x", components), Some(("a.b", "x")));
+        assert_eq!(split_qualified("a.y.z", components), Some(("a", "y.z")));
+        assert_eq!(split_qualified("plant", components), None);
+        assert_eq!(split_qualified("other.x", components), None);
+    }
+
+    #[test]
+    fn the_nearest_names_are_offered() {
+        let names = ["corrective", "KP", "KV", "Kd", "tension[1]"];
+        assert_eq!(nearest("corective", names), ["corrective"]);
+        assert_eq!(nearest("kp", names), ["KP"]);
+        assert_eq!(nearest("Kx", names), ["KP", "KV", "Kd"]);
+        assert_eq!(did_you_mean("tension[5]", names), " (did you mean tension[1]?)");
+        assert_eq!(did_you_mean("something else", names), "");
+    }
+}

@@ -1,0 +1,324 @@
+//! A study's plots, as its spec declares them: a heatmap of a metric over two grid parameters (per variant,
+//! with a colour bar, the runs that did not reach the stop time in grey with their boundary in black, and the
+//! passing region outlined in white), a line of a metric against one grid parameter (one line per variant, the
+//! pass bounds dashed), and a histogram of a metric over random draws (the variants side by side, the pass
+//! bounds drawn).
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use crate::error::Result;
+use crate::plot::{colour_bar, drawing_error, label, png, viridis, Axis, COLORS};
+
+use super::output::bound_text;
+use super::spec::{PlotKind, PlotSpec};
+use super::{Plan, RunRow, RunStatus};
+
+/// Draws every plot of the plan into `out`; returns the files written.
+pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathBuf>> {
+    let mut files = vec![];
+    for p in &plan.plots {
+        let metric = plan.metrics.iter().position(|m| m.name == p.metric).expect("checked by Plan::new");
+        match p.kind {
+            PlotKind::Heatmap => {
+                for variant in 0..plan.variants.len() {
+                    files.push(heatmap(out, plan, rows, p, metric, variant)?);
+                }
+            }
+            PlotKind::Line => files.push(line(out, plan, rows, p, metric)?),
+            PlotKind::Histogram => files.extend(histogram(out, plan, rows, p, metric)?),
+        }
+    }
+    Ok(files)
+}
+
+fn file_name(p: &PlotSpec, default: String) -> String {
+    p.file.clone().unwrap_or(default)
+}
+
+/// The metric's values of the runs that measured it (positive ones only on a log axis), and their range.
+fn value_range(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .fold(None, |r, v| Some(r.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v)))))
+}
+
+/// Cell edges halfway between grid values (in display space).
+fn edges(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    (0..=n)
+        .map(|k| match (n, k) {
+            (1, 0) => values[0] - 0.5,
+            (1, _) => values[0] + 0.5,
+            (_, 0) => values[0] - (values[1] - values[0]) / 2.0,
+            (_, k) if k == n => values[n - 1] + (values[n - 1] - values[n - 2]) / 2.0,
+            (_, k) => (values[k - 1] + values[k]) / 2.0,
+        })
+        .collect()
+}
+
+/// A grid parameter's axis: ticks at its own values when there are few, else round ones.
+fn grid_axis(plan: &Plan, parameter: usize) -> (Axis, Vec<f64>) {
+    let p = &plan.parameters[parameter];
+    let values = p.values.grid().expect("a grid parameter");
+    let display: Vec<f64> = values.iter().map(|&v| if p.log { v.log10() } else { v }).collect();
+    let e = edges(&display);
+    let axis = if values.len() <= 13 {
+        Axis::at_values(e[0], e[e.len() - 1], values, p.log)
+    } else {
+        let round = Axis::new(values[0].min(values[values.len() - 1]), values[0].max(values[values.len() - 1]), p.log);
+        Axis { lo: e[0], hi: e[e.len() - 1], ..round }
+    };
+    (axis, e)
+}
+
+fn parameter_label(plan: &Plan, k: usize) -> String {
+    let p = &plan.parameters[k];
+    let unit = if p.scale != 1.0 { "" } else { p.unit.as_deref().unwrap_or("") };
+    label(&p.label, unit)
+}
+
+fn grid_parameters(plan: &Plan) -> Vec<usize> {
+    (0..plan.parameters.len()).filter(|&k| plan.parameters[k].values.grid().is_some()).collect()
+}
+
+fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, variant: usize) -> Result<PathBuf> {
+    let m = &plan.metrics[metric];
+    let name = &plan.variants[variant].name;
+    let path = out.join(file_name(p, format!("heatmap_{name}_{}.png", m.name)));
+    let grids = grid_parameters(plan);
+    let (px, py) = (grids[0], grids[1]);
+    let ((x_axis, ex), (y_axis, ey)) = (grid_axis(plan, px), grid_axis(plan, py));
+    let (nx, ny) = (ex.len() - 1, ey.len() - 1);
+    let cell = |i: usize, j: usize| {
+        let index = variant as u64 * plan.grid_points + (i * ny + j) as u64;
+        rows.iter().find(|r| r.index == index)
+    };
+    let reached = |r: &RunRow| r.status == RunStatus::Ok;
+    let range =
+        value_range(rows.iter().filter(|r| r.variant == variant && reached(r)).filter_map(|r| r.metric(metric)), p.log);
+    let (lo, hi) = range.unwrap_or((1.0, 10.0));
+    let colours = Axis::new(lo, hi, p.log);
+    let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
+    png(&path, (1000, 760), |root| {
+        let (plot_area, bar_area) = root.split_horizontally(860);
+        let title = format!("{name}: {}", m.explain());
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(title, ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_axis.range(), y_axis.range())
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(parameter_label(plan, px))
+            .y_desc(parameter_label(plan, py))
+            .x_label_formatter(&|v| x_axis.tick_label(v))
+            .y_label_formatter(&|v| y_axis.tick_label(v))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for i in 0..nx {
+            for j in 0..ny {
+                let colour = match cell(i, j) {
+                    Some(r) if reached(r) => match r.metric(metric).filter(|v| v.is_finite() && (!p.log || *v > 0.0)) {
+                        Some(v) => viridis((colours.to_display(v) - colours.lo) / (colours.hi - colours.lo)),
+                        None => RGBColor(200, 200, 200),
+                    },
+                    _ => RGBColor(120, 120, 120),
+                };
+                let rect = Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled());
+                chart.draw_series(std::iter::once(rect)).map_err(|e| err(&e))?;
+            }
+        }
+        let is_reached = |i: usize, j: usize| cell(i, j).is_some_and(reached);
+        let passes = |i: usize, j: usize| cell(i, j).is_some_and(|r| r.passes);
+        for (inside, colour, width) in [(&is_reached as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&passes, WHITE, 2)] {
+            let mut segments = vec![];
+            for i in 0..nx {
+                for j in 0..ny {
+                    if i + 1 < nx && inside(i, j) != inside(i + 1, j) {
+                        segments.push(vec![(ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1])]);
+                    }
+                    if j + 1 < ny && inside(i, j) != inside(i, j + 1) {
+                        segments.push(vec![(ex[i], ey[j + 1]), (ex[i + 1], ey[j + 1])]);
+                    }
+                }
+            }
+            chart
+                .draw_series(segments.into_iter().map(|s| PathElement::new(s, colour.stroke_width(width))))
+                .map_err(|e| err(&e))?;
+        }
+        let legend = "grey: did not reach the stop time (black edge); white edge: the runs that pass";
+        plot_area.draw(&Text::new(legend, (100, 735), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
+        colour_bar(&bar_area, &colours, &label(&m.name, &m.unit), &path)
+    })
+}
+
+/// The pass bounds on metric `metric`, as (value, words).
+fn bounds_of(plan: &Plan, metric: usize) -> Vec<(f64, String)> {
+    let unit = &plan.metrics[metric].unit;
+    plan.criteria
+        .iter()
+        .filter(|c| c.metric == metric)
+        .filter_map(|c| Some((c.bound.value()?, format!("pass: {}", bound_text(c.bound, unit)))))
+        .collect()
+}
+
+fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<PathBuf> {
+    let m = &plan.metrics[metric];
+    let path = out.join(file_name(p, format!("line_{}.png", m.name)));
+    let px = grid_parameters(plan)[0];
+    let param = &plan.parameters[px];
+    let xs = param.values.grid().expect("a grid parameter");
+    let (x_lo, x_hi) = value_range(xs.iter().copied(), param.log).unwrap_or((1.0, 10.0));
+    let x_axis = Axis::new(x_lo, x_hi, param.log);
+    let bounds = bounds_of(plan, metric);
+    let values = rows.iter().filter_map(|r| r.metric(metric)).chain(bounds.iter().map(|b| b.0));
+    let (lo, hi) = value_range(values, p.log).unwrap_or((1.0, 10.0));
+    let y_axis = Axis::new(lo, hi, p.log);
+    let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
+    png(&path, (1000, 600), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(m.explain(), ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_axis.range(), y_axis.range())
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(parameter_label(plan, px))
+            .y_desc(label(&m.name, &m.unit))
+            .x_label_formatter(&|v| x_axis.tick_label(v))
+            .y_label_formatter(&|v| y_axis.tick_label(v))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(|e| err(&e))?;
+        for (vi, variant) in plan.variants.iter().enumerate() {
+            let colour = COLORS[vi % COLORS.len()];
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.variant == vi)
+                .filter_map(|r| Some((x_axis.to_display(r.values[px]), y_axis.to_display(r.metric(metric)?))))
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            chart
+                .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
+                .map_err(|e| err(&e))?
+                .label(variant.name.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+            chart.draw_series(points.into_iter().map(|pt| Circle::new(pt, 4, colour.filled()))).map_err(|e| err(&e))?;
+        }
+        for (b, words) in &bounds {
+            let y = y_axis.to_display(*b);
+            let series = DashedLineSeries::new(vec![(x_axis.lo, y), (x_axis.hi, y)], 8, 5, BLACK.stroke_width(1));
+            chart
+                .draw_series(series)
+                .map_err(|e| err(&e))?
+                .label(words.as_str())
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(1)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| err(&e))
+    })
+}
+
+fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Option<PathBuf>> {
+    let m = &plan.metrics[metric];
+    let path = out.join(file_name(p, format!("histogram_{}.png", m.name)));
+    let keep = |v: &f64| v.is_finite() && (!p.log || *v > 0.0);
+    let series: Vec<(String, Vec<f64>)> = plan
+        .variants
+        .iter()
+        .enumerate()
+        .map(|(vi, v)| {
+            let values =
+                rows.iter().filter(|r| r.variant == vi).filter_map(|r| r.metric(metric)).filter(keep).collect();
+            (v.name.clone(), values)
+        })
+        .collect();
+    let bounds = bounds_of(plan, metric);
+    let all = series.iter().flat_map(|(_, v)| v.iter().copied());
+    let Some((lo, hi)) = value_range(all.chain(bounds.iter().map(|b| b.0)), p.log) else { return Ok(None) };
+    let x_axis = Axis::new(lo, hi, p.log);
+    let bins = 30usize;
+    let width = (x_axis.hi - x_axis.lo) / bins as f64;
+    let counts: Vec<Vec<usize>> = series
+        .iter()
+        .map(|(_, v)| {
+            let mut c = vec![0; bins];
+            for &x in v {
+                c[(((x_axis.to_display(x) - x_axis.lo) / width) as usize).min(bins - 1)] += 1;
+            }
+            c
+        })
+        .collect();
+    let top = counts.iter().flatten().copied().max().unwrap_or(1).max(1);
+    let shown: usize = series.iter().map(|(_, v)| v.len()).sum();
+    let left_out = rows.len() - shown;
+    let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
+    let drawn = png(&path, (1000, 520), |root| {
+        let title = format!(
+            "{}: {shown} runs{}",
+            m.explain(),
+            if left_out > 0 { format!(" ({left_out} that did not measure it left out)") } else { String::new() }
+        );
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 17))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x_axis.range(), 0..top + top / 10 + 1)
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(label(&m.name, &m.unit))
+            .y_desc("runs")
+            .x_label_formatter(&|v| x_axis.tick_label(v))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(|e| err(&e))?;
+        let n = series.len() as f64;
+        for (s, ((name, values), c)) in series.iter().zip(&counts).enumerate() {
+            let colour = COLORS[s % COLORS.len()];
+            chart
+                .draw_series(c.iter().enumerate().map(|(b, &count)| {
+                    let x0 = x_axis.lo + b as f64 * width + s as f64 * width / n;
+                    Rectangle::new([(x0, 0), (x0 + width / n, count)], colour.filled())
+                }))
+                .map_err(|e| err(&e))?
+                .label(format!("{name} ({} runs)", values.len()))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+        }
+        for (b, words) in &bounds {
+            let x = x_axis.to_display(*b);
+            chart
+                .draw_series(DashedLineSeries::new(vec![(x, 0), (x, top + top / 10 + 1)], 8, 5, BLACK.stroke_width(2)))
+                .map_err(|e| err(&e))?
+                .label(words.as_str())
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| err(&e))
+    })?;
+    Ok(Some(drawn))
+}

@@ -1,0 +1,339 @@
+//! A study of a system that is not the robot, from a spec: two mass-spring models (`a` free, its position
+//! driving `b`), with metrics, a stop condition, pass criteria and plots. The numbers the study writes are
+//! checked against the same runs' full CSVs, reduced independently here, and against the closed form.
+
+mod common;
+
+use std::path::Path;
+
+use common::{cablesim, coupled_ssp, scratch};
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The study: b at rest at 0, its stiffness on a grid, in two variants of a's damping; b's largest excursion after 2 s, its rms,
+/// its final position, the first time |b.x| passes 0.3 (which also ends the run), and a's smallest position.
+const STUDY: &str = r#"
+system = "coupled"
+stop = 6.0
+step = 0.01
+stop_when = "b_past"
+record = ["a.x"]
+
+[fixed]
+"b.x0" = 0.0
+
+[[variant]]
+name = "damped"
+fixed = { "a.c" = 0.5 }
+
+[[variant]]
+name = "stiff"
+fixed = { "a.c" = 2.0 }
+
+[[parameter]]
+name = "b.k"
+values = [1.0, 4.0, 16.0]
+
+[[metric]]
+name = "b_max"
+variables = ["b.x"]
+reduce = "max_abs"
+after = 2.0
+
+[[metric]]
+name = "b_rms"
+variables = ["b.x"]
+reduce = "rms"
+after = 2.0
+
+[[metric]]
+name = "b_final"
+variables = ["b.x"]
+reduce = "final"
+
+[[metric]]
+name = "b_past"
+variables = ["b.x"]
+reduce = "first_time_past"
+bound = 0.3
+
+[[metric]]
+name = "a_min"
+variables = ["a.x"]
+reduce = "min"
+
+[[pass]]
+metric = "b_max"
+max = 0.1
+source = "a made-up bound for the test"
+
+[[plot]]
+kind = "line"
+metric = "b_max"
+log = true
+"#;
+
+fn write_study(dir: &Path, text: &str) -> std::path::PathBuf {
+    coupled_ssp(dir);
+    let spec = dir.join("study.toml");
+    std::fs::write(&spec, text).unwrap();
+    spec
+}
+
+fn rows(csv: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
+    (header, lines.map(|l| l.split(',').map(|c| c.trim_matches('"').to_owned()).collect()).collect())
+}
+
+fn cell<'a>(header: &[String], row: &'a [String], name: &str) -> &'a str {
+    &row[header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))]
+}
+
+/// The same run through `cablesim run`, every variable of `b` and `a.x` recorded: (times, a.x, b.x).
+fn full_run(dir: &Path, damping: &str, k: &str) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let csv = dir.join(format!("full_{damping}_{k}.csv"));
+    let args = [
+        "run",
+        "coupled",
+        "--stop",
+        "6",
+        "--step",
+        "0.01",
+        "--set",
+        &format!("a.c={damping}"),
+        "--set",
+        &format!("b.k={k}"),
+        "--set",
+        "b.x0=0",
+        "--outputs",
+        "a.x,b.x",
+        "--csv",
+        path(&csv),
+    ];
+    let (code, _, stderr) = cablesim(&args, dir);
+    assert_eq!(code, 0, "{stderr}");
+    let (_, rows) = rows(&csv);
+    let col = |k: usize| rows.iter().map(|r| r[k].parse::<f64>().unwrap()).collect::<Vec<f64>>();
+    (col(0), col(1), col(2))
+}
+
+#[test]
+fn a_study_of_two_mass_springs_measures_stops_judges_and_plots_as_its_spec_says() {
+    let w = scratch("study");
+    let spec = write_study(&w.0, STUDY);
+    let out = w.0.join("out");
+    let (code, stdout, stderr) = cablesim(&["sweep", path(&spec), "--out", path(&out)], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("6 runs in "), "{stdout}");
+    let (header, table) = rows(&out.join("runs.csv"));
+    assert_eq!(
+        header,
+        [
+            "index", "variant", "b.k", "b_max", "b_rms", "b_final", "b_past", "a_min", "end_time", "passes", "status",
+            "reason"
+        ]
+    );
+    assert_eq!(table.len(), 6);
+    let mut stopped = 0;
+    for row in &table {
+        let (variant, k) = (cell(&header, row, "variant"), cell(&header, row, "b.k"));
+        let damping = if variant == "damped" { "0.5" } else { "2.0" };
+        let (t, ax, bx) = full_run(&w.0, damping, k);
+        // Recomputed here from the full run: the first time |b.x| > 0.3 ends the study's run there.
+        let past = t.iter().zip(&bx).find(|(_, b)| b.abs() > 0.3).map(|(t, _)| *t);
+        let end = past.map_or(t.len(), |p| t.iter().position(|&x| x == p).unwrap() + 1);
+        let (t, ax, bx) = (&t[..end], &ax[..end], &bx[..end]);
+        let window: Vec<f64> = t.iter().zip(bx).filter(|(t, _)| **t >= 2.0 - 1e-12).map(|(_, b)| *b).collect();
+        let number = |name: &str| cell(&header, row, name).parse::<f64>().ok();
+        match past {
+            Some(p) => {
+                stopped += 1;
+                assert_eq!(number("b_past"), Some(p));
+                assert_eq!(cell(&header, row, "status"), "stopped");
+                assert_eq!(number("end_time"), Some(p));
+            }
+            None => {
+                assert_eq!(cell(&header, row, "b_past"), "", "never measured: an empty cell, not 0");
+                assert_eq!(cell(&header, row, "status"), "ok");
+                assert_eq!(number("end_time"), Some(6.0));
+            }
+        }
+        let max = window.iter().fold(None, |m: Option<f64>, b| Some(m.unwrap_or(0.0).max(b.abs())));
+        let rms =
+            (!window.is_empty()).then(|| (window.iter().map(|b| b * b).sum::<f64>() / window.len() as f64).sqrt());
+        assert_eq!(number("b_max"), max, "{row:?}");
+        match (number("b_rms"), rms) {
+            (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-15 * b.abs(), "{a} vs {b}"),
+            (a, b) => assert_eq!(a, b, "{row:?}"),
+        }
+        assert_eq!(number("b_final"), bx.last().copied());
+        assert_eq!(number("a_min"), ax.iter().copied().reduce(f64::min));
+        let passes = cell(&header, row, "status") == "ok" && max.is_some_and(|m| m <= 0.1);
+        assert_eq!(cell(&header, row, "passes"), if passes { "1" } else { "0" }, "{row:?}");
+    }
+    assert!(stopped > 0 && stopped < 6, "the bound is met by some runs, not all: {stopped}");
+    // summary.json: counts, quantiles of what was measured, the pass bound with its source.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let damped = &summary["variants"]["damped"];
+    assert_eq!(damped["runs"], 3);
+    let ok = damped["status"]["ok"].as_u64().unwrap() + damped["status"]["stopped"].as_u64().unwrap();
+    assert_eq!(ok, 3);
+    let measured: Vec<f64> = table
+        .iter()
+        .filter(|r| cell(&header, r, "variant") == "damped")
+        .filter_map(|r| cell(&header, r, "b_max").parse().ok())
+        .collect();
+    let b_max = &damped["metrics"]["b_max"];
+    assert_eq!(b_max["measured"].as_u64().unwrap() as usize, measured.len());
+    assert_eq!(b_max["max"].as_f64(), measured.iter().copied().reduce(f64::max));
+    assert_eq!(summary["pass"][0]["bound"], "<= 0.1 m");
+    assert_eq!(summary["pass"][0]["source"], "a made-up bound for the test");
+    assert_eq!(summary["metrics"][3]["unit"], "s", "a first time past is in seconds");
+    // One grid parameter: a line plot of the metric.
+    assert!(std::fs::metadata(out.join("line_b_max.png")).unwrap().len() > 10_000);
+    assert!(stdout.contains("line_b_max.png"), "{stdout}");
+}
+
+#[test]
+fn the_closed_form_checks_a_single_run_study() {
+    let w = scratch("closed-form");
+    let study = "system = \"coupled\"\nstop = 3.0\nstep = 0.001\n[[metric]]\nname = \"a_final\"\nvariables = [\"a.x\"]\nreduce = \"final\"\n";
+    let spec = write_study(&w.0, study);
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out", "--no-plots"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let (header, table) = rows(&w.0.join("out/runs.csv"));
+    assert_eq!(table.len(), 1);
+    let x: f64 = cell(&header, &table[0], "a_final").parse().unwrap();
+    // m x'' + c x' + k x = 0, x(0) = 1, x'(0) = 0, with m = 1, c = 0.5, k = 4.
+    let (zw, wd) = (0.25f64, (4.0f64 - 0.0625).sqrt());
+    let exact = (-zw * 3.0).exp() * ((wd * 3.0).cos() + zw / wd * (wd * 3.0).sin());
+    assert!((x - exact).abs() < 1e-10, "{x} vs {exact}");
+}
+
+#[test]
+fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
+    let w = scratch("study-bad");
+    let base = "system = \"coupled\"\nstop = 1.0\nstep = 0.01\n";
+    let metric = "[[metric]]\nname = \"m\"\nvariables = [\"b.x\"]\nreduce = \"max_abs\"\n";
+    for (extra, expected) in [
+        // A window outside the run would be empty in every run.
+        (
+            format!("{metric}after = 5.0\n"),
+            "metric[0] (m).after: 5 is not before the stop time 1: the window is outside the run",
+        ),
+        (format!("{metric}before = -1.0\n"), "metric[0] (m).before: -1 is before the start time 0"),
+        (
+            "[[metric]]\nname = \"m\"\nvariables = [\"b.xx\"]\nreduce = \"max\"\n".into(),
+            "metric[0] (m).variables[0]: b has no variable xx (did you mean x, x0?)",
+        ),
+        (
+            "[[metric]]\nname = \"m\"\nvariables = [\"b.x\"]\nreduce = \"first_time_past\"\n".into(),
+            "first_time_past needs a bound",
+        ),
+        ("[[metric]]\nname = \"m\"\nvariables = [\"b.x\"]\nreduce = \"median\"\n".into(), "unknown variant `median`"),
+        (format!("stop_when = \"m\"\n{metric}"), "stop_when: m is a max_abs metric"),
+        (
+            format!("{metric}[[pass]]\nmetric = \"mm\"\nmax = 1.0\n"),
+            "pass[0].metric: \"mm\" is no metric of the spec (did you mean m?)",
+        ),
+        (format!("{metric}[[pass]]\nmetric = \"m\"\n"), "pass[0] (m): give a bound"),
+        (format!("{metric}[[plot]]\nkind = \"heatmap\"\nmetric = \"m\"\n"), "a heatmap needs two grid parameters"),
+        (
+            "[[parameter]]\nname = \"b.kk\"\nvalues = [1.0]\n".into(),
+            "parameter[0] (b.kk): b has no variable kk (did you mean k?)",
+        ),
+        ("[[parameter]]\nname = \"k\"\nvalues = [1.0]\n".into(), "parameter[0] (k): k: no component is named k"),
+        (
+            "samples = 3\n[[parameter]]\nname = \"b.k\"\nvalues = [1.0]\n".into(),
+            "samples: is 3, but no parameter is drawn at random",
+        ),
+        ("sampels = 3\n".into(), "unknown field `sampels`"),
+        ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is Real: cannot use \"soft\""),
+    ] {
+        let spec = write_study(&w.0, &format!("{base}{extra}"));
+        let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out"], &w.0);
+        assert_eq!(code, 1, "{extra}");
+        assert!(
+            stderr.contains(path(&spec)) && stderr.contains(expected),
+            "{extra}\nexpected {expected}\ngot {stderr}"
+        );
+        assert!(!w.0.join("out").exists(), "nothing run, nothing written");
+    }
+    // stop shorter than a window's start is the same mistake, said so.
+    let spec = write_study(&w.0, &format!("system = \"coupled\"\nstop = 1.0\nstep = 0.01\n{metric}after = 2.0\n"));
+    let (_, _, stderr) = cablesim(&["sweep", path(&spec), "--dry-run"], &w.0);
+    assert!(stderr.contains("the window is outside the run"), "{stderr}");
+}
+
+#[test]
+fn the_system_is_found_beside_the_spec_and_runs_that_fail_make_the_exit_status_non_zero() {
+    let w = scratch("study-fail");
+    write_study(&w.0, "");
+    let studies = w.0.join("studies");
+    std::fs::create_dir_all(&studies).unwrap();
+    let spec = studies.join("failing.toml");
+    let text = "system = \"../coupled\"\nstop = 1.0\nstep = 0.01\n[[parameter]]\nname = \"b.m\"\nvalues = [1.0, -1.0, 2.0]\n[[metric]]\nname = \"b_max\"\nvariables = [\"b.x\"]\nreduce = \"max_abs\"\n";
+    std::fs::write(&spec, text).unwrap();
+    // Run from another folder: the system is resolved from the spec's.
+    let elsewhere = w.0.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let (code, stdout, stderr) = cablesim(&["sweep", path(&spec), "--out", "out"], &elsewhere);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stdout.contains("3 runs in ") && stdout.contains(": 2 ok, 1 failed;"), "{stdout}");
+    assert!(stderr.contains("1 of 3 runs failed or were discarded (the first, run 1: "), "{stderr}");
+    assert!(stderr.contains("parameter m must be finite and > 0, got -1"), "the FMU's own reason: {stderr}");
+    let (header, table) = rows(&elsewhere.join("out/runs.csv"));
+    assert_eq!(cell(&header, &table[1], "status"), "failed");
+    assert_eq!(cell(&header, &table[1], "b_max"), "", "a failed run measured nothing");
+    assert!(cell(&header, &table[1], "reason").contains("fmi2ExitInitializationMode returned Error"), "{:?}", table[1]);
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out", "--allow-failures"], &elsewhere);
+    assert_eq!(code, 0, "{stderr}");
+    // --resolved: what a cluster's workers get, the system's path absolute.
+    let (code, stdout, _) = cablesim(&["sweep", path(&spec), "--resolved"], &elsewhere);
+    assert_eq!(code, 0);
+    let resolved: toml::Value = toml::from_str(&stdout).unwrap();
+    let system = Path::new(resolved["system"].as_str().unwrap());
+    assert!(system.is_absolute() && system.join("SystemStructure.ssd").exists(), "{stdout}");
+}
+
+#[test]
+fn a_seed_gives_the_same_draws_whatever_the_threads_and_the_chunks() {
+    let w = scratch("study-seed");
+    let text = "system = \"coupled\"\nstop = 1.0\nstep = 0.01\nseed = 7\nsamples = 5\n[[variant]]\nname = \"one\"\n[[variant]]\nname = \"two\"\nfixed = { \"a.x0\" = 0.5 }\n[[parameter]]\nname = \"b.k\"\ndistribution = \"lognormal\"\nmu = 1.0\nsigma = 0.5\nlow = 1.0\nhigh = 10.0\n[[parameter]]\nname = \"b.c\"\nvalues = [0.1, 1.0]\n[[metric]]\nname = \"b_max\"\nvariables = [\"b.x\"]\nreduce = \"max_abs\"\n[[plot]]\nkind = \"histogram\"\nmetric = \"b_max\"\n";
+    let spec = write_study(&w.0, text);
+    let mut outputs = vec![];
+    for threads in ["1", "2"] {
+        let out = w.0.join(format!("t{threads}"));
+        let (code, stdout, stderr) = cablesim(&["sweep", path(&spec), "--out", path(&out), "--threads", threads], &w.0);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stdout.contains("20 runs"), "{stdout}");
+        outputs.push(std::fs::read_to_string(out.join("runs.csv")).unwrap());
+    }
+    assert_eq!(outputs[0], outputs[1]);
+    let (header, table) = rows(&w.0.join("t1/runs.csv"));
+    for k in 0..10 {
+        assert_eq!(
+            cell(&header, &table[k], "b.k"),
+            cell(&header, &table[k + 10], "b.k"),
+            "the variants see the same draws"
+        );
+        let v: f64 = cell(&header, &table[k], "b.k").parse().unwrap();
+        assert!((1.0..=10.0).contains(&v));
+    }
+    let mut chunks = String::new();
+    for (k, range) in ["0..7", "7..20"].iter().enumerate() {
+        let out = w.0.join(format!("chunk{k}"));
+        let (code, _, stderr) =
+            cablesim(&["sweep", path(&spec), "--out", path(&out), "--runs", range, "--no-plots"], &w.0);
+        assert_eq!(code, 0, "{stderr}");
+        let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+        chunks += if k == 0 { &text } else { text.split_once('\n').unwrap().1 };
+    }
+    assert_eq!(chunks, outputs[0]);
+    assert!(w.0.join("t1/histogram_b_max.png").exists());
+}

@@ -1,0 +1,184 @@
+//! cablesim on the robot's FMUs: the paper's spec reproduces the paper under both schedules, and the faults
+//! only these FMUs can produce (a controller whose integral overflows mid-run, a plant too stiff for its
+//! solver step, a Boolean output wired to a Real input, the drives system's rates) give clear errors. Needs
+//! `cargo xtask fmu` first (the test command runs it).
+
+use cablerobot_integration_tests::{cablesim, fmu_dir, metric, paper_plan, paper_run};
+use cablesim::fmu::TempDir;
+use cablesim::sinks::Results;
+use cablesim::ssp::SspSystem;
+use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+
+#[test]
+fn the_paper_spec_reproduces_the_paper_with_both_schedules() {
+    for schedule in [Schedule::GaussSeidel, Schedule::Jacobi] {
+        let plan = paper_plan(schedule);
+        let (_, rigid) = paper_run(&plan, "rigid");
+        assert!(metric(&rigid, "diverged_at").is_some_and(|t| t < 10.0), "{schedule:?}: {rigid:?}");
+        assert!(metric(&rigid, "left_workspace_at").is_some(), "{schedule:?}: the run ended when the platform left");
+        let (r, composite) = paper_run(&plan, "composite");
+        assert_eq!(metric(&composite, "diverged_at"), None, "{schedule:?}");
+        assert_eq!(*r.times.last().unwrap(), 20.0, "{schedule:?}: the composite run reaches the stop time");
+        // The paper spec's own bounds, which the composite run meets.
+        let max = |n| metric(&composite, n).unwrap();
+        assert!(max("max_e_x") <= 2e-3 && max("max_e_y") <= 5e-3 && max("max_e_phi") <= 5e-3, "{composite:?}");
+        assert!(max("min_tension") > 1.0, "{composite:?}");
+    }
+}
+
+fn pair(connections: Vec<ConnectionSpec>) -> SystemSpec {
+    let dir = fmu_dir();
+    SystemSpec {
+        components: vec![
+            ComponentSpec::new("plant", &dir.join("CableRobotPlant.fmu")),
+            ComponentSpec::new("controller", &dir.join("CableRobotController.fmu")),
+        ],
+        connections,
+        stop: 0.1,
+        step: 1e-3,
+        ..SystemSpec::default()
+    }
+}
+
+#[test]
+fn a_boolean_output_to_a_real_input_is_refused() {
+    let c = ConnectionSpec::new(("controller", "tensions_feasible"), ("plant", "u[1]"), "the test");
+    let err = System::new(pair(vec![c])).map(|_| ()).unwrap_err().to_string();
+    assert!(err.contains("types differ (Boolean to Real)"), "{err}");
+}
+
+#[test]
+fn an_fmu_error_mid_run_stops_with_its_log_and_keeps_the_rows_as_incomplete() {
+    let controller = fmu_dir().join("CableRobotController.fmu");
+    // The integral term overflows sooner the larger KI: the controller refuses to output a non-finite torque, at
+    // a step that differs from run to run.
+    let mut ends = vec![];
+    for ki in ["1e308", "1e307", "1e306"] {
+        let work = TempDir::new("midrun").unwrap();
+        let csv = work.0.join("r.csv");
+        let ki = format!("KI={ki}");
+        let args = [
+            "run",
+            controller.to_str().unwrap(),
+            "--set",
+            &ki,
+            "--set",
+            "y=-1",
+            "--stop",
+            "20",
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        let (code, _, stderr) = cablesim(&args, &work.0);
+        assert_eq!(code, 1, "{stderr}");
+        assert!(
+            stderr.contains("returned Error")
+                && stderr.contains("commanded torque u")
+                && stderr.contains("the FMU's log"),
+            "{stderr}"
+        );
+        assert_eq!(stderr.matches("commanded torque u").count(), 1, "the FMU's reason is said once: {stderr}");
+        assert!(!csv.exists() && !work.0.join("r.csv.partial").exists(), "nothing under the target name");
+        // The rows up to the last good time are kept, under a name that says so, and the message says where.
+        let kept = work.0.join("r.incomplete.csv");
+        assert!(stderr.contains("rows recorded before it are in") && stderr.contains("r.incomplete.csv"), "{stderr}");
+        let text = std::fs::read_to_string(&kept).unwrap();
+        let last: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+        let failed_at: f64 = stderr
+            .split("fmi2DoStep at t = ")
+            .nth(1)
+            .and_then(|t| t.split_whitespace().next())
+            .and_then(|t| t.parse().ok())
+            .expect("the failing step's time");
+        assert_eq!(last, failed_at, "the last row is the last good time");
+        assert_eq!(text.lines().count() as f64 - 1.0, (last / 1e-3).round() + 1.0, "every row up to it");
+        ends.push(last);
+    }
+    assert!(ends[0] < ends[1] && ends[1] < ends[2], "{ends:?}");
+}
+
+#[test]
+fn a_plant_too_stiff_for_its_step_discards_with_its_last_successful_time() {
+    let mut spec = pair(vec![]);
+    spec.components.truncate(1);
+    for (variable, value) in [("K", "1e9"), ("solver", "1"), ("solver_step", "1e-3")] {
+        spec.components[0].set(variable, value, "the test");
+    }
+    spec.stop = 2.0;
+    let report = System::new(spec).unwrap().run(&mut Results::default(), &mut |_| {}).unwrap();
+    let d = &report.discarded[0];
+    assert_eq!(d.component, "plant");
+    assert!(d.last_successful_time < 2.0 && !report.complete, "{d}");
+    assert!(d.to_string().contains("last successful time"), "{d}");
+}
+
+#[test]
+fn step_of_and_the_ssp_annotations_set_the_rates_and_a_bad_one_is_an_error_naming_the_component() {
+    let w = TempDir::new("multirate").unwrap();
+    let ssp = fmu_dir().join("CableRobotWithDrives.ssp");
+    let s = SspSystem::open(&ssp).unwrap();
+    assert_eq!(s.base_step, Some(1e-4));
+    let steps: Vec<(String, Option<f64>)> = s.components.iter().map(|c| (c.name.clone(), c.step_size_hint)).collect();
+    assert_eq!(steps, [("controller".into(), Some(1e-3)), ("drives".into(), Some(1e-4)), ("plant".into(), Some(1e-4))]);
+    let ssp = ssp.to_str().unwrap();
+    let (code, _, stderr) =
+        cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "controller=0.00125", "--csv", "r.csv"], &w.0);
+    assert!(code == 1 && stderr.contains("component controller: its step 0.00125 s is not a multiple of the base step 0.0001 s; the nearest valid step is 0.0013 s"), "{stderr}");
+    let (code, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step-of", "motor=0.001"], &w.0);
+    assert!(code == 1 && stderr.contains("--step-of motor=0.001: no component is named motor"), "{stderr}");
+    let (code, _, stderr) = cablesim(&["run", ssp, "--stop", "0.01", "--step", "3e-4", "--csv", "r.csv"], &w.0);
+    assert!(
+        code == 1
+            && stderr.contains("component controller: its step 0.001 s is not a multiple of the base step 0.0003 s"),
+        "{stderr}"
+    );
+    assert!(!w.0.join("r.csv").exists() && !w.0.join("r.csv.partial").exists());
+    let args = [
+        "run",
+        ssp,
+        "--stop",
+        "0.01",
+        "--step-of",
+        "controller=0.002",
+        "--outputs",
+        "controller.u[1]",
+        "--csv",
+        "r.csv",
+    ];
+    let (code, stdout, stderr) = cablesim(&args, &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("101 rows"), "{stdout}");
+    // The controller's torque changes only where it steps (every 20 base steps), and it does change.
+    let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+    let u: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    for (k, pair) in u.windows(2).enumerate() {
+        if (k + 1) % 20 != 1 {
+            assert_eq!(pair[0], pair[1], "row {}", k + 1);
+        }
+    }
+    assert!(u[0] != u[100]);
+}
+
+#[test]
+fn the_tension_pattern_records_the_four_cables() {
+    let w = TempDir::new("pattern").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let args = [
+        "run",
+        ssp.to_str().unwrap(),
+        "--stop",
+        "0.01",
+        "--outputs",
+        "plant.tension[*],controller.u[?]",
+        "--csv",
+        "r.csv",
+    ];
+    let (code, _, stderr) = cablesim(&args, &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+    let expected: Vec<String> = std::iter::once("\"time\"".to_string())
+        .chain((1..=4).map(|i| format!("\"plant.tension[{i}]\"")))
+        .chain((1..=4).map(|i| format!("\"controller.u[{i}]\"")))
+        .collect();
+    assert_eq!(text.lines().next().unwrap(), expected.join(","));
+}
