@@ -29,8 +29,9 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-FMU_DIR = ROOT / "target" / "fmu"
-CABLESIM = ROOT / "target" / "release" / "cablesim"
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+FMU_DIR = TARGET / "fmu"
+CABLESIM = TARGET / "release" / "cablesim"
 SSP = FMU_DIR / "CableRobot.ssp"
 DRIVES = FMU_DIR / "CableRobotWithDrives.ssp"
 PASSTHROUGH = FMU_DIR / "examples" / "Passthrough.fmu"
@@ -164,21 +165,23 @@ def libcosim_pair(steps):
 
 
 SWEEP = """
+include = "{paper}"
 system = "{ssp}"
 stop = 20.0
+stop_when = "diverged_at"
 seed = 3
 samples = {samples}
 fixed = {{ "controller.corrective" = true }}
 
 [[parameter]]
-name = "m"
+name = "plant.m"
 relative = true
 distribution = "uniform"
 low = 0.8
 high = 1.2
 
 [[parameter]]
-name = "K"
+name = "plant.K"
 relative = true
 distribution = "uniform"
 low = 0.5
@@ -215,7 +218,7 @@ def sweep_rates(work, samples, runs):
     import cablerobot_dask
 
     spec = work / "sweep.toml"
-    spec.write_text(SWEEP.format(ssp=SSP, samples=samples))
+    spec.write_text(SWEEP.format(paper=ROOT / "examples" / "paper" / "paper.toml", ssp=SSP, samples=samples))
     cablesim_seconds = best(runs, lambda: process(["sweep", str(spec), "--out", str(work / "sweep"), "--no-plots"], work)[0])
     draws = [(2.5 * (0.8 + 0.4 * (k % 7) / 6), 1000.0 * (0.5 + 1.5 * (k % 5) / 4)) for k in range(samples)]
     began = time.perf_counter()

@@ -209,8 +209,12 @@ fn adaptive_and_fixed_step_solvers_agree_on_the_paper_run() {
 }
 
 /// Largest |y_elastic - y_rigid| over 10 s, elastic plant under the composite law with K_d = 350 sqrt(K / 1000).
+/// The largest |y| difference over 10 s between the elastic plant under the composite law and the rigid plant
+/// under the rigid law, both sampled at 1 ms. The cables are bilateral, as the rigid model's are: a unilateral
+/// cable goes slack in the stiff limit (at K = 1e6 one does near 6.1 s), where the rigid model has no counterpart.
+/// K_d stays the paper's: the corrective term K_d (L1dot - L2dot) then vanishes with the stretch as K grows.
 fn rigid_limit_deviation(stiffness: f64) -> f64 {
-    let params = PlantParams { stiffness, ..paper_plant_params() };
+    let params = PlantParams { stiffness, cable_model: CableModel::Bilateral, ..paper_plant_params() };
     let solver = Solver::Rk4 { step: 1e-4 };
     let rigid = RigidPlant::new(params).unwrap();
     let mut rigid_state = RigidState { pose: Vector3::zeros(), pose_rate: Vector3::zeros() };
@@ -232,8 +236,7 @@ fn rigid_limit_deviation(stiffness: f64) -> f64 {
 
     let elastic = ElasticPlant::new(params).unwrap();
     let mut state = elastic.initial_state(Vector3::zeros(), 10.0).unwrap().state;
-    let kd = 350.0 * (stiffness / 1000.0).sqrt();
-    let mut controller = CompositeController::new(ControllerParams { kd, ..paper_controller_params() }).unwrap();
+    let mut controller = CompositeController::new(paper_controller_params()).unwrap();
     let mut deviation: f64 = 0.0;
     let mut k = 0;
     run_closed_loop(&elastic, &mut state, &mut controller, &Reference::Paper, 10.0, 1e-3, &solver, 0.0, |s| {
@@ -247,11 +250,17 @@ fn rigid_limit_deviation(stiffness: f64) -> f64 {
 
 #[test]
 fn stiff_cables_approach_the_rigid_model() {
-    let deviations: Vec<f64> = [1e3, 1e4, 1e5].iter().map(|&k| rigid_limit_deviation(k)).collect();
-    assert!(
-        deviations[0] > deviations[1] && deviations[1] > deviations[2],
-        "max |y_elastic - y_rigid|: {deviations:?}"
-    );
+    let stiffness = [1e3, 1e4, 1e5, 1e6];
+    let deviations: Vec<f64> = stiffness.iter().map(|&k| rigid_limit_deviation(k)).collect();
+    // The order of convergence between successive decades, deviation ~ K^-p: measured 0.60, 0.98, 1.06 (the
+    // deviation 11 mm, 2.8 mm, 0.30 mm, 26 um). The stretch is tension / K, so the limit is approached at first
+    // order once K is past the pre-asymptotic first decade.
+    let orders: Vec<f64> = deviations.windows(2).map(|d| (d[0] / d[1]).log10()).collect();
+    assert!(orders[0] > 0.3, "K = 1e3 to 1e4: {orders:?} from {deviations:?}");
+    for p in &orders[1..] {
+        assert!((0.9..1.2).contains(p), "first order from K = 1e4 on: {orders:?} from {deviations:?}");
+    }
+    assert!(deviations[3] < 5e-5, "the rigid limit: {deviations:?}");
 }
 
 fn message(e: ModelError) -> String {

@@ -6,7 +6,8 @@ does with its FMUs), and writes one `runs.csv` that is identical, byte for byte,
 writes on one machine: a run's random values depend only on the seed and the run's index.
 
 On a real cluster every worker needs the `cablesim` binary and the system the spec names (the SSP and its FMUs)
-at the same paths, for example on a shared file system; the spec itself is sent to the workers as text.
+at the same paths, for example on a shared file system; the spec itself is sent to the workers as text, with what
+it includes merged in and the system's path made absolute (`cablesim sweep SPEC --resolved`).
 """
 
 import json
@@ -17,7 +18,7 @@ import tempfile
 
 import dask.bag
 
-__all__ = ["count_runs", "run_chunk", "sweep"]
+__all__ = ["count_runs", "resolved", "run_chunk", "sweep"]
 
 
 def count_runs(spec, cablesim="cablesim"):
@@ -26,6 +27,14 @@ def count_runs(spec, cablesim="cablesim"):
     if result.returncode != 0:
         raise ValueError(result.stderr.strip())
     return json.loads(result.stdout)["runs"]
+
+
+def resolved(spec, cablesim="cablesim"):
+    """The text of `spec` as the workers get it: what it includes merged in, the system's path absolute."""
+    result = subprocess.run([cablesim, "sweep", str(spec), "--resolved"], capture_output=True, text=True)
+    if result.returncode != 0:
+        raise ValueError(result.stderr.strip())
+    return result.stdout
 
 
 def run_chunk(bounds, spec_text, cablesim, threads):
@@ -54,7 +63,7 @@ def sweep(spec, client, out, cablesim="cablesim", chunk_size=None, threads=1):
         chunk_size = max(1, -(-total // (4 * workers)))
     chunks = [(a, min(a + chunk_size, total)) for a in range(0, total, chunk_size)]
     bag = dask.bag.from_sequence(chunks, npartitions=len(chunks))
-    texts = bag.map(run_chunk, spec.read_text(), cablesim, threads).compute(scheduler=client.get)
+    texts = bag.map(run_chunk, resolved(spec, cablesim), cablesim, threads).compute(scheduler=client.get)
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     header, rows = None, []

@@ -6,7 +6,9 @@ import pathlib
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU_DIR = pathlib.Path(os.environ.get("CABLEROBOT_FMU_DIR", ROOT / "target" / "fmu"))
+# Where cargo builds: CARGO_TARGET_DIR when set (a relative one is the workspace's), never a stale ./target then.
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+FMU_DIR = pathlib.Path(os.environ.get("CABLEROBOT_FMU_DIR", TARGET / "fmu"))
 
 
 def _built(name):
@@ -37,7 +39,7 @@ def drives_fmu():
 
 @pytest.fixture(scope="session")
 def cablesim():
-    exe = ROOT / "target" / "release" / "cablesim"
+    exe = TARGET / "release" / "cablesim"
     if not exe.exists():
         pytest.fail(f"{exe} is missing: run `cargo build --release --bin cablesim` (the test command does)")
     return str(exe)

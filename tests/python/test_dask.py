@@ -7,11 +7,13 @@ import pytest
 from dask.distributed import Client, LocalCluster
 
 import cablerobot_dask
+from conftest import ROOT
 
 SPEC = """
+include = "{paper}"
 system = "{ssp}"
-stop = 2.0
-settle = 1.0
+stop = 6.0
+stop_when = "diverged_at"
 seed = 5
 samples = 5
 
@@ -24,14 +26,14 @@ name = "rigid"
 fixed = {{ "controller.corrective" = false }}
 
 [[parameter]]
-name = "Iz"
+name = "plant.Iz"
 relative = true
 distribution = "uniform"
 low = 0.8
 high = 1.2
 
 [[parameter]]
-name = "K"
+name = "plant.K"
 values = [700.0, 1400.0]
 """
 
@@ -44,7 +46,7 @@ def client():
 
 def test_a_dask_sweep_equals_the_local_one(cablesim, cable_robot_ssp, client, tmp_path):
     spec = tmp_path / "spec.toml"
-    spec.write_text(SPEC.format(ssp=cable_robot_ssp))
+    spec.write_text(SPEC.format(paper=ROOT / "examples" / "paper" / "paper.toml", ssp=cable_robot_ssp))
     assert cablerobot_dask.count_runs(spec, cablesim) == 20
     local = subprocess.run([cablesim, "sweep", str(spec), "--out", str(tmp_path / "local"), "--no-plots"], capture_output=True, text=True)
     assert local.returncode == 0, local.stderr

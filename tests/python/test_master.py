@@ -134,5 +134,9 @@ def test_components_are_named_after_their_files_and_a_clash_says_how_to_rename(c
     assert read_csv(tmp_path / "r.csv")[0] == ["time", "left.x", "right.x"]
     by_identifier = run("a/P.fmu", "Q.fmu", "--identifier-names", "--stop", "0.01")
     assert by_identifier.returncode != 0 and "would both be component \"CableRobotPlant\"" in by_identifier.stderr
-    dotted = run("a/P.fmu", "--name", "my.plant", "--stop", "0.01")
-    assert dotted.returncode != 0 and "cannot be used in component.variable" in dotted.stderr, dotted.stderr
+    # A dotted name is fine (tool-exported FMUs are often named so): names split after the longest component.
+    dotted = run("a/P.fmu", "Q.fmu", "--name", "my.plant", *[a.format("my.plant", "Q") for a in base])
+    assert dotted.returncode == 0, dotted.stderr
+    assert read_csv(tmp_path / "r.csv")[0] == ["time", "my.plant.x", "Q.x"]
+    refused = run("a/P.fmu", "--name", "a=b", "--stop", "0.01")
+    assert refused.returncode != 0 and "cannot be used in component.variable" in refused.stderr, refused.stderr

@@ -1,17 +1,17 @@
 """The README's examples, run as written: every `target/release/cablesim` line of its sh blocks, its fmpy snippet,
-and the summary it says `cablesim paper` prints. They run in a scratch folder where `target` links to the build
-and `A.fmu`, `B.fmu`, `Model.fmu` are copies of a third-party (pythonfmu) oscillator FMU."""
+its Dask snippet, and the summary it says `cargo xtask paper` prints. The cablesim lines run in a scratch folder
+where `target` and `examples` link to the project's (the sensor system built there first, as the README says)."""
 
 import os
 import pathlib
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from test_master import HERE, libpython, read_csv
+from conftest import TARGET
+from test_master import read_csv
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 README = (ROOT / "README.md").read_text()
@@ -38,40 +38,48 @@ CABLESIM_LINES = [line for block in blocks("sh") for line in block.splitlines() 
 
 @pytest.fixture(scope="module")
 def scratch(tmp_path_factory, cablesim):
-    """A folder where the README's relative paths resolve: target/ is the build's, *.fmu are oscillators."""
+    """A folder where the README's relative paths resolve: target/ is the build's, examples/ the project's."""
     folder = tmp_path_factory.mktemp("readme")
-    os.symlink(ROOT / "target", folder / "target")
+    os.symlink(TARGET, folder / "target")
     os.symlink(ROOT / "examples", folder / "examples")
-    build = tmp_path_factory.mktemp("pythonfmu")
-    subprocess.run([str(pathlib.Path(sys.executable).parent / "pythonfmu"), "build", "-f", str(HERE / "models" / "Oscillator.py"),
-                    "-d", str(build)], check=True, capture_output=True)
-    for name in ("A.fmu", "B.fmu", "Model.fmu"):
-        shutil.copy(build / "Oscillator.fmu", folder / name)
+    # The README builds the sensor system before its --preload line.
+    subprocess.run([sys.executable, str(ROOT / "examples" / "sensors" / "make_system.py"), "--out", str(TARGET / "fmu"),
+                    "--drives", str(TARGET / "fmu" / "CableRobotWithDrives.ssp")], check=True, capture_output=True)
     return folder
 
 
-def run_line(line, folder, preload=False):
+def run_line(line, folder):
+    # `python3` in the README's lines is the venv's (the one that built the sensor FMU).
     env = dict(os.environ, PATH=f"{pathlib.Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    if preload:
-        lib = libpython()
-        assert lib is not None and lib.exists(), "this Python has no shared libpython; pythonfmu FMUs need one"
-        env["LD_PRELOAD"] = str(lib)
     return subprocess.run(["bash", "-c", line], cwd=folder, capture_output=True, text=True, env=env)
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 7, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 8, CABLESIM_LINES
     assert any("--step-of" in line for line in CABLESIM_LINES)
-    assert any("A.fmu B.fmu" in line for line in CABLESIM_LINES)
-    assert any(" sweep " in line for line in CABLESIM_LINES)
+    assert any("MassSpring.fmu target/fmu/examples/MassSpring.fmu" in line for line in CABLESIM_LINES)
+    assert sum(" sweep " in line for line in CABLESIM_LINES) == 2
+    assert any(line.startswith("target/release/cablesim info ") for line in CABLESIM_LINES)
     assert len(blocks("python")) == 2
+    # Every file a README line names is one the reader has (or builds with the two commands and the sensor script).
+    for line in CABLESIM_LINES:
+        for word in line.split():
+            if word.endswith((".fmu", ".ssp", ".toml")):
+                assert (ROOT / word).exists() or word.startswith("target/"), word
 
 
 @pytest.mark.parametrize("line", CABLESIM_LINES)
 def test_each_cablesim_line_runs_as_written(scratch, line):
-    # The A.fmu/B.fmu placeholders are pythonfmu FMUs here, which need libpython: the README says to preload it.
-    result = run_line(line, scratch, preload=" A.fmu " in line)
+    result = run_line(line, scratch)
     assert result.returncode == 0, f"{line}\n{result.stderr}"
+    if line.startswith("target/release/cablesim info "):
+        assert "component plant: " in result.stdout and "plant.tension[4]" in result.stdout, result.stdout[:2000]
+    if "--csv r.csv" in line:
+        header, _ = read_csv(scratch / "r.csv")
+        assert header == ["time"] + [f"plant.tension[{i}]" for i in range(1, 5)] + [f"controller.e_{a}" for a in ("x", "y", "phi")]
+    if "mass_spring/study.toml" in line:
+        runs = (scratch / "out" / "mass_spring" / "runs.csv").read_text().splitlines()
+        assert len(runs) == 37 and (scratch / "out" / "mass_spring" / "heatmap_nominal_b_max.png").exists()
     if "--csv drives.csv" in line:
         header, rows = read_csv(scratch / "drives.csv")
         assert header == ["time", "controller.e_y", "drives.voltage[2]"] and len(rows) == 200001
@@ -83,20 +91,29 @@ def test_each_cablesim_line_runs_as_written(scratch, line):
         assert len(runs) == 1001
     if "--csv coupled.csv" in line:
         header, rows = read_csv(scratch / "coupled.csv")
-        assert header == ["time", "A.x", "B.x"]
+        assert header == ["time", "a.x", "b.x"]
         assert rows[-1, 0] == 10.0
-        # The connection drives B with A's position: without it B swings differently.
-        alone = run_line(line.replace("--connect A.x=B.F ", "").replace("coupled.csv", "alone.csv"), scratch, preload=True)
+        # The connection drives b with a's position: without it b swings differently.
+        alone = run_line(line.replace("--connect a.x=b.F ", "").replace("coupled.csv", "alone.csv"), scratch)
         assert alone.returncode == 0, alone.stderr
         _, uncoupled = read_csv(scratch / "alone.csv")
         assert abs(rows[:, 2] - uncoupled[:, 2]).max() > 0.1
 
 
-def test_the_paper_summary_is_what_the_readme_shows(scratch):
+def test_the_paper_summary_is_what_the_readme_shows():
+    """`cargo xtask paper`, the main job, run as the README says (in the project, into out/paper): it prints the
+    summary the README shows after the FMUs it wrote, and writes every file the summary lists."""
     shown = next(b for b in blocks("") if b.startswith("Fig. 2,"))
-    result = run_line("target/release/cablesim paper --ssp target/fmu/CableRobot.ssp --out out/paper", scratch)
+    cargo = os.environ.get("CARGO", "cargo")
+    result = subprocess.run([cargo, "xtask", "paper"], cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    assert result.stdout == shown
+    packaging, summary = result.stdout.split("Fig. 2,", 1)
+    assert all(line.startswith("wrote ") and line.endswith((".fmu", ".ssp")) for line in packaging.splitlines()), packaging
+    assert "Fig. 2," + summary == shown
+    for line in shown.splitlines():
+        if "wrote " in line:
+            path = ROOT / line.split("wrote ", 1)[1]
+            assert path.stat().st_size > 1000, path
 
 
 def test_the_fmpy_snippet_runs_as_written(scratch):

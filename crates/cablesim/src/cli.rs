@@ -67,12 +67,15 @@ mod tests {
 
     #[test]
     fn names_are_split_after_the_longest_component_and_errors_name_the_option() {
-        let components = ["Modelica.Blocks.PID", "plant"];
-        assert_eq!(qualified(" plant.x ", &components, "--outputs", "plant.x").unwrap(), ("plant".into(), "x".into()));
+        let components = ["Modelica.Blocks.PID", "spring"];
+        assert_eq!(
+            qualified(" spring.x ", &components, "--outputs", "spring.x").unwrap(),
+            ("spring".into(), "x".into())
+        );
         let (c, v) = qualified("Modelica.Blocks.PID.y", &components, "--set", "").unwrap();
         assert_eq!((c.as_str(), v.as_str()), ("Modelica.Blocks.PID", "y"));
-        let err = qualified("plnt.x", &components, "--set", "plnt.x=1").unwrap_err().to_string();
-        assert_eq!(err, "--set plnt.x=1: no component is named plnt (did you mean plant?)");
+        let err = qualified("sprng.x", &components, "--set", "sprng.x=1").unwrap_err().to_string();
+        assert_eq!(err, "--set sprng.x=1: no component is named sprng (did you mean spring?)");
         assert_eq!(qualified("x", &["only"], "--set", "x=1").unwrap(), ("only".into(), "x".into()));
         assert!(check_component_name("Modelica.Blocks.PID", "a.fmu").is_ok());
         assert!(check_component_name("a=b", "a=b.fmu").is_err());

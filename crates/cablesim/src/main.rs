@@ -125,7 +125,7 @@ struct RunArgs {
     /// A start value or parameter: component.var=value (or var=value with one FMU).
     #[arg(long = "set", value_name = "C.VAR=VALUE")]
     values: Vec<String>,
-    /// Variables to record, comma separated component.var, each possibly a pattern (`plant.tension[*]`;
+    /// Variables to record, comma separated component.var, each possibly a pattern (`body.force[*]`;
     /// default: every output).
     #[arg(long, value_delimiter = ',')]
     outputs: Option<Vec<String>>,

@@ -1,11 +1,11 @@
-//! Variable names as users write them: patterns (`plant.tension[*]`), and the names nearest to a misspelt one
+//! Variable names as users write them: patterns (`body.force[*]`), and the names nearest to a misspelt one
 //! ("did you mean"), for every place that takes a name (`--set`, `--outputs`, connections, specs).
 
 use crate::error::{fail, Result};
 use crate::model_description::{ModelDescription, ScalarVariable, VarType};
 
 /// The variables `text` names among `components` (name, description): `component.variable`, the variable part
-/// possibly a pattern (`plant.tension[*]`, which skips String variables); a String variable only when named
+/// possibly a pattern (`body.force[*]`, which skips String variables); a String variable only when named
 /// exactly and `strings` allows it. Errors offer the nearest names.
 pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Vec<(usize, ScalarVariable)>> {
     let names = || components.iter().map(|c| c.0);
@@ -124,31 +124,31 @@ mod tests {
 
     #[test]
     fn patterns_match_runs_and_single_characters_and_brackets_literally() {
-        assert!(matches("tension[*]", "tension[1]"));
+        assert!(matches("force[*]", "force[1]"));
         assert!(matches("*", ""));
         assert!(matches("L?dot[2]", "L1dot[2]"));
         assert!(matches("a*b*c", "aXXbYYc"));
-        assert!(!matches("tension[*]", "tension"));
+        assert!(!matches("force[*]", "force"));
         assert!(!matches("L?dot", "Ldot"));
         assert!(matches("x", "x") && !matches("x", "xy"));
     }
 
     #[test]
     fn qualified_names_split_after_the_longest_component_name() {
-        let components = ["a", "a.b", "plant"];
+        let components = ["a", "a.b", "spring"];
         assert_eq!(split_qualified("a.b.x", components), Some(("a.b", "x")));
         assert_eq!(split_qualified("a.y.z", components), Some(("a", "y.z")));
-        assert_eq!(split_qualified("plant", components), None);
+        assert_eq!(split_qualified("spring", components), None);
         assert_eq!(split_qualified("other.x", components), None);
     }
 
     #[test]
     fn the_nearest_names_are_offered() {
-        let names = ["corrective", "KP", "KV", "Kd", "tension[1]"];
-        assert_eq!(nearest("corective", names), ["corrective"]);
+        let names = ["damping", "KP", "KV", "Kd", "force[1]"];
+        assert_eq!(nearest("dampng", names), ["damping"]);
         assert_eq!(nearest("kp", names), ["KP"]);
         assert_eq!(nearest("Kx", names), ["KP", "KV", "Kd"]);
-        assert_eq!(did_you_mean("tension[5]", names), " (did you mean tension[1]?)");
+        assert_eq!(did_you_mean("force[5]", names), " (did you mean force[1]?)");
         assert_eq!(did_you_mean("something else", names), "");
     }
 }

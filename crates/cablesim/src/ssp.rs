@@ -14,7 +14,7 @@ pub struct SspComponent {
     pub name: String,
     /// The FMU, resolved against the system's folder.
     pub source: PathBuf,
-    /// The source as the SSD writes it (`resources/plant.fmu`).
+    /// The source as the SSD writes it (`resources/model.fmu`).
     pub entry: String,
     /// (variable name, value as text) from the component's parameter bindings.
     pub parameters: Vec<(String, String)>,

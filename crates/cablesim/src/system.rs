@@ -106,7 +106,7 @@ pub enum OnDiscard {
     HoldComponent,
 }
 
-/// The variables to record: names or patterns (`plant.tension[*]`), and where they were asked for (for errors).
+/// The variables to record: names or patterns (`body.force[*]`), and where they were asked for (for errors).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Outputs {
     pub names: Vec<String>,

@@ -30,7 +30,7 @@ impl Metric {
         self.after.is_none_or(|a| time >= a - WINDOW_SLACK) && self.before.is_none_or(|b| time <= b + WINDOW_SLACK)
     }
 
-    /// A word for people: "max |controller.e_x| after 5 s".
+    /// A word for people: "max |spring.x| after 5 s".
     pub fn explain(&self) -> String {
         if let Some(d) = &self.description {
             return d.clone();

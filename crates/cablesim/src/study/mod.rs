@@ -577,7 +577,7 @@ impl Plan {
         let per_variant = self.grid_points * self.samples;
         let (variant, rest) = ((index / per_variant) as usize, index % per_variant);
         let mut point = rest / self.samples;
-        // The draws depend on the grid point and the sample, not on the variant, so variants see the same plants.
+        // The draws depend on the grid point and the sample, not on the variant, so every variant sees the same draws.
         let seed = self.spec.seed.unwrap_or(0);
         let mut rng = rand::rngs::StdRng::seed_from_u64(splitmix(seed ^ splitmix(rest.wrapping_add(1))));
         let sizes = self.grid_sizes();

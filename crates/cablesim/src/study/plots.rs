@@ -1,6 +1,6 @@
 //! A study's plots, as its spec declares them: a heatmap of a metric over two grid parameters (per variant,
 //! with a colour bar, the runs that did not reach the stop time in grey with their boundary in black, and the
-//! passing region outlined in white), a line of a metric against one grid parameter (one line per variant, the
+//! passing runs dotted and outlined in white), a line of a metric against one grid parameter (one line per variant, the
 //! pass bounds dashed), and a histogram of a metric over random draws (the variants side by side, the pass
 //! bounds drawn).
 
@@ -101,8 +101,9 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
     let (lo, hi) = range.unwrap_or((1.0, 10.0));
     let colours = Axis::new(lo, hi, p.log);
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
-    png(&path, (1000, 760), |root| {
-        let (plot_area, bar_area) = root.split_horizontally(860);
+    png(&path, (1000, 800), |root| {
+        let (top, bottom) = root.split_vertically(770);
+        let (plot_area, bar_area) = top.split_horizontally(860);
         let title = format!("{name}: {}", m.explain());
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(title, ("sans-serif", 18))
@@ -153,8 +154,12 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
                 .draw_series(segments.into_iter().map(|s| PathElement::new(s, colour.stroke_width(width))))
                 .map_err(|e| err(&e))?;
         }
-        let legend = "grey: did not reach the stop time (black edge); white edge: the runs that pass";
-        plot_area.draw(&Text::new(legend, (100, 735), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
+        let dots = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).filter(|&(i, j)| passes(i, j));
+        let centre = |i: usize, j: usize| ((ex[i] + ex[i + 1]) / 2.0, (ey[j] + ey[j + 1]) / 2.0);
+        chart.draw_series(dots.map(|(i, j)| Circle::new(centre(i, j), 5, WHITE.filled()))).map_err(|e| err(&e))?;
+        let legend =
+            "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)";
+        bottom.draw(&Text::new(legend, (100, 5), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
         colour_bar(&bar_area, &colours, &label(&m.name, &m.unit), &path)
     })
 }
@@ -291,12 +296,16 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
             .axis_desc_style(("sans-serif", 15))
             .draw()
             .map_err(|e| err(&e))?;
-        let n = series.len() as f64;
+        // The variants that measured it share each bin side by side; one that measured nothing takes no room.
+        let n = series.iter().filter(|(_, v)| !v.is_empty()).count().max(1) as f64;
+        let mut slot = 0.0;
         for (s, ((name, values), c)) in series.iter().zip(&counts).enumerate() {
             let colour = COLORS[s % COLORS.len()];
+            let at = slot;
+            slot += if values.is_empty() { 0.0 } else { 1.0 };
             chart
                 .draw_series(c.iter().enumerate().map(|(b, &count)| {
-                    let x0 = x_axis.lo + b as f64 * width + s as f64 * width / n;
+                    let x0 = x_axis.lo + b as f64 * width + at * width / n;
                     Rectangle::new([(x0, 0), (x0 + width / n, count)], colour.filled())
                 }))
                 .map_err(|e| err(&e))?

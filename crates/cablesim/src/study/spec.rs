@@ -41,7 +41,7 @@ pub struct StudySpec {
     pub variants: Vec<VariantSpec>,
     #[serde(default, rename = "parameter", skip_serializing_if = "Vec::is_empty")]
     pub parameters: Vec<ParameterSpec>,
-    /// More variables to record beside those the metrics read (patterns such as `plant.tension[*]`).
+    /// More variables to record beside those the metrics read (patterns such as `body.force[*]`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub record: Vec<String>,
     #[serde(default, rename = "metric", skip_serializing_if = "Vec::is_empty")]
