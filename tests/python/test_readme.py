@@ -86,7 +86,7 @@ def test_each_cablesim_line_runs_as_written(scratch, line):
         # The controller at 2 ms: its error output moves only every 20 base steps.
         moved = np.nonzero(np.diff(rows[:, 1]))[0]
         assert len(moved) > 100 and np.all(moved % 20 == 0), moved[:5]
-    if " sweep " in line:
+    if "monte_carlo.toml" in line:
         runs = (scratch / "out" / "monte_carlo" / "runs.csv").read_text().splitlines()
         assert len(runs) == 1001
     if "--csv coupled.csv" in line:
@@ -127,7 +127,7 @@ def test_the_dask_snippet_runs_as_written_and_matches_the_local_sweep(scratch):
     result = subprocess.run([sys.executable, "-c", blocks("python")[1]], cwd=scratch, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     dask_runs = (scratch / "out" / "monte_carlo_dask" / "runs.csv").read_text()
-    local = subprocess.run(["bash", "-c", next(l for l in CABLESIM_LINES if " sweep " in l) + " --no-plots --threads 2"], cwd=scratch,
+    local = subprocess.run(["bash", "-c", next(l for l in CABLESIM_LINES if "monte_carlo.toml" in l) + " --no-plots --threads 2"], cwd=scratch,
                            capture_output=True, text=True)
     assert local.returncode == 0, local.stderr
     assert dask_runs == (scratch / "out" / "monte_carlo" / "runs.csv").read_text()

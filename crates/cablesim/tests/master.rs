@@ -423,3 +423,17 @@ fn info_lists_the_variables_and_bare_cablesim_prints_help() {
     assert!(stderr.contains("Usage: cablesim") && stderr.contains("info") && stdout.is_empty(), "{stderr}");
     assert_eq!(std::fs::read_dir(&w.0).unwrap().count(), 1, "a bare cablesim writes nothing");
 }
+
+#[test]
+fn a_run_that_fails_at_initialization_writes_nothing_not_even_a_header() {
+    let w = scratch("init");
+    let fmu = example_fmu("MassSpring");
+    let (code, _, stderr) = cablesim(&["run", path(&fmu), "--set", "m=-1", "--csv", "r.csv"], &w.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("fmi2ExitInitializationMode returned Error")
+            && stderr.contains("parameter m must be finite and > 0"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_dir(&w.0).unwrap().count(), 0, "no r.csv, no partial, no header-only incomplete file");
+}

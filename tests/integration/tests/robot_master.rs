@@ -182,3 +182,15 @@ fn the_tension_pattern_records_the_four_cables() {
         .collect();
     assert_eq!(text.lines().next().unwrap(), expected.join(","));
 }
+
+#[test]
+fn a_value_outside_its_range_is_said_once_in_plain_numbers() {
+    let w = TempDir::new("range").unwrap();
+    let plant = fmu_dir().join("CableRobotPlant.fmu");
+    let (code, _, stderr) = cablesim(&["run", plant.to_str().unwrap(), "--set", "solver=7", "--csv", "r.csv"], &w.0);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("--set solver=7: CableRobotPlant: fmi2SetInteger of solver returned Error"), "{stderr}");
+    assert_eq!(stderr.matches("solver = 7 is outside [1, 2]").count(), 1, "{stderr}");
+    assert!(!stderr.contains("Some("), "{stderr}");
+    assert_eq!(std::fs::read_dir(&w.0).unwrap().count(), 0, "a run refused at its start writes nothing");
+}
