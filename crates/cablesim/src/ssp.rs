@@ -264,6 +264,72 @@ fn flatten(system: raw::System, components: &mut Vec<raw::Component>, connection
     }
 }
 
+/// The base step of the DefaultExperiment's OSP annotation (`osp:FixedStepAlgorithm baseStepSize`), if any;
+/// another OSP algorithm is refused. `what` names the SSD in errors.
+fn base_step(annotations: Option<raw::Annotations>, what: &str) -> Result<Option<f64>> {
+    let mut base_step = None;
+    for a in osp_annotations(annotations) {
+        for choice in a.algorithm.map(|a| a.choices).unwrap_or_default() {
+            match choice {
+                raw::AlgorithmChoice::FixedStepAlgorithm { base_step_size } => {
+                    let text =
+                        base_step_size.ok_or_else(|| fail!("{what}: osp:FixedStepAlgorithm has no baseStepSize"))?;
+                    let step = positive_seconds(&text)
+                        .map_err(|why| fail!("{what}: osp:FixedStepAlgorithm baseStepSize=\"{text}\" {why}"))?;
+                    base_step = Some(step);
+                }
+                raw::AlgorithmChoice::Other => {
+                    return Err(fail!("{what}: the DefaultExperiment asks for an OSP algorithm other than osp:FixedStepAlgorithm, which is the only one cablesim runs"))
+                }
+            }
+        }
+    }
+    Ok(base_step)
+}
+
+/// A component with its FMU resolved against `root`, its bound parameter values (inline or from `.ssv` files)
+/// and its OSP step size hint.
+fn component(c: raw::Component, root: &Path, what: &str) -> Result<SspComponent> {
+    let name = c.name.ok_or_else(|| fail!("{what}: a Component has no name"))?;
+    let source = c.source.ok_or_else(|| fail!("{what}: component {name} has no source"))?;
+    let entry = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
+    let mut parameters = vec![];
+    for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
+        if let Some(src) = binding.source {
+            let text =
+                std::fs::read_to_string(root.join(&src)).map_err(|e| fail!("{what}: parameter file {src}: {e}"))?;
+            parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
+        }
+        if let Some(set) = binding.values.and_then(|v| v.set) {
+            parameters.extend(set.pairs());
+        }
+    }
+    let mut step_size_hint = None;
+    for a in osp_annotations(c.annotations) {
+        if let Some(hint) = a.step_size_hint {
+            let text = hint.value.ok_or_else(|| fail!("{what}: component {name}: osp:StepSizeHint has no value"))?;
+            let step = positive_seconds(&text)
+                .map_err(|why| fail!("{what}: component {name}: osp:StepSizeHint value=\"{text}\" {why}"))?;
+            step_size_hint = Some(step);
+        }
+    }
+    let source = root.join(&entry);
+    Ok(SspComponent { name, source, entry, parameters, step_size_hint })
+}
+
+/// A connection between two components' connectors (a connection to the system's own connectors is refused).
+fn connection(c: raw::Connection, what: &str) -> Result<SspConnection> {
+    let get = |k: &str, v: Option<String>| {
+        v.ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"))
+    };
+    Ok(SspConnection {
+        start_element: get("startElement", c.start_element)?,
+        start_connector: get("startConnector", c.start_connector)?,
+        end_element: get("endElement", c.end_element)?,
+        end_connector: get("endConnector", c.end_connector)?,
+    })
+}
+
 impl SspSystem {
     /// The components as the master runs them: each FMU with its bound parameter values as start values.
     pub fn component_specs(&self) -> Vec<ComponentSpec> {
@@ -324,20 +390,7 @@ impl SspSystem {
                 .transpose()
         };
         let experiment = document.default_experiment.unwrap_or_default();
-        let mut base_step = None;
-        for a in osp_annotations(experiment.annotations) {
-            for choice in a.algorithm.map(|a| a.choices).unwrap_or_default() {
-                match choice {
-                    raw::AlgorithmChoice::FixedStepAlgorithm { base_step_size } => {
-                        let text = base_step_size.ok_or_else(|| fail!("{what}: osp:FixedStepAlgorithm has no baseStepSize"))?;
-                        base_step = Some(positive_seconds(&text).map_err(|why| fail!("{what}: osp:FixedStepAlgorithm baseStepSize=\"{text}\" {why}"))?);
-                    }
-                    raw::AlgorithmChoice::Other => {
-                        return Err(fail!("{what}: the DefaultExperiment asks for an OSP algorithm other than osp:FixedStepAlgorithm, which is the only one cablesim runs"))
-                    }
-                }
-            }
-        }
+        let base_step = base_step(experiment.annotations, &what)?;
         let mut system = SspSystem {
             path: path.to_path_buf(),
             name: document.name.unwrap_or_default(),
@@ -352,46 +405,10 @@ impl SspSystem {
         let (mut components, mut connections) = (vec![], vec![]);
         flatten(document.system.unwrap_or_default(), &mut components, &mut connections);
         for c in components {
-            let name = c.name.ok_or_else(|| fail!("{what}: a Component has no name"))?;
-            let source = c.source.ok_or_else(|| fail!("{what}: component {name} has no source"))?;
-            let entry = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
-            let mut parameters = vec![];
-            for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
-                if let Some(src) = binding.source {
-                    let text = std::fs::read_to_string(root.join(&src))
-                        .map_err(|e| fail!("{what}: parameter file {src}: {e}"))?;
-                    parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
-                }
-                if let Some(set) = binding.values.and_then(|v| v.set) {
-                    parameters.extend(set.pairs());
-                }
-            }
-            let mut step_size_hint = None;
-            for a in osp_annotations(c.annotations) {
-                if let Some(hint) = a.step_size_hint {
-                    let text =
-                        hint.value.ok_or_else(|| fail!("{what}: component {name}: osp:StepSizeHint has no value"))?;
-                    step_size_hint =
-                        Some(positive_seconds(&text).map_err(|why| {
-                            fail!("{what}: component {name}: osp:StepSizeHint value=\"{text}\" {why}")
-                        })?);
-                }
-            }
-            let source = root.join(&entry);
-            system.components.push(SspComponent { name, source, entry, parameters, step_size_hint });
+            system.components.push(component(c, &root, &what)?);
         }
         for c in connections {
-            let get = |k: &str, v: Option<String>| {
-                v.ok_or_else(|| {
-                    fail!("{what}: a Connection has no {k} (only connections between components are supported)")
-                })
-            };
-            system.connections.push(SspConnection {
-                start_element: get("startElement", c.start_element)?,
-                start_connector: get("startConnector", c.start_connector)?,
-                end_element: get("endElement", c.end_element)?,
-                end_connector: get("endConnector", c.end_connector)?,
-            });
+            system.connections.push(connection(c, &what)?);
         }
         if system.components.is_empty() {
             return Err(fail!("{what}: the system has no components"));
