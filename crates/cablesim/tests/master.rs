@@ -359,11 +359,15 @@ fn names_errors_offer_the_nearest_and_name_the_option_and_the_users_file() {
     let names: Vec<String> =
         std::fs::read_dir(&w.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     names.iter().for_each(|n| assert!(n == "coupled" || n == "coupled.ssp", "{names:?}"));
-    // An SSP whose FMU is missing names the SSP's entry.
+    // An SSP whose FMU is missing names the SSP's entry, an archive's as a folder's.
     std::fs::remove_file(folder.join("resources/MassSpring.fmu")).unwrap();
-    let (code, _, stderr) = cablesim(&["run", path(&folder)], &w.0);
-    assert_eq!(code, 1);
-    assert!(stderr.contains(&format!("{}: resources/MassSpring.fmu: no such file", path(&folder))), "{stderr}");
+    let without = zip_folder(&folder, &w.0.join("without.ssp"));
+    for system in [path(&folder), path(&without)] {
+        let (code, _, stderr) = cablesim(&["run", system], &w.0);
+        assert_eq!(code, 1);
+        assert!(stderr.contains(&format!("{system}: resources/MassSpring.fmu: no such file")), "{stderr}");
+        assert!(!stderr.contains("-ssp/"), "{stderr}");
+    }
 }
 
 #[test]
