@@ -427,7 +427,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     );
     println!("wrote {} and {}", out.join("runs.csv").display(), out.join("summary.json").display());
     for p in plots {
-        println!("wrote {}", p.display());
+        println!("wrote {}", p.path.display());
     }
     if interrupted {
         eprintln!("cablesim: interrupted: {} of {total} runs finished and written", rows.len());

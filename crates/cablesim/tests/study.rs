@@ -337,3 +337,89 @@ fn a_seed_gives_the_same_draws_whatever_the_threads_and_the_chunks() {
     assert_eq!(chunks, outputs[0]);
     assert!(w.0.join("t1/histogram_b_max.png").exists());
 }
+
+/// The plots of `text` (a study of the coupled system), run through the library: their words.
+fn plotted(dir: &Path, text: &str) -> Vec<cablesim::study::plots::Plotted> {
+    let spec = write_study(dir, text);
+    let plan = cablesim::study::Plan::from_file(&spec, None).unwrap();
+    let rows = plan.execute(0..plan.runs(), 1, &|_| {}).unwrap();
+    let plots = cablesim::study::plots::write_plots(dir, &plan, &rows).unwrap();
+    for p in &plots {
+        assert!(std::fs::metadata(&p.path).unwrap().len() > 10_000, "{}", p.path.display());
+    }
+    plots
+}
+
+const PLOTTED: &str = r#"
+system = "coupled"
+stop = 6.0
+step = 0.01
+stop_when = "b_past"
+
+[fixed]
+"b.x0" = 0.0
+
+[[metric]]
+name = "b_max"
+variables = ["b.x"]
+reduce = "max_abs"
+after = 2.0
+
+[[metric]]
+name = "b_past"
+variables = ["b.x"]
+reduce = "first_time_past"
+bound = 0.3
+
+[[pass]]
+metric = "b_max"
+max = 0.1
+"#;
+
+#[test]
+fn the_plots_say_what_they_show_with_units_round_ticks_a_colour_bar_and_the_bounds() {
+    let w = scratch("plots");
+    let grid = "[[parameter]]\nname = \"b.k\"\nstart = 1.0\nstop = 1000.0\ncount = 16\nlog = true\n[[parameter]]\nname = \"b.c\"\nvalues = [0.1, 1.0]\n";
+    let heatmap = format!("{PLOTTED}{grid}[[plot]]\nkind = \"heatmap\"\nmetric = \"b_max\"\nlog = true\n");
+    let h = &plotted(&w.0, &heatmap)[0].text;
+    assert_eq!((h.x_axis.as_str(), h.y_axis.as_str()), ("b.k [N/m]", "b.c [N.s/m]"), "units on the axes");
+    // 16 log-spaced values: decade ticks, not powers of e; two values: those values.
+    assert_eq!(h.x_ticks, ["1", "10", "100", "1000"]);
+    assert_eq!(h.y_ticks, ["0.1", "1"]);
+    let (bar, bar_ticks) = h.colour_bar.as_ref().expect("a colour bar");
+    assert_eq!(bar, "b_max [m]");
+    assert!(bar_ticks.len() >= 2 && bar_ticks.iter().all(|t| t.parse::<f64>().is_ok()), "{bar_ticks:?}");
+    assert!(h.legend[0].contains("white dot: the run passes"), "{:?}", h.legend);
+
+    // (Top-level keys come before the spec's first table.)
+    let random = format!("seed = 1\nsamples = 12\n{PLOTTED}[[parameter]]\nname = \"b.k\"\ndistribution = \"uniform\"\nlow = 2.0\nhigh = 40.0\n[[plot]]\nkind = \"histogram\"\nmetric = \"b_max\"\n");
+    let plan_rows = {
+        let spec = write_study(&w.0, &random);
+        let plan = cablesim::study::Plan::from_file(&spec, None).unwrap();
+        plan.execute(0..plan.runs(), 1, &|_| {}).unwrap()
+    };
+    let measured = plan_rows.iter().filter(|r| r.metric(0).is_some()).count();
+    let h = &plotted(&w.0, &random)[0].text;
+    assert_eq!(h.x_axis, "b_max [m]");
+    assert_eq!(h.y_axis, "runs");
+    // The title counts the runs the histogram shows, and says how many it leaves out.
+    assert!(
+        h.title.ends_with(&format!(
+            ": {measured} runs{}",
+            if measured < 12 {
+                format!(" ({} that did not measure it left out)", 12 - measured)
+            } else {
+                String::new()
+            }
+        )),
+        "{} ({measured} measured)",
+        h.title
+    );
+    assert_eq!(h.legend, [format!("nominal ({measured} runs)"), "pass: <= 0.1 m".to_string()], "the bound is drawn");
+
+    let line = format!("{PLOTTED}[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 4.0, 16.0, 64.0]\nlog = true\n[[plot]]\nkind = \"line\"\nmetric = \"b_max\"\n");
+    let l = &plotted(&w.0, &line)[0].text;
+    assert_eq!((l.x_axis.as_str(), l.y_axis.as_str()), ("b.k [N/m]", "b_max [m]"));
+    assert_eq!(l.legend, ["nominal", "pass: <= 0.1 m"]);
+    assert!(l.x_ticks.iter().all(|t| ["1", "2", "5", "10", "20", "50"].contains(&t.as_str())), "{:?}", l.x_ticks);
+}

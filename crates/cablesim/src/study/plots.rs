@@ -15,8 +15,33 @@ use super::output::bound_text;
 use super::spec::{PlotKind, PlotSpec};
 use super::{Plan, RunRow, RunStatus};
 
-/// Draws every plot of the plan into `out`; returns the files written.
-pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<PathBuf>> {
+/// What a plot says in words: everything a person reads on it, as drawn (so that tests can read it too).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotText {
+    pub title: String,
+    pub x_axis: String,
+    pub y_axis: String,
+    pub x_ticks: Vec<String>,
+    pub y_ticks: Vec<String>,
+    /// The colour bar's label and ticks (heatmaps).
+    pub colour_bar: Option<(String, Vec<String>)>,
+    /// The legend's entries, and the note under a heatmap.
+    pub legend: Vec<String>,
+}
+
+/// A plot written: its file and its words.
+#[derive(Debug, Clone)]
+pub struct Plotted {
+    pub path: PathBuf,
+    pub text: PlotText,
+}
+
+fn ticks(axis: &Axis) -> Vec<String> {
+    axis.ticks.iter().filter(|t| **t >= axis.lo - 1e-9 && **t <= axis.hi + 1e-9).map(|t| axis.tick_label(t)).collect()
+}
+
+/// Draws every plot of the plan into `out`; returns the plots written.
+pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<Plotted>> {
     let mut files = vec![];
     for p in &plan.plots {
         let metric = plan.metrics.iter().position(|m| m.name == p.metric).expect("checked by Plan::new");
@@ -83,7 +108,7 @@ fn grid_parameters(plan: &Plan) -> Vec<usize> {
     (0..plan.parameters.len()).filter(|&k| plan.parameters[k].values.grid().is_some()).collect()
 }
 
-fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, variant: usize) -> Result<PathBuf> {
+fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, variant: usize) -> Result<Plotted> {
     let m = &plan.metrics[metric];
     let name = &plan.variants[variant].name;
     let path = out.join(file_name(p, format!("heatmap_{name}_{}.png", m.name)));
@@ -100,13 +125,24 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         value_range(rows.iter().filter(|r| r.variant == variant && reached(r)).filter_map(|r| r.metric(metric)), p.log);
     let (lo, hi) = range.unwrap_or((1.0, 10.0));
     let colours = Axis::new(lo, hi, p.log);
+    let text = PlotText {
+        title: format!("{name}: {}", m.explain()),
+        x_axis: parameter_label(plan, px),
+        y_axis: parameter_label(plan, py),
+        x_ticks: ticks(&x_axis),
+        y_ticks: ticks(&y_axis),
+        colour_bar: Some((label(&m.name, &m.unit), ticks(&colours))),
+        legend: vec![
+            "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)"
+                .into(),
+        ],
+    };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
-    png(&path, (1000, 800), |root| {
+    let path = png(&path, (1000, 800), |root| {
         let (top, bottom) = root.split_vertically(770);
         let (plot_area, bar_area) = top.split_horizontally(860);
-        let title = format!("{name}: {}", m.explain());
         let mut chart = ChartBuilder::on(&plot_area)
-            .caption(title, ("sans-serif", 18))
+            .caption(&text.title, ("sans-serif", 18))
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
@@ -115,8 +151,8 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(parameter_label(plan, px))
-            .y_desc(parameter_label(plan, py))
+            .x_desc(&text.x_axis)
+            .y_desc(&text.y_axis)
             .x_label_formatter(&|v| x_axis.tick_label(v))
             .y_label_formatter(&|v| y_axis.tick_label(v))
             .label_style(("sans-serif", 14))
@@ -157,11 +193,12 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         let dots = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).filter(|&(i, j)| passes(i, j));
         let centre = |i: usize, j: usize| ((ex[i] + ex[i + 1]) / 2.0, (ey[j] + ey[j + 1]) / 2.0);
         chart.draw_series(dots.map(|(i, j)| Circle::new(centre(i, j), 5, WHITE.filled()))).map_err(|e| err(&e))?;
-        let legend =
-            "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)";
-        bottom.draw(&Text::new(legend, (100, 5), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
-        colour_bar(&bar_area, &colours, &label(&m.name, &m.unit), &path)
-    })
+        bottom
+            .draw(&Text::new(text.legend[0].as_str(), (100, 5), ("sans-serif", 14).into_font()))
+            .map_err(|e| err(&e))?;
+        colour_bar(&bar_area, &colours, &text.colour_bar.as_ref().expect("a heatmap's").0, &path)
+    })?;
+    Ok(Plotted { path, text })
 }
 
 /// The pass bounds on metric `metric`, as (value, words).
@@ -174,7 +211,7 @@ fn bounds_of(plan: &Plan, metric: usize) -> Vec<(f64, String)> {
         .collect()
 }
 
-fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<PathBuf> {
+fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Plotted> {
     let m = &plan.metrics[metric];
     let path = out.join(file_name(p, format!("line_{}.png", m.name)));
     let px = grid_parameters(plan)[0];
@@ -186,10 +223,19 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
     let values = rows.iter().filter_map(|r| r.metric(metric)).chain(bounds.iter().map(|b| b.0));
     let (lo, hi) = value_range(values, p.log).unwrap_or((1.0, 10.0));
     let y_axis = Axis::new(lo, hi, p.log);
+    let text = PlotText {
+        title: m.explain(),
+        x_axis: parameter_label(plan, px),
+        y_axis: label(&m.name, &m.unit),
+        x_ticks: ticks(&x_axis),
+        y_ticks: ticks(&y_axis),
+        colour_bar: None,
+        legend: plan.variants.iter().map(|v| v.name.clone()).chain(bounds.iter().map(|b| b.1.clone())).collect(),
+    };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
-    png(&path, (1000, 600), |root| {
+    let path = png(&path, (1000, 600), |root| {
         let mut chart = ChartBuilder::on(root)
-            .caption(m.explain(), ("sans-serif", 18))
+            .caption(&text.title, ("sans-serif", 18))
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
@@ -197,8 +243,8 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
-            .x_desc(parameter_label(plan, px))
-            .y_desc(label(&m.name, &m.unit))
+            .x_desc(&text.x_axis)
+            .y_desc(&text.y_axis)
             .x_label_formatter(&|v| x_axis.tick_label(v))
             .y_label_formatter(&|v| y_axis.tick_label(v))
             .label_style(("sans-serif", 14))
@@ -237,10 +283,11 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
             .border_style(BLACK)
             .draw()
             .map_err(|e| err(&e))
-    })
+    })?;
+    Ok(Plotted { path, text })
 }
 
-fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Option<PathBuf>> {
+fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Option<Plotted>> {
     let m = &plan.metrics[metric];
     let path = out.join(file_name(p, format!("histogram_{}.png", m.name)));
     let keep = |v: &f64| v.is_finite() && (!p.log || *v > 0.0);
@@ -273,15 +320,25 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
     let top = counts.iter().flatten().copied().max().unwrap_or(1).max(1);
     let shown: usize = series.iter().map(|(_, v)| v.len()).sum();
     let left_out = rows.len() - shown;
+    let counts_shown =
+        if left_out > 0 { format!(" ({left_out} that did not measure it left out)") } else { String::new() };
+    let text = PlotText {
+        title: format!("{}: {shown} runs{counts_shown}", m.explain()),
+        x_axis: label(&m.name, &m.unit),
+        y_axis: "runs".into(),
+        x_ticks: ticks(&x_axis),
+        y_ticks: vec![],
+        colour_bar: None,
+        legend: series
+            .iter()
+            .map(|(name, values)| format!("{name} ({} runs)", values.len()))
+            .chain(bounds.iter().map(|b| b.1.clone()))
+            .collect(),
+    };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
     let drawn = png(&path, (1000, 520), |root| {
-        let title = format!(
-            "{}: {shown} runs{}",
-            m.explain(),
-            if left_out > 0 { format!(" ({left_out} that did not measure it left out)") } else { String::new() }
-        );
         let mut chart = ChartBuilder::on(root)
-            .caption(title, ("sans-serif", 17))
+            .caption(&text.title, ("sans-serif", 17))
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(60)
@@ -289,8 +346,8 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
-            .x_desc(label(&m.name, &m.unit))
-            .y_desc("runs")
+            .x_desc(&text.x_axis)
+            .y_desc(&text.y_axis)
             .x_label_formatter(&|v| x_axis.tick_label(v))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 15))
@@ -299,7 +356,7 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
         // The variants that measured it share each bin side by side; one that measured nothing takes no room.
         let n = series.iter().filter(|(_, v)| !v.is_empty()).count().max(1) as f64;
         let mut slot = 0.0;
-        for (s, ((name, values), c)) in series.iter().zip(&counts).enumerate() {
+        for (s, (((_, values), c), entry)) in series.iter().zip(&counts).zip(&text.legend).enumerate() {
             let colour = COLORS[s % COLORS.len()];
             let at = slot;
             slot += if values.is_empty() { 0.0 } else { 1.0 };
@@ -309,7 +366,7 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
                     Rectangle::new([(x0, 0), (x0 + width / n, count)], colour.filled())
                 }))
                 .map_err(|e| err(&e))?
-                .label(format!("{name} ({} runs)", values.len()))
+                .label(entry.as_str())
                 .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
         }
         for (b, words) in &bounds {
@@ -329,5 +386,5 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
             .draw()
             .map_err(|e| err(&e))
     })?;
-    Ok(Some(drawn))
+    Ok(Some(Plotted { path: drawn, text }))
 }
