@@ -291,21 +291,24 @@ fn geometry_ssv(shared: &[(String, String)]) -> String {
 /// themselves (the FMUs inside an SSP), which are stored, as deflating them again gains nothing and costs every
 /// master that opens the system an inflate.
 fn write_zip(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
-    let partial = path.with_extension("partial");
-    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644)
-        .large_file(false);
-    for (name, bytes) in entries {
-        let method =
-            if name.ends_with(".fmu") { zip::CompressionMethod::Stored } else { zip::CompressionMethod::Deflated };
-        zip.start_file(name.as_str(), options.compression_method(method)).map_err(|e| format!("{name}: {e}"))?;
-        zip.write_all(&bytes).map_err(|e| format!("{name}: {e}"))?;
-    }
-    zip.finish().map_err(|e| format!("{}: {e}", partial.display()))?;
-    std::fs::rename(&partial, path).map_err(|e| format!("{}: {e}", path.display()))
+    use cablesim::error::Error;
+    let written = cablesim::error::write_via_partial(path, |partial| {
+        let file = std::fs::File::create(partial).map_err(|e| Error::io(partial, e))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .unix_permissions(0o644)
+            .large_file(false);
+        for (name, bytes) in entries {
+            let method =
+                if name.ends_with(".fmu") { zip::CompressionMethod::Stored } else { zip::CompressionMethod::Deflated };
+            let entry = |e: &dyn std::fmt::Display| Error::Invalid(format!("{}: {name}: {e}", path.display()));
+            zip.start_file(name.as_str(), options.compression_method(method)).map_err(|e| entry(&e))?;
+            zip.write_all(&bytes).map_err(|e| entry(&e))?;
+        }
+        zip.finish().map(drop).map_err(|e| Error::Invalid(format!("{}: {e}", path.display())))
+    });
+    written.map(drop).map_err(|e| e.to_string())
 }
 
 fn descriptions() -> Result<(), String> {

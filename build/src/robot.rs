@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cablesim::error::{Error, Result};
+use cablesim::error::{write_via_partial, Error, Result};
 use cablesim::plot::{drawing_error, png, register_font, viridis};
 use cablesim::sinks::Results;
 use cablesim::study::Plan;
@@ -139,28 +139,19 @@ pub fn draw(out: &Path, stem: &str, title: &str, g: &Geometry, r: &Results) -> R
     register_font();
     let all = frames(r, 0.2)?;
     let top = all.iter().flat_map(|f| f.tensions).filter(|t| t.is_finite()).fold(1.0f64, f64::max);
-    let gif = out.join(format!("{stem}_robot.gif"));
-    let partial = gif.with_extension("partial.gif");
-    let drawn = (|| {
-        let root =
-            BitMapBackend::gif(&partial, (640, 600), 100).map_err(|e| drawing_error(&gif, &e))?.into_drawing_area();
+    let gif = write_via_partial(&out.join(format!("{stem}_robot.gif")), |partial| {
+        let fail = |e: &dyn std::fmt::Display| drawing_error(partial, e);
+        let root = BitMapBackend::gif(partial, (640, 600), 100).map_err(|e| fail(&e))?.into_drawing_area();
         for f in &all {
-            root.fill(&WHITE).map_err(|e| drawing_error(&gif, &e))?;
+            root.fill(&WHITE).map_err(|e| fail(&e))?;
             let (main, bottom) = root.split_vertically(560);
-            let main = main.titled(title, ("sans-serif", 15)).map_err(|e| drawing_error(&gif, &e))?;
-            draw_frame(&main, g, f, top, &gif)?;
-            legend(&bottom, top, &gif)?;
-            root.present().map_err(|e| drawing_error(&gif, &e))?;
+            let main = main.titled(title, ("sans-serif", 15)).map_err(|e| fail(&e))?;
+            draw_frame(&main, g, f, top, partial)?;
+            legend(&bottom, top, partial)?;
+            root.present().map_err(|e| fail(&e))?;
         }
-        Ok::<(), Error>(())
-    })();
-    match drawn.and_then(|_| std::fs::rename(&partial, &gif).map_err(|e| Error::io(&gif, e))) {
-        Ok(()) => {}
-        Err(e) => {
-            let _ = std::fs::remove_file(&partial);
-            return Err(e);
-        }
-    }
+        Ok(())
+    })?;
     // Six snapshots spread over the run, the last at its end.
     let picks: Vec<&Frame> = (0..6).map(|k| &all[(k * (all.len() - 1)) / 5]).collect();
     let strip = out.join(format!("{stem}_robot.png"));

@@ -180,16 +180,37 @@ impl<T> IoContext<T> for std::io::Result<T> {
     }
 }
 
-/// Writes `bytes` to `path` through `<path>.partial`, renamed into place once whole: a reader never sees a
+/// Where a file is written before it is renamed into place: `.partial` before its extension (`a.png` is
+/// `a.partial.png`, so that a writer that goes by the extension still knows the format).
+pub fn partial_path(path: &std::path::Path) -> PathBuf {
+    match (path.file_stem(), path.extension()) {
+        (Some(stem), Some(ext)) => {
+            let mut name = stem.to_owned();
+            name.push(".partial.");
+            name.push(ext);
+            path.with_file_name(name)
+        }
+        _ => path.with_extension("partial"),
+    }
+}
+
+/// Writes `path` through its [`partial_path`] with `write`, renamed into place once whole: a reader never sees a
 /// half-written file, and a failure leaves neither.
-pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = PathBuf::from(partial);
-    std::fs::write(&partial, bytes).and_then(|_| std::fs::rename(&partial, path)).map_err(|e| {
+pub fn write_via_partial(
+    path: &std::path::Path,
+    write: impl FnOnce(&std::path::Path) -> Result<()>,
+) -> Result<PathBuf> {
+    let partial = partial_path(path);
+    let done = write(&partial).and_then(|_| std::fs::rename(&partial, path).map_err(|e| Error::io(path, e)));
+    if done.is_err() {
         let _ = std::fs::remove_file(&partial);
-        Error::io(path, e)
-    })
+    }
+    done.map(|_| path.to_path_buf())
+}
+
+/// Writes `bytes` to `path` through [`write_via_partial`].
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    write_via_partial(path, |partial| std::fs::write(partial, bytes).map_err(|e| Error::io(path, e))).map(drop)
 }
 
 #[cfg(test)]
@@ -223,6 +244,7 @@ mod tests {
         assert_eq!(std::fs::read(&target).unwrap(), b"1");
         let missing = dir.join("no/such/folder.json");
         assert!(matches!(write_atomically(&missing, b"1"), Err(Error::Io { .. })));
+        assert_eq!(partial_path(std::path::Path::new("o/a.png")), std::path::Path::new("o/a.partial.png"));
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::prelude::*;
 
-use crate::error::{fail, Error, Result};
+use crate::error::{fail, write_via_partial, Error, Result};
 
 /// Registers the embedded font, so the plots have text on machines without system fonts.
 pub fn register_font() {
@@ -188,25 +188,19 @@ pub fn drawing_error(path: &Path, e: &dyn std::fmt::Display) -> Error {
     fail!("drawing {}: {e}", path.display())
 }
 
-/// Draws into `<path>.partial.png` with `draw`, then renames it to `path`: a reader never sees half a plot.
+/// Draws a PNG of `size` with `draw`, through [`write_via_partial`]: a reader never sees half a plot.
 pub fn png(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<()>,
 ) -> Result<PathBuf> {
     register_font();
-    let partial = path.with_extension("partial.png");
-    let drawn = (|| {
-        let root = BitMapBackend::new(&partial, size).into_drawing_area();
+    write_via_partial(path, |partial| {
+        let root = BitMapBackend::new(partial, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| drawing_error(path, &e))?;
         draw(&root)?;
         root.present().map_err(|e| drawing_error(path, &e))
-    })();
-    let done = drawn.and_then(|_| std::fs::rename(&partial, path).map_err(|e| Error::io(path, e)));
-    if done.is_err() {
-        let _ = std::fs::remove_file(&partial);
-    }
-    done.map(|_| path.to_path_buf())
+    })
 }
 
 /// A vertical colour bar for values on `axis` (display space), titled `title`, in `area`.
