@@ -371,18 +371,55 @@ fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
+/// `--resolved`: the spec with what it includes merged in, the system's path absolute.
+fn print_resolved(args: &SweepArgs) -> Result<()> {
+    let mut spec = cablesim::study::spec::StudySpec::from_file(&args.spec)?;
+    if let Some(s) = &args.system {
+        spec.system = Some(s.clone());
+    }
+    print!("{}", spec.to_toml()?);
+    Ok(())
+}
+
+/// Prints how many of `total` runs are done, on a terminal, at most five times a second.
+fn runs_progress(total: u64) -> impl Fn(u64) + Sync {
+    let began = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    let last = std::sync::Mutex::new(began);
+    move |done: u64| {
+        let Ok(mut last) = last.lock() else { return };
+        if terminal && (last.elapsed().as_millis() >= 200 || done == total) {
+            *last = Instant::now();
+            let rate = done as f64 / began.elapsed().as_secs_f64().max(1e-9);
+            let eta = (total - done) as f64 / rate.max(1e-9);
+            eprint!("\r{done}/{total} runs, {rate:.0} runs/s, ETA {eta:.0} s   ");
+            if done == total {
+                eprintln!();
+            }
+        }
+    }
+}
+
+/// The error a study ends with when runs failed or were discarded (unless that is allowed).
+fn failures(rows: &[cablesim::study::RunRow], allowed: bool) -> Result<()> {
+    let failed = |r: &&cablesim::study::RunRow| matches!(r.status, RunStatus::Failed | RunStatus::Discarded);
+    match rows.iter().find(failed) {
+        Some(first) if !allowed => Err(Error::Invalid(format!(
+            "{} of {} runs failed or were discarded (the first, run {}: {}); their rows say why (--allow-failures exits 0)",
+            rows.iter().filter(failed).count(),
+            rows.len(),
+            first.index,
+            first.reason
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Runs a study; `Ok(false)` when it was interrupted (the finished runs are written).
 fn sweep(args: SweepArgs) -> Result<bool> {
-    use cablesim::interrupt::INTERRUPTED;
-    use std::sync::atomic::Ordering;
     preload(&args.preload)?;
     if args.resolved {
-        let mut spec = cablesim::study::spec::StudySpec::from_file(&args.spec)?;
-        if let Some(s) = &args.system {
-            spec.system = Some(s.clone());
-        }
-        print!("{}", spec.to_toml()?);
-        return Ok(true);
+        return print_resolved(&args).map(|_| true);
     }
     let plan = Plan::from_file(&args.spec, args.system.as_deref())?;
     if args.dry_run {
@@ -396,54 +433,25 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     };
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     // Ctrl-C or SIGTERM (caught since main): no new runs start; the finished ones are written as usual.
-    let total = range.end - range.start;
-    let began = Instant::now();
-    let terminal = std::io::stderr().is_terminal();
-    let last = std::sync::Mutex::new(began);
-    let progress = |done: u64| {
-        let Ok(mut last) = last.lock() else { return };
-        if terminal && (last.elapsed().as_millis() >= 200 || done == total) {
-            *last = Instant::now();
-            let rate = done as f64 / began.elapsed().as_secs_f64().max(1e-9);
-            let eta = (total - done) as f64 / rate.max(1e-9);
-            eprint!("\r{done}/{total} runs, {rate:.0} runs/s, ETA {eta:.0} s   ");
-        }
-    };
-    let rows = plan.execute(range, args.threads, &progress)?;
-    if terminal {
-        eprintln!();
-    }
-    let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+    let (total, began) = (range.end - range.start, Instant::now());
+    let rows = plan.execute(range, args.threads, &runs_progress(total))?;
+    let interrupted = cablesim::interrupt::is_set();
     write_runs(&out.join("runs.csv"), &plan, &rows)?;
     write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
     let plots = if args.no_plots { vec![] } else { write_plots(&out, &plan, &rows)? };
     let seconds = began.elapsed().as_secs_f64();
-    let passing = rows.iter().filter(|r| r.passes).count();
-    println!(
-        "{} runs in {seconds:.1} s ({:.0} runs/s): {}; {passing} pass",
-        rows.len(),
-        rows.len() as f64 / seconds.max(1e-9),
-        status_counts(&rows)
-    );
+    let (runs, rate, passing) =
+        (rows.len(), rows.len() as f64 / seconds.max(1e-9), rows.iter().filter(|r| r.passes).count());
+    println!("{runs} runs in {seconds:.1} s ({rate:.0} runs/s): {}; {passing} pass", status_counts(&rows));
     println!("wrote {} and {}", out.join("runs.csv").display(), out.join("summary.json").display());
     for p in plots {
         println!("wrote {}", p.path.display());
     }
     if interrupted {
-        eprintln!("cablesim: interrupted: {} of {total} runs finished and written", rows.len());
+        eprintln!("cablesim: interrupted: {runs} of {total} runs finished and written");
         return Ok(false);
     }
-    let bad = rows.iter().filter(|r| matches!(r.status, RunStatus::Failed | RunStatus::Discarded)).count();
-    if bad > 0 && !args.allow_failures {
-        let first = rows.iter().find(|r| matches!(r.status, RunStatus::Failed | RunStatus::Discarded)).expect("one");
-        return Err(Error::Invalid(format!(
-            "{bad} of {} runs failed or were discarded (the first, run {}: {}); their rows say why (--allow-failures exits 0)",
-            rows.len(),
-            first.index,
-            first.reason
-        )));
-    }
-    Ok(true)
+    failures(&rows, args.allow_failures).map(|_| true)
 }
 
 fn info(args: InfoArgs) -> Result<()> {

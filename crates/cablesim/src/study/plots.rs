@@ -175,17 +175,7 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         let is_reached = |i: usize, j: usize| cell(i, j).is_some_and(reached);
         let passes = |i: usize, j: usize| cell(i, j).is_some_and(|r| r.passes);
         for (inside, colour, width) in [(&is_reached as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&passes, WHITE, 2)] {
-            let mut segments = vec![];
-            for i in 0..nx {
-                for j in 0..ny {
-                    if i + 1 < nx && inside(i, j) != inside(i + 1, j) {
-                        segments.push(vec![(ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1])]);
-                    }
-                    if j + 1 < ny && inside(i, j) != inside(i, j + 1) {
-                        segments.push(vec![(ex[i], ey[j + 1]), (ex[i + 1], ey[j + 1])]);
-                    }
-                }
-            }
+            let segments = boundary(&ex, &ey, inside);
             chart
                 .draw_series(segments.into_iter().map(|s| PathElement::new(s, colour.stroke_width(width))))
                 .map_err(|e| err(&e))?;
@@ -199,6 +189,23 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         colour_bar(&bar_area, &colours, &text.colour_bar.as_ref().expect("a heatmap's").0, &path)
     })?;
     Ok(Plotted { path, text })
+}
+
+/// The cell edges (between `ex`, `ey`) that separate a cell `inside` says yes to from a neighbour it says no to.
+fn boundary(ex: &[f64], ey: &[f64], inside: &dyn Fn(usize, usize) -> bool) -> Vec<Vec<(f64, f64)>> {
+    let (nx, ny) = (ex.len() - 1, ey.len() - 1);
+    let mut segments = vec![];
+    for i in 0..nx {
+        for j in 0..ny {
+            if i + 1 < nx && inside(i, j) != inside(i + 1, j) {
+                segments.push(vec![(ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1])]);
+            }
+            if j + 1 < ny && inside(i, j) != inside(i, j + 1) {
+                segments.push(vec![(ex[i], ey[j + 1]), (ex[i + 1], ey[j + 1])]);
+            }
+        }
+    }
+    segments
 }
 
 /// The pass bounds on metric `metric`, as (value, words).
@@ -287,36 +294,35 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
     Ok(Plotted { path, text })
 }
 
+/// Per variant, its name and the metric's values of its runs that measured it (positive ones only on a log axis).
+fn per_variant(plan: &Plan, rows: &[RunRow], metric: usize, log: bool) -> Vec<(String, Vec<f64>)> {
+    let keep = |v: &f64| v.is_finite() && (!log || *v > 0.0);
+    let of =
+        |vi: usize| rows.iter().filter(|r| r.variant == vi).filter_map(|r| r.metric(metric)).filter(keep).collect();
+    plan.variants.iter().enumerate().map(|(vi, v)| (v.name.clone(), of(vi))).collect()
+}
+
+/// How many of `values` fall in each of `bins` equal bins across `axis` (in display space).
+fn binned(values: &[f64], axis: &Axis, bins: usize) -> Vec<usize> {
+    let width = (axis.hi - axis.lo) / bins as f64;
+    let mut counts = vec![0; bins];
+    for &x in values {
+        counts[(((axis.to_display(x) - axis.lo) / width) as usize).min(bins - 1)] += 1;
+    }
+    counts
+}
+
 fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Option<Plotted>> {
     let m = &plan.metrics[metric];
     let path = out.join(file_name(p, format!("histogram_{}.png", m.name)));
-    let keep = |v: &f64| v.is_finite() && (!p.log || *v > 0.0);
-    let series: Vec<(String, Vec<f64>)> = plan
-        .variants
-        .iter()
-        .enumerate()
-        .map(|(vi, v)| {
-            let values =
-                rows.iter().filter(|r| r.variant == vi).filter_map(|r| r.metric(metric)).filter(keep).collect();
-            (v.name.clone(), values)
-        })
-        .collect();
+    let series = per_variant(plan, rows, metric, p.log);
     let bounds = bounds_of(plan, metric);
     let all = series.iter().flat_map(|(_, v)| v.iter().copied());
     let Some((lo, hi)) = value_range(all.chain(bounds.iter().map(|b| b.0)), p.log) else { return Ok(None) };
     let x_axis = Axis::new(lo, hi, p.log);
     let bins = 30usize;
     let width = (x_axis.hi - x_axis.lo) / bins as f64;
-    let counts: Vec<Vec<usize>> = series
-        .iter()
-        .map(|(_, v)| {
-            let mut c = vec![0; bins];
-            for &x in v {
-                c[(((x_axis.to_display(x) - x_axis.lo) / width) as usize).min(bins - 1)] += 1;
-            }
-            c
-        })
-        .collect();
+    let counts: Vec<Vec<usize>> = series.iter().map(|(_, v)| binned(v, &x_axis, bins)).collect();
     let top = counts.iter().flatten().copied().max().unwrap_or(1).max(1);
     let shown: usize = series.iter().map(|(_, v)| v.len()).sum();
     let left_out = rows.len() - shown;
