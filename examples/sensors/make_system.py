@@ -8,6 +8,7 @@ cablesim runs the system like any other, with the Python library the FMU embeds 
 """
 
 import argparse
+import os
 import pathlib
 import subprocess
 import sys
@@ -101,8 +102,10 @@ def build(out_dir, drives_ssp):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(ROOT / "target" / "fmu"))
-    parser.add_argument("--drives", default=str(ROOT / "target" / "fmu" / "CableRobotWithDrives.ssp"))
+    # Where cargo builds: CARGO_TARGET_DIR when set (a relative one is the workspace's).
+    fmu = ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "fmu"
+    parser.add_argument("--out", default=str(fmu))
+    parser.add_argument("--drives", default=str(fmu / "CableRobotWithDrives.ssp"))
     parser.add_argument("--libpython", action="store_true", help="print the library to preload and exit")
     args = parser.parse_args()
     if args.libpython:
