@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 use crate::error::Result;
-use crate::plot::{colour_bar, drawing_error, label, png, viridis, Axis, COLORS};
+use crate::plot::{colour_bar, drawing_error, label, png, viridis, Axis, Ticked, COLORS};
 
 use super::output::bound_text;
 use super::spec::{PlotKind, PlotSpec};
@@ -141,24 +141,7 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
     let path = png(&path, (1000, 800), |root| {
         let (top, bottom) = root.split_vertically(770);
         let (plot_area, bar_area) = top.split_horizontally(860);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .caption(&text.title, ("sans-serif", 18))
-            .margin(15)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x_axis.range(), y_axis.range())
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(&text.x_axis)
-            .y_desc(&text.y_axis)
-            .x_label_formatter(&|v| x_axis.tick_label(v))
-            .y_label_formatter(&|v| y_axis.tick_label(v))
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .draw()
-            .map_err(|e| err(&e))?;
+        let mut chart = axes_chart(&plot_area, &text, (&x_axis, &y_axis), false, &path)?;
         for i in 0..nx {
             for j in 0..ny {
                 let colour = match cell(i, j) {
@@ -189,6 +172,39 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
         colour_bar(&bar_area, &colours, &text.colour_bar.as_ref().expect("a heatmap's").0, &path)
     })?;
     Ok(Plotted { path, text })
+}
+
+/// A chart on `area` with both axes on round ticks, titled and labelled with `text`'s words (and light mesh
+/// lines at the ticks when `mesh`).
+fn axes_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    text: &PlotText,
+    (x, y): (&Axis, &Axis),
+    mesh: bool,
+    path: &Path,
+) -> Result<ChartContext<'a, BitMapBackend<'b>, Cartesian2d<Ticked, Ticked>>> {
+    let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&text.title, ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x.range(), y.range())
+        .map_err(|e| err(&e))?;
+    let mut style = chart.configure_mesh();
+    if !mesh {
+        style.disable_mesh();
+    }
+    style
+        .x_desc(&text.x_axis)
+        .y_desc(&text.y_axis)
+        .x_label_formatter(&|v| x.tick_label(v))
+        .y_label_formatter(&|v| y.tick_label(v))
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| err(&e))?;
+    Ok(chart)
 }
 
 /// The cell edges (between `ex`, `ey`) that separate a cell `inside` says yes to from a neighbour it says no to.
@@ -241,23 +257,7 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
     let path = png(&path, (1000, 600), |root| {
-        let mut chart = ChartBuilder::on(root)
-            .caption(&text.title, ("sans-serif", 18))
-            .margin(15)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x_axis.range(), y_axis.range())
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(&text.x_axis)
-            .y_desc(&text.y_axis)
-            .x_label_formatter(&|v| x_axis.tick_label(v))
-            .y_label_formatter(&|v| y_axis.tick_label(v))
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .draw()
-            .map_err(|e| err(&e))?;
+        let mut chart = axes_chart(root, &text, (&x_axis, &y_axis), true, &path)?;
         for (vi, variant) in plan.variants.iter().enumerate() {
             let colour = COLORS[vi % COLORS.len()];
             let points: Vec<(f64, f64)> = rows
