@@ -126,7 +126,11 @@ impl Fmu {
             return Err(fail!("{shown}: fmiVersion is \"{}\"; this master runs FMI 2.0 FMUs", description.fmi_version));
         }
         let Some(cs) = &description.co_simulation else {
-            let kind = if description.model_exchange { "a model-exchange-only FMU" } else { "not a co-simulation FMU" };
+            let kind = if description.model_exchange.is_some() {
+                "a model-exchange-only FMU"
+            } else {
+                "not a co-simulation FMU"
+            };
             return Err(fail!("{shown}: {kind}; this master needs <CoSimulation>"));
         };
         let model_identifier = cs.model_identifier.clone();

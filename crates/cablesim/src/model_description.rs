@@ -19,6 +19,8 @@ pub struct ScalarVariable {
     pub start: Option<String>,
     /// The unit: the variable's own, or its declared type's.
     pub unit: Option<String>,
+    /// A state derivative's state: the `derivative` attribute (an index into the variables, from 0).
+    pub derivative_of: Option<usize>,
     pub description: Option<String>,
 }
 
@@ -27,6 +29,31 @@ pub struct CoSimulation {
     pub model_identifier: String,
     pub can_handle_variable_communication_step_size: bool,
     pub can_get_and_set_fmu_state: bool,
+}
+
+/// The `<ModelExchange>` element: what an importer that integrates the FMU itself needs to know.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    pub model_identifier: String,
+    pub completed_integrator_step_not_needed: bool,
+    pub provides_directional_derivative: bool,
+    pub can_get_and_set_fmu_state: bool,
+}
+
+/// An unknown of `<ModelStructure>`: its variable (an index into [`ModelDescription::variables`], from 0) and the
+/// variables it depends on (`None`: on all of them, as the standard says when the attribute is absent).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Unknown {
+    pub variable: usize,
+    pub dependencies: Option<Vec<usize>>,
+}
+
+/// `<ModelStructure>`: the outputs, the state derivatives and the initial unknowns.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelStructure {
+    pub outputs: Vec<Unknown>,
+    pub derivatives: Vec<Unknown>,
+    pub initial_unknowns: Vec<Unknown>,
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -42,9 +69,11 @@ pub struct ModelDescription {
     pub model_name: String,
     pub guid: String,
     pub co_simulation: Option<CoSimulation>,
-    pub model_exchange: bool,
+    pub model_exchange: Option<ModelExchange>,
+    pub number_of_event_indicators: u32,
     pub default_experiment: DefaultExperiment,
     pub variables: Vec<ScalarVariable>,
+    pub model_structure: ModelStructure,
 }
 
 impl ModelDescription {
@@ -54,6 +83,13 @@ impl ModelDescription {
 
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
         self.variables.iter().filter(|v| v.causality == Causality::Output)
+    }
+
+    /// The continuous states, in the order of their derivatives in `<ModelStructure><Derivatives>` (the order of
+    /// fmi2GetContinuousStates): for each derivative, the variable its `derivative` attribute names.
+    pub fn continuous_states(&self) -> Vec<&ScalarVariable> {
+        let state_of = |d: &Unknown| self.variables[d.variable].derivative_of.map(|s| &self.variables[s]);
+        self.model_structure.derivatives.iter().filter_map(state_of).collect()
     }
 }
 
@@ -71,7 +107,11 @@ struct RawDescription {
     #[serde(rename = "CoSimulation")]
     co_simulation: Option<RawCoSimulation>,
     #[serde(rename = "ModelExchange")]
-    model_exchange: Option<serde::de::IgnoredAny>,
+    model_exchange: Option<RawModelExchange>,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: Option<String>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: Option<RawModelStructure>,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<RawDefaultExperiment>,
     #[serde(rename = "TypeDefinitions")]
@@ -102,6 +142,42 @@ struct RawCoSimulation {
     can_handle_variable_communication_step_size: Option<String>,
     #[serde(rename = "@canGetAndSetFMUstate")]
     can_get_and_set_fmu_state: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawModelExchange {
+    #[serde(rename = "@modelIdentifier", default)]
+    model_identifier: String,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: Option<String>,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: Option<String>,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: Option<String>,
+}
+
+#[derive(Deserialize, Default)]
+struct RawModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Option<RawUnknowns>,
+    #[serde(rename = "Derivatives")]
+    derivatives: Option<RawUnknowns>,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Option<RawUnknowns>,
+}
+
+#[derive(Deserialize, Default)]
+struct RawUnknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<RawUnknown>,
+}
+
+#[derive(Deserialize)]
+struct RawUnknown {
+    #[serde(rename = "@index")]
+    index: Option<String>,
+    #[serde(rename = "@dependencies")]
+    dependencies: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -154,6 +230,8 @@ struct RawTypeElement {
     unit: Option<String>,
     #[serde(rename = "@declaredType")]
     declared_type: Option<String>,
+    #[serde(rename = "@derivative")]
+    derivative: Option<String>,
 }
 
 fn flag(value: &Option<String>) -> bool {
@@ -184,7 +262,20 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
         .map(|m| m.variables)
         .unwrap_or_default()
         .into_iter()
-        .map(|v| variable(v, &type_units))
+        .map(|v| {
+            let derivative = v.real.as_ref().and_then(|r| r.derivative.clone());
+            variable(v, &type_units).map(|var| (var, derivative))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let count = variables.len();
+    let variables: Vec<ScalarVariable> = variables
+        .into_iter()
+        .map(|(mut var, derivative)| {
+            if let Some(d) = derivative {
+                var.derivative_of = Some(index_of(&d, count, &format!("variable {}: derivative", var.name))?);
+            }
+            Ok(var)
+        })
         .collect::<Result<_>>()?;
     let experiment = raw.default_experiment;
     let field = |get: fn(&RawDefaultExperiment) -> &Option<String>, key: &str| {
@@ -199,14 +290,74 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             can_handle_variable_communication_step_size: flag(&c.can_handle_variable_communication_step_size),
             can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
         }),
-        model_exchange: raw.model_exchange.is_some(),
+        model_exchange: raw.model_exchange.map(|m| ModelExchange {
+            model_identifier: m.model_identifier,
+            completed_integrator_step_not_needed: flag(&m.completed_integrator_step_not_needed),
+            provides_directional_derivative: flag(&m.provides_directional_derivative),
+            can_get_and_set_fmu_state: flag(&m.can_get_and_set_fmu_state),
+        }),
+        number_of_event_indicators: match raw.number_of_event_indicators {
+            None => 0,
+            Some(n) => {
+                n.trim().parse().map_err(|_| fail!("numberOfEventIndicators=\"{n}\" is not an unsigned integer"))?
+            }
+        },
         default_experiment: DefaultExperiment {
             start_time: field(|e| &e.start_time, "startTime")?,
             stop_time: field(|e| &e.stop_time, "stopTime")?,
             step_size: field(|e| &e.step_size, "stepSize")?,
         },
+        model_structure: structure(raw.model_structure.unwrap_or_default(), &variables)?,
         variables,
     })
+}
+
+/// An index of `<ModelStructure>` or of a `derivative` attribute: 1-based in the file, a variable that exists.
+fn index_of(text: &str, variables: usize, what: &str) -> Result<usize> {
+    match text.trim().parse::<usize>() {
+        Ok(k) if (1..=variables).contains(&k) => Ok(k - 1),
+        _ => Err(fail!("{what}: \"{text}\" is not the index of one of the {variables} variables (1 to {variables})")),
+    }
+}
+
+fn unknowns(raw: Option<RawUnknowns>, variables: usize, what: &str) -> Result<Vec<Unknown>> {
+    raw.unwrap_or_default()
+        .unknowns
+        .into_iter()
+        .map(|u| {
+            let index = u.index.ok_or_else(|| fail!("ModelStructure/{what}: an Unknown has no index"))?;
+            let variable = index_of(&index, variables, &format!("ModelStructure/{what}: Unknown index"))?;
+            let dependencies = u
+                .dependencies
+                .map(|d| {
+                    let at = format!("ModelStructure/{what}: the dependencies of Unknown {index}");
+                    d.split_whitespace().map(|k| index_of(k, variables, &at)).collect::<Result<Vec<usize>>>()
+                })
+                .transpose()?;
+            Ok(Unknown { variable, dependencies })
+        })
+        .collect()
+}
+
+/// `<ModelStructure>`, checked: every index names a variable, and every derivative is a Real variable whose
+/// `derivative` attribute names its state.
+fn structure(raw: RawModelStructure, variables: &[ScalarVariable]) -> Result<ModelStructure> {
+    let n = variables.len();
+    let structure = ModelStructure {
+        outputs: unknowns(raw.outputs, n, "Outputs")?,
+        derivatives: unknowns(raw.derivatives, n, "Derivatives")?,
+        initial_unknowns: unknowns(raw.initial_unknowns, n, "InitialUnknowns")?,
+    };
+    for d in &structure.derivatives {
+        let v = &variables[d.variable];
+        if v.var_type != VarType::Real || v.derivative_of.is_none() {
+            return Err(fail!(
+                "ModelStructure/Derivatives names {}, which is not a Real variable with a derivative attribute",
+                v.name
+            ));
+        }
+    }
+    Ok(structure)
 }
 
 fn variable(raw: RawScalarVariable, type_units: &[(String, String)]) -> Result<ScalarVariable> {
@@ -251,6 +402,7 @@ fn variable(raw: RawScalarVariable, type_units: &[(String, String)]) -> Result<S
         var_type,
         start: element.start,
         unit,
+        derivative_of: None,
         description: raw.description,
     })
 }
@@ -285,6 +437,68 @@ mod tests {
         assert_eq!(md.variables[1].var_type, VarType::Integer);
         assert_eq!(md.variables[1].start.as_deref(), Some("1"));
         assert!(md.co_simulation.unwrap().can_handle_variable_communication_step_size);
+    }
+
+    /// A ball falling under gravity (h' = v, v' = -g), written for this test in the standard's Model Exchange form.
+    const BALL: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="Ball" guid="{b}" numberOfEventIndicators="1">
+  <ModelExchange modelIdentifier="Ball" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="false"/>
+  <CoSimulation modelIdentifier="Ball"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" causality="independent"><Real/></ScalarVariable>
+    <ScalarVariable name="h" valueReference="1" causality="output" initial="exact"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="der(h)" valueReference="2"><Real derivative="2"/></ScalarVariable>
+    <ScalarVariable name="v" valueReference="3" causality="output" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="der(v)" valueReference="4"><Real derivative="4"/></ScalarVariable>
+    <ScalarVariable name="g" valueReference="5" causality="parameter" variability="fixed"><Real start="9.81"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="2"/><Unknown index="4"/></Outputs>
+    <Derivatives><Unknown index="3" dependencies="4"/><Unknown index="5" dependencies="6"/></Derivatives>
+    <InitialUnknowns><Unknown index="2"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn model_exchange_its_states_derivatives_and_event_indicators_are_read() {
+        let md = parse(BALL).unwrap();
+        let me = md.model_exchange.as_ref().unwrap();
+        assert_eq!(me.model_identifier, "Ball");
+        assert!(me.completed_integrator_step_not_needed && !me.provides_directional_derivative);
+        assert_eq!(md.number_of_event_indicators, 1);
+        assert_eq!(md.variables[0].causality, Causality::Independent);
+        let states: Vec<&str> = md.continuous_states().iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(states, ["h", "v"], "in the order of the derivatives");
+        let s = &md.model_structure;
+        assert_eq!(s.outputs.iter().map(|u| u.variable).collect::<Vec<_>>(), [1, 3]);
+        assert_eq!(s.derivatives[0], Unknown { variable: 2, dependencies: Some(vec![3]) });
+        assert_eq!(s.initial_unknowns[0].dependencies, None, "no attribute: depends on everything");
+        // Indices out of range, a derivative that is not one, and bad counts are refused, named.
+        for (from, to, expected) in [
+            (
+                "dependencies=\"6\"",
+                "dependencies=\"9\"",
+                "the dependencies of Unknown 5: \"9\" is not the index of one of the 6 variables",
+            ),
+            (
+                "<Unknown index=\"4\"/></Outputs>",
+                "<Unknown index=\"0\"/></Outputs>",
+                "ModelStructure/Outputs: Unknown index: \"0\" is not the index",
+            ),
+            ("derivative=\"4\"", "derivative=\"x\"", "variable der(v): derivative: \"x\" is not the index"),
+            (
+                "<Unknown index=\"5\" dependencies=\"6\"/>",
+                "<Unknown index=\"6\"/>",
+                "ModelStructure/Derivatives names g, which is not a Real variable with a derivative attribute",
+            ),
+            (
+                "numberOfEventIndicators=\"1\"",
+                "numberOfEventIndicators=\"-1\"",
+                "numberOfEventIndicators=\"-1\" is not an unsigned integer",
+            ),
+        ] {
+            let err = parse(&BALL.replace(from, to)).unwrap_err().to_string();
+            assert!(err.contains(expected), "{to}: {err}");
+        }
     }
 
     #[test]
