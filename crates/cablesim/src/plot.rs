@@ -203,6 +203,21 @@ pub fn png(
     })
 }
 
+/// The chart's legend, in its upper right corner, over a light background.
+pub fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    path: &Path,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| drawing_error(path, &e))
+}
+
 /// A vertical colour bar for values on `axis` (display space), titled `title`, in `area`.
 pub fn colour_bar(
     area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,

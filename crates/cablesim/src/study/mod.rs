@@ -153,6 +153,8 @@ pub struct Plan {
     pub plots: Vec<PlotSpec>,
     /// The recorded variables, `component.variable`, in column order.
     pub recorded: Vec<String>,
+    /// For each metric, the recorded columns it reads.
+    metric_columns: Vec<Vec<usize>>,
     /// How the system is stepped (Gauss-Seidel unless the caller says otherwise).
     pub schedule: Schedule,
     components: Vec<ComponentSpec>,
@@ -281,6 +283,10 @@ impl Plan {
             ));
         }
         let connections = system.connection_specs();
+        let metric_columns = metrics
+            .iter()
+            .map(|m| m.variables.iter().map(|v| recorded.iter().position(|r| r == v).expect("recorded")).collect())
+            .collect();
         Ok(Plan {
             file: file.to_path_buf(),
             ssp,
@@ -294,6 +300,7 @@ impl Plan {
             criteria,
             plots,
             recorded,
+            metric_columns,
             schedule: Schedule::GaussSeidel,
             components,
             descriptions: known.descriptions,
@@ -631,20 +638,21 @@ impl Plan {
     /// returns the report and what was measured.
     pub fn run_into(&self, fmus: &[Rc<Fmu>], index: u64, sink: &mut impl Sink) -> Result<(RunReport, Measured)> {
         let (variant, values) = self.values(index);
-        let spec = self.system_spec(variant, &values)?;
-        let mut system = System::with_fmus(spec, fmus)?;
-        let columns = self.metric_columns();
-        let mut both = (Measure::new(&self.metrics, &columns, self.stop_when), sink);
-        let report = system.run(&mut both, &mut |_| {})?;
-        Ok((report, both.0.finish()))
+        self.run_with(fmus, variant, &values, sink)
     }
 
-    /// For each metric, the recorded columns it reads.
-    pub fn metric_columns(&self) -> Vec<Vec<usize>> {
-        self.metrics
-            .iter()
-            .map(|m| m.variables.iter().map(|v| self.recorded.iter().position(|r| r == v).expect("recorded")).collect())
-            .collect()
+    /// [`Plan::run_into`] for a run whose variant and values are known.
+    fn run_with(
+        &self,
+        fmus: &[Rc<Fmu>],
+        variant: usize,
+        values: &[f64],
+        sink: &mut impl Sink,
+    ) -> Result<(RunReport, Measured)> {
+        let mut system = System::with_fmus(self.system_spec(variant, values)?, fmus)?;
+        let mut both = (Measure::new(&self.metrics, &self.metric_columns, self.stop_when), sink);
+        let report = system.run(&mut both, &mut |_| {})?;
+        Ok((report, both.0.finish()))
     }
 
     /// Whether a run that ended so, having measured `measured`, passes.
@@ -659,7 +667,7 @@ impl Plan {
             if worker.is_none() {
                 *worker = Some(open_fmus(&self.system_spec(variant, &values)?)?);
             }
-            self.run_into(worker.as_ref().expect("opened above"), index, &mut ())
+            self.run_with(worker.as_ref().expect("opened above"), variant, &values, &mut ())
         })();
         let mut row = RunRow {
             index,

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 use crate::error::Result;
-use crate::plot::{colour_bar, drawing_error, label, png, viridis, Axis, Ticked, COLORS};
+use crate::plot::{colour_bar, drawing_error, label, legend, png, viridis, Axis, Ticked, COLORS};
 
 use super::output::bound_text;
 use super::spec::{PlotKind, PlotSpec};
@@ -282,14 +282,7 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
                 .label(words.as_str())
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(1)));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))
+        legend(&mut chart, &path)
     })?;
     Ok(Plotted { path, text })
 }
@@ -383,14 +376,7 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
                 .label(words.as_str())
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))
+        legend(&mut chart, &path)
     })?;
     Ok(Some(Plotted { path: drawn, text }))
 }
