@@ -3,8 +3,9 @@ installs them (fmpy/c-code/fmi2TypesPlatform.h, fmi2FunctionTypes.h, fmi2Functio
 
 The crate renders its declaration as C (every name prefixed ours_). The C compiler then judges, beside the
 standard's headers: every platform type, every constant, the callback pointer types, each field of
-fmi2CallbackFunctions (type and offset) and the struct's size, and the 34 function types, both the
-fmi2XxxTYPE typedefs and the exported functions fmi2Functions.h declares. Names are compared as text: the set
+fmi2CallbackFunctions and of fmi2EventInfo (type and offset) and each struct's size, and the 44 function types
+(34 common and co-simulation, 10 model exchange), both the fmi2XxxTYPE typedefs and the exported functions
+fmi2Functions.h declares. Names are compared as text: the set
 of function types, and each function's and callback's parameter names in order."""
 
 import os
@@ -18,7 +19,7 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HEADERS = pathlib.Path(fmpy.__file__).parent / "c-code"
 
-# fmi2FunctionTypes.h also declares the model-exchange functions; a co-simulation FMU exports the other 34.
+# The functions only a model-exchange FMU exports (fmi2-sys: Fmi2MeFunctions).
 MODEL_EXCHANGE_ONLY = {
     "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
     "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
@@ -43,6 +44,11 @@ OURS_CALLBACK_TYPES(CHECK_CALLBACK)
     _Static_assert(offsetof(fmi2CallbackFunctions, f) == offsetof(ours_fmi2CallbackFunctions, f), "offset of callback field " #f);
 OURS_CALLBACK_FIELDS(CHECK_FIELD)
 _Static_assert(sizeof(fmi2CallbackFunctions) == sizeof(ours_fmi2CallbackFunctions), "size of fmi2CallbackFunctions");
+#define CHECK_EVENT_FIELD(f) \
+    SAME_TYPE(__typeof__(FIELD(fmi2EventInfo, f)), __typeof__(FIELD(ours_fmi2EventInfo, f)), "event info field " #f) \
+    _Static_assert(offsetof(fmi2EventInfo, f) == offsetof(ours_fmi2EventInfo, f), "offset of event info field " #f);
+OURS_EVENT_INFO_FIELDS(CHECK_EVENT_FIELD)
+_Static_assert(sizeof(fmi2EventInfo) == sizeof(ours_fmi2EventInfo), "size of fmi2EventInfo");
 """
 
 # Two struct types are never compatible in C: with the struct checked above, the function types are compared
@@ -119,13 +125,13 @@ def test_the_compiler_finds_our_declaration_equal_to_the_standards(ours, tmp_pat
     assert result.returncode == 0, result.stderr
 
 
-def test_the_34_function_types_and_their_parameter_names_are_the_standards(ours):
+def test_the_44_function_types_and_their_parameter_names_are_the_standards(ours):
     theirs = function_types((HEADERS / "fmi2FunctionTypes.h").read_text())
     mine = function_types(ours, "ours_")
-    assert len(mine) == 34
-    assert set(theirs) - MODEL_EXCHANGE_ONLY == set(mine)
+    assert len(mine) == 44 and MODEL_EXCHANGE_ONLY <= set(mine)
+    assert set(theirs) == set(mine)
     exported = set(re.findall(r"FMI2_Export\s+fmi2\w+TYPE\s+(fmi2\w+)\s*;", (HEADERS / "fmi2Functions.h").read_text()))
-    assert exported - MODEL_EXCHANGE_ONLY == set(mine)
+    assert exported == set(mine)
     for name, params in mine.items():
         standard = theirs[name]
         assert len(params) == len(standard), name
@@ -143,6 +149,9 @@ def test_the_callbacks_and_their_parameter_names_are_the_standards(ours):
     standard = re.search(r"typedef struct\s*\{(.*?)\}\s*fmi2CallbackFunctions;", (HEADERS / "fmi2FunctionTypes.h").read_text(), re.S).group(1)
     names = lambda body: re.findall(r"(\w+)\s*;", body)
     assert names(fields) == names(standard)
+    fields = re.search(r"typedef struct \{([^}]*?)\} ours_fmi2EventInfo;", ours, re.S).group(1)
+    standard = re.search(r"typedef struct\s*\{([^}]*?)\}\s*fmi2EventInfo;", (HEADERS / "fmi2FunctionTypes.h").read_text(), re.S).group(1)
+    assert names(fields) == names(standard)
 
 
 @pytest.mark.parametrize("old, new, reported", [
@@ -154,6 +163,10 @@ def test_the_callbacks_and_their_parameter_names_are_the_standards(ours):
     ("ours_fmi2Real currentCommunicationPoint, ours_fmi2Real communicationStepSize",
      "ours_fmi2Real communicationStepSize, ours_fmi2Integer currentCommunicationPoint", "function type fmi2DoStepTYPE"),
     ("ours_fmi2String message, ...);", "ours_fmi2String message);", "callback type fmi2CallbackLogger"),
+    ("    ours_fmi2Boolean nextEventTimeDefined;\n    ours_fmi2Real nextEventTime;\n",
+     "    ours_fmi2Real nextEventTime;\n    ours_fmi2Boolean nextEventTimeDefined;\n", "offset of event info field nextEventTimeDefined"),
+    ("ours_fmi2Component c, const ours_fmi2Real* x, size_t nx);", "ours_fmi2Component c, ours_fmi2Real* x, size_t nx);",
+     "function type fmi2SetContinuousStatesTYPE"),
 ])
 def test_a_drifted_declaration_fails_and_names_what_drifted(ours, tmp_path, old, new, reported):
     assert old in ours

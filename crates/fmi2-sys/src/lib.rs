@@ -1,6 +1,6 @@
 //! The FMI 2.0 C interface, declared in Rust from the standard (FMI 2.0.x, `fmi2TypesPlatform.h` and
 //! `fmi2FunctionTypes.h`): the platform types, the enumerations, the callback struct, and the function types
-//! of the 34 functions a co-simulation FMU exports.
+//! of the 34 functions a co-simulation FMU exports and of the 10 a model-exchange FMU adds.
 //!
 //! What it is: plain declarations, so that an FMU written in Rust can check each exported function against
 //! the standard's type at compile time, and a master can hold the functions it loads from an FMU's shared
@@ -10,7 +10,7 @@
 //! code both use to carry values across the interface.
 //!
 //! What it is not: no loading of shared libraries (give [`Fmi2Functions::load`] a resolver, for example one
-//! built on `libloading`), no model-exchange functions, no safe wrappers.
+//! built on `libloading`), no safe wrappers.
 //!
 //! Keeping it honest: every declaration below is written once, inside a macro that also records it as text.
 //! [`c_declaration`] renders that record as C (every name prefixed `ours_`), and the project's tests compile it
@@ -109,20 +109,20 @@ callback_types! {
     fmi2StepFinished(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status);
 }
 
-macro_rules! callback_struct {
-    ($(#[$m:meta])* $name:ident { $($field:ident : $ft:ty),* $(,)? }) => {
+macro_rules! c_struct {
+    ($(#[$m:meta])* $name:ident, $fields:ident { $($field:ident : $ft:ty),* $(,)? }) => {
         $(#[$m])*
         #[repr(C)]
         #[derive(Debug, Clone, Copy)]
         pub struct $name { $(pub $field: $ft),* }
-        /// The fields of [`fmi2CallbackFunctions`] as (name, Rust type), in order.
-        pub const CALLBACK_FIELDS: &[(&str, &str)] = &[$((stringify!($field), stringify!($ft))),*];
+        #[doc = concat!("The fields of [`", stringify!($name), "`] as (name, Rust type), in order.")]
+        pub const $fields: &[(&str, &str)] = &[$((stringify!($field), stringify!($ft))),*];
     };
 }
 
-callback_struct! {
+c_struct! {
     /// What the master hands to `fmi2Instantiate`; valid only during that call (an FMU copies it).
-    fmi2CallbackFunctions {
+    fmi2CallbackFunctions, CALLBACK_FIELDS {
         logger: fmi2CallbackLogger,
         allocateMemory: fmi2CallbackAllocateMemory,
         freeMemory: fmi2CallbackFreeMemory,
@@ -131,12 +131,25 @@ callback_struct! {
     }
 }
 
+c_struct! {
+    /// What `fmi2NewDiscreteStates` reports after one event iteration (model exchange).
+    fmi2EventInfo, EVENT_INFO_FIELDS {
+        newDiscreteStatesNeeded: fmi2Boolean,
+        terminateSimulation: fmi2Boolean,
+        nominalsOfContinuousStatesChanged: fmi2Boolean,
+        valuesOfContinuousStatesChanged: fmi2Boolean,
+        nextEventTimeDefined: fmi2Boolean,
+        nextEventTime: fmi2Real,
+    }
+}
+
 macro_rules! function_types {
-    ($( $(#[$m:meta])* $name:ident : $ty:ident ( $($p:ident : $pt:ty),* ) $(-> $ret:ty)? ; )*) => {
+    ($(#[$tm:meta])* $table:ident, $types:ident, $count:literal;
+     $( $(#[$m:meta])* $name:ident : $ty:ident ( $($p:ident : $pt:ty),* ) $(-> $ret:ty)? ; )*) => {
         $( $(#[$m])* pub type $ty = unsafe extern "C" fn($($p: $pt),*) $(-> $ret)?; )*
 
-        /// The function types of the 34 co-simulation functions, in the standard's order.
-        pub const FUNCTION_TYPES: [FunctionType; 34] = [$(FunctionType {
+        #[doc = concat!("The function types of [`", stringify!($table), "`], in the standard's order.")]
+        pub const $types: [FunctionType; $count] = [$(FunctionType {
             name: stringify!($name),
             type_name: stringify!($ty),
             params: &[$((stringify!($p), stringify!($pt))),*],
@@ -144,19 +157,19 @@ macro_rules! function_types {
             variadic: false,
         }),*];
 
-        /// The 34 functions of one FMU's shared library, resolved by name.
+        $(#[$tm])*
         #[derive(Debug, Clone, Copy)]
-        pub struct Fmi2Functions { $(pub $name: $ty),* }
+        pub struct $table { $(pub $name: $ty),* }
 
-        impl Fmi2Functions {
-            /// Resolves all 34 functions with `resolve` (a symbol lookup by name: NULL or `None` when absent).
+        impl $table {
+            /// Resolves all the functions with `resolve` (a symbol lookup by name: NULL or `None` when absent).
             /// On failure, returns the name of the first function missing.
             ///
             /// # Safety
             /// Each non-NULL address `resolve` returns must be a function with the standard's signature for
             /// that name, and stay valid as long as the returned table is used.
             pub unsafe fn load(mut resolve: impl FnMut(&CStr) -> Option<*const c_void>) -> Result<Self, &'static str> {
-                Ok(Fmi2Functions { $($name: {
+                Ok($table { $($name: {
                     let name = CStr::from_bytes_with_nul(concat!(stringify!($name), "\0").as_bytes()).expect("a literal without NUL");
                     match resolve(name) {
                         Some(p) if !p.is_null() => {
@@ -172,6 +185,9 @@ macro_rules! function_types {
 }
 
 function_types! {
+    /// The 34 functions of a co-simulation FMU's shared library (the common ones and those of co-simulation),
+    /// resolved by name.
+    Fmi2Functions, FUNCTION_TYPES, 34;
     fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE() -> *const c_char;
     fmi2GetVersion: fmi2GetVersionTYPE() -> *const c_char;
     fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status;
@@ -208,9 +224,29 @@ function_types! {
     fmi2GetStringStatus: fmi2GetStringStatusTYPE(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
 }
 
+function_types! {
+    /// The 10 functions a model-exchange FMU exports beside the common ones, resolved by name.
+    Fmi2MeFunctions, ME_FUNCTION_TYPES, 10;
+    fmi2EnterEventMode: fmi2EnterEventModeTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status;
+    fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE(c: fmi2Component) -> fmi2Status;
+    fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE(c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status;
+    fmi2SetTime: fmi2SetTimeTYPE(c: fmi2Component, time: fmi2Real) -> fmi2Status;
+    fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status;
+    fmi2GetDerivatives: fmi2GetDerivativesTYPE(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
+    fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status;
+    fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status;
+    fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status;
+}
+
 /// The names of the 34 functions a co-simulation FMU exports, in the standard's order.
 pub fn function_names() -> impl Iterator<Item = &'static str> {
     FUNCTION_TYPES.iter().map(|f| f.name)
+}
+
+/// All 44 function types: the 34 of co-simulation, then the 10 of model exchange.
+pub fn all_function_types() -> impl Iterator<Item = &'static FunctionType> {
+    FUNCTION_TYPES.iter().chain(ME_FUNCTION_TYPES.iter())
 }
 
 /// A Rust type of this declaration as C, with every FMI name prefixed `ours_`.
@@ -261,8 +297,9 @@ fn c_return(f: &FunctionType) -> String {
 }
 
 /// This declaration as C: `ours_`-prefixed typedefs of the platform types, callback pointer types, the callback
-/// struct (replaced by the standard's where `OURS_USE_STANDARD_CALLBACK_STRUCT` is defined) and the 34 function types (function types, not pointers, as in `fmi2FunctionTypes.h`), plus X-macro
-/// lists (`OURS_BASE_TYPES`, `OURS_CONSTANTS`, `OURS_CALLBACK_TYPES`, `OURS_CALLBACK_FIELDS`, `OURS_FUNCTIONS`)
+/// structs (replaced by the standard's where `OURS_USE_STANDARD_CALLBACK_STRUCT` is defined) and the 44 function types (function types, not pointers, as in `fmi2FunctionTypes.h`), plus X-macro
+/// lists (`OURS_BASE_TYPES`, `OURS_CONSTANTS`, `OURS_CALLBACK_TYPES`, `OURS_CALLBACK_FIELDS`, `OURS_EVENT_INFO_FIELDS`,
+/// `OURS_FUNCTIONS`)
 /// that a test uses to compare each item with the standard's headers.
 pub fn c_declaration() -> String {
     let mut c = String::from(
@@ -277,13 +314,17 @@ pub fn c_declaration() -> String {
     }
     // Two distinct struct types are never compatible in C, so a checker that has compared the struct field by
     // field compares the function types that take it with the standard's struct in its place.
-    c += "\n#ifdef OURS_USE_STANDARD_CALLBACK_STRUCT\ntypedef fmi2CallbackFunctions ours_fmi2CallbackFunctions;\n#else\ntypedef struct {\n";
+    c += "\n#ifdef OURS_USE_STANDARD_CALLBACK_STRUCT\ntypedef fmi2CallbackFunctions ours_fmi2CallbackFunctions;\ntypedef fmi2EventInfo ours_fmi2EventInfo;\n#else\ntypedef struct {\n";
     for (name, ty) in CALLBACK_FIELDS {
         // The field types are the `Option<fn>` callback aliases or a platform type: both render by name.
         c += &format!("    {} {name};\n", c_type(ty));
     }
-    c += "} ours_fmi2CallbackFunctions;\n#endif\n\n";
-    for f in &FUNCTION_TYPES {
+    c += "} ours_fmi2CallbackFunctions;\ntypedef struct {\n";
+    for (name, ty) in EVENT_INFO_FIELDS {
+        c += &format!("    {} {name};\n", c_type(ty));
+    }
+    c += "} ours_fmi2EventInfo;\n#endif\n\n";
+    for f in all_function_types() {
         c += &format!("typedef {} ours_{}({});\n", c_return(f), f.type_name, c_parameters(f));
     }
     let list = |macro_name: &str, items: Vec<String>| format!("#define {macro_name}(X) {}\n", items.join(" "));
@@ -292,7 +333,8 @@ pub fn c_declaration() -> String {
     c += &list("OURS_CONSTANTS", CONSTANTS.iter().map(|(n, v)| format!("X({n}, {v})")).collect());
     c += &list("OURS_CALLBACK_TYPES", CALLBACK_TYPES.iter().map(|f| format!("X({})", f.name)).collect());
     c += &list("OURS_CALLBACK_FIELDS", CALLBACK_FIELDS.iter().map(|(n, _)| format!("X({n})")).collect());
-    c += &list("OURS_FUNCTIONS", FUNCTION_TYPES.iter().map(|f| format!("X({})", f.name)).collect());
+    c += &list("OURS_EVENT_INFO_FIELDS", EVENT_INFO_FIELDS.iter().map(|(n, _)| format!("X({n})")).collect());
+    c += &list("OURS_FUNCTIONS", all_function_types().map(|f| format!("X({})", f.name)).collect());
     c
 }
 
@@ -302,11 +344,13 @@ mod tests {
 
     #[test]
     fn names_and_type_names_agree() {
-        for f in &FUNCTION_TYPES {
+        for f in all_function_types() {
             assert_eq!(f.type_name, format!("{}TYPE", f.name));
         }
         let names: std::collections::BTreeSet<_> = function_names().collect();
         assert_eq!(names.len(), 34);
+        let all: std::collections::BTreeSet<_> = all_function_types().map(|f| f.name).collect();
+        assert_eq!(all.len(), 44);
     }
 
     #[test]
