@@ -233,7 +233,8 @@ impl StudySpec {
             });
         }
         seen.push(canonical);
-        let base = Self::read(&included, seen)?;
+        // The included file's own errors name it; that it was included, and from where, is said here.
+        let base = Self::read(&included, seen).map_err(|e| e.within(format!("{}: include", path.display())))?;
         Ok(base.overlaid_by(spec))
     }
 
