@@ -4,13 +4,15 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
-use super::variables::{Causality, Value, Variable};
+use super::variables::{Causality, Table, Value, Variable};
 use super::{Model, LOG_CATEGORIES};
 
 /// SI base-unit exponents of the units the models use: (name, kg, m, s, A, rad).
 const UNITS: &[(&str, i32, i32, i32, i32, i32)] = &[
     ("m", 0, 1, 0, 0, 0),
     ("m/s", 0, 1, -1, 0, 0),
+    ("m.s", 0, 1, 1, 0, 0),
+    ("rad.s", 0, 0, 1, 0, 1),
     ("rad", 0, 0, 0, 0, 1),
     ("rad/s", 0, 0, -1, 0, 1),
     ("kg", 1, 0, 0, 0, 0),
@@ -71,7 +73,7 @@ impl Xml {
 }
 
 /// Writes the description of model `M` with the given guid.
-pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
+pub fn write<M: Model>(table: &Table, guid: &str) -> String {
     let info = M::INFO;
     let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
     x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).expect("writing to memory");
@@ -85,7 +87,19 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
             ("version", info.version.into()),
             ("generationTool", info.generation_tool.into()),
             ("variableNamingConvention", "structured".into()),
-            ("numberOfEventIndicators", "0".into()),
+            ("numberOfEventIndicators", table.event_indicators.to_string()),
+        ],
+    );
+    // Both interfaces in one archive and one binary, as the Reference FMUs do.
+    x.empty(
+        "ModelExchange",
+        &[
+            ("modelIdentifier", info.model_identifier.into()),
+            // fmi2CompletedIntegratorStep does nothing here: no model asks for an event after a step.
+            ("completedIntegratorStepNotNeeded", "true".into()),
+            ("canNotUseMemoryManagementFunctions", "true".into()),
+            ("canGetAndSetFMUstate", "true".into()),
+            ("canSerializeFMUstate", "true".into()),
         ],
     );
     x.empty(
@@ -143,8 +157,14 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
         }
         attrs.push(("causality", v.causality.word().into()));
         attrs.push(("variability", v.variability.word().into()));
+        if v.causality == Causality::Local {
+            attrs.push(("initial", "calculated".into()));
+        }
         x.open("ScalarVariable", &attrs);
         let mut type_attrs: Vec<(&str, String)> = vec![];
+        if let Some(state) = v.derivative_of {
+            type_attrs.push(("derivative", (state + 1).to_string()));
+        }
         if let Some(unit) = v.unit {
             type_attrs.push(("unit", unit.into()));
         }
@@ -154,8 +174,8 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
         if let Some(max) = v.max {
             type_attrs.push(("max", format_real(max)));
         }
-        // Calculated outputs have no start; parameters and inputs must have one.
-        if v.causality != Causality::Output {
+        // Calculated outputs and locals have no start; parameters and inputs must have one.
+        if !matches!(v.causality, Causality::Output | Causality::Local) {
             type_attrs.push((
                 "start",
                 match &v.start {
@@ -170,32 +190,48 @@ pub fn write<M: Model>(table: &[Variable], guid: &str) -> String {
         x.close("ScalarVariable");
     }
     x.close("ModelVariables");
+    write_model_structure(&mut x, table);
+    x.close("fmiModelDescription");
+    let mut text = String::from_utf8(x.0.into_inner()).expect("the writer only writes UTF-8");
+    text.push('\n');
+    text
+}
+
+/// `<ModelStructure>`: the outputs and the state derivatives, each with the inputs and states it depends on
+/// directly (the knowns of model exchange; "" means none), and the initial unknowns.
+fn write_model_structure(x: &mut Xml, table: &Table) {
+    let unknown = |x: &mut Xml, vr: usize, v: &Variable| {
+        let deps: Vec<String> = v.dependencies.iter().map(|d| (d + 1).to_string()).collect();
+        x.empty("Unknown", &[("index", (vr + 1).to_string()), ("dependencies", deps.join(" "))]);
+    };
     x.open("ModelStructure", &[]);
-    let outputs: Vec<(usize, &Variable)> =
-        table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
-    if !outputs.is_empty() {
-        // At communication points the knowns are the inputs (the models have no exposed states), so each
-        // output lists exactly the inputs it reads; "" means none.
-        x.open("Outputs", &[]);
-        for &(vr, v) in &outputs {
-            let deps: Vec<String> = v.dependencies.iter().map(|d| (d + 1).to_string()).collect();
-            x.empty("Unknown", &[("index", (vr + 1).to_string()), ("dependencies", deps.join(" "))]);
+    let outputs: Vec<usize> = (0..table.len()).filter(|&vr| table[vr].causality == Causality::Output).collect();
+    let list = |x: &mut Xml, name: &str, vrs: &[usize]| {
+        if !vrs.is_empty() {
+            x.open(name, &[]);
+            for &vr in vrs {
+                unknown(x, vr, &table[vr]);
+            }
+            x.close(name);
         }
-        x.close("Outputs");
-        // Every output is initial="calculated" (the default for outputs), so each is an initial unknown. In
-        // initialization the parameters are knowns too and every output depends on some of them, so no
-        // dependencies attribute: "depends on all knowns" is the honest claim.
+    };
+    list(x, "Outputs", &outputs);
+    list(x, "Derivatives", &table.derivatives);
+    // Every output, state and derivative here is initial="calculated" (the default for outputs, written for
+    // locals), so each is an initial unknown. In initialization the parameters are knowns too and each of them
+    // depends on some, so no dependencies attribute: "depends on all knowns" is the honest claim.
+    let mut initial: Vec<usize> = outputs;
+    initial
+        .extend(table.states.iter().chain(&table.derivatives).filter(|&&vr| table[vr].causality == Causality::Local));
+    initial.sort_unstable();
+    if !initial.is_empty() {
         x.open("InitialUnknowns", &[]);
-        for &(vr, _) in &outputs {
+        for vr in initial {
             x.empty("Unknown", &[("index", (vr + 1).to_string())]);
         }
         x.close("InitialUnknowns");
     }
     x.close("ModelStructure");
-    x.close("fmiModelDescription");
-    let mut text = String::from_utf8(x.0.into_inner()).expect("the writer only writes UTF-8");
-    text.push('\n');
-    text
 }
 
 /// FNV-1a 128 of `text`, written as a braced GUID.

@@ -2,10 +2,12 @@
 //!
 //!   m x'' = F - k x - c x',
 //!
-//! integrated with classical Runge-Kutta at steps of at most 1 ms inside each communication step. It is
-//! exported by `examples/mass_spring.rs` and tested as an FMU (fmpy validates and simulates it).
+//! written once as a continuous model (its states x and v, their derivatives, no events). Model exchange hands
+//! the derivatives to the importer's solver; co-simulation integrates them with the crate's classical
+//! Runge-Kutta ([`crate::integrate::rk4`]) at steps of at most 1 ms inside each communication step. It is
+//! exported by `examples/mass_spring.rs` and tested as an FMU (fmpy validates and simulates it both ways).
 
-use crate::{Model, ModelInfo, StepError, TableBuilder, Values};
+use crate::{integrate, Model, ModelInfo, StepError, TableBuilder, Values};
 
 /// Value references of the mass-spring's variables, as [`Model::declare`] returns them.
 #[derive(Debug, Clone)]
@@ -33,12 +35,6 @@ pub struct MassSpring {
 /// The largest internal step (s).
 const MAX_STEP: f64 = 1e-3;
 
-impl MassSpring {
-    fn acceleration(&self, force: f64, position: f64, velocity: f64) -> f64 {
-        (force - self.stiffness * position - self.damping * velocity) / self.mass
-    }
-}
-
 impl Model for MassSpring {
     type Vars = MassSpringVars;
     const INFO: ModelInfo = ModelInfo {
@@ -62,6 +58,9 @@ impl Model for MassSpring {
         let damping = t.parameter("c", 0.5, Some("N.s/m"), "viscous damping");
         let position0 = t.parameter("x0", 1.0, Some("m"), "initial position");
         let velocity0 = t.parameter("v0", 0.0, Some("m/s"), "initial velocity");
+        // The continuous states x and v, in this order, and what each derivative reads directly.
+        t.state_derivative(position, Some("m/s"), "dx/dt = v", &[velocity]);
+        t.state_derivative(velocity, Some("m/s2"), "dv/dt = (F - k x - c v) / m", &[force, position, velocity]);
         MassSpringVars { force, position, velocity, mass, stiffness, damping, position0, velocity0 }
     }
 
@@ -93,22 +92,21 @@ impl Model for MassSpring {
         if !force.is_finite() {
             return Err(StepError::Error(format!("the input F = {force} is not finite")));
         }
-        let n = (h / MAX_STEP).ceil().max(1.0) as usize;
-        let dt = h / n as f64;
-        let (mut x, mut xd) = (self.position, self.velocity);
-        for _ in 0..n {
-            let a = |x: f64, xd: f64| self.acceleration(force, x, xd);
-            let (k1x, k1v) = (xd, a(x, xd));
-            let (k2x, k2v) = (xd + 0.5 * dt * k1v, a(x + 0.5 * dt * k1x, xd + 0.5 * dt * k1v));
-            let (k3x, k3v) = (xd + 0.5 * dt * k2v, a(x + 0.5 * dt * k2x, xd + 0.5 * dt * k2v));
-            let (k4x, k4v) = (xd + dt * k3v, a(x + dt * k3x, xd + dt * k3v));
-            x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-            xd += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        }
-        if !(x.is_finite() && xd.is_finite()) {
-            return Err(StepError::Discard(format!("the state is not finite at t = {}", time + h)));
-        }
-        (self.position, self.velocity) = (x, xd);
+        integrate::rk4::<Self, 2, 0>(self, values, v, time, h, MAX_STEP)
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[self.position, self.velocity]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        (self.position, self.velocity) = (x[0], x[1]);
+    }
+
+    fn derivatives(&self, values: &Values, v: &MassSpringVars, _time: f64, dx: &mut [f64]) -> Result<(), String> {
+        let force = values.real(v.force);
+        let acceleration = (force - self.stiffness * self.position - self.damping * self.velocity) / self.mass;
+        dx.copy_from_slice(&[self.velocity, acceleration]);
         Ok(())
     }
 

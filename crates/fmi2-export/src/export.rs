@@ -1,5 +1,5 @@
 //! The C boundary: the only `unsafe extern "C"` code in the project. [`export_fmu!`](crate::export_fmu)
-//! emits the 34 FMI 2.0 functions; each is a thin call into a generic helper here, which checks pointers,
+//! emits the 44 FMI 2.0 functions (common, co-simulation and model exchange); each is a thin call into a generic helper here, which checks pointers,
 //! converts arguments, runs the safe [`Instance`] method inside `catch_unwind`, and maps the status.
 
 use std::ffi::{c_char, CStr, CString};
@@ -8,11 +8,11 @@ use std::path::PathBuf;
 
 pub use fmi2_sys as sys;
 use sys::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2Status,
-    fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2EventInfo, fmi2FMUstate, fmi2Integer, fmi2Real,
+    fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
 
-use super::instance::{states::*, Instance, LogFn, Snapshot, Status};
+use super::instance::{states::*, Instance, Interface, LogFn, Snapshot, Status};
 use super::variables::{Value, VarType};
 use super::Model;
 
@@ -83,7 +83,7 @@ unsafe fn c_str<'a>(p: fmi2String) -> Option<&'a str> {
 unsafe fn guard<M: Model>(
     c: fmi2Component,
     function: &str,
-    mask: u8,
+    mask: State,
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     if c.is_null() {
@@ -187,9 +187,13 @@ pub unsafe fn instantiate<M: Model>(
             }
             None => return refuse("fmuGUID is NULL".into()),
         }
-        if fmu_type != sys::fmi2CoSimulation {
-            return refuse(format!("fmuType = {fmu_type}: {} supports co-simulation only", M::INFO.model_identifier));
-        }
+        let interface = match fmu_type {
+            sys::fmi2ModelExchange => Interface::ModelExchange,
+            sys::fmi2CoSimulation => Interface::CoSimulation,
+            other => {
+                return refuse(format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
+            }
+        };
         let resources = match unsafe { c_str(resource_location) } {
             None => None,
             Some(uri) => {
@@ -204,7 +208,8 @@ pub unsafe fn instantiate<M: Model>(
                 dir
             }
         };
-        Box::into_raw(Box::new(Instance::<M>::new(definition, &name, logging_on != 0, resources, log))) as fmi2Component
+        let instance = Instance::<M>::new(definition, &name, interface, logging_on != 0, resources, log);
+        Box::into_raw(Box::new(instance)) as fmi2Component
     }))
     .unwrap_or(std::ptr::null_mut())
 }
@@ -267,7 +272,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
 /// # Safety
 /// `c` from `instantiate::<M>`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2Terminate", STEP_COMPLETE | STEP_FAILED, |i| i.terminate()) }
+    unsafe { guard::<M>(c, "fmi2Terminate", TERMINATE, |i| i.terminate()) }
 }
 
 /// # Safety
@@ -307,13 +312,14 @@ unsafe fn get<M: Model, T>(
 unsafe fn set<M: Model, T: Copy>(
     c: fmi2Component,
     function: &str,
+    mask: State,
     vr: *const fmi2ValueReference,
     nvr: usize,
     values: *const T,
     read: impl Fn(T) -> Result<Value, String>,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, function, SET, |inst| {
+        guard::<M>(c, function, mask, |inst| {
             let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, nvr)) else {
                 return null_arrays(inst, function, nvr);
             };
@@ -404,7 +410,7 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     v: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { set::<M, _>(c, "fmi2SetReal", vr, nvr, v, |x| Ok(Value::Real(x))) }
+    unsafe { set::<M, _>(c, "fmi2SetReal", SET, vr, nvr, v, |x| Ok(Value::Real(x))) }
 }
 
 /// # Safety
@@ -415,7 +421,7 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     v: *const fmi2Integer,
 ) -> fmi2Status {
-    unsafe { set::<M, _>(c, "fmi2SetInteger", vr, nvr, v, |x| Ok(Value::Integer(x))) }
+    unsafe { set::<M, _>(c, "fmi2SetInteger", SET_DISCRETE, vr, nvr, v, |x| Ok(Value::Integer(x))) }
 }
 
 /// # Safety
@@ -426,7 +432,7 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     v: *const fmi2Boolean,
 ) -> fmi2Status {
-    unsafe { set::<M, _>(c, "fmi2SetBoolean", vr, nvr, v, |x| Ok(Value::Boolean(x != 0))) }
+    unsafe { set::<M, _>(c, "fmi2SetBoolean", SET_DISCRETE, vr, nvr, v, |x| Ok(Value::Boolean(x != 0))) }
 }
 
 /// # Safety
@@ -438,7 +444,7 @@ pub unsafe fn set_string<M: Model>(
     v: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        set::<M, _>(c, "fmi2SetString", vr, nvr, v, |p| match c_str(p) {
+        set::<M, _>(c, "fmi2SetString", SET_DISCRETE, vr, nvr, v, |p| match c_str(p) {
             Some(s) => Ok(Value::String(s.to_owned())),
             None => Err("a string value is NULL or not UTF-8".into()),
         })
@@ -453,7 +459,7 @@ pub unsafe fn do_step<M: Model>(
     h: fmi2Real,
     _no_prior: fmi2Boolean,
 ) -> fmi2Status {
-    unsafe { guard::<M>(c, "fmi2DoStep", STEP_COMPLETE, |i| i.do_step(current, h)) }
+    unsafe { guard_for::<M>(c, "fmi2DoStep", STEP_COMPLETE, Interface::CoSimulation, |i| i.do_step(current, h)) }
 }
 
 /// # Safety
@@ -503,8 +509,10 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
             if state.is_null() {
                 return inst.reject("fmi2SetFMUstate", "FMUstate is NULL");
             }
-            inst.set_fmu_state(&*(state as *const Snapshot<M>));
-            Status::Ok
+            match inst.set_fmu_state(&*(state as *const Snapshot<M>)) {
+                Ok(()) => Status::Ok,
+                Err(message) => inst.reject("fmi2SetFMUstate", &message),
+            }
         })
     }
 }
@@ -601,7 +609,7 @@ pub unsafe fn de_serialize_fmu_state<M: Model>(
 /// `c` from `instantiate::<M>`; `value` a valid pointer.
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     unsafe {
-        guard::<M>(c, "fmi2GetRealStatus", STATUS, |inst| {
+        guard_for::<M>(c, "fmi2GetRealStatus", STATUS, Interface::CoSimulation, |inst| {
             if kind == sys::fmi2LastSuccessfulTime && !value.is_null() {
                 *value = inst.core.last_successful_time;
                 Status::Ok
@@ -620,7 +628,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard::<M>(c, "fmi2GetBooleanStatus", STATUS, |_| {
+        guard_for::<M>(c, "fmi2GetBooleanStatus", STATUS, Interface::CoSimulation, |_| {
             if kind == sys::fmi2Terminated && !value.is_null() {
                 // The FMU never asks the master to end the simulation.
                 *value = 0;
@@ -635,7 +643,7 @@ pub unsafe fn get_boolean_status<M: Model>(
 /// # Safety
 /// `c` from `instantiate::<M>`. fmi2GetStatus, GetIntegerStatus and GetStringStatus: no such status here.
 pub unsafe fn no_status<M: Model>(c: fmi2Component, function: &str) -> fmi2Status {
-    unsafe { guard::<M>(c, function, STATUS, |_| Status::Discard) }
+    unsafe { guard_for::<M>(c, function, STATUS, Interface::CoSimulation, |_| Status::Discard) }
 }
 
 /// # Safety
@@ -648,7 +656,175 @@ pub unsafe fn unsupported<M: Model>(c: fmi2Component, function: &str, capability
     }
 }
 
-/// Exports the 34 FMI 2.0 co-simulation functions for model type `$model` from a cdylib.
+/// [`guard`] for a function of one interface only: on an instance of the other it is refused, logged.
+unsafe fn guard_for<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    mask: State,
+    interface: Interface,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> fmi2Status {
+    unsafe {
+        guard::<M>(c, function, mask, |inst| {
+            if inst.interface() == interface {
+                body(inst)
+            } else {
+                let message =
+                    format!("a {} function, but this instance serves {}", interface.name(), inst.interface().name());
+                inst.reject(function, &message)
+            }
+        })
+    }
+}
+
+fn null_array(instance: &mut Instance<impl Model>, function: &str, name: &str, n: usize) -> Status {
+    instance.fail(function, &format!("{name} is NULL (with {n} elements)"))
+}
+
+/// # Safety
+/// `c` from `instantiate::<M>`.
+pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        guard_for::<M>(c, "fmi2EnterEventMode", ENTER_EVENT_MODE, Interface::ModelExchange, |i| i.enter_event_mode())
+    }
+}
+
+/// # Safety
+/// `c` from `instantiate::<M>`; `info` a valid pointer.
+pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
+    const F: &str = "fmi2NewDiscreteStates";
+    unsafe {
+        guard_for::<M>(c, F, NEW_DISCRETE_STATES, Interface::ModelExchange, |inst| {
+            if info.is_null() {
+                return null_array(inst, F, "eventInfo", 1);
+            }
+            match inst.new_discrete_states() {
+                Ok(update) => {
+                    *info = fmi2EventInfo {
+                        // Each model's event handling is complete in one iteration.
+                        newDiscreteStatesNeeded: sys::fmi2False,
+                        terminateSimulation: update.terminate as fmi2Boolean,
+                        nominalsOfContinuousStatesChanged: sys::fmi2False,
+                        valuesOfContinuousStatesChanged: update.states_changed as fmi2Boolean,
+                        nextEventTimeDefined: update.next_event_time.is_some() as fmi2Boolean,
+                        nextEventTime: update.next_event_time.unwrap_or(0.0),
+                    };
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// `c` from `instantiate::<M>`.
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        guard_for::<M>(c, "fmi2EnterContinuousTimeMode", ENTER_CONTINUOUS_TIME_MODE, Interface::ModelExchange, |i| {
+            i.enter_continuous_time_mode()
+        })
+    }
+}
+
+/// # Safety
+/// `c` from `instantiate::<M>`; both flags valid pointers.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    _no_prior: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2CompletedIntegratorStep";
+    unsafe {
+        guard_for::<M>(c, F, COMPLETED_INTEGRATOR_STEP, Interface::ModelExchange, |inst| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                return null_array(inst, F, "enterEventMode or terminateSimulation", 1);
+            }
+            // No model here has step events (completedIntegratorStepNotNeeded="true").
+            *enter_event_mode = sys::fmi2False;
+            *terminate = sys::fmi2False;
+            Status::Ok
+        })
+    }
+}
+
+/// # Safety
+/// `c` from `instantiate::<M>`.
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    unsafe { guard_for::<M>(c, "fmi2SetTime", SET_TIME, Interface::ModelExchange, |i| i.set_time(time)) }
+}
+
+/// # Safety
+/// `x` holds `nx` values.
+pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    const F: &str = "fmi2SetContinuousStates";
+    unsafe {
+        guard_for::<M>(c, F, SET_CONTINUOUS_STATES, Interface::ModelExchange, |inst| match slice(x, nx) {
+            Some(x) => inst.set_continuous_states(x),
+            None => null_array(inst, F, "x", nx),
+        })
+    }
+}
+
+/// Shared body of the four model-exchange getters of arrays.
+unsafe fn get_array<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    mask: State,
+    name: &str,
+    out: *mut fmi2Real,
+    n: usize,
+    read: impl FnOnce(&mut Instance<M>, &mut [f64]) -> Status,
+) -> fmi2Status {
+    unsafe {
+        guard_for::<M>(c, function, mask, Interface::ModelExchange, |inst| match slice_mut(out, n) {
+            Some(out) => read(inst, out),
+            None => null_array(inst, function, name, n),
+        })
+    }
+}
+
+/// # Safety
+/// `dx` has room for `nx` values.
+pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
+    unsafe {
+        get_array::<M>(c, "fmi2GetDerivatives", GET_DERIVATIVES, "derivatives", dx, nx, |i, out| i.get_derivatives(out))
+    }
+}
+
+/// # Safety
+/// `z` has room for `ni` values.
+pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, z: *mut fmi2Real, ni: usize) -> fmi2Status {
+    unsafe {
+        get_array::<M>(c, "fmi2GetEventIndicators", GET_EVENT_INDICATORS, "eventIndicators", z, ni, |i, out| {
+            i.get_event_indicators(out)
+        })
+    }
+}
+
+/// # Safety
+/// `x` has room for `nx` values.
+pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    unsafe {
+        get_array::<M>(c, "fmi2GetContinuousStates", GET_CONTINUOUS_STATES, "x", x, nx, |i, out| {
+            i.get_continuous_states(out)
+        })
+    }
+}
+
+/// # Safety
+/// `x` has room for `nx` values.
+pub unsafe fn get_nominals<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    unsafe {
+        get_array::<M>(c, "fmi2GetNominalsOfContinuousStates", GET_NOMINALS, "x_nominal", x, nx, |i, out| {
+            i.get_nominals(out)
+        })
+    }
+}
+
+/// Exports the 44 FMI 2.0 functions (common, co-simulation and model exchange) for model type `$model` from a
+/// cdylib.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -906,6 +1082,74 @@ macro_rules! export_fmu {
                 unsafe { x::get_boolean_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::enter_event_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: s::fmi2Component,
+                info: *mut s::fmi2EventInfo,
+            ) -> s::fmi2Status {
+                unsafe { x::new_discrete_states::<M>(c, info) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: s::fmi2Component) -> s::fmi2Status {
+                unsafe { x::enter_continuous_time_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: s::fmi2Component,
+                np: s::fmi2Boolean,
+                event: *mut s::fmi2Boolean,
+                terminate: *mut s::fmi2Boolean,
+            ) -> s::fmi2Status {
+                unsafe { x::completed_integrator_step::<M>(c, np, event, terminate) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetTime(c: s::fmi2Component, t: s::fmi2Real) -> s::fmi2Status {
+                unsafe { x::set_time::<M>(c, t) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: s::fmi2Component,
+                v: *const s::fmi2Real,
+                n: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::set_continuous_states::<M>(c, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: s::fmi2Component,
+                v: *mut s::fmi2Real,
+                n: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::get_derivatives::<M>(c, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: s::fmi2Component,
+                v: *mut s::fmi2Real,
+                n: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::get_event_indicators::<M>(c, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: s::fmi2Component,
+                v: *mut s::fmi2Real,
+                n: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::get_continuous_states::<M>(c, v, n) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: s::fmi2Component,
+                v: *mut s::fmi2Real,
+                n: usize,
+            ) -> s::fmi2Status {
+                unsafe { x::get_nominals::<M>(c, v, n) }
+            }
+            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
                 c: s::fmi2Component,
                 _k: s::fmi2StatusKind,
@@ -915,7 +1159,7 @@ macro_rules! export_fmu {
             }
 
             // Each function against the standard's typedef: a signature drift is a compile error.
-            const _: [(); 34] = [
+            const _: [(); 44] = [
                 {
                     let _: s::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
                 },
@@ -1017,6 +1261,36 @@ macro_rules! export_fmu {
                 },
                 {
                     let _: s::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+                },
+                {
+                    let _: s::fmi2EnterEventModeTYPE = fmi2EnterEventMode;
+                },
+                {
+                    let _: s::fmi2NewDiscreteStatesTYPE = fmi2NewDiscreteStates;
+                },
+                {
+                    let _: s::fmi2EnterContinuousTimeModeTYPE = fmi2EnterContinuousTimeMode;
+                },
+                {
+                    let _: s::fmi2CompletedIntegratorStepTYPE = fmi2CompletedIntegratorStep;
+                },
+                {
+                    let _: s::fmi2SetTimeTYPE = fmi2SetTime;
+                },
+                {
+                    let _: s::fmi2SetContinuousStatesTYPE = fmi2SetContinuousStates;
+                },
+                {
+                    let _: s::fmi2GetDerivativesTYPE = fmi2GetDerivatives;
+                },
+                {
+                    let _: s::fmi2GetEventIndicatorsTYPE = fmi2GetEventIndicators;
+                },
+                {
+                    let _: s::fmi2GetContinuousStatesTYPE = fmi2GetContinuousStates;
+                },
+                {
+                    let _: s::fmi2GetNominalsOfContinuousStatesTYPE = fmi2GetNominalsOfContinuousStates;
                 },
             ];
         };

@@ -5,7 +5,7 @@ use std::ffi::CString;
 use std::path::PathBuf;
 
 use super::variables::{Causality, Value, Values, VarType, Variability};
-use super::{Definition, Model, StepError, LOG_CATEGORIES};
+use super::{Definition, EventUpdate, Model, StepError, LOG_CATEGORIES};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
@@ -16,21 +16,71 @@ pub enum Status {
     Fatal,
 }
 
-/// The states of the co-simulation state machine, as bits so a function's allowed states are one mask.
+/// The states of both state machines (co-simulation and model exchange), as bits so a function's allowed
+/// states are one mask. The masks follow the standard's tables (FMI 2.0.x, sections 3.2.3 and 4.2.4) as the
+/// Reference FMUs' `fmi2Functions.c` does, lenient where noted.
 pub mod states {
-    pub const INSTANTIATED: u8 = 1 << 0;
-    pub const INITIALIZATION_MODE: u8 = 1 << 1;
-    pub const STEP_COMPLETE: u8 = 1 << 2;
-    pub const STEP_FAILED: u8 = 1 << 3;
-    pub const TERMINATED: u8 = 1 << 4;
-    pub const ERROR: u8 = 1 << 5;
-    pub const FATAL: u8 = 1 << 6;
-    pub const ANY_BUT_FATAL: u8 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
-    pub const GET: u8 = INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
-    pub const SET: u8 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-    pub const STATUS: u8 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub type State = u16;
+    pub const INSTANTIATED: State = 1 << 0;
+    pub const INITIALIZATION_MODE: State = 1 << 1;
+    pub const STEP_COMPLETE: State = 1 << 2;
+    pub const STEP_FAILED: State = 1 << 3;
+    pub const TERMINATED: State = 1 << 4;
+    pub const ERROR: State = 1 << 5;
+    pub const FATAL: State = 1 << 6;
+    pub const EVENT_MODE: State = 1 << 7;
+    pub const CONTINUOUS_TIME_MODE: State = 1 << 8;
+    /// The states a co-simulation instance can be in, and those of a model-exchange instance.
+    pub const CO_SIMULATION: State =
+        INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    pub const MODEL_EXCHANGE: State =
+        INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED | ERROR;
+    pub const ANY_BUT_FATAL: State = CO_SIMULATION | MODEL_EXCHANGE;
+    pub const GET: State =
+        INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    /// fmi2SetReal; Integers, Booleans and Strings are discrete and not set in continuous-time mode.
+    pub const SET: State = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | STEP_COMPLETE;
+    pub const SET_DISCRETE: State = SET & !CONTINUOUS_TIME_MODE;
+    pub const TERMINATE: State = EVENT_MODE | CONTINUOUS_TIME_MODE | STEP_COMPLETE | STEP_FAILED;
+    pub const STATUS: State = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const ENTER_EVENT_MODE: State = EVENT_MODE | CONTINUOUS_TIME_MODE;
+    pub const NEW_DISCRETE_STATES: State = EVENT_MODE;
+    pub const ENTER_CONTINUOUS_TIME_MODE: State = EVENT_MODE;
+    pub const COMPLETED_INTEGRATOR_STEP: State = CONTINUOUS_TIME_MODE;
+    pub const SET_TIME: State = EVENT_MODE | CONTINUOUS_TIME_MODE;
+    pub const SET_CONTINUOUS_STATES: State = CONTINUOUS_TIME_MODE;
+    pub const GET_EVENT_INDICATORS: State = INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED;
+    pub const GET_CONTINUOUS_STATES: State = GET_EVENT_INDICATORS;
+    /// Lenient: also in initialization mode, where the derivatives are initial unknowns that GetReal returns.
+    pub const GET_DERIVATIVES: State = INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED;
+    /// Lenient: also in initialization mode.
+    pub const GET_NOMINALS: State = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED;
 }
 use states::*;
+
+/// Which interface an instance serves: fmuType of fmi2Instantiate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+impl Interface {
+    /// The states an instance of this interface can be in.
+    pub fn states(self) -> State {
+        match self {
+            Interface::ModelExchange => MODEL_EXCHANGE,
+            Interface::CoSimulation => CO_SIMULATION,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::ModelExchange => "model exchange",
+            Interface::CoSimulation => "co-simulation",
+        }
+    }
+}
 
 /// The function an FMU calls to log: (status, category, message).
 pub type LogFn = Box<dyn Fn(Status, &str, &str)>;
@@ -43,10 +93,12 @@ fn time_tolerance(t: f64) -> f64 {
 /// Everything an FMU state snapshot holds (fmi2GetFMUstate copies it, fmi2SetFMUstate restores it).
 #[derive(Debug, Clone)]
 pub struct Snapshot<M: Model> {
-    pub state: u8,
+    pub state: State,
     pub values: Values,
     pub model: Option<M>,
     pub outputs_stale: bool,
+    /// The derivative variables' values are out of date (they are computed only when some Get asks for them).
+    pub derivatives_stale: bool,
     pub model_stale: bool,
     pub time: f64,
     pub start_time: f64,
@@ -57,11 +109,14 @@ pub struct Snapshot<M: Model> {
 pub struct Instance<M: Model> {
     pub(crate) definition: Definition<M>,
     pub(crate) core: Snapshot<M>,
+    interface: Interface,
     log: LogFn,
     /// Enabled log categories, in the order of [`LOG_CATEGORIES`].
     categories: [bool; 4],
     /// Strings handed out by fmi2GetString stay valid until the next call.
     pub(crate) string_cache: Vec<CString>,
+    /// Room for the state derivatives (allocated once, so that a Get of them allocates nothing).
+    derivatives: Vec<f64>,
     pub resource_dir: Option<PathBuf>,
 }
 
@@ -73,6 +128,7 @@ impl<M: Model> Snapshot<M> {
             values: Values::from_starts(&definition.table),
             model: None,
             outputs_stale: true,
+            derivatives_stale: true,
             model_stale: true,
             time: M::INFO.start_time,
             start_time: M::INFO.start_time,
@@ -86,25 +142,37 @@ impl<M: Model> Instance<M> {
     pub fn new(
         definition: Definition<M>,
         name: &str,
+        interface: Interface,
         logging_on: bool,
         resource_dir: Option<PathBuf>,
         log: LogFn,
     ) -> Self {
+        let definition_states = definition.table.states.len();
         let instance = Instance {
             core: Snapshot::instantiated(&definition),
             definition,
+            interface,
             log,
             // Status messages are always worth showing; events and call traces only when asked for.
             categories: [logging_on, true, true, logging_on],
             string_cache: vec![],
+            derivatives: vec![0.0; definition_states],
             resource_dir,
         };
-        instance.event(&format!("fmi2Instantiate: instance {name} of {}", M::INFO.model_identifier));
+        instance.event(&format!(
+            "fmi2Instantiate: instance {name} of {} for {}",
+            M::INFO.model_identifier,
+            interface.name()
+        ));
         instance
     }
 
-    pub fn state(&self) -> u8 {
+    pub fn state(&self) -> State {
         self.core.state
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     pub fn time(&self) -> f64 {
@@ -142,7 +210,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The allowed-state check every function starts with.
-    pub fn allowed(&self, function: &str, mask: u8) -> bool {
+    pub fn allowed(&self, function: &str, mask: State) -> bool {
         if self.core.state & mask != 0 {
             if self.categories[3] {
                 (self.log)(Status::Ok, "logAll", function);
@@ -221,16 +289,41 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// The derivative variables' values, if some Get needs them and they are out of date.
+    fn refresh_derivatives(&mut self) -> Result<(), String> {
+        self.ensure_model()?;
+        let core = &mut self.core;
+        if core.derivatives_stale {
+            let dx = &mut self.derivatives;
+            let model = core.model.as_ref().expect("built above");
+            model.derivatives(&core.values, &self.definition.vars, core.time, dx)?;
+            for (&vr, &d) in self.definition.table.derivatives.iter().zip(dx.iter()) {
+                core.values.set_real(vr, d);
+            }
+            core.derivatives_stale = false;
+        }
+        Ok(())
+    }
+
+    /// Marks everything computed from the state, time and inputs out of date.
+    fn invalidate(&mut self) {
+        self.core.outputs_stale = true;
+        self.core.derivatives_stale = true;
+    }
+
     pub fn exit_initialization_mode(&mut self) -> Status {
         let started = self.ensure_model().and_then(|_| {
+            self.invalidate();
             let core = &mut self.core;
-            core.outputs_stale = true;
             core.model.as_mut().expect("built above").exit_initialization(&core.values, &self.definition.vars)
         });
         if let Err(message) = started.and_then(|_| self.refresh()) {
             return self.fail("fmi2ExitInitializationMode", &message);
         }
-        self.core.state = STEP_COMPLETE;
+        self.core.state = match self.interface {
+            Interface::ModelExchange => EVENT_MODE,
+            Interface::CoSimulation => STEP_COMPLETE,
+        };
         self.event("fmi2ExitInitializationMode");
         Status::Ok
     }
@@ -247,8 +340,9 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
-    /// Checks value references and their type; returns the table index of each.
-    fn check_refs(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<(), Status> {
+    /// Checks value references and their type; says whether any of them is a state derivative.
+    fn check_refs(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<bool, Status> {
+        let mut derivatives = false;
         for &vr in refs {
             match self.definition.table.get(vr as usize) {
                 None => {
@@ -262,10 +356,10 @@ impl<M: Model> Instance<M> {
                         format!("value reference {vr} ({}) is {}, not {}", v.name, v.var_type().name(), ty.name());
                     return Err(self.fail(function, &message));
                 }
-                Some(_) => {}
+                Some(v) => derivatives |= v.derivative_of.is_some(),
             }
         }
-        Ok(())
+        Ok(derivatives)
     }
 
     /// Hands the current value of each of `refs` to `write` (index in `refs`, value), recomputing outputs first
@@ -277,11 +371,13 @@ impl<M: Model> Instance<M> {
         ty: VarType,
         mut write: impl FnMut(usize, &Value),
     ) -> Status {
-        if let Err(status) = self.check_refs(function, refs, ty) {
-            return status;
-        }
-        if self.core.state & (INITIALIZATION_MODE | STEP_COMPLETE) != 0 {
-            if let Err(message) = self.refresh() {
+        let derivatives = match self.check_refs(function, refs, ty) {
+            Ok(derivatives) => derivatives,
+            Err(status) => return status,
+        };
+        if self.core.state & (INITIALIZATION_MODE | STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME_MODE) != 0 {
+            let refreshed = self.refresh().and_then(|_| if derivatives { self.refresh_derivatives() } else { Ok(()) });
+            if let Err(message) = refreshed {
                 return self.fail(function, &message);
             }
         }
@@ -313,12 +409,26 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.check_refs(function, refs, ty) {
             return status;
         }
-        let initialized = self.core.state == STEP_COMPLETE;
+        if ty != VarType::Real && self.core.state == CONTINUOUS_TIME_MODE {
+            return self.fail(
+                function,
+                &format!("{} variables are set in event mode, not in continuous-time mode", ty.name()),
+            );
+        }
+        let initialized = self.core.state & (STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME_MODE) != 0;
+        let continuous_time = self.core.state == CONTINUOUS_TIME_MODE;
         for (&vr, value) in refs.iter().zip(values.clone()) {
             let value = &value;
             let v = &self.definition.table[vr as usize];
             let refusal = match (v.causality, v.variability) {
                 (Causality::Output, _) => Some(format!("{} is a calculated output and cannot be set", v.name)),
+                (Causality::Local, _) => {
+                    Some(format!("{} is a local variable the model calculates and cannot be set", v.name))
+                }
+                (Causality::Parameter, Variability::Tunable) if continuous_time => Some(format!(
+                    "{} is a tunable parameter: set it in event mode, not in continuous-time mode",
+                    v.name
+                )),
                 (Causality::Parameter, Variability::Fixed) if initialized => {
                     Some(format!("{} is a fixed parameter and cannot be set after initialization", v.name))
                 }
@@ -346,8 +456,8 @@ impl<M: Model> Instance<M> {
             if causality == Causality::Parameter {
                 self.core.model_stale = true;
             }
-            self.core.outputs_stale = true;
         }
+        self.invalidate();
         if self.core.model_stale && initialized {
             // A tunable parameter changed mid-run: rebuild but keep the model's state.
             let mut saved = vec![];
@@ -393,7 +503,7 @@ impl<M: Model> Instance<M> {
                 core.model = Some(model);
                 core.time = end;
                 core.last_successful_time = end;
-                core.outputs_stale = true;
+                self.invalidate();
                 if let Err(message) = self.refresh() {
                     return self.fail(F, &message);
                 }
@@ -416,8 +526,142 @@ impl<M: Model> Instance<M> {
         self.core.clone()
     }
 
-    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) {
+    /// Restores `snapshot`, which must come from an instance of the same interface.
+    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Result<(), String> {
+        if snapshot.state & self.interface.states() == 0 {
+            return Err(format!(
+                "the FMU state was taken from an instance in a state of the other interface, not {}",
+                self.interface.name()
+            ));
+        }
         self.core = snapshot.clone();
+        Ok(())
+    }
+
+    // ----- model exchange -------------------------------------------------------------------------------------
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        self.core.state = EVENT_MODE;
+        Status::Ok
+    }
+
+    /// One event iteration: the model handles the event at the current time and reports.
+    pub fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
+        const F: &str = "fmi2NewDiscreteStates";
+        if let Err(message) = self.ensure_model() {
+            return Err(self.fail(F, &message));
+        }
+        let core = &mut self.core;
+        let model = core.model.as_mut().expect("built above");
+        match model.event(&core.values, &self.definition.vars, core.time) {
+            Ok(update) => {
+                self.invalidate();
+                if update.states_changed || update.terminate {
+                    self.event(&format!("{F}: event at t = {}: {update:?}", self.core.time));
+                }
+                Ok(update)
+            }
+            Err(message) => Err(self.fail(F, &message)),
+        }
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        self.core.state = CONTINUOUS_TIME_MODE;
+        Status::Ok
+    }
+
+    pub fn set_time(&mut self, time: f64) -> Status {
+        if !time.is_finite() {
+            return self.fail("fmi2SetTime", &format!("time = {time} is not finite"));
+        }
+        self.core.time = time;
+        self.invalidate();
+        Status::Ok
+    }
+
+    /// Checks that an array the master passes has the model's length.
+    fn check_length(&mut self, function: &str, what: &str, n: usize, expected: usize) -> Result<(), Status> {
+        if n == expected {
+            Ok(())
+        } else {
+            Err(self.fail(function, &format!("{what} has {n} elements, this model has {expected}")))
+        }
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: &str = "fmi2SetContinuousStates";
+        if let Err(status) = self.check_length(F, "x", x.len(), self.definition.table.states.len()) {
+            return status;
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            let name = &self.definition.table[self.definition.table.states[i]].name;
+            return self.fail(F, &format!("state {i} ({name}) = {} is not finite", x[i]));
+        }
+        if let Err(message) = self.ensure_model() {
+            return self.fail(F, &message);
+        }
+        self.core.model.as_mut().expect("built above").set_continuous_states(x);
+        self.invalidate();
+        Status::Ok
+    }
+
+    /// Runs `read` on the built model (with the values, vars and time) into `out`, which must have `expected`
+    /// elements: the body of the four ME getters.
+    fn read_model(
+        &mut self,
+        function: &str,
+        what: &str,
+        out: &mut [f64],
+        expected: usize,
+        read: impl FnOnce(&M, &Values, &M::Vars, f64, &mut [f64]) -> Result<(), String>,
+    ) -> Status {
+        if let Err(status) = self.check_length(function, what, out.len(), expected) {
+            return status;
+        }
+        if let Err(message) = self.ensure_model() {
+            return self.fail(function, &message);
+        }
+        let core = &self.core;
+        match read(core.model.as_ref().expect("built above"), &core.values, &self.definition.vars, core.time, out) {
+            Ok(()) => match out.iter().position(|v| !v.is_finite()) {
+                Some(i) => {
+                    let message = format!("{what}[{i}] = {} is not finite at t = {}", out[i], core.time);
+                    self.fail(function, &message)
+                }
+                None => Status::Ok,
+            },
+            Err(message) => self.fail(function, &message),
+        }
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        let n = self.definition.table.states.len();
+        self.read_model("fmi2GetDerivatives", "derivatives", dx, n, |m, values, vars, t, out| {
+            m.derivatives(values, vars, t, out)
+        })
+    }
+
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        let n = self.definition.table.event_indicators;
+        self.read_model("fmi2GetEventIndicators", "eventIndicators", z, n, |m, values, vars, t, out| {
+            m.event_indicators(values, vars, t, out)
+        })
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        let n = self.definition.table.states.len();
+        self.read_model("fmi2GetContinuousStates", "x", x, n, |m, _, _, _, out| {
+            m.continuous_states(out);
+            Ok(())
+        })
+    }
+
+    pub fn get_nominals(&mut self, x: &mut [f64]) -> Status {
+        let n = self.definition.table.states.len();
+        self.read_model("fmi2GetNominalsOfContinuousStates", "x_nominal", x, n, |m, _, _, _, out| {
+            m.nominals(out);
+            Ok(())
+        })
     }
 }
 

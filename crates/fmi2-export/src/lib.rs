@@ -1,19 +1,21 @@
-//! Export a Rust model as an FMI 2.0 co-simulation FMU.
+//! Export a Rust model as an FMI 2.0 FMU for model exchange and co-simulation, both in one binary.
 //!
-//! What it is: the export side of FMI 2.0 for co-simulation, in the style of rust-fmi's fmi-export (which is
-//! FMI 3.0 only). A model implements [`Model`]: it declares its variables once in a [`TableBuilder`], builds
-//! itself from parameter values, computes its outputs and steps. [`instance::Instance`] owns everything the
+//! What it is: the export side of FMI 2.0, in the style of rust-fmi's fmi-export (which is FMI 3.0 only). A
+//! model implements [`Model`]: it declares its variables once in a [`TableBuilder`] (with its continuous
+//! states, their derivatives and its event indicators), builds itself from parameter values, computes its
+//! outputs, its derivatives and event indicators, handles its events and steps (for co-simulation, usually
+//! with the crate's own integrator over its derivatives, [`integrate::rk4`]). [`instance::Instance`] owns everything the
 //! standard asks of an FMU around that: the state machine with a per-function allowed-state mask
 //! ("Illegal call sequence" errors, as modelica/Reference-FMUs do), the Set/Get rules of causality and
 //! variability, logging, FMU states and their serialization. [`description`] writes `modelDescription.xml`
 //! from the same variable table, with a GUID that is a fingerprint of the description; [`documentation`]
-//! writes the FMU's `documentation/index.html`. [`export_fmu!`] stamps the 34 `fmi2*` functions of a
-//! co-simulation FMU into a `cdylib`, each checked at compile time against the standard's function type
-//! ([`fmi2_sys`]); [`export`] is the only `unsafe extern "C"` code, and no panic crosses it.
+//! writes the FMU's `documentation/index.html`. [`export_fmu!`] stamps the 44 `fmi2*` functions of a
+//! model-exchange and co-simulation FMU into a `cdylib`, each checked at compile time against the standard's
+//! function type ([`fmi2_sys`]); [`export`] is the only `unsafe extern "C"` code, and no panic crosses it.
 //!
-//! What it is not: no model exchange, no directional derivatives or input interpolation (those functions
-//! exist and return `fmi2Error`), no asynchronous steps, no zip packaging (a build tool zips the binary,
-//! the description and the documentation), and nothing about any particular model.
+//! What it is not: no directional derivatives or input interpolation yet (those functions exist and return
+//! `fmi2Error`), no asynchronous steps, no zip packaging (a build tool zips the binary, the description and the
+//! documentation), and nothing about any particular model.
 //!
 //! [`example::MassSpring`] is a complete model and the template for a new one; `examples/mass_spring.rs`
 //! exports it as an FMU:
@@ -34,11 +36,12 @@ pub mod documentation;
 pub mod example;
 pub mod export;
 pub mod instance;
+pub mod integrate;
 pub mod state;
 pub mod testing;
 pub mod variables;
 
-pub use variables::{Causality, TableBuilder, Value, Values, VarType, Variability, Variable};
+pub use variables::{Causality, Table, TableBuilder, Value, Values, VarType, Variability, Variable};
 
 /// The fixed facts of a model that go into modelDescription.xml.
 #[derive(Debug, Clone, Copy)]
@@ -64,8 +67,22 @@ pub enum StepError {
     Error(String),
 }
 
-/// A co-simulation model: its variables, how to build it from parameter values, its outputs and its step.
-/// The model never sees a raw pointer; [`instance::Instance`] does all the FMI bookkeeping.
+/// What a model reports after handling an event ([`Model::event`]): the fields of fmi2EventInfo that a model
+/// decides (a model here never needs another event iteration, and its nominals never change).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The event changed the continuous states (the master must read them again).
+    pub states_changed: bool,
+    /// The time of the next time event, if there is one.
+    pub next_event_time: Option<f64>,
+    /// The model asks the master to end the simulation.
+    pub terminate: bool,
+}
+
+/// A model: its variables, how to build it from parameter values, its outputs, its continuous-time equations
+/// (states, derivatives, event indicators, events) for model exchange and its step for co-simulation. The model
+/// never sees a raw pointer; [`instance::Instance`] does all the FMI bookkeeping. A model without continuous
+/// states keeps the defaults of the model-exchange methods.
 pub trait Model: Sized + Clone + 'static {
     /// Value references of the model's variables, as returned by the [`TableBuilder`].
     type Vars: Clone;
@@ -79,9 +96,9 @@ pub trait Model: Sized + Clone + 'static {
     /// Writes the outputs for the current state and inputs into `values`.
     fn update_outputs(&mut self, values: &mut Values, vars: &Self::Vars, time: f64) -> Result<(), String>;
 
-    /// Advances from `time` to `time + h` with the inputs in `values` held. The outputs in `values` may be
-    /// stale here (they are recomputed with [`Model::update_outputs`] after the step): read inputs and
-    /// parameters only.
+    /// Co-simulation: advances from `time` to `time + h` with the inputs in `values` held. The outputs in
+    /// `values` may be stale here (they are recomputed with [`Model::update_outputs`] after the step): read
+    /// inputs and parameters only. A model with continuous states usually calls [`integrate::rk4`].
     fn do_step(&mut self, values: &Values, vars: &Self::Vars, time: f64, h: f64) -> Result<(), StepError>;
 
     /// Called once in fmi2ExitInitializationMode, after [`Model::build`], with the inputs the master set during
@@ -94,12 +111,42 @@ pub trait Model: Sized + Clone + 'static {
     /// The model's internal state (what [`Model::build`] does not recompute), for FMU-state serialization.
     fn save_state(&self, out: &mut Vec<f64>);
     fn load_state(&mut self, state: &[f64]) -> Result<(), String>;
+
+    /// Model exchange: writes the continuous states into `x`, in the order their derivatives were declared with
+    /// [`TableBuilder::state_derivative`] (`x` has exactly that many elements).
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    /// Model exchange: takes the continuous states `x` (finite, in the same order).
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// Model exchange: d/dt of the continuous states at `time` for the inputs and parameters in `values`.
+    fn derivatives(&self, _values: &Values, _vars: &Self::Vars, _time: f64, _dx: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Model exchange: the event indicators (as many as [`TableBuilder::event_indicators`] declared); an event
+    /// happens where one changes sign.
+    fn event_indicators(&self, _values: &Values, _vars: &Self::Vars, _time: f64, _z: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Model exchange: the nominal magnitude of each continuous state (for an importing solver's error norm).
+    fn nominals(&self, x: &mut [f64]) {
+        x.fill(1.0);
+    }
+
+    /// What happens at an event (fmi2NewDiscreteStates, and [`integrate::rk4`] where it locates one): the model
+    /// updates its discrete state, may change its continuous states, and says so. Called at every event
+    /// iteration, so it must change nothing where no event happened. Nothing by default.
+    fn event(&mut self, _values: &Values, _vars: &Self::Vars, _time: f64) -> Result<EventUpdate, String> {
+        Ok(EventUpdate::default())
+    }
 }
 
 /// A model's table, value references and GUID, built once per instance (cheap) so no global state is needed.
 #[derive(Debug, Clone)]
 pub struct Definition<M: Model> {
-    pub table: Vec<Variable>,
+    pub table: Table,
     pub vars: M::Vars,
     guid: String,
 }

@@ -5,7 +5,7 @@ use super::instance::{states, Snapshot};
 use super::variables::{Value, Values, Variable};
 use super::{Definition, Model};
 
-const MAGIC: &[u8; 8] = b"CRFMU2S\x01";
+const MAGIC: &[u8; 8] = b"CRFMU2S\x02";
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
@@ -17,7 +17,7 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
     let guid = definition.guid();
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
-    out.push(snapshot.state);
+    out.extend_from_slice(&snapshot.state.to_le_bytes());
     let flags = snapshot.outputs_stale as u8
         | (snapshot.model_stale as u8) << 1
         | (snapshot.stop_time.is_some() as u8) << 2
@@ -80,6 +80,9 @@ impl<'a> Reader<'a> {
     fn u8(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])
     }
+    fn u16(&mut self) -> Result<u16, String> {
+        Ok(u16::from_le_bytes(self.take(2)?.try_into().expect("2 bytes")))
+    }
     fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
     }
@@ -109,7 +112,7 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
             definition.guid()
         ));
     }
-    let state = r.u8()?;
+    let state = r.u16()?;
     if state.count_ones() != 1 || state & states::ANY_BUT_FATAL == 0 {
         return Err(format!("the serialized state has an invalid state-machine state {state:#x}"));
     }
@@ -165,6 +168,7 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
         values,
         model,
         outputs_stale: flags & 1 != 0,
+        derivatives_stale: true,
         model_stale: flags & 2 != 0,
         time,
         start_time,

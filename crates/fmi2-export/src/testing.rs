@@ -5,19 +5,26 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::instance::{Instance, Status};
+use crate::instance::{Instance, Interface, Status};
 use crate::{Definition, Model, Value, VarType};
 
 /// Every message an instance logged: (status, category, message).
 pub type Log = Rc<RefCell<Vec<(Status, String, String)>>>;
 
-/// A fresh instance of `M` named "test", logging off, no resources, its log kept in the returned [`Log`].
+/// A fresh co-simulation instance of `M` named "test", logging off, no resources, its log kept in the returned
+/// [`Log`].
 pub fn instance<M: Model>() -> (Instance<M>, Log) {
+    instance_for::<M>(Interface::CoSimulation)
+}
+
+/// [`instance`] for the given interface.
+pub fn instance_for<M: Model>(interface: Interface) -> (Instance<M>, Log) {
     let log: Log = Rc::default();
     let sink = log.clone();
     let i = Instance::<M>::new(
         Definition::<M>::new(),
         "test",
+        interface,
         false,
         None,
         Box::new(move |s, c, m| sink.borrow_mut().push((s, c.to_owned(), m.to_owned()))),
@@ -130,7 +137,7 @@ pub fn assert_state_round_trips<M: Model, Other: Model>(
     let back = crate::state::deserialize(&definition, &bytes).expect("its own state deserializes");
     assert_eq!(crate::state::serialize(&definition, &back), bytes);
     let (mut fresh, _) = instance::<M>();
-    fresh.set_fmu_state(&back);
+    fresh.set_fmu_state(&back).expect("a state of the same interface");
     run(&mut i, 10..20);
     run(&mut fresh, 10..20);
     assert_eq!(real(&mut i, observed).to_bits(), real(&mut fresh, observed).to_bits());

@@ -3,7 +3,7 @@
 //! table indices, unique across types.
 
 /// The standard's causalities and variabilities, shared with the master; a model declares parameters, inputs and
-/// outputs (the [`TableBuilder`] offers no other).
+/// outputs, plus local variables and the derivatives of continuous states (the [`TableBuilder`] offers no other).
 pub use fmi2_sys::scalar::{Causality, Value, VarType, Variability};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -17,8 +17,11 @@ pub struct Variable {
     pub unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// For outputs: the value references of the inputs it depends on directly.
+    /// For outputs and state derivatives: the value references of the inputs and continuous states it depends
+    /// on directly (the knowns of model exchange; at a co-simulation communication point only the inputs count).
     pub dependencies: Vec<usize>,
+    /// For a state derivative: the value reference of its state.
+    pub derivative_of: Option<usize>,
 }
 
 impl Variable {
@@ -31,6 +34,7 @@ impl Variable {
 #[derive(Debug, Default, Clone)]
 pub struct TableBuilder {
     variables: Vec<Variable>,
+    event_indicators: usize,
 }
 
 impl TableBuilder {
@@ -59,6 +63,7 @@ impl TableBuilder {
             min: None,
             max: None,
             dependencies: vec![],
+            derivative_of: None,
         })
     }
 
@@ -97,6 +102,55 @@ impl TableBuilder {
         vr
     }
 
+    /// A local Real variable that the model computes (for example a continuous state that is not an output).
+    pub fn local(&mut self, name: &str, unit: Option<&'static str>, description: &str) -> usize {
+        self.declare(name, Causality::Local, Variability::Continuous, Value::Real(0.0), unit, description)
+    }
+
+    /// Declares the Real variable `state` a continuous state of model exchange and returns the value reference
+    /// of its derivative `der(<state>)`, which depends directly on the inputs and states `dependencies`. The
+    /// order of these declarations is the order of the state vector (fmi2GetContinuousStates and the model's
+    /// [`crate::Model::continuous_states`]).
+    pub fn state_derivative(
+        &mut self,
+        state: usize,
+        unit: Option<&'static str>,
+        description: &str,
+        dependencies: &[usize],
+    ) -> usize {
+        let of = &self.variables[state];
+        assert!(
+            of.var_type() == VarType::Real && of.variability == Variability::Continuous,
+            "state {} must be a continuous Real",
+            of.name
+        );
+        assert!(
+            !self.variables.iter().any(|v| v.derivative_of == Some(state)),
+            "state {} has a derivative already",
+            of.name
+        );
+        let name = format!("der({})", of.name);
+        let vr = self.declare(&name, Causality::Local, Variability::Continuous, Value::Real(0.0), unit, description);
+        self.variables[vr].dependencies = dependencies.to_vec();
+        self.variables[vr].derivative_of = Some(state);
+        vr
+    }
+
+    /// Declares `n` event indicators (the model's [`crate::Model::event_indicators`] computes them).
+    pub fn event_indicators(&mut self, n: usize) {
+        self.event_indicators = n;
+    }
+
+    /// What output or state derivative `vr` depends on directly, as declared so far.
+    pub fn dependencies_of(&self, vr: usize) -> &[usize] {
+        &self.variables[vr].dependencies
+    }
+
+    /// Sets what output or state derivative `vr` depends on directly (for a dependency declared after it).
+    pub fn dependencies(&mut self, vr: usize, dependencies: &[usize]) {
+        self.variables[vr].dependencies = dependencies.to_vec();
+    }
+
     /// Makes parameter `vr` tunable: it may then be set between steps, and the model is rebuilt keeping its state.
     pub fn tunable(&mut self, vr: usize) {
         assert_eq!(self.variables[vr].causality, Causality::Parameter, "only parameters are tunable");
@@ -109,8 +163,40 @@ impl TableBuilder {
         self.variables[vr].max = max;
     }
 
-    pub fn finish(self) -> Vec<Variable> {
-        self.variables
+    pub fn finish(self) -> Table {
+        let states = self.variables.iter().filter_map(|v| v.derivative_of).collect();
+        let derivatives =
+            self.variables.iter().enumerate().filter(|(_, v)| v.derivative_of.is_some()).map(|(vr, _)| vr);
+        Table {
+            derivatives: derivatives.collect(),
+            states,
+            event_indicators: self.event_indicators,
+            variables: self.variables,
+        }
+    }
+}
+
+/// A model's variables and what model exchange needs to know of them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub variables: Vec<Variable>,
+    /// The value reference of each continuous state, in state-vector order.
+    pub states: Vec<usize>,
+    /// The value reference of each state's derivative, in the same order.
+    pub derivatives: Vec<usize>,
+    pub event_indicators: usize,
+}
+
+impl std::ops::Deref for Table {
+    type Target = [Variable];
+    fn deref(&self) -> &[Variable] {
+        &self.variables
+    }
+}
+
+impl std::ops::DerefMut for Table {
+    fn deref_mut(&mut self) -> &mut [Variable] {
+        &mut self.variables
     }
 }
 

@@ -139,7 +139,7 @@ fn a_saved_state_round_trips_into_a_fresh_instance_and_damage_is_refused() {
     let back = state::deserialize(&definition, &bytes).unwrap();
     assert_eq!(state::serialize(&definition, &back), bytes);
     let (mut fresh, _) = instance::<MassSpring>();
-    fresh.set_fmu_state(&back);
+    fresh.set_fmu_state(&back).expect("a co-simulation state");
     for n in 10..20 {
         assert_eq!(i.do_step(n as f64 * 0.01, 0.01), Status::Ok);
         assert_eq!(fresh.do_step(n as f64 * 0.01, 0.01), Status::Ok);
