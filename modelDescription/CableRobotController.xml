@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{dd5c1522-ec38-7837-52ea-1d6ab9b2dc8a}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotController" guid="{e85db0d4-ca9a-9b65-9ca6-b7a2954fe461}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="CableRobotController" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="CableRobotController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -11,11 +12,17 @@
     <Unit name="m">
       <BaseUnit m="1"/>
     </Unit>
+    <Unit name="m.s">
+      <BaseUnit m="1" s="1"/>
+    </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad.s">
+      <BaseUnit s="1" rad="1"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -277,26 +284,55 @@
     <ScalarVariable name="distribution" valueReference="61" description="how lambda is chosen: &quot;min-lift&quot; (only when a cable would go below tmin) or &quot;centre&quot; (middle of the feasible interval)" causality="parameter" variability="fixed">
       <String start="min-lift"/>
     </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="I_x" valueReference="62" description="integral of e_x" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m.s"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="I_y" valueReference="63" description="integral of e_y" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m.s"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="I_phi" valueReference="64" description="integral of e_phi" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad.s"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="der(I_x)" valueReference="65" description="dI_x/dt = e_x" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="63" unit="m"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="der(I_y)" valueReference="66" description="dI_y/dt = e_y" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="64" unit="m"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="der(I_phi)" valueReference="67" description="dI_phi/dt = e_phi" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="65" unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 11 15 16 17 18 19 20"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 8 12 15 16 17 18 19 20"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 9 13 15 16 17 18 19 20"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 10 14 15 16 17 18 19 20"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 11 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 8 12 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 9 13 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 10 14 15 16 17 18 19 20 63 64 65"/>
       <Unknown index="25" dependencies="1 15"/>
       <Unknown index="26" dependencies="2 16"/>
       <Unknown index="27" dependencies="3 17"/>
       <Unknown index="28" dependencies="15"/>
       <Unknown index="29" dependencies="16"/>
       <Unknown index="30" dependencies="17"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 15 16 17 18 19 20"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 15 16 17 18 19 20 63 64 65"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="66" dependencies="1 15"/>
+      <Unknown index="67" dependencies="2 16"/>
+      <Unknown index="68" dependencies="3 17"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="21"/>
       <Unknown index="22"/>
@@ -314,6 +350,12 @@
       <Unknown index="34"/>
       <Unknown index="35"/>
       <Unknown index="36"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{54478eba-3e83-72e2-dac9-6941db6cb956}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{b6ea53ba-49b4-e25c-3498-39df968ddc9a}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+  <ModelExchange modelIdentifier="CableRobotDrives" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -166,26 +167,84 @@
     <ScalarVariable name="solver_step" valueReference="31" description="largest sub-step at which entering the voltage limit is checked (the loop is exact between)" causality="parameter" variability="fixed">
       <Real unit="s" start="1e-6"/>
     </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="z[1]" valueReference="32" description="integral of the current error i* - i of drive 1 (A.s)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="z[2]" valueReference="33" description="integral of the current error i* - i of drive 2 (A.s)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="z[3]" valueReference="34" description="integral of the current error i* - i of drive 3 (A.s)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="z[4]" valueReference="35" description="integral of the current error i* - i of drive 4 (A.s)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="der(current[1])" valueReference="36" description="di/dt of drive 1: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="13"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="der(current[2])" valueReference="37" description="di/dt of drive 2: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="14"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="der(current[3])" valueReference="38" description="di/dt of drive 3: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="15"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="der(current[4])" valueReference="39" description="di/dt of drive 4: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="16"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="der(z[1])" valueReference="40" description="dz/dt of drive 1: i* - i, 0 at the voltage limit" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="33" unit="A"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="der(z[2])" valueReference="41" description="dz/dt of drive 2: i* - i, 0 at the voltage limit" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="34" unit="A"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="der(z[3])" valueReference="42" description="dz/dt of drive 3: i* - i, 0 at the voltage limit" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="35" unit="A"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="der(z[4])" valueReference="43" description="dz/dt of drive 4: i* - i, 0 at the voltage limit" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="36" unit="A"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="9" dependencies="1 5"/>
-      <Unknown index="10" dependencies="2 6"/>
-      <Unknown index="11" dependencies="3 7"/>
-      <Unknown index="12" dependencies="4 8"/>
-      <Unknown index="13" dependencies="1 5"/>
-      <Unknown index="14" dependencies="2 6"/>
-      <Unknown index="15" dependencies="3 7"/>
-      <Unknown index="16" dependencies="4 8"/>
-      <Unknown index="17" dependencies="1 5"/>
-      <Unknown index="18" dependencies="2 6"/>
-      <Unknown index="19" dependencies="3 7"/>
-      <Unknown index="20" dependencies="4 8"/>
-      <Unknown index="21" dependencies="1 5"/>
-      <Unknown index="22" dependencies="2 6"/>
-      <Unknown index="23" dependencies="3 7"/>
-      <Unknown index="24" dependencies="4 8"/>
+      <Unknown index="9" dependencies="13"/>
+      <Unknown index="10" dependencies="14"/>
+      <Unknown index="11" dependencies="15"/>
+      <Unknown index="12" dependencies="16"/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies="1 13 33"/>
+      <Unknown index="18" dependencies="2 14 34"/>
+      <Unknown index="19" dependencies="3 15 35"/>
+      <Unknown index="20" dependencies="4 16 36"/>
+      <Unknown index="21" dependencies="1 13 33"/>
+      <Unknown index="22" dependencies="2 14 34"/>
+      <Unknown index="23" dependencies="3 15 35"/>
+      <Unknown index="24" dependencies="4 16 36"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="37" dependencies="1 5 13 33"/>
+      <Unknown index="38" dependencies="2 6 14 34"/>
+      <Unknown index="39" dependencies="3 7 15 35"/>
+      <Unknown index="40" dependencies="4 8 16 36"/>
+      <Unknown index="41" dependencies="1 13 33"/>
+      <Unknown index="42" dependencies="2 14 34"/>
+      <Unknown index="43" dependencies="3 15 35"/>
+      <Unknown index="44" dependencies="4 16 36"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="9"/>
       <Unknown index="10"/>
@@ -203,6 +262,18 @@
       <Unknown index="22"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,7 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{fdee6c83-e6ce-aa85-6f1a-b0cd61f49844}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{dc0a0721-f7c0-e627-108f-cdedd0c21e62}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="4">
+  <ModelExchange modelIdentifier="CableRobotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="CableRobotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
@@ -370,6 +374,62 @@
     <ScalarVariable name="atol" valueReference="79" description="Dormand-Prince absolute tolerance" causality="parameter" variability="fixed">
       <Real start="1e-13"/>
     </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="der(x)" valueReference="80" description="dx/dt = vx" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="8" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="der(y)" valueReference="81" description="dy/dt = vy" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="9" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="der(phi)" valueReference="82" description="dphi/dt = omega" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="10" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="der(vx)" valueReference="83" description="dvx/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="11" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="der(vy)" valueReference="84" description="dvy/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="12" unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="der(omega)" valueReference="85" description="domega/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="13" unit="1/s2"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="der(q[1])" valueReference="86" description="dq_1/dt = qdot_1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="30" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="der(q[2])" valueReference="87" description="dq_2/dt = qdot_2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="31" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="der(q[3])" valueReference="88" description="dq_3/dt = qdot_3" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="32" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="der(q[4])" valueReference="89" description="dq_4/dt = qdot_4" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="33" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="der(qdot[1])" valueReference="90" description="dqdot_1/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="34" unit="1/s2"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="der(qdot[2])" valueReference="91" description="dqdot_2/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="35" unit="1/s2"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="der(qdot[3])" valueReference="92" description="dqdot_3/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="36" unit="1/s2"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="der(qdot[4])" valueReference="93" description="dqdot_4/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="37" unit="1/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -379,22 +439,22 @@
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
+      <Unknown index="14" dependencies="8 9 10"/>
+      <Unknown index="15" dependencies="8 9 10"/>
+      <Unknown index="16" dependencies="8 9 10"/>
+      <Unknown index="17" dependencies="8 9 10"/>
+      <Unknown index="18" dependencies="8 9 10 11 12 13"/>
+      <Unknown index="19" dependencies="8 9 10 11 12 13"/>
+      <Unknown index="20" dependencies="8 9 10 11 12 13"/>
+      <Unknown index="21" dependencies="8 9 10 11 12 13"/>
+      <Unknown index="22" dependencies="30"/>
+      <Unknown index="23" dependencies="31"/>
+      <Unknown index="24" dependencies="32"/>
+      <Unknown index="25" dependencies="33"/>
+      <Unknown index="26" dependencies="34"/>
+      <Unknown index="27" dependencies="35"/>
+      <Unknown index="28" dependencies="36"/>
+      <Unknown index="29" dependencies="37"/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
@@ -403,11 +463,27 @@
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
+      <Unknown index="38" dependencies="8 9 10 30"/>
+      <Unknown index="39" dependencies="8 9 10 31"/>
+      <Unknown index="40" dependencies="8 9 10 32"/>
+      <Unknown index="41" dependencies="8 9 10 33"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="81" dependencies="11"/>
+      <Unknown index="82" dependencies="12"/>
+      <Unknown index="83" dependencies="13"/>
+      <Unknown index="84" dependencies="8 9 10 30 31 32 33 11 5"/>
+      <Unknown index="85" dependencies="8 9 10 30 31 32 33 12 6"/>
+      <Unknown index="86" dependencies="8 9 10 30 31 32 33 13 7"/>
+      <Unknown index="87" dependencies="34"/>
+      <Unknown index="88" dependencies="35"/>
+      <Unknown index="89" dependencies="36"/>
+      <Unknown index="90" dependencies="37"/>
+      <Unknown index="91" dependencies="8 9 10 30 34 1"/>
+      <Unknown index="92" dependencies="8 9 10 31 35 2"/>
+      <Unknown index="93" dependencies="8 9 10 32 36 3"/>
+      <Unknown index="94" dependencies="8 9 10 33 37 4"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="8"/>
       <Unknown index="9"/>
@@ -443,6 +519,20 @@
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -148,6 +148,27 @@ impl Drive {
         }
     }
 
+    /// d(i, z)/dt with the torque command and speed held: L di/dt = V - R i - k_e omega with V the clamped loop
+    /// voltage, and dz/dt = i* - i, frozen (0) while the voltage is at its limit (the anti-windup of `advance`).
+    pub fn derivative(&self, state: &DriveState, torque_command: f64, speed: f64) -> (f64, f64) {
+        let p = &self.params;
+        let (command, _) = self.current_command(torque_command);
+        let (v, clipped) = self.voltage(state, torque_command);
+        let di = (v - p.resistance * state.current - p.torque_constant * speed) / p.inductance;
+        (di, if clipped { 0.0 } else { command - state.current })
+    }
+
+    /// How far the drive is from each limit: (Vmax - |K_p e + K_i z|, Imax - |u_cmd / k_t|), each changing sign
+    /// exactly where the voltage or the current command enters or leaves its limit; 1 for a limit that is
+    /// infinite (none).
+    pub fn limit_margins(&self, state: &DriveState, torque_command: f64) -> (f64, f64) {
+        let p = &self.params;
+        let (command, _) = self.current_command(torque_command);
+        let wanted_voltage = self.kp * (command - state.current) + self.ki * state.integral;
+        let margin = |limit: f64, value: f64| if limit.is_finite() { limit - value.abs() } else { 1.0 };
+        (margin(p.voltage_limit, wanted_voltage), margin(p.current_limit, torque_command / p.torque_constant))
+    }
+
     /// A of the unsaturated loop, d(i, z)/dt = A (i, z) + b.
     fn system_matrix(&self) -> Matrix2<f64> {
         let p = &self.params;
@@ -221,6 +242,29 @@ mod tests {
             current_limit: f64::INFINITY,
             substep: 1e-6,
         }
+    }
+
+    #[test]
+    fn the_derivative_is_the_slope_of_the_exact_step_on_both_sides_of_the_voltage_limit() {
+        let mut d = Drive::new(DriveParams { voltage_limit: 24.0, current_limit: 5.0, ..params() }).unwrap();
+        // Unsaturated (a small command change), then a command beyond the current limit at a speed whose
+        // back-EMF leaves too little voltage: both limits.
+        for (command, speed, limited) in [(0.5, 1.0, false), (30.0, 7.5, true)] {
+            let s = d.steady_state(0.0, speed);
+            let (di, dz) = d.derivative(&s, command, speed);
+            let h = 1e-9;
+            let mut end = s;
+            d.advance(&mut end, command, speed, h).unwrap();
+            let slope = ((end.current - s.current) / h, (end.integral - s.integral) / h);
+            assert!((slope.0 - di).abs() < 1e-4 * di.abs().max(1.0), "{command}: di {di} vs {}", slope.0);
+            assert!((slope.1 - dz).abs() < 1e-4 * dz.abs().max(1.0), "{command}: dz {dz} vs {}", slope.1);
+            let (voltage_margin, current_margin) = d.limit_margins(&s, command);
+            assert_eq!(d.voltage(&s, command).1, limited);
+            assert_eq!(d.current_command(command).1, limited);
+            assert_eq!(voltage_margin < 0.0, limited, "{command}: {voltage_margin}");
+            assert_eq!(current_margin < 0.0, limited, "{command}: {current_margin}");
+        }
+        assert_eq!(Drive::new(params()).unwrap().limit_margins(&DriveState::default(), 1e9), (1.0, 1.0));
     }
 
     #[test]

@@ -1,5 +1,7 @@
 //! `CableRobotController`: the composite law u = u_r + K_d (L1dot - L2dot) (eqs. 3, 4, 12). Its torques are
-//! direct feedthrough: u(t_k) uses the inputs at t_k and the integral at t_k; fmi2DoStep then does I += h e.
+//! direct feedthrough: u(t_k) uses the inputs at t_k and the integral at t_k. In co-simulation fmi2DoStep then
+//! samples the integral, I += h e; in model exchange the integral is a continuous state with dI/dt = e, the
+//! paper's continuous-time law itself.
 
 use nalgebra::{SVector, Vector3};
 
@@ -35,6 +37,7 @@ pub struct ControllerVars {
     geometry: GeometryVars,
     reference: usize,
     distribution: usize,
+    integral: [usize; 3],
 }
 
 /// Reference selector values of the `reference` parameter.
@@ -49,6 +52,29 @@ pub struct ControllerFmu {
 
 const AXES: [(&str, &str, &str, &str); 3] =
     [("x", "vx", "m", "m/s"), ("y", "vy", "m", "m/s"), ("phi", "omega", "rad", "rad/s")];
+
+/// The integral of the tracking error as a local variable per axis, the continuous state of model exchange with
+/// dI/dt = e = x_d - x; the outputs of the PID law (`pid_outputs`) depend on it.
+fn declare_integral(
+    t: &mut TableBuilder,
+    pose: [usize; 3],
+    reference_position: [usize; 3],
+    pid_outputs: Vec<usize>,
+) -> [usize; 3] {
+    let integral: [usize; 3] = std::array::from_fn(|k| {
+        t.local(&format!("I_{}", AXES[k].0), Some(["m.s", "m.s", "rad.s"][k]), &format!("integral of e_{}", AXES[k].0))
+    });
+    for &vr in &pid_outputs {
+        let mut deps = t.dependencies_of(vr).to_vec();
+        deps.extend(integral);
+        t.dependencies(vr, &deps);
+    }
+    for k in 0..3 {
+        let deps = [pose[k], reference_position[k]];
+        t.state_derivative(integral[k], Some(AXES[k].2), &format!("dI_{}/dt = e_{}", AXES[k].0, AXES[k].0), &deps);
+    }
+    integral
+}
 
 impl ControllerFmu {
     fn input(&self, values: &Values, v: &ControllerVars, time: f64) -> ControllerInput<CABLES> {
@@ -187,6 +213,13 @@ impl Model for ControllerFmu {
         );
         t.range(reference, Some(1.0), Some(2.0));
         let distribution = t.parameter_of("distribution", Value::String("min-lift".into()), "how lambda is chosen: \"min-lift\" (only when a cable would go below tmin) or \"centre\" (middle of the feasible interval)");
+        // Last, so that the value references of the co-simulation variables stay as they were.
+        let integral = declare_integral(
+            t,
+            pose,
+            reference_position,
+            [u.as_slice(), &commanded_tension, &[lambda, feasible]].concat(),
+        );
         ControllerVars {
             pose,
             pose_rate,
@@ -211,6 +244,7 @@ impl Model for ControllerFmu {
             geometry,
             reference,
             distribution,
+            integral,
         }
     }
 
@@ -255,6 +289,9 @@ impl Model for ControllerFmu {
         }
         values.set_real(v.lambda, out.internal_force);
         values.set_boolean(v.feasible, out.tensions_feasible);
+        for k in 0..3 {
+            values.set_real(v.integral[k], self.controller.integral()[k]);
+        }
         Ok(())
     }
 
@@ -273,6 +310,21 @@ impl Model for ControllerFmu {
 
     fn save_state(&self, out: &mut Vec<f64>) {
         out.extend(self.controller.integral().iter());
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.controller.integral().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.controller.set_integral(Vector3::from_column_slice(x));
+    }
+
+    /// dI/dt = e = x_d(t) - x.
+    fn derivatives(&self, values: &Values, v: &ControllerVars, time: f64, dx: &mut [f64]) -> Result<(), String> {
+        let input = self.input(values, v, time);
+        dx.copy_from_slice((input.reference.position - input.pose).as_slice());
+        Ok(())
     }
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {

@@ -1,4 +1,7 @@
-//! `CableRobotDrives`: four motor drives between the controller's torque commands and the plant's torques.
+//! `CableRobotDrives`: four motor drives between the controller's torque commands and the plant's torques. In
+//! co-simulation each drive steps exactly (`Drive::advance`); in model exchange its armature current and its
+//! current loop's integral are continuous states, with two event indicators per drive where the voltage and the
+//! current command enter or leave their limits.
 
 use cablerobot::drives::{Drive, DriveParams, DriveState, REFERENCE_DRIVE};
 use cablerobot::scenario::CABLES;
@@ -21,6 +24,7 @@ pub struct DrivesVars {
     imax: usize,
     steady_start: usize,
     solver_step: usize,
+    integral: [usize; CABLES],
 }
 
 #[derive(Debug, Clone)]
@@ -32,6 +36,48 @@ pub struct DrivesFmu {
     /// False until initialization ends: until then, with `steady_start`, the state follows the inputs.
     started: bool,
     steady_start: bool,
+}
+
+/// The model-exchange states, the currents then the loop integrals z (local variables), their derivatives and
+/// two event indicators per drive; and each output's dependencies on the states.
+fn declare_states(
+    t: &mut TableBuilder,
+    u_cmd: [usize; CABLES],
+    q_dot: [usize; CABLES],
+    u: [usize; CABLES],
+    current: [usize; CABLES],
+    voltage: [usize; CABLES],
+    saturated: [usize; CABLES],
+) -> [usize; CABLES] {
+    let integral: [usize; CABLES] = array(t, "z", |t, n, i| {
+        t.local(n, None, &format!("integral of the current error i* - i of drive {} (A.s)", i + 1))
+    });
+    for i in 0..CABLES {
+        let loop_state = [u_cmd[i], current[i], integral[i]];
+        t.dependencies(u[i], &[current[i]]);
+        t.dependencies(voltage[i], &loop_state);
+        t.dependencies(saturated[i], &loop_state);
+    }
+    for i in 0..CABLES {
+        let deps = [u_cmd[i], q_dot[i], current[i], integral[i]];
+        t.state_derivative(
+            current[i],
+            None,
+            &format!("di/dt of drive {}: (V - R i - k_e qdot) / L (A/s)", i + 1),
+            &deps,
+        );
+    }
+    for i in 0..CABLES {
+        let deps = [u_cmd[i], current[i], integral[i]];
+        t.state_derivative(
+            integral[i],
+            Some("A"),
+            &format!("dz/dt of drive {}: i* - i, 0 at the voltage limit", i + 1),
+            &deps,
+        );
+    }
+    t.event_indicators(2 * CABLES);
+    integral
 }
 
 impl DrivesFmu {
@@ -81,13 +127,13 @@ impl Model for DrivesFmu {
             d.sort_unstable();
             d
         };
-        // The torque and current depend on the inputs only before the first step (the steady start); declared
-        // anyway, as a superset of the dependencies is always correct.
+        // The torque and current follow the inputs only during initialization (the steady start): after it, they
+        // are the current state's (the dependencies on the integral z are added with it, below).
         let u = array(t, "u", |t, n, i| {
-            t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &both(i))
+            t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &[])
         });
-        let current = array(t, "current", |t, n, i| {
-            t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &both(i))
+        let current: [usize; CABLES] = array(t, "current", |t, n, i| {
+            t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &[])
         });
         let voltage = array(t, "voltage", |t, n, i| {
             t.output(
@@ -130,7 +176,10 @@ impl Model for DrivesFmu {
             Some("s"),
             "largest sub-step at which entering the voltage limit is checked (the loop is exact between)",
         );
+        // Last, so that the value references of the co-simulation variables stay as they were.
+        let integral = declare_states(t, u_cmd, q_dot, u, current, voltage, saturated);
         DrivesVars {
+            integral,
             u_cmd,
             q_dot,
             u,
@@ -179,6 +228,7 @@ impl Model for DrivesFmu {
             values.set_real(v.current[i], state.current);
             values.set_real(v.voltage[i], voltage);
             values.set_boolean(v.saturated[i], self.saturated[i] || voltage_clipped || current_clipped);
+            values.set_real(v.integral[i], state.integral);
         }
         Ok(())
     }
@@ -207,6 +257,44 @@ impl Model for DrivesFmu {
             self.saturated[i] = report.saturated;
         }
         Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        for (i, s) in self.states.iter().enumerate() {
+            (x[i], x[CABLES + i]) = (s.current, s.integral);
+        }
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        for (i, s) in self.states.iter_mut().enumerate() {
+            *s = DriveState { current: x[i], integral: x[CABLES + i] };
+        }
+    }
+
+    fn derivatives(&self, values: &Values, v: &DrivesVars, _time: f64, dx: &mut [f64]) -> Result<(), String> {
+        for (i, s) in self.states.iter().enumerate() {
+            let (command, speed) = Self::inputs(values, v, i);
+            (dx[i], dx[CABLES + i]) = self.drive.derivative(s, command, speed);
+        }
+        Ok(())
+    }
+
+    /// Per drive: the voltage margin, then the current-command margin (`Drive::limit_margins`).
+    fn event_indicators(&self, values: &Values, v: &DrivesVars, _time: f64, z: &mut [f64]) -> Result<(), String> {
+        for (i, s) in self.states.iter().enumerate() {
+            (z[2 * i], z[2 * i + 1]) = self.drive.limit_margins(s, Self::inputs(values, v, i).0);
+        }
+        Ok(())
+    }
+
+    /// The current scales with the current limit (1 A where there is none); the integral with it over the loop's
+    /// bandwidth.
+    fn nominals(&self, x: &mut [f64]) {
+        let p = self.drive.params();
+        let current = if p.current_limit.is_finite() { p.current_limit } else { 1.0 };
+        let omega_c = 2.0 * std::f64::consts::PI * p.bandwidth;
+        x[..CABLES].fill(current);
+        x[CABLES..].fill(current / omega_c);
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

@@ -1,9 +1,11 @@
-//! `CableRobotPlant`: the elastic cable robot of eqs. 10-11 integrating its own dynamics between
-//! communication points with the torques held.
+//! `CableRobotPlant`: the elastic cable robot of eqs. 10-11. In co-simulation it integrates its own dynamics
+//! between communication points with the torques held; in model exchange it hands its 14 states (pose, pose
+//! rate, motor angles, motor rates) and their derivatives to the importer's solver, with one event indicator per
+//! cable, the cable's stretch L1 - L2, which changes sign exactly where the cable goes slack or taut.
 
 use nalgebra::{SVector, Vector3};
 
-use cablerobot::integrate::{Solver, SolverMemory};
+use cablerobot::integrate::{OdeState, Solver, SolverMemory};
 use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
 use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION, PAPER_SOLVER};
 use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
@@ -45,12 +47,55 @@ pub struct PlantVars {
     atol: usize,
 }
 
+/// Declares the 14 state derivatives (eqs. 10-11), in the state order pose, pose rate, motor angles, motor
+/// rates, each with the inputs and states it reads: the platform's acceleration reads the pose and every motor
+/// angle (through the tensions), its own rate (friction) and its disturbance; a motor's acceleration reads the
+/// pose, its own angle and rate, and its torque. And one event indicator per cable.
+fn declare_derivatives(
+    t: &mut TableBuilder,
+    pose: [usize; 3],
+    pose_rate: [usize; 3],
+    q: [usize; CABLES],
+    q_dot: [usize; CABLES],
+    u: [usize; CABLES],
+    td: [usize; 3],
+) {
+    for k in 0..3 {
+        t.state_derivative(pose[k], Some(AXES[k].3), &format!("d{}/dt = {}", AXES[k].0, AXES[k].1), &[pose_rate[k]]);
+    }
+    for k in 0..3 {
+        let deps = [pose.as_slice(), &q, &[pose_rate[k], td[k]]].concat();
+        let unit = ["m/s2", "m/s2", "1/s2"][k];
+        t.state_derivative(pose_rate[k], Some(unit), &format!("d{}/dt from eq. 10", AXES[k].1), &deps);
+    }
+    for i in 0..CABLES {
+        t.state_derivative(q[i], Some("rad/s"), &format!("dq_{}/dt = qdot_{}", i + 1, i + 1), &[q_dot[i]]);
+    }
+    for i in 0..CABLES {
+        let deps = [pose.as_slice(), &[q[i], q_dot[i], u[i]]].concat();
+        t.state_derivative(q_dot[i], Some("1/s2"), &format!("dqdot_{}/dt from eq. 11", i + 1), &deps);
+    }
+    t.event_indicators(CABLES);
+}
+
+/// The number of continuous states: pose, pose rate, motor angles, motor rates.
+const STATES: usize = 6 + 2 * CABLES;
+
 #[derive(Debug, Clone)]
 pub struct PlantFmu {
     plant: ElasticPlant<CABLES>,
     state: ElasticState<CABLES>,
     solver: Solver,
     memory: SolverMemory,
+}
+
+impl PlantFmu {
+    fn input(values: &Values, v: &PlantVars) -> PlantInput<CABLES> {
+        PlantInput {
+            torques: SVector::from(v.u.map(|vr| values.real(vr))),
+            disturbance: Vector3::from(v.td.map(|vr| values.real(vr))),
+        }
+    }
 }
 
 const AXES: [(&str, &str, &str, &str); 3] =
@@ -82,24 +127,35 @@ impl Model for PlantFmu {
         let td = array(t, "Td", |t, n, i| {
             t.input(n, 0.0, Some(["N", "N", "N.m"][i]), &format!("disturbance T_d on {}", AXES[i].0))
         });
+        // The states are outputs (no dependencies: an output that is a state depends on nothing else); the other
+        // outputs depend on states only, never on an input (no direct feedthrough).
         let pose =
             std::array::from_fn(|i| t.output(AXES[i].0, Some(AXES[i].2), &format!("platform pose {}", AXES[i].0), &[]));
-        let pose_rate = std::array::from_fn(|i| {
+        let pose_rate: [usize; 3] = std::array::from_fn(|i| {
             t.output(AXES[i].1, Some(AXES[i].3), &format!("platform rate d{}/dt", AXES[i].0), &[])
         });
         let l1 = array(t, "L1", |t, n, i| {
-            t.output(n, Some("m"), &format!("length of cable {} between anchor and platform", i + 1), &[])
+            t.output(n, Some("m"), &format!("length of cable {} between anchor and platform", i + 1), &pose)
         });
-        let l1_dot =
-            array(t, "L1dot", |t, n, i| t.output(n, Some("m/s"), &format!("dL1_{}/dt = J_{} xdot", i + 1, i + 1), &[]));
+        let pose_and_rate = [pose, pose_rate].concat();
+        let l1_dot = array(t, "L1dot", |t, n, i| {
+            t.output(n, Some("m/s"), &format!("dL1_{}/dt = J_{} xdot", i + 1, i + 1), &pose_and_rate)
+        });
         let l2 = array(t, "L2", |t, n, i| {
             t.output(n, Some("m"), &format!("cable length at motor {}: L0 + r q", i + 1), &[])
         });
         let l2_dot = array(t, "L2dot", |t, n, i| t.output(n, Some("m/s"), &format!("dL2_{}/dt = r qdot", i + 1), &[]));
-        let q = array(t, "q", |t, n, i| t.output(n, Some("rad"), &format!("angle of motor {}", i + 1), &[]));
-        let q_dot = array(t, "qdot", |t, n, i| t.output(n, Some("rad/s"), &format!("rate of motor {}", i + 1), &[]));
-        let tension =
-            array(t, "tension", |t, n, i| t.output(n, Some("N"), &format!("tension of cable {}", i + 1), &[]));
+        let q: [usize; CABLES] =
+            array(t, "q", |t, n, i| t.output(n, Some("rad"), &format!("angle of motor {}", i + 1), &[]));
+        let q_dot: [usize; CABLES] =
+            array(t, "qdot", |t, n, i| t.output(n, Some("rad/s"), &format!("rate of motor {}", i + 1), &[]));
+        for i in 0..CABLES {
+            t.dependencies(l2[i], &[q[i]]);
+            t.dependencies(l2_dot[i], &[q_dot[i]]);
+        }
+        let tension = array(t, "tension", |t, n, i| {
+            t.output(n, Some("N"), &format!("tension of cable {}", i + 1), &[pose.as_slice(), &[q[i]]].concat())
+        });
         let m = t.parameter("m", p.mass, Some("kg"), "platform mass");
         let iz = t.parameter("Iz", p.inertia_z, Some("kg.m2"), "platform inertia about its centre of mass");
         let im = t.parameter("Im", p.motor_inertia, Some("kg.m2"), "inertia of each motor");
@@ -152,6 +208,8 @@ impl Model for PlantFmu {
         );
         let rtol = t.parameter("rtol", defaults.0, None, "Dormand-Prince relative tolerance");
         let atol = t.parameter("atol", defaults.1, None, "Dormand-Prince absolute tolerance");
+        // Last, so that the value references of the co-simulation variables stay as they were.
+        declare_derivatives(t, pose, pose_rate, q, q_dot, u, td);
         PlantVars {
             u,
             td,
@@ -234,10 +292,7 @@ impl Model for PlantFmu {
     }
 
     fn do_step(&mut self, values: &Values, v: &PlantVars, time: f64, h: f64) -> Result<(), StepError> {
-        let input = PlantInput {
-            torques: SVector::from(v.u.map(|vr| values.real(vr))),
-            disturbance: Vector3::from(v.td.map(|vr| values.real(vr))),
-        };
+        let input = Self::input(values, v);
         self.plant
             .advance(&mut self.state, &input, time, time + h, &self.solver, &mut self.memory)
             .map_err(|e| StepError::Discard(e.to_string()))?;
@@ -250,6 +305,51 @@ impl Model for PlantFmu {
             )));
         }
         Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        for (slot, value) in x.iter_mut().zip(self.state.components()) {
+            *slot = value;
+        }
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let s = &mut self.state;
+        s.pose = Vector3::from_column_slice(&x[0..3]);
+        s.pose_rate = Vector3::from_column_slice(&x[3..6]);
+        s.motor_angles = SVector::from_column_slice(&x[6..6 + CABLES]);
+        s.motor_rates = SVector::from_column_slice(&x[6 + CABLES..STATES]);
+    }
+
+    /// Eqs. 10-11 with the torques and disturbance in `values`.
+    fn derivatives(&self, values: &Values, v: &PlantVars, _time: f64, dx: &mut [f64]) -> Result<(), String> {
+        let derivative = self.plant.derivative(&self.state, &Self::input(values, v)).map_err(|e| e.to_string())?;
+        for (slot, value) in dx.iter_mut().zip(derivative.components()) {
+            *slot = value;
+        }
+        Ok(())
+    }
+
+    /// The stretch L1 - L2 of each cable: its tension is K times it where positive, and 0 (slack) where not.
+    fn event_indicators(&self, values: &Values, v: &PlantVars, _time: f64, z: &mut [f64]) -> Result<(), String> {
+        let out = self.plant.outputs(&self.state, &Self::input(values, v)).map_err(|e| e.to_string())?;
+        for (i, slot) in z.iter_mut().enumerate() {
+            *slot = out.cable_lengths[i] - out.motor_lengths[i];
+        }
+        Ok(())
+    }
+
+    /// Lengths scale with the frame (its farthest anchor), angles with 1 rad, motor angles with the frame over the
+    /// pulley radius (the cable length a turn winds), and each rate as its state per second.
+    fn nominals(&self, x: &mut [f64]) {
+        let p = self.plant.params();
+        let frame = p.geometry.anchors().iter().map(|a| a.norm()).fold(0.0, f64::max);
+        let motor = frame / p.pulley_radius;
+        let scales = [frame, frame, 1.0];
+        for k in 0..3 {
+            (x[k], x[3 + k]) = (scales[k], scales[k]);
+        }
+        x[6..STATES].fill(motor);
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
