@@ -354,7 +354,7 @@ fn build_fmus() -> Result<PathBuf, String> {
     let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
     let ssp = SystemPackage::cable_robot().write(&fmus, &shared, &out_dir)?;
     let with_drives = SystemPackage::with_drives().write(&fmus, &shared, &out_dir)?;
-    let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 co-simulation FMU.</p>";
+    let about = "<p>The example model of the <code>fmi2-export</code> crate: how to export any Rust model as an FMI 2.0 FMU for model exchange and co-simulation.</p>";
     let example = Packaged::linked::<MassSpring>("mass_spring", &release, about).write(&examples)?;
     let passthrough = Packaged::linked::<Passthrough>(
         "passthrough",

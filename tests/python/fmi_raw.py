@@ -10,7 +10,7 @@ import zipfile
 from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 
 from fmpy import read_model_description
-from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2EventInfo
 from fmpy.logging import addLoggerProxy
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
@@ -74,6 +74,16 @@ class RawFMU:
             ("fmi2SetRealInputDerivatives", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int), POINTER(c_double)]),
             ("fmi2GetRealOutputDerivatives", c_int, [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_int), POINTER(c_double)]),
             ("fmi2GetDirectionalDerivative", c_int, [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t, c_void_p, c_void_p]),
+            ("fmi2EnterEventMode", c_int, [c_void_p]),
+            ("fmi2NewDiscreteStates", c_int, [c_void_p, POINTER(fmi2EventInfo)]),
+            ("fmi2EnterContinuousTimeMode", c_int, [c_void_p]),
+            ("fmi2CompletedIntegratorStep", c_int, [c_void_p, c_int, POINTER(c_int), POINTER(c_int)]),
+            ("fmi2SetTime", c_int, [c_void_p, c_double]),
+            ("fmi2SetContinuousStates", c_int, [c_void_p, POINTER(c_double), c_size_t]),
+            ("fmi2GetDerivatives", c_int, [c_void_p, POINTER(c_double), c_size_t]),
+            ("fmi2GetEventIndicators", c_int, [c_void_p, POINTER(c_double), c_size_t]),
+            ("fmi2GetContinuousStates", c_int, [c_void_p, POINTER(c_double), c_size_t]),
+            ("fmi2GetNominalsOfContinuousStates", c_int, [c_void_p, POINTER(c_double), c_size_t]),
         ]:
             f = getattr(self.lib, name)
             f.restype, f.argtypes = restype, argtypes
@@ -116,3 +126,17 @@ class RawFMU:
 
     def set_real(self, c, names, values):
         return self.SetReal(c, self.refs(names), len(names), (c_double * len(values))(*values))
+
+    def array(self, function, c, n):
+        """(status, values) of one of the model-exchange getters of arrays (GetDerivatives, ...)."""
+        out = (c_double * n)()
+        status = getattr(self, function)(c, out, n)
+        return status, list(out)
+
+    def set_states(self, c, x):
+        return self.SetContinuousStates(c, (c_double * len(x))(*x), len(x))
+
+    def new_discrete_states(self, c):
+        """(status, fmi2EventInfo) of one event iteration."""
+        info = fmi2EventInfo()
+        return self.NewDiscreteStates(c, byref(info)), info

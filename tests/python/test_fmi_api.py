@@ -48,8 +48,11 @@ def test_platform_and_version(fmu):
 def test_instantiate_refuses_wrong_guid_and_type_with_a_logged_reason(fmu):
     assert not fmu.instantiate(guid=b"{00000000-0000-0000-0000-000000000000}")
     assert "GUID" in fmu.text()
-    assert not fmu.instantiate(kind=MODEL_EXCHANGE)
-    assert "co-simulation" in fmu.text()
+    assert not fmu.instantiate(kind=7)
+    assert "fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)" in fmu.text()
+    me = fmu.instantiate(kind=MODEL_EXCHANGE)
+    assert me, "one archive, both interfaces"
+    fmu.FreeInstance(me)
     assert not fmu.instantiate(name=b"")
     assert "instanceName" in fmu.text()
     # The logger gets the environment pointer unchanged.

@@ -1,4 +1,4 @@
-"""The packaged FMUs: fmpy finds no problem, all 34 functions are exported, the binary needs nothing beyond
+"""The packaged FMUs: fmpy finds no problem, all 44 functions (co-simulation and model exchange) are exported, the binary needs nothing beyond
 the C library, and the archive has the layout the standard requires."""
 
 import subprocess
@@ -13,7 +13,9 @@ FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInsta
 EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean GetString SetReal
 SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize SerializeFMUstate
 DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives GetRealOutputDerivatives DoStep CancelStep
-GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus GetStringStatus""".split()
+GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus GetStringStatus
+EnterEventMode NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep SetTime SetContinuousStates
+GetDerivatives GetEventIndicators GetContinuousStates GetNominalsOfContinuousStates""".split()
 
 
 @pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"])
@@ -47,7 +49,7 @@ def _binary(fmu, tmp_path):
         return z.extract(f"binaries/linux64/{ident}.so", tmp_path)
 
 
-def test_all_34_functions_exported_and_nothing_else(fmu, tmp_path):
+def test_all_44_functions_exported_and_nothing_else(fmu, tmp_path):
     so = _binary(fmu, tmp_path)
     out = subprocess.run(["nm", "-D", "--defined-only", so], capture_output=True, text=True, check=True).stdout
     exported = {line.split()[-1] for line in out.splitlines() if line.strip()}
@@ -72,9 +74,15 @@ def test_default_experiment_and_capabilities(fmu):
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canNotUseMemoryManagementFunctions
     assert md.variableNamingConvention == "structured"
+    me = md.modelExchange
+    assert me.modelIdentifier == cs.modelIdentifier and me.canGetAndSetFMUstate and me.canSerializeFMUstate
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     assert [u.variable for u in md.outputs] == outputs
-    assert [u.variable for u in md.initialUnknowns] == outputs
+    # Initial unknowns: the outputs, then the states that are not outputs and every derivative (all calculated).
+    derivatives = [u.variable for u in md.derivatives]
+    local_states = [d.derivative for d in derivatives if d.derivative.causality == "local"]
+    expected = [v for v in md.modelVariables if v in outputs or v in derivatives or v in local_states]
+    assert [u.variable for u in md.initialUnknowns] == expected
 
 
 def test_fmu_manipulation_toolbox_checker_finds_no_problem(fmu):

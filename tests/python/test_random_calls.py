@@ -16,7 +16,9 @@ from ctypes import byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 
 import pytest
 
-from fmi_raw import DISCARD, ERROR, OK, RawFMU
+from fmpy.fmi2 import fmi2EventInfo
+
+from fmi_raw import CO_SIMULATION, DISCARD, ERROR, MODEL_EXCHANGE, OK, RawFMU
 
 INST, INIT, STEP, FAILED, TERMINATED, ERR = "instantiated", "initialization", "stepComplete", "stepFailed", "terminated", "error"
 ANY = {INST, INIT, STEP, FAILED, TERMINATED, ERR}
@@ -26,19 +28,33 @@ MASKS = {  # the standard's table
     "Set": {INST, INIT, STEP}, "FMUstate": ANY, "DoStep": {STEP}, "Status": {STEP, FAILED, TERMINATED},
     "CancelStep": {STEP}, "Derivatives": ANY,
 }
+EVENT, CONT = "eventMode", "continuousTimeMode"
+ANY_ME = {INST, INIT, EVENT, CONT, TERMINATED, ERR}
+ME_MASKS = {  # the standard's table for model exchange (section 3.2.3), lenient where the export crate says so
+    "SetDebugLogging": ANY_ME, "Reset": ANY_ME, "SetupExperiment": {INST}, "EnterInitializationMode": {INST},
+    "ExitInitializationMode": {INIT}, "Terminate": {EVENT, CONT}, "Get": {INIT, EVENT, CONT, TERMINATED, ERR},
+    "Set": {INST, INIT, EVENT, CONT}, "SetDiscrete": {INST, INIT, EVENT}, "FMUstate": ANY_ME,
+    "DoStep": set(), "Status": set(), "CancelStep": set(), "Derivatives": ANY_ME,
+    "EnterEventMode": {EVENT, CONT}, "NewDiscreteStates": {EVENT}, "EnterContinuousTimeMode": {EVENT},
+    "CompletedIntegratorStep": {CONT}, "SetTime": {EVENT, CONT}, "SetContinuousStates": {CONT},
+    "GetEventIndicators": {INIT, EVENT, CONT, TERMINATED}, "GetContinuousStates": {INIT, EVENT, CONT, TERMINATED},
+    "GetDerivatives": {INIT, EVENT, CONT, TERMINATED}, "GetNominalsOfContinuousStates": {INST, INIT, EVENT, CONT, TERMINATED},
+}
+MASKS["SetDiscrete"] = MASKS["Set"]
 SEQUENCES = int(os.environ.get("CABLEROBOT_RANDOM_CALLS", "150"))
 CALLS = 60
 
 
 class Reference:
     """What the standard and our conventions say each call returns, and the state after it."""
+    masks, initialized = MASKS, {STEP}
 
     def __init__(self, md):
         self.state, self.time, self.stop = INST, 0.0, None
         self.vars = {v.valueReference: v for v in md.modelVariables}
 
     def allowed(self, group):
-        return self.state in MASKS[group]
+        return self.state in self.masks[group]
 
     def refuse(self):
         """A bad argument to an allowed call."""
@@ -46,14 +62,20 @@ class Reference:
         return ERROR
 
 
+class MeReference(Reference):
+    masks, initialized = ME_MASKS, {EVENT, CONT}
+
+
 class Runner:
+    kind, reference = CO_SIMULATION, Reference
+
     def __init__(self, raw, rng):
         self.raw, self.rng = raw, rng
         self.md = raw.md
         self.reals = [v for v in self.md.modelVariables if v.type == "Real"]
-        self.c = raw.instantiate()
+        self.c = raw.instantiate(kind=self.kind)
         assert self.c
-        self.ref = Reference(self.md)
+        self.ref = self.reference(self.md)
         self.states = []  # (pointer, time) of FMU states taken in step-complete
 
     def check(self, name, status, expected, accept=()):
@@ -137,8 +159,8 @@ class Runner:
             high = float(v.max) if getattr(v, "max", None) is not None else math.inf
             value, valid = (c_int * 1)(n), low <= n <= high
         status = getattr(self.raw, f"Set{as_type}")(self.c, vr, 1, value)
-        fixed_now = v.causality == "parameter" and v.variability != "tunable" and self.ref.state == STEP
-        if not self.ref.allowed("Set"):
+        fixed_now = v.causality == "parameter" and v.variability != "tunable" and self.ref.state in self.ref.initialized
+        if not self.ref.allowed("SetDiscrete"):
             expected = ERROR
         elif as_type != v.type or v.causality in ("output", "local", "independent") or fixed_now or not valid:
             expected = self.ref.refuse()
@@ -167,10 +189,10 @@ class Runner:
             expected = ERROR
         elif null or not finite or v.causality in ("output", "local", "independent") or v.variability == "constant":
             expected = self.ref.refuse()
-        elif v.causality == "parameter" and v.variability == "fixed" and self.ref.state == STEP:
+        elif v.causality == "parameter" and v.variability != "tunable" and self.ref.state in self.ref.initialized:
             expected = self.ref.refuse()
-        elif v.causality == "parameter" and self.ref.state == STEP and v.variability != "tunable":
-            expected = self.ref.refuse()
+        elif v.causality == "parameter" and self.ref.state == CONT:
+            expected = self.ref.refuse()  # a tunable parameter changes in event mode, not in continuous time
         else:
             expected = OK
         self.check(f"SetReal {v.name} = {value}", status, expected)
@@ -227,7 +249,7 @@ class Runner:
         status = self.raw.Reset(self.c)
         self.check("Reset", status, OK)
         self.ref.state, self.ref.time, self.ref.stop = INST, 0.0, None
-        for s, _ in self.states:
+        for s, *_ in self.states:
             self.raw.FreeFMUstate(self.c, byref(s))
         self.states = []
 
@@ -259,16 +281,16 @@ class Runner:
         if what == "get":
             s = c_void_p()
             status = self.check("GetFMUstate", self.raw.GetFMUstate(self.c, byref(s)), OK)
-            if self.ref.state == STEP:
-                self.states.append((s, self.ref.time))
+            if self.ref.state in self.ref.initialized:
+                self.states.append((s, self.ref.time, self.ref.state))
             else:
                 self.raw.FreeFMUstate(self.c, byref(s))
-        elif what == "set" and self.states and self.ref.state == STEP:
-            s, t = self.rng.choice(self.states)
+        elif what == "set" and self.states and self.ref.state in self.ref.initialized:
+            s, t, state = self.rng.choice(self.states)
             self.check("SetFMUstate", self.raw.SetFMUstate(self.c, s), OK)
-            self.ref.time = t
+            self.ref.time, self.ref.state = t, state
         elif what == "serialize" and self.states:
-            s, t = self.rng.choice(self.states)
+            s, t, state = self.rng.choice(self.states)
             size = c_size_t()
             self.check("SerializedFMUstateSize", self.raw.SerializedFMUstateSize(self.c, s, byref(size)), OK)
             buf = ctypes.create_string_buffer(size.value)
@@ -281,8 +303,8 @@ class Runner:
             status = self.raw.DeSerializeFMUstate(self.c, bytes(blob), len(blob), byref(back))
             self.check("DeSerializeFMUstate", status, ERROR if damaged else OK)
             if status == OK:
-                if self.ref.state == STEP:
-                    self.states.append((back, t))
+                if self.ref.state in self.ref.initialized:
+                    self.states.append((back, t, state))
                 else:
                     self.raw.FreeFMUstate(self.c, byref(back))
 
@@ -319,18 +341,100 @@ class Runner:
             assert self.raw.DoStep(self.c, k * 1e-3, 1e-3, 1) == OK, self.raw.text()[-400:]
 
     def close(self):
-        for s, _ in self.states:
+        for s, *_ in self.states:
             self.raw.FreeFMUstate(self.c, byref(s))
         self.raw.FreeInstance(self.c)
 
 
+class MeRunner(Runner):
+    """The same random calls on a model-exchange instance: the co-simulation calls are always refused, and the
+    model-exchange calls take the place of DoStep."""
+    kind, reference = MODEL_EXCHANGE, MeReference
+
+    def call(self):
+        self.logged = len(self.raw.messages)
+        if self.rng.random() < 0.35:
+            nxt = {INST: self.enter, INIT: self.exit, EVENT: self.me, CONT: self.me, TERMINATED: self.reset, ERR: self.reset}
+            return nxt[self.ref.state]()
+        kind = self.rng.choice(["get", "set", "typed", "me", "me", "me", "me", "step", "lifecycle", "lifecycle", "status",
+                                "state", "logging", "unsupported", "constants"])
+        getattr(self, kind)()
+
+    def lifecycle(self, what=None):
+        what = what or self.rng.choice(["setup", "enter", "exit", "terminate", "reset"])
+        if what != "exit":
+            return super().lifecycle(what)
+        status = self.raw.ExitInitializationMode(self.c)
+        self.check("ExitInitializationMode", status, OK if self.ref.allowed("ExitInitializationMode") else ERROR)
+        if status == OK:
+            self.ref.state = EVENT
+
+    def me(self):
+        n, nz = len(self.md.derivatives), self.md.numberOfEventIndicators
+        which = self.rng.choice(["EnterEventMode", "NewDiscreteStates", "EnterContinuousTimeMode", "CompletedIntegratorStep",
+                                 "SetTime", "SetContinuousStates", "GetEventIndicators", "GetContinuousStates",
+                                 "GetDerivatives", "GetNominalsOfContinuousStates"])
+        wrong = self.rng.random() < 0.08  # a wrong array length, a NULL pointer or a non-finite value
+        allowed = self.ref.allowed(which)
+        if which in ("EnterEventMode", "EnterContinuousTimeMode"):
+            status = getattr(self.raw, which)(self.c)
+            self.check(which, status, OK if allowed else ERROR)
+            if status == OK:
+                self.ref.state = EVENT if which == "EnterEventMode" else CONT
+        elif which == "NewDiscreteStates":
+            info = fmi2EventInfo()
+            status = self.raw.NewDiscreteStates(self.c, None if wrong else byref(info))
+            self.check(which, status, ERROR if not allowed else self.ref.refuse() if wrong else OK)
+            if status == OK:
+                assert not info.newDiscreteStatesNeeded and not info.terminateSimulation
+        elif which == "CompletedIntegratorStep":
+            event, terminate = c_int(7), c_int(7)
+            status = self.raw.CompletedIntegratorStep(self.c, 1, None if wrong else byref(event), byref(terminate))
+            self.check(which, status, ERROR if not allowed else self.ref.refuse() if wrong else OK)
+            if status == OK:
+                assert (event.value, terminate.value) == (0, 0)
+        elif which == "SetTime":
+            t = math.nan if wrong else self.ref.time + self.rng.choice([0.0, 1e-3, 1e-2])
+            status = self.check(which, self.raw.SetTime(self.c, t), ERROR if not allowed else self.ref.refuse() if wrong else OK)
+            if status == OK:
+                self.ref.time = t
+        elif which == "SetContinuousStates":
+            status, x = self.raw.array("GetContinuousStates", self.c, n) if self.ref.state != ERR else (ERROR, [0.0] * n)
+            if wrong:
+                x = x + [0.0] if self.rng.random() < 0.5 or not x else x[:-1] + [math.nan]
+            else:
+                x = [v * self.rng.uniform(0.999, 1.001) for v in x]
+            status = self.raw.SetContinuousStates(self.c, (c_double * len(x))(*x) if x else None, len(x))
+            self.check(which, status, ERROR if not allowed else self.ref.refuse() if wrong else OK)
+        else:
+            size = {"GetEventIndicators": nz}.get(which, n) + (1 if wrong else 0)
+            status, values = self.raw.array(which, self.c, size)
+            self.check(f"{which}({size})", status, ERROR if not allowed else self.ref.refuse() if wrong else OK)
+            if status == OK:
+                assert all(math.isfinite(v) for v in values), (which, values)
+
+    def recover(self):
+        """Reset, then initialization, an event iteration and a few evaluations: the instance is usable again."""
+        self.reset()
+        n = len(self.md.derivatives)
+        for name, status in [("SetupExperiment", self.raw.SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0)),
+                             ("EnterInitializationMode", self.raw.EnterInitializationMode(self.c)),
+                             ("ExitInitializationMode", self.raw.ExitInitializationMode(self.c)),
+                             ("NewDiscreteStates", self.raw.new_discrete_states(self.c)[0]),
+                             ("EnterContinuousTimeMode", self.raw.EnterContinuousTimeMode(self.c)),
+                             ("SetTime", self.raw.SetTime(self.c, 1e-3)),
+                             ("GetDerivatives", self.raw.array("GetDerivatives", self.c, n)[0])]:
+            assert status == OK, f"after Reset, {name}: {status}\n{self.raw.text()[-400:]}"
+
+
+@pytest.mark.parametrize("interface", ["CS", "ME"])
 @pytest.mark.parametrize("which", ["plant", "controller", "drives"])
-def test_random_call_sequences_follow_the_reference_state_machine(which, request, tmp_path):
+def test_random_call_sequences_follow_the_reference_state_machine(which, interface, request, tmp_path):
     raw = RawFMU(request.getfixturevalue(f"{which}_fmu"), tmp_path / which)
     calls = 0
     for seed in range(SEQUENCES):
-        rng = random.Random(f"{which}-{seed}")
-        runner = Runner(raw, rng)
+        rng = random.Random(f"{which}-{interface}-{seed}" if interface == "ME" else f"{which}-{seed}")
+        runner = (MeRunner if interface == "ME" else Runner)(raw, rng)
         try:
             for _ in range(CALLS):
                 runner.call()
@@ -341,4 +445,4 @@ def test_random_call_sequences_follow_the_reference_state_machine(which, request
         finally:
             runner.close()
         raw.messages.clear()
-    print(f"{which}: {SEQUENCES} sequences, {calls} random calls")
+    print(f"{which} ({interface}): {SEQUENCES} sequences, {calls} random calls")

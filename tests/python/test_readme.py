@@ -60,7 +60,7 @@ def test_the_readme_has_the_examples_this_test_runs():
     assert any("MassSpring.fmu target/fmu/examples/MassSpring.fmu" in line for line in CABLESIM_LINES)
     assert sum(" sweep " in line for line in CABLESIM_LINES) == 2
     assert any(line.startswith("target/release/cablesim info ") for line in CABLESIM_LINES)
-    assert len(blocks("python")) == 2
+    assert len(blocks("python")) == 3
     # Every file a README line names is one the reader has (or builds with the two commands and the sensor script).
     for line in CABLESIM_LINES:
         for word in line.split():
@@ -123,8 +123,18 @@ def test_the_fmpy_snippet_runs_as_written(scratch):
     assert abs(y - 0.4) < 2e-3, y
 
 
-def test_the_dask_snippet_runs_as_written_and_matches_the_local_sweep(scratch):
+def test_the_model_exchange_snippet_runs_as_written_and_agrees_with_the_cs_plant(scratch):
+    from fmpy import simulate_fmu
+
     result = subprocess.run([sys.executable, "-c", blocks("python")[1]], cwd=scratch, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    y = float(result.stdout.strip().splitlines()[-1])
+    cs = simulate_fmu(str(scratch / "target/fmu/CableRobotPlant.fmu"), stop_time=1.0, output=["y"])
+    assert abs(y - cs["y"][-1]) < 1e-6, (y, cs["y"][-1])
+
+
+def test_the_dask_snippet_runs_as_written_and_matches_the_local_sweep(scratch):
+    result = subprocess.run([sys.executable, "-c", blocks("python")[2]], cwd=scratch, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     dask_runs = (scratch / "out" / "monte_carlo_dask" / "runs.csv").read_text()
     local = subprocess.run(["bash", "-c", next(l for l in CABLESIM_LINES if "monte_carlo.toml" in l) + " --no-plots --threads 2"], cwd=scratch,

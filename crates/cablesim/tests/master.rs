@@ -52,10 +52,11 @@ fn bad_fmus_give_errors_that_name_the_problem() {
     assert!(open_error(&empty_zip).contains("no modelDescription.xml"));
     let malformed = broken(w, "malformed", |t| t.replace("</ModelVariables>", ""));
     assert!(open_error(&malformed).contains("malformed XML"), "{}", open_error(&malformed));
+    // The example holds both interfaces; without its <CoSimulation> it is model exchange only.
     let me_only = broken(w, "me", |t| {
         let start = t.find("<CoSimulation").unwrap();
         let end = start + t[start..].find("/>").unwrap() + 2;
-        format!("{}<ModelExchange modelIdentifier=\"MassSpring\"/>{}", &t[..start], &t[end..])
+        format!("{}{}", &t[..start], &t[end..])
     });
     assert!(open_error(&me_only).contains("model-exchange-only"), "{}", open_error(&me_only));
     let fmi1 = broken(w, "fmi1", |t| t.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\""));
@@ -396,11 +397,11 @@ fn outputs_are_trimmed_and_take_patterns_and_dotted_file_names_make_components()
     let header = text.lines().next().unwrap();
     assert_eq!(
         header,
-        "\"time\",\"Modelica.Mechanics.MassSpring.F\",\"Modelica.Mechanics.MassSpring.x\",\"Modelica.Mechanics.MassSpring.v\",\"Modelica.Mechanics.MassSpring.m\",\"Modelica.Mechanics.MassSpring.k\",\"Modelica.Mechanics.MassSpring.c\",\"Modelica.Mechanics.MassSpring.x0\",\"Modelica.Mechanics.MassSpring.v0\",\"p.y\""
+        "\"time\",\"Modelica.Mechanics.MassSpring.F\",\"Modelica.Mechanics.MassSpring.x\",\"Modelica.Mechanics.MassSpring.v\",\"Modelica.Mechanics.MassSpring.m\",\"Modelica.Mechanics.MassSpring.k\",\"Modelica.Mechanics.MassSpring.c\",\"Modelica.Mechanics.MassSpring.x0\",\"Modelica.Mechanics.MassSpring.v0\",\"Modelica.Mechanics.MassSpring.der(x)\",\"Modelica.Mechanics.MassSpring.der(v)\",\"p.y\""
     );
     let last: Vec<f64> = text.lines().last().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
     assert_eq!(last[5], 9.0, "--set trims around the name and the value");
-    assert_eq!(last[2], last[9], "p.y is the spring's x");
+    assert_eq!(last[2], last[11], "p.y is the spring's x");
     let (code, _, stderr) = cablesim(&["run", path(&other), "--outputs", "z*"], &w.0);
     assert_eq!(code, 1);
     assert!(stderr.contains("--outputs p.z*: the pattern z* matches no variable of p"), "{stderr}");
@@ -412,7 +413,7 @@ fn info_lists_the_variables_and_bare_cablesim_prints_help() {
     let ssp = coupled_ssp(&w.0);
     let (code, stdout, stderr) = cablesim(&["info", path(&example_fmu("MassSpring"))], &w.0);
     assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.contains("(FMI 2.0, co-simulation; model MassSpring, 8 variables)"), "{stdout}");
+    assert!(stdout.contains("(FMI 2.0, co-simulation and model exchange; model MassSpring, 10 variables)"), "{stdout}");
     let k = stdout.lines().find(|l| l.starts_with("k ")).unwrap();
     let cells: Vec<&str> = k.split("  ").map(str::trim).filter(|c| !c.is_empty()).collect();
     assert_eq!(cells, ["k", "parameter", "fixed", "Real", "N/m", "4", "spring stiffness"]);

@@ -59,7 +59,7 @@ pub fn html<M: Model>(definition: &Definition<M>, about_html: &str) -> String {
 
 /// The `main` of a describe program: prints the model's `modelDescription.xml` (argument `model-description`)
 /// or `documentation/index.html` (`documentation`). A build tool runs it to package an FMU whose crate it
-/// cannot link (every FMU crate carries the same 34 `fmi2*` symbols, so two cannot share one binary).
+/// cannot link (every FMU crate carries the same 44 `fmi2*` symbols, so two cannot share one binary).
 pub fn describe_main<M: Model>(about_html: &str) -> std::process::ExitCode {
     let definition = Definition::<M>::new();
     match std::env::args().nth(1).as_deref() {

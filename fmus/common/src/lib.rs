@@ -66,11 +66,12 @@ pub fn array<const K: usize>(
 }
 
 /// The paragraph of both FMUs' documentation/index.html that says what they are and how to connect them.
-pub const ABOUT_HTML: &str = r#"<p>An FMI 2.0 co-simulation FMU of the <code>cablerobot</code> project, implementing M. A. Khosravi and H. D. Taghirad,
+pub const ABOUT_HTML: &str = r#"<p>An FMI 2.0 FMU (co-simulation and model exchange in one archive) of the <code>cablerobot</code> project, implementing M. A. Khosravi and H. D. Taghirad,
 <em>Robust PID Control of Cable-Driven Robots with Elastic Cables</em>. Plant and controller are separate FMUs
 (<code>CableRobotPlant</code>, <code>CableRobotController</code>) that any FMI 2.0 master composes: connect the plant's
 <code>x, y, phi, vx, vy, omega, L1dot[i], L2dot[i]</code> to the controller's inputs of the same name, and the controller's
 <code>u[i]</code> to the plant's <code>u[i]</code>. Give both FMUs the same geometry parameters.</p>
 <p>Defaults are the paper's section IV scenario (K = 1000 N/m, K<sub>P</sub> = 250, K<sub>V</sub> = 40, K<sub>I</sub> = 20,
 K<sub>d</sub> = 350) on the KNTU planar frame with a 0.5 m end-effector bar.</p>
-<p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>"#;
+<p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>
+<p>Model exchange: the continuous states are the variables whose <code>der(&hellip;)</code> is listed below, in that order.</p>"#;
