@@ -18,7 +18,7 @@ use std::process::{Command, ExitCode};
 
 use cablesim::model_description::{parse, ModelDescription};
 use fmi2_export::documentation::{escape, html};
-use fmi2_export::example::{MassSpring, Passthrough};
+use fmi2_export::example::{BouncingBall, MassSpring, Passthrough};
 use fmi2_export::{Definition, Model};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
@@ -362,7 +362,13 @@ fn build_fmus() -> Result<PathBuf, String> {
         "<p>y = u: for measuring what a master costs per step.</p>",
     )
     .write(&examples)?;
-    for f in fmus.iter().chain([&ssp, &with_drives, &example, &passthrough]) {
+    let ball = Packaged::linked::<BouncingBall>(
+        "bouncing_ball",
+        &release,
+        "<p>A bouncing ball: the export crate's example of a model with events (its event indicator is the height).</p>",
+    )
+    .write(&examples)?;
+    for f in fmus.iter().chain([&ssp, &with_drives, &example, &passthrough, &ball]) {
         println!("wrote {}", f.display());
     }
     Ok(out_dir)

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use fmi2_sys::Fmi2Functions;
+use fmi2_sys::{Fmi2Functions, Fmi2MeFunctions};
 
 use super::error::{fail, Context, IoContext, Result};
 use super::model_description::{parse, ModelDescription};
@@ -93,6 +93,8 @@ pub struct Fmu {
     pub model_identifier: String,
     /// The 34 functions, valid while `_library` is loaded.
     pub functions: Fmi2Functions,
+    /// The 10 model-exchange functions, when the FMU declares `<ModelExchange>` in the same binary.
+    pub me_functions: Option<Fmi2MeFunctions>,
     _library: libloading::Library,
     _extracted: Option<TempDir>,
 }
@@ -174,7 +176,26 @@ impl Fmu {
             })
         }
         .map_err(|missing| fail!("{shown}: {binary_entry} does not export {missing}"))?;
+        // Model exchange from the same binary (as the Reference FMUs and ours ship it); an FMU whose two
+        // interfaces are separate binaries runs as co-simulation only.
+        let same_binary = description.model_exchange.as_ref().is_some_and(|m| m.model_identifier == model_identifier);
+        let me_functions = if same_binary {
+            // SAFETY: as for `functions`.
+            Some(
+                unsafe {
+                    Fmi2MeFunctions::load(|name| {
+                        library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol)
+                    })
+                }
+                .map_err(|missing| {
+                    fail!("{shown}: declares <ModelExchange> but {binary_entry} does not export {missing}")
+                })?,
+            )
+        } else {
+            None
+        };
         Ok(Fmu {
+            me_functions,
             path: path.to_path_buf(),
             shown: shown.to_owned(),
             root,

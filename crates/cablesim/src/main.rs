@@ -138,6 +138,14 @@ struct RunArgs {
     /// Print every log message of the FMUs.
     #[arg(long)]
     log: bool,
+    /// Components to run as model exchange (comma separated names or patterns): cablesim integrates their
+    /// states together with its own variable-step solver, locating their events; the others co-simulate.
+    #[arg(long = "model-exchange", value_name = "COMPONENTS", value_delimiter = ',')]
+    model_exchange: Vec<String>,
+    /// The model-exchange solver's relative tolerance (its absolute tolerance is this times each state's
+    /// nominal).
+    #[arg(long, default_value_t = cablesim::system::DEFAULT_TOLERANCE)]
+    tolerance: f64,
     /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
     /// folder name of an extracted FMU).
     #[arg(long = "name", value_name = "NAME")]
@@ -259,6 +267,21 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         let component = components.iter_mut().find(|x| x.name == c).expect("qualified names a component");
         component.set(&var, &value, &format!("--set {v}"));
     }
+    for pattern in &args.model_exchange {
+        let pattern = pattern.trim();
+        let mut found = false;
+        for c in components.iter_mut().filter(|c| cablesim::names::matches(pattern, &c.name)) {
+            c.interface = cablesim::slave::Interface::ModelExchange;
+            found = true;
+        }
+        if !found {
+            let hint = cablesim::names::did_you_mean(pattern, names.iter().copied());
+            return Err(Error::option("--model-exchange", pattern, format!("no component is named {pattern}{hint}")));
+        }
+    }
+    if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
+        return Err(Error::option("--tolerance", &args.tolerance.to_string(), "the tolerance must be in (0, 1)"));
+    }
     let outputs = match &args.outputs {
         None => None,
         Some(list) => {
@@ -283,6 +306,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         log_all: args.log,
         output_interval: args.output_interval,
         on_discard,
+        tolerance: Some(args.tolerance),
     };
     Ok((spec, system))
 }

@@ -106,8 +106,27 @@ pub enum StepOutcome {
     },
 }
 
+/// Which interface an instance serves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Interface {
+    #[default]
+    CoSimulation,
+    /// The master integrates the instance's continuous states itself.
+    ModelExchange,
+}
+
+/// What one model-exchange event iteration (fmi2NewDiscreteStates) reported.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: bool,
+    pub terminate: bool,
+    pub states_changed: bool,
+    pub next_event_time: Option<f64>,
+}
+
 pub struct Slave {
     pub name: String,
+    pub interface: Interface,
     /// Shared by every instance of this FMU in one thread (a sweep opens each FMU once per worker).
     pub fmu: Rc<Fmu>,
     component: s::fmi2Component,
@@ -130,7 +149,13 @@ pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
 }
 
 impl Slave {
-    pub fn instantiate(fmu: Rc<Fmu>, name: &str, logging_on: bool) -> Result<Slave> {
+    pub fn instantiate(fmu: Rc<Fmu>, name: &str, logging_on: bool, interface: Interface) -> Result<Slave> {
+        if interface == Interface::ModelExchange && fmu.me_functions.is_none() {
+            return Err(fail!(
+                "{name} ({}): cannot run as model exchange: the FMU has no <ModelExchange> in its co-simulation binary",
+                fmu.shown
+            ));
+        }
         let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default() });
         let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
@@ -146,7 +171,10 @@ impl Slave {
         let component = unsafe {
             (fmu.functions.fmi2Instantiate)(
                 name_c.as_ptr(),
-                s::fmi2CoSimulation,
+                match interface {
+                    Interface::CoSimulation => s::fmi2CoSimulation,
+                    Interface::ModelExchange => s::fmi2ModelExchange,
+                },
                 guid.as_ptr(),
                 resources.as_ptr(),
                 &*callbacks,
@@ -162,7 +190,7 @@ impl Slave {
                 log: log.tail(LOG_LINES_SHOWN),
             });
         }
-        Ok(Slave { name: name.to_owned(), fmu, component, log, _callbacks: callbacks, _name_c: name_c })
+        Ok(Slave { name: name.to_owned(), interface, fmu, component, log, _callbacks: callbacks, _name_c: name_c })
     }
 
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
@@ -313,6 +341,78 @@ impl Slave {
         }
         // The message is built only on failure: formatting t on every step would cost more than a cheap FMU's step.
         self.check(&format!("fmi2DoStep at t = {t}"), st).map(|_| StepOutcome::Completed)
+    }
+
+    /// The model-exchange functions (only an ME instance calls them: [`Slave::instantiate`] checked they exist).
+    fn me(&self) -> &s::Fmi2MeFunctions {
+        self.fmu.me_functions.as_ref().expect("an ME instance has the ME functions")
+    }
+
+    pub fn enter_event_mode(&self) -> Result<()> {
+        let st = unsafe { (self.me().fmi2EnterEventMode)(self.component) };
+        self.check("fmi2EnterEventMode", st)
+    }
+
+    pub fn new_discrete_states(&self) -> Result<EventInfo> {
+        let mut info = s::fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        let st = unsafe { (self.me().fmi2NewDiscreteStates)(self.component, &mut info) };
+        self.check("fmi2NewDiscreteStates", st)?;
+        Ok(EventInfo {
+            new_discrete_states_needed: info.newDiscreteStatesNeeded != 0,
+            terminate: info.terminateSimulation != 0,
+            states_changed: info.valuesOfContinuousStatesChanged != 0,
+            next_event_time: (info.nextEventTimeDefined != 0).then_some(info.nextEventTime),
+        })
+    }
+
+    pub fn enter_continuous_time_mode(&self) -> Result<()> {
+        let st = unsafe { (self.me().fmi2EnterContinuousTimeMode)(self.component) };
+        self.check("fmi2EnterContinuousTimeMode", st)
+    }
+
+    /// (enterEventMode, terminateSimulation) after an accepted integrator step.
+    pub fn completed_integrator_step(&self) -> Result<(bool, bool)> {
+        let (mut event, mut terminate) = (0, 0);
+        let st = unsafe { (self.me().fmi2CompletedIntegratorStep)(self.component, 1, &mut event, &mut terminate) };
+        self.check("fmi2CompletedIntegratorStep", st)?;
+        Ok((event != 0, terminate != 0))
+    }
+
+    pub fn set_time(&self, t: f64) -> Result<()> {
+        let st = unsafe { (self.me().fmi2SetTime)(self.component, t) };
+        self.check("fmi2SetTime", st)
+    }
+
+    pub fn set_continuous_states(&self, x: &[f64]) -> Result<()> {
+        let st = unsafe { (self.me().fmi2SetContinuousStates)(self.component, x.as_ptr(), x.len()) };
+        self.check("fmi2SetContinuousStates", st)
+    }
+
+    pub fn get_derivatives(&self, dx: &mut [f64]) -> Result<()> {
+        let st = unsafe { (self.me().fmi2GetDerivatives)(self.component, dx.as_mut_ptr(), dx.len()) };
+        self.check("fmi2GetDerivatives", st)
+    }
+
+    pub fn get_event_indicators(&self, z: &mut [f64]) -> Result<()> {
+        let st = unsafe { (self.me().fmi2GetEventIndicators)(self.component, z.as_mut_ptr(), z.len()) };
+        self.check("fmi2GetEventIndicators", st)
+    }
+
+    pub fn get_continuous_states(&self, x: &mut [f64]) -> Result<()> {
+        let st = unsafe { (self.me().fmi2GetContinuousStates)(self.component, x.as_mut_ptr(), x.len()) };
+        self.check("fmi2GetContinuousStates", st)
+    }
+
+    pub fn get_nominals(&self, x: &mut [f64]) -> Result<()> {
+        let st = unsafe { (self.me().fmi2GetNominalsOfContinuousStates)(self.component, x.as_mut_ptr(), x.len()) };
+        self.check("fmi2GetNominalsOfContinuousStates", st)
     }
 
     /// The last `n` lines of the instance's log.

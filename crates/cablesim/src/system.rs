@@ -15,12 +15,13 @@
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
+use super::continuous::{Continuous, EventOutcome, Member, Rhs};
 use super::error::{fail, Context, Result};
 use super::fmu::Fmu;
 use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType};
 use super::names::{did_you_mean, select};
 use super::sinks::Sink;
-use super::slave::{parse_value, Slave, StepOutcome, Value};
+use super::slave::{parse_value, Interface, Slave, StepOutcome, Value};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Schedule {
@@ -62,6 +63,9 @@ pub struct ComponentSpec {
     pub values: Vec<Setting>,
     /// The component's communication step, a multiple of the system's (base) step; `None`: the base step.
     pub step: Option<f64>,
+    /// Co-simulation (the FMU steps itself), or model exchange (cablesim integrates it, with the system's
+    /// other model-exchange components, at the base step's communication points).
+    pub interface: Interface,
 }
 
 impl ComponentSpec {
@@ -129,7 +133,12 @@ pub struct SystemSpec {
     /// Record every k-th communication point (0 or 1: all of them); the first and the last are always recorded.
     pub output_interval: u64,
     pub on_discard: OnDiscard,
+    /// The model-exchange solver's relative tolerance (absolute: it times each state's nominal); `None`: 1e-8.
+    pub tolerance: Option<f64>,
 }
+
+/// The model-exchange solver's tolerance when none is given.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 
 /// Opens the FMU of every component of `spec`, in order (names checked once, in [`System::with_fmus`]).
 pub fn open_fmus(spec: &SystemSpec) -> Result<Vec<Rc<Fmu>>> {
@@ -283,6 +292,8 @@ pub struct System {
     groups: Vec<RealGroup>,
     /// Per component: the Real groups and the other links that feed its inputs (decided once, used every step).
     inputs: Vec<(Vec<usize>, Vec<usize>)>,
+    /// The model-exchange components and their solver, if there are any.
+    continuous: Option<Continuous>,
     spec: SystemSpec,
 }
 
@@ -312,7 +323,7 @@ impl System {
             if slaves.iter().any(|s: &Slave| s.name == c.name) {
                 return Err(fail!("two components are named {}", c.name));
             }
-            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all)?);
+            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all, c.interface)?);
         }
         let decimation =
             spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
@@ -346,7 +357,8 @@ impl System {
                 (groups, others)
             })
             .collect();
-        let system = System { slaves, decimation, links, groups, inputs, spec };
+        let continuous = Self::continuous(&slaves, &spec, &decimation)?;
+        let system = System { slaves, decimation, links, groups, inputs, continuous, spec };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
             for s in &c.values {
                 slave.variable(&s.variable).and_then(|v| parse_value(v, &s.value)).context(|| s.origin.clone())?;
@@ -354,6 +366,45 @@ impl System {
         }
         system.recorder().map(drop)?;
         Ok(system)
+    }
+
+    /// The model-exchange components, each with its parts of the joint state and indicator vectors; they take
+    /// no step of their own (the solver stops at every base communication point).
+    fn continuous(slaves: &[Slave], spec: &SystemSpec, decimation: &[u64]) -> Result<Option<Continuous>> {
+        let mut members = vec![];
+        let (mut n, mut nz) = (0, 0);
+        for (i, s) in slaves.iter().enumerate().filter(|(_, s)| s.interface == Interface::ModelExchange) {
+            if decimation[i] != 1 {
+                return Err(fail!(
+                    "component {}: a model-exchange component takes no step of its own (the solver's steps are its own)",
+                    s.name
+                ));
+            }
+            let d = &s.fmu.description;
+            let (states, indicators) = (d.model_structure.derivatives.len(), d.number_of_event_indicators as usize);
+            members.push(Member { slave: i, states: n..n + states, indicators: nz..nz + indicators });
+            (n, nz) = (n + states, nz + indicators);
+        }
+        if members.is_empty() {
+            return Ok(None);
+        }
+        Continuous::new(members, spec.tolerance.unwrap_or(DEFAULT_TOLERANCE)).map(Some)
+    }
+
+    /// The counters of the model-exchange solver (None without model-exchange components).
+    pub fn solver_statistics(&self) -> Option<super::continuous::Statistics> {
+        self.continuous.as_ref().map(|c| c.statistics)
+    }
+
+    /// Passes every connection into the model-exchange members, as many times as there are members, so that
+    /// chains of direct feedthrough between them settle.
+    fn pass_to_members(&mut self, members: &[Member]) -> Result<()> {
+        for _ in 0..members.len() {
+            for m in members {
+                self.propagate(m.slave, 0)?;
+            }
+        }
+        Ok(())
     }
 
     /// The link of connection `c`, checked: both ends exist, the source is an output, the target an input, and
@@ -532,6 +583,53 @@ impl System {
         for s in &self.slaves {
             s.exit_initialization_mode()?;
         }
+        self.start_continuous(start)
+    }
+
+    /// Runs `f` on the model-exchange solver and the system (the solver is lent out meanwhile); `None` without
+    /// model-exchange components.
+    fn with_continuous<T>(&mut self, f: impl FnOnce(&mut Continuous, &mut System) -> Result<T>) -> Option<Result<T>> {
+        let mut continuous = self.continuous.take()?;
+        let result = f(&mut continuous, self);
+        self.continuous = Some(continuous);
+        Some(result)
+    }
+
+    /// The slave indices of the model-exchange members.
+    fn members(&self) -> Vec<usize> {
+        self.continuous.as_ref().map(|c| c.members.iter().map(|m| m.slave).collect()).unwrap_or_default()
+    }
+
+    /// The model-exchange members' first event iteration, their states and nominals read.
+    fn start_continuous(&mut self, start: f64) -> Result<()> {
+        let started = self.with_continuous(|c, system| {
+            let n = c.members.last().map_or(0, |m| m.states.end);
+            let (mut x, mut nominal) = (vec![0.0; n], vec![1.0; n]);
+            for m in &c.members {
+                system.slaves[m.slave].get_continuous_states(&mut x[m.states.clone()])?;
+                system.slaves[m.slave].get_nominals(&mut nominal[m.states.clone()])?;
+            }
+            c.start(system, start, x, nominal)
+        });
+        match started.transpose()?.flatten() {
+            Some(slave) => {
+                Err(fail!("{} asked to end the simulation at its start, t = {start}", self.slaves[slave].name))
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Integrates the model-exchange members from `t` to `t + h` (their inputs from co-simulation components
+    /// held); a member that asks to end the simulation becomes a discard, and every member is held.
+    fn advance_continuous(&mut self, t: f64, h: f64, held: &mut [bool], discards: &mut Vec<Discard>) -> Result<()> {
+        let Some(advanced) = self.with_continuous(|c, system| c.advance(system, t, t + h)) else { return Ok(()) };
+        if let Some((slave, at)) = advanced? {
+            for i in self.members() {
+                held[i] = true;
+            }
+            let (component, log) = (self.slaves[slave].name.clone(), self.slaves[slave].log_tail(3));
+            discards.push(Discard { component, time: t, last_successful_time: at, terminated: true, log });
+        }
         Ok(())
     }
 
@@ -568,9 +666,24 @@ impl System {
     ) -> Result<bool> {
         let gauss_seidel = self.spec.schedule == Schedule::GaussSeidel;
         let before = discards.len();
-        for (i, held) in held.iter_mut().enumerate() {
+        let first_member = self.continuous.as_ref().and_then(|c| c.members.first()).map(|m| m.slave);
+        for i in 0..held.len() {
             let d = self.decimation[i];
-            if *held || !k.is_multiple_of(d) {
+            if held[i] || !k.is_multiple_of(d) {
+                continue;
+            }
+            if self.slaves[i].interface == Interface::ModelExchange {
+                // The model-exchange members advance together, in the place of the first of them.
+                if Some(i) == first_member {
+                    if gauss_seidel {
+                        // By index: the step loop allocates nothing.
+                        for j in 0..self.continuous.as_ref().map_or(0, |c| c.members.len()) {
+                            let m = self.continuous.as_ref().expect("counted above").members[j].slave;
+                            self.propagate(m, k)?;
+                        }
+                    }
+                    self.advance_continuous(t, h, held, discards)?;
+                }
                 continue;
             }
             if gauss_seidel {
@@ -578,7 +691,7 @@ impl System {
             }
             let h = if d == 1 { h } else { d as f64 * self.spec.step };
             if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
-                *held = true;
+                held[i] = true;
                 let (component, log) = (self.slaves[i].name.clone(), self.slaves[i].log_tail(3));
                 discards.push(Discard { component, time: t, last_successful_time, terminated, log });
             }
@@ -650,5 +763,78 @@ impl System {
             }
         }
         Ok(report)
+    }
+}
+
+impl Rhs for System {
+    fn derivatives(&mut self, members: &[Member], t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        for m in members {
+            let s = &self.slaves[m.slave];
+            s.set_time(t)?;
+            s.set_continuous_states(&x[m.states.clone()])?;
+        }
+        self.pass_to_members(members)?;
+        for m in members {
+            self.slaves[m.slave].get_derivatives(&mut dx[m.states.clone()])?;
+        }
+        Ok(())
+    }
+
+    fn indicators(&mut self, members: &[Member], z: &mut [f64]) -> Result<()> {
+        for m in members {
+            self.slaves[m.slave].get_event_indicators(&mut z[m.indicators.clone()])?;
+        }
+        Ok(())
+    }
+
+    fn event_iteration(&mut self, members: &[Member], t: f64, enter: bool, x: &mut [f64]) -> Result<EventOutcome> {
+        const ITERATIONS: usize = 100;
+        for m in members {
+            if enter {
+                self.slaves[m.slave].enter_event_mode()?;
+            }
+            self.slaves[m.slave].set_time(t)?;
+        }
+        let mut outcome = EventOutcome::default();
+        for iteration in 0.. {
+            if iteration == ITERATIONS {
+                return Err(fail!("the event iteration at t = {t} did not settle in {ITERATIONS} rounds"));
+            }
+            self.pass_to_members(members)?;
+            let mut again = false;
+            outcome.next_time_event = None;
+            for m in members {
+                let info = self.slaves[m.slave].new_discrete_states()?;
+                again |= info.new_discrete_states_needed;
+                if info.terminate {
+                    outcome.terminate.get_or_insert(m.slave);
+                }
+                if info.states_changed {
+                    self.slaves[m.slave].get_continuous_states(&mut x[m.states.clone()])?;
+                }
+                if let Some(te) = info.next_event_time {
+                    outcome.next_time_event = Some(outcome.next_time_event.map_or(te, |e: f64| e.min(te)));
+                }
+            }
+            if !again {
+                break;
+            }
+        }
+        for m in members {
+            self.slaves[m.slave].enter_continuous_time_mode()?;
+        }
+        Ok(outcome)
+    }
+
+    fn completed_step(&mut self, members: &[Member]) -> Result<(bool, Option<usize>)> {
+        let (mut event, mut terminate) = (false, None);
+        for m in members {
+            let (e, t) = self.slaves[m.slave].completed_integrator_step()?;
+            event |= e;
+            if t {
+                terminate.get_or_insert(m.slave);
+            }
+        }
+        Ok((event, terminate))
     }
 }

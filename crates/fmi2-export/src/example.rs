@@ -7,7 +7,7 @@
 //! Runge-Kutta ([`crate::integrate::rk4`]) at steps of at most 1 ms inside each communication step. It is
 //! exported by `examples/mass_spring.rs` and tested as an FMU (fmpy validates and simulates it both ways).
 
-use crate::{integrate, Model, ModelInfo, StepError, TableBuilder, Values};
+use crate::{integrate, EventUpdate, Model, ModelInfo, StepError, TableBuilder, Values};
 
 /// Value references of the mass-spring's variables, as [`Model::declare`] returns them.
 #[derive(Debug, Clone)]
@@ -177,5 +177,117 @@ impl Model for Passthrough {
         } else {
             Err(format!("the passthrough has no state, got {} numbers", state.len()))
         }
+    }
+}
+
+/// A ball dropped from `h0` onto the floor, bouncing with restitution `e`: the template for a model with events.
+/// One event indicator (the height); at the event the velocity reverses and shrinks. Between bounces the motion is
+/// exact parabolas, so an importer's results can be checked against the closed form (the first bounce at
+/// sqrt(2 h0 / g), each next one 2 e v / g later). Co-simulation steps it with [`integrate::rk4`], which locates
+/// each bounce. `examples/bouncing_ball.rs` exports it.
+#[derive(Debug, Clone)]
+pub struct BouncingBall {
+    gravity: f64,
+    restitution: f64,
+    height: f64,
+    velocity: f64,
+}
+
+/// Value references of [`BouncingBall`]'s variables.
+#[derive(Debug, Clone)]
+pub struct BouncingBallVars {
+    height: usize,
+    velocity: usize,
+    gravity: usize,
+    restitution: usize,
+    height0: usize,
+}
+
+impl Model for BouncingBall {
+    type Vars = BouncingBallVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "BouncingBall",
+        model_identifier: "BouncingBall",
+        description: "A ball bouncing on the floor: h'' = -g, and v := -e v where h reaches 0 falling",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        start_time: 0.0,
+        stop_time: 3.0,
+        step_size: 1e-2,
+    };
+
+    fn declare(t: &mut TableBuilder) -> BouncingBallVars {
+        let height = t.output("h", Some("m"), "height of the ball above the floor", &[]);
+        let velocity = t.output("v", Some("m/s"), "velocity of the ball (up is positive)", &[]);
+        let gravity = t.parameter("g", 9.81, Some("m/s2"), "gravity");
+        let restitution = t.parameter("e", 0.7, None, "coefficient of restitution");
+        t.range(restitution, Some(0.0), Some(1.0));
+        let height0 = t.parameter("h0", 1.0, Some("m"), "height the ball is dropped from");
+        t.state_derivative(height, Some("m/s"), "dh/dt = v", &[velocity]);
+        t.state_derivative(velocity, Some("m/s2"), "dv/dt = -g", &[]);
+        t.event_indicators(1);
+        BouncingBallVars { height, velocity, gravity, restitution, height0 }
+    }
+
+    fn build(values: &Values, v: &BouncingBallVars) -> Result<Self, String> {
+        let (gravity, height) = (values.real(v.gravity), values.real(v.height0));
+        if !(gravity > 0.0 && gravity.is_finite()) {
+            return Err(format!("parameter g must be finite and > 0, got {gravity}"));
+        }
+        if !(height > 0.0 && height.is_finite()) {
+            return Err(format!("parameter h0 must be finite and > 0 (above the floor), got {height}"));
+        }
+        Ok(BouncingBall { gravity, restitution: values.real(v.restitution), height, velocity: 0.0 })
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &BouncingBallVars, _time: f64) -> Result<(), String> {
+        values.set_real(v.height, self.height);
+        values.set_real(v.velocity, self.velocity);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &Values, v: &BouncingBallVars, time: f64, h: f64) -> Result<(), StepError> {
+        integrate::rk4::<Self, 2, 1>(self, values, v, time, h, MAX_STEP)
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend([self.height, self.velocity]);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        match state {
+            [h, v] => {
+                (self.height, self.velocity) = (*h, *v);
+                Ok(())
+            }
+            _ => Err(format!("the bouncing ball's state has {} numbers, expected 2", state.len())),
+        }
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[self.height, self.velocity]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        (self.height, self.velocity) = (x[0], x[1]);
+    }
+
+    fn derivatives(&self, _: &Values, _: &BouncingBallVars, _: f64, dx: &mut [f64]) -> Result<(), String> {
+        dx.copy_from_slice(&[self.velocity, -self.gravity]);
+        Ok(())
+    }
+
+    fn event_indicators(&self, _: &Values, _: &BouncingBallVars, _: f64, z: &mut [f64]) -> Result<(), String> {
+        z[0] = self.height;
+        Ok(())
+    }
+
+    /// The bounce: where the ball is at or below the floor and falling, it leaves the floor upwards.
+    fn event(&mut self, _: &Values, _: &BouncingBallVars, _: f64) -> Result<EventUpdate, String> {
+        if self.height <= 0.0 && self.velocity < 0.0 {
+            (self.height, self.velocity) = (0.0, -self.restitution * self.velocity);
+            return Ok(EventUpdate { states_changed: true, ..EventUpdate::default() });
+        }
+        Ok(EventUpdate::default())
     }
 }

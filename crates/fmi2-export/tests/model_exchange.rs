@@ -1,11 +1,12 @@
 //! Model exchange through the export layer's safe core: the ME state machine and its masks, the ME getters and
 //! setters with their length and finiteness checks, the description's `<ModelExchange>` and `<Derivatives>`,
-//! and the crate's co-simulation integrator locating a state event against the closed form of a bouncing ball.
+//! and the crate's co-simulation integrator locating state events against the closed form of the example
+//! bouncing ball.
 
-use fmi2_export::example::MassSpring;
+use fmi2_export::example::{BouncingBall as Ball, MassSpring};
 use fmi2_export::instance::{states, Interface, Status};
 use fmi2_export::testing::{instance_for, real, vr};
-use fmi2_export::{integrate, Definition, EventUpdate, Model, ModelInfo, StepError, TableBuilder, Value, Values};
+use fmi2_export::{Definition, EventUpdate, Value};
 
 fn me_instance() -> (fmi2_export::instance::Instance<MassSpring>, fmi2_export::testing::Log) {
     instance_for::<MassSpring>(Interface::ModelExchange)
@@ -111,78 +112,8 @@ fn the_description_declares_both_interfaces_the_states_and_their_derivatives() {
     assert!(initial.contains(&format!("<Unknown index=\"{}\"/>", index("der(v)"))), "derivatives are initial unknowns");
 }
 
-/// A ball dropped from h0 onto the floor, bouncing with restitution e: one event indicator (the height), an
-/// event that reverses and scales the velocity. Between bounces the motion is exact parabolas, so the first
-/// bounce is at sqrt(2 h0 / g) and the second 2 e v1 / g later.
-#[derive(Debug, Clone)]
-struct Ball {
-    height: f64,
-    velocity: f64,
-}
-
 const G: f64 = 9.81;
 const E: f64 = 0.7;
-
-impl Model for Ball {
-    type Vars = usize;
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Ball",
-        model_identifier: "Ball",
-        description: "a bouncing ball",
-        version: "1",
-        generation_tool: "test",
-        start_time: 0.0,
-        stop_time: 3.0,
-        step_size: 0.1,
-    };
-    fn declare(t: &mut TableBuilder) -> usize {
-        let h = t.output("h", Some("m"), "height", &[]);
-        let v = t.output("v", Some("m/s"), "velocity", &[]);
-        t.state_derivative(h, Some("m/s"), "dh/dt = v", &[v]);
-        t.state_derivative(v, Some("m/s2"), "dv/dt = -g", &[]);
-        t.event_indicators(1);
-        h
-    }
-    fn build(_: &Values, _: &usize) -> Result<Self, String> {
-        Ok(Ball { height: 1.0, velocity: 0.0 })
-    }
-    fn update_outputs(&mut self, values: &mut Values, h: &usize, _: f64) -> Result<(), String> {
-        values.set_real(*h, self.height);
-        values.set_real(h + 1, self.velocity);
-        Ok(())
-    }
-    fn do_step(&mut self, values: &Values, vars: &usize, time: f64, h: f64) -> Result<(), StepError> {
-        integrate::rk4::<Self, 2, 1>(self, values, vars, time, h, 1e-2)
-    }
-    fn save_state(&self, out: &mut Vec<f64>) {
-        out.extend([self.height, self.velocity]);
-    }
-    fn load_state(&mut self, s: &[f64]) -> Result<(), String> {
-        (self.height, self.velocity) = (s[0], s[1]);
-        Ok(())
-    }
-    fn continuous_states(&self, x: &mut [f64]) {
-        x.copy_from_slice(&[self.height, self.velocity]);
-    }
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        (self.height, self.velocity) = (x[0], x[1]);
-    }
-    fn derivatives(&self, _: &Values, _: &usize, _: f64, dx: &mut [f64]) -> Result<(), String> {
-        dx.copy_from_slice(&[self.velocity, -G]);
-        Ok(())
-    }
-    fn event_indicators(&self, _: &Values, _: &usize, _: f64, z: &mut [f64]) -> Result<(), String> {
-        z[0] = self.height;
-        Ok(())
-    }
-    fn event(&mut self, _: &Values, _: &usize, _: f64) -> Result<EventUpdate, String> {
-        if self.height <= 0.0 && self.velocity < 0.0 {
-            (self.height, self.velocity) = (0.0, -E * self.velocity);
-            return Ok(EventUpdate { states_changed: true, ..EventUpdate::default() });
-        }
-        Ok(EventUpdate::default())
-    }
-}
 
 #[test]
 fn the_crates_integrator_locates_state_events_as_the_closed_form_says() {

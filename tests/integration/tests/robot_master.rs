@@ -194,3 +194,45 @@ fn a_value_outside_its_range_is_said_once_in_plain_numbers() {
     assert!(!stderr.contains("Some("), "{stderr}");
     assert_eq!(std::fs::read_dir(&w.0).unwrap().count(), 0, "a run refused at its start writes nothing");
 }
+
+/// (times, x, y, phi) of a CSV cablesim wrote with `--outputs plant.x,plant.y,plant.phi`.
+fn pose_csv(path: &std::path::Path) -> Vec<[f64; 4]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().skip(1).map(|l| std::array::from_fn(|i| l.split(',').nth(i).unwrap().parse().unwrap())).collect()
+}
+
+fn pose_gap(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).flat_map(|(p, q)| (1..4).map(move |j| (p[j] - q[j]).abs())).fold(0.0, f64::max)
+}
+
+#[test]
+fn the_continuous_time_loop_converges_and_the_sampled_loop_approaches_it_as_the_step_shrinks() {
+    let work = TempDir::new("continuous-loop").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let ssp = ssp.to_str().unwrap();
+    let run = |csv: &str, extra: &[&str]| {
+        let mut args = vec!["run", ssp, "--outputs", "plant.x,plant.y,plant.phi", "--csv", csv];
+        args.extend(extra);
+        let (code, _, stderr) = cablesim(&args, &work.0);
+        assert_eq!(code, 0, "{stderr}");
+        pose_csv(&work.0.join(csv))
+    };
+    // The paper's loop as one ODE: plant and controller both model exchange, integrated by cablesim.
+    let loose = run("me8.csv", &["--model-exchange", "plant,controller", "--tolerance", "1e-8"]);
+    let tight = run("me10.csv", &["--model-exchange", "plant,controller", "--tolerance", "1e-10"]);
+    assert_eq!(loose.len(), 20_001);
+    assert!(pose_gap(&loose, &tight) < 1e-6, "{:.2e}", pose_gap(&loose, &tight));
+    // The co-simulated loop samples the controller: its gap to the ODE shrinks tenfold per tenfold step.
+    let gaps: Vec<f64> = [("1e-3", "1"), ("1e-4", "10"), ("1e-5", "100")]
+        .iter()
+        .map(|(step, every)| {
+            let sampled = run(&format!("cs{step}.csv"), &["--step", step, "--output-interval", every]);
+            pose_gap(&sampled, &tight)
+        })
+        .collect();
+    for pair in gaps.windows(2) {
+        assert!((7.0..14.0).contains(&(pair[0] / pair[1])), "{gaps:?}");
+    }
+    assert!(gaps[0] < 1e-4, "the 1 ms loop is within 1e-4 m or rad of the continuous-time one: {gaps:?}");
+}

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi2_export::example::{MassSpring, Passthrough};
+use fmi2_export::example::{BouncingBall, MassSpring, Passthrough};
 use fmi2_export::{Definition, Model};
 
 /// The target folder: `CARGO_TARGET_DIR` when set (a relative one is the workspace's), else the workspace's.
@@ -34,6 +34,7 @@ fn examples() -> &'static PathBuf {
         let dir = target_dir().join("cablesim-tests");
         write_fmu::<MassSpring>(&dir, "mass_spring");
         write_fmu::<Passthrough>(&dir, "passthrough");
+        write_fmu::<BouncingBall>(&dir, "bouncing_ball");
         dir
     })
 }
@@ -48,7 +49,7 @@ fn write_fmu<M: Model>(dir: &Path, example: &str) {
     std::fs::copy(&built, binaries.join(format!("{id}.so"))).unwrap_or_else(|e| panic!("{}: {e}", built.display()));
 }
 
-/// An example model's FMU (an extracted folder): `MassSpring` or `Passthrough`.
+/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough` or `BouncingBall`.
 pub fn example_fmu(id: &str) -> PathBuf {
     examples().join(id)
 }

@@ -1,0 +1,158 @@
+//! cablesim integrating model-exchange FMUs itself, on the export crate's examples, against closed forms: the
+//! damped oscillator alone, the bouncing ball's events, two coupled oscillators as one ODE (the sampled
+//! co-simulation of the same pair approaches it at first order as the step shrinks), a system mixing ME and CS,
+//! and the errors a user meets.
+
+mod common;
+
+use cablesim::sinks::Results;
+use cablesim::slave::Interface;
+use cablesim::system::{ComponentSpec, ConnectionSpec, Outputs, System, SystemSpec};
+use common::{cablesim, example_fmu, scratch};
+
+fn component(name: &str, id: &str, interface: Interface) -> ComponentSpec {
+    ComponentSpec { interface, ..ComponentSpec::new(name, &example_fmu(id)) }
+}
+
+fn run(spec: SystemSpec) -> (Results, System) {
+    let mut results = Results::default();
+    let mut system = System::new(spec).unwrap();
+    system.run(&mut results, &mut |_| {}).unwrap();
+    (results, system)
+}
+
+/// x(t) of the example's free oscillation (m = 1, k = 4, c = 0.5, x0 = 1, v0 = 0).
+fn free_oscillation(t: f64) -> f64 {
+    let (w, zeta) = (2.0f64, 0.5 / (2.0 * 2.0));
+    let wd = w * (1.0f64 - zeta * zeta).sqrt();
+    (-zeta * w * t).exp() * ((wd * t).cos() + zeta * w / wd * (wd * t).sin())
+}
+
+#[test]
+fn the_oscillator_as_model_exchange_is_the_closed_form_at_every_tolerance() {
+    for (tolerance, bound) in [(1e-6, 1e-5), (1e-8, 1e-7), (1e-10, 1e-9)] {
+        let spec = SystemSpec {
+            components: vec![component("spring", "MassSpring", Interface::ModelExchange)],
+            stop: 10.0,
+            step: 1e-2,
+            tolerance: Some(tolerance),
+            ..SystemSpec::default()
+        };
+        let (r, system) = run(spec);
+        let x = r.column("x").unwrap();
+        let worst = r.times.iter().zip(x).map(|(&t, &x)| (x - free_oscillation(t)).abs()).fold(0.0, f64::max);
+        assert!(worst < bound, "tolerance {tolerance}: {worst:.2e}");
+        let stats = system.solver_statistics().unwrap();
+        assert!(stats.accepted_steps >= 1000, "at least one step per communication step: {stats:?}");
+        assert_eq!((stats.state_events, stats.time_events), (0, 0));
+    }
+}
+
+#[test]
+fn the_bouncing_balls_bounces_are_located_as_the_closed_form_says() {
+    let spec = SystemSpec {
+        components: vec![component("ball", "BouncingBall", Interface::ModelExchange)],
+        stop: 3.0,
+        step: 1e-2,
+        tolerance: Some(1e-10),
+        ..SystemSpec::default()
+    };
+    let (r, system) = run(spec);
+    // Drop from 1 m, g = 9.81, e = 0.7: parabolas between bounces at t_1 = sqrt(2 / g), t_k+1 = t_k + 2 v_k / g.
+    let g = 9.81;
+    let mut bounces = vec![(2.0f64 / g).sqrt()];
+    let mut speeds = vec![0.7 * g * bounces[0]];
+    while bounces.len() < 6 {
+        let (t, v) = (*bounces.last().unwrap(), *speeds.last().unwrap());
+        bounces.push(t + 2.0 * v / g);
+        speeds.push(0.7 * v);
+    }
+    let exact = |t: f64| {
+        let k = bounces.iter().filter(|&&b| b <= t).count();
+        if k == 0 {
+            1.0 - 0.5 * g * t * t
+        } else {
+            let s = t - bounces[k - 1];
+            speeds[k - 1] * s - 0.5 * g * s * s
+        }
+    };
+    let h = r.column("h").unwrap();
+    for (&t, &h) in r.times.iter().zip(h).filter(|(&t, _)| t < bounces[5] - 1e-3) {
+        assert!((h - exact(t)).abs() < 1e-8, "t = {t}: {h} vs {}", exact(t));
+    }
+    let stats = system.solver_statistics().unwrap();
+    assert!(stats.state_events >= 6, "{stats:?}");
+}
+
+fn coupled(interface: [Interface; 2], step: f64, tolerance: f64) -> Results {
+    let spec = SystemSpec {
+        components: vec![component("a", "MassSpring", interface[0]), component("b", "MassSpring", interface[1])],
+        connections: vec![ConnectionSpec::new(("a", "x"), ("b", "F"), "the test")],
+        stop: 10.0,
+        step,
+        tolerance: Some(tolerance),
+        outputs: Some(Outputs { names: vec!["a.x".into(), "b.x".into()], origin: "the test".into() }),
+        output_interval: (1e-2 / step).round() as u64,
+        ..SystemSpec::default()
+    };
+    run(spec).0
+}
+
+fn max_gap(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn two_coupled_oscillators_are_one_ode_and_the_sampled_pair_approaches_it_at_first_order() {
+    const ME: Interface = Interface::ModelExchange;
+    const CS: Interface = Interface::CoSimulation;
+    let ode = coupled([ME, ME], 1e-2, 1e-10);
+    let tighter = coupled([ME, ME], 1e-2, 1e-12);
+    assert!(max_gap(ode.column("b.x").unwrap(), tighter.column("b.x").unwrap()) < 1e-9);
+    // a drives b and has no input: it is the closed form in every run.
+    for (&t, &x) in ode.times.iter().zip(ode.column("a.x").unwrap()) {
+        assert!((x - free_oscillation(t)).abs() < 1e-9, "t = {t}");
+    }
+    // The co-simulated pair holds a.x over each step: an O(h) error that shrinks tenfold per tenfold step.
+    let gaps: Vec<f64> = [1e-2, 1e-3, 1e-4]
+        .iter()
+        .map(|&h| {
+            let sampled = coupled([CS, CS], h, 1e-10);
+            assert_eq!(sampled.times.len(), ode.times.len());
+            max_gap(sampled.column("b.x").unwrap(), ode.column("b.x").unwrap())
+        })
+        .collect();
+    for pair in gaps.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((7.0..14.0).contains(&ratio), "first order: gaps {gaps:?}");
+    }
+    // Mixed: a integrated by cablesim, b co-simulated from a.x held over each step; as close as the CS pair.
+    let mixed = coupled([ME, CS], 1e-3, 1e-10);
+    assert!(max_gap(mixed.column("b.x").unwrap(), ode.column("b.x").unwrap()) < 2.0 * gaps[1], "{gaps:?}");
+}
+
+#[test]
+fn the_command_line_runs_model_exchange_and_names_what_is_wrong() {
+    let w = scratch("me-cli");
+    let fmu = example_fmu("MassSpring");
+    let fmu = fmu.to_str().unwrap();
+    let (code, stdout, stderr) =
+        cablesim(&["run", fmu, "--model-exchange", "MassSpring", "--tolerance", "1e-9", "--stop", "1"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("wrote results.csv"), "{stdout}");
+    let (code, _, stderr) = cablesim(&["run", fmu, "--model-exchange", "MassSprnig"], &w.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("--model-exchange MassSprnig: no component is named MassSprnig (did you mean MassSpring?)"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = cablesim(&["run", fmu, "--model-exchange", "MassSpring", "--tolerance", "2"], &w.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--tolerance 2: the tolerance must be in (0, 1)"), "{stderr}");
+    let (code, _, stderr) = cablesim(
+        &["run", fmu, "--model-exchange", "MassSpring", "--step", "1e-3", "--step-of", "MassSpring=2e-3"],
+        &w.0,
+    );
+    assert_eq!(code, 1);
+    assert!(stderr.contains("component MassSpring: a model-exchange component takes no step of its own"), "{stderr}");
+}
