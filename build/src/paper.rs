@@ -1,7 +1,9 @@
 //! `cargo xtask paper`: the paper's two runs (`examples/paper/figures.toml`: the rigid law alone, Fig. 2, and the
 //! composite law, Figs. 3-4) through cablesim's library, measured as the spec says, with the figures' layouts
 //! (pose against reference, tracking errors, cable tensions), the robot drawn, and a summary. cablesim itself
-//! knows none of this: the runs, metrics and bounds are the spec's, the drawings are here.
+//! knows none of this: the runs, metrics and bounds are the spec's, the drawings are here. Each run is made twice:
+//! sampled, as co-simulation at the spec's step (1 ms), and in continuous time, the plant and the controller as
+//! model exchange integrated together by cablesim, as the paper writes its law.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -10,6 +12,7 @@ use cablesim::error::{write_atomically, Error, Result};
 use cablesim::plot::{drawing_error, png, COLORS};
 use cablesim::sinks::{CsvWriter, Results};
 use cablesim::study::metrics::Measured;
+use cablesim::study::spec::StudySpec;
 use cablesim::study::Plan;
 use cablesim::system::open_fmus;
 use plotters::prelude::*;
@@ -23,6 +26,15 @@ const AXES: [(&str, &str); 3] = [("x", "m"), ("y", "m"), ("phi", "rad")];
 pub struct RunSummary {
     pub label: String,
     pub corrective: bool,
+    /// "co-simulation" (sampled at the communication step) or "model exchange" (continuous time).
+    pub interface: &'static str,
+    /// For a continuous-time run: the largest |x|, |y|, |phi| difference from the sampled run of the same
+    /// variant, over the time both ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap_to_sampled: Option<[f64; 3]>,
+    /// Why the run ended before its stop time when no metric ended it (a discarded step, a stuck solver).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cut_short: Option<String>,
     pub diverged_at: Option<f64>,
     /// The run was ended because the platform left the workspace.
     pub ended_at: Option<f64>,
@@ -48,6 +60,9 @@ impl fmt::Display for RunSummary {
         if let Some(t) = self.ended_at {
             writeln!(f, "  ended at t = {t:.3} s: the platform left the workspace (|e| > {})", self.runaway)?;
         }
+        if let Some(why) = &self.cut_short {
+            writeln!(f, "  ended early: {why}")?;
+        }
         let [ex, ey, ep] = self.max_error_after_settle;
         writeln!(
             f,
@@ -58,6 +73,9 @@ impl fmt::Display for RunSummary {
             ep * 1e3
         )?;
         writeln!(f, "  cable tension: min {:.2} N, max {:.2} N", self.min_tension, self.max_tension)?;
+        if let Some([x, y, phi]) = self.gap_to_sampled {
+            writeln!(f, "  vs the sampled run: max |difference| x {:.3e} m, y {:.3e} m, phi {:.3e} rad", x, y, phi)?;
+        }
         for p in &self.files {
             writeln!(f, "  wrote {}", p.display())?;
         }
@@ -86,6 +104,9 @@ fn summarize(plan: &Plan, label: &str, corrective: bool, measured: &Measured) ->
     Ok(RunSummary {
         label: label.into(),
         corrective,
+        interface: "co-simulation",
+        gap_to_sampled: None,
+        cut_short: None,
         diverged_at: m("diverged_at")?,
         ended_at: measured.stopped_at,
         max_error_after_settle: [m("max_e_x")?, m("max_e_y")?, m("max_e_phi")?].map(|v| v.unwrap_or(f64::NAN)),
@@ -239,12 +260,23 @@ const RUNS: [(&str, &str, &str); 2] = [
     ("composite", "fig3_composite_law", "Figs. 3-4, composite law u_r + Kd (L1dot - L2dot)"),
 ];
 
-/// The main job: both runs of `spec` on `system` (the spec's own if `None`), files into `out`; returns the
-/// summaries and the path of `summary.json`.
+/// The continuous-time runs' solver tolerance.
+pub const CONTINUOUS_TOLERANCE: f64 = 1e-10;
+
+/// The main job: both runs of `spec` on `system` (the spec's own if `None`), each sampled and in continuous time,
+/// files into `out`; returns the summaries and the path of `summary.json`.
 pub fn run_paper(spec: &Path, system: Option<&Path>, out: &Path, jacobi: bool) -> Result<(Vec<RunSummary>, PathBuf)> {
     let mut plan = Plan::from_file(spec, system)?;
+    let mut continuous = StudySpec::from_file(spec)?;
+    if let Some(s) = system {
+        continuous.system = Some(s.to_path_buf());
+    }
+    continuous.model_exchange = vec!["plant".into(), "controller".into()];
+    continuous.tolerance = Some(CONTINUOUS_TOLERANCE);
+    let mut continuous = Plan::new(continuous, spec).map_err(|e| e.in_spec(spec))?;
     if jacobi {
         plan.schedule = cablesim::system::Schedule::Jacobi;
+        continuous.schedule = cablesim::system::Schedule::Jacobi;
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let geometry = robot::Geometry::of(&plan)?;
@@ -253,24 +285,51 @@ pub fn run_paper(spec: &Path, system: Option<&Path>, out: &Path, jacobi: bool) -
         let index = plan.variants.iter().position(|v| v.name == variant).ok_or_else(|| {
             Error::Invalid(format!("{}: the paper job needs a variant named {variant}", spec.display()))
         })?;
-        let (_, values) = plan.values(index as u64);
-        let fmus = open_fmus(&plan.system_spec(index, &values)?)?;
-        // Every recorded column streams to the CSV; only the plotted ones are kept in memory.
-        let csv_path = out.join(format!("{stem}.csv"));
-        let mut sinks = (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?);
-        let (_, measured) = plan.run_into(&fmus, index as u64, &mut sinks)?;
-        let (kept, csv) = sinks;
-        csv.finish()?;
-        let corrective =
-            plan.variants[index].fixed.get("controller.corrective").and_then(|v| v.as_bool()).unwrap_or(true);
-        let mut s = summarize(&plan, label, corrective, &measured)?;
-        s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();
-        s.files.extend(robot::draw(out, stem, label, &geometry, &kept)?);
-        summaries.push(s);
+        let (mut sampled, kept) = run_one(&plan, index, out, stem, label)?;
+        sampled.files.extend(robot::draw(out, stem, label, &geometry, &kept)?);
+        summaries.push(sampled);
+        let label = format!(
+            "{label}, continuous time (plant and controller as model exchange, tolerance {CONTINUOUS_TOLERANCE:e})"
+        );
+        let (mut ode, ode_kept) = run_one(&continuous, index, out, &format!("{stem}_continuous"), &label)?;
+        ode.interface = "model exchange";
+        ode.gap_to_sampled = Some(pose_gap(&kept, &ode_kept)?);
+        summaries.push(ode);
     }
     let json = out.join("summary.json");
     write_summary(&json, &plan, &summaries)?;
     Ok((summaries, json))
+}
+
+/// One run of `plan`'s variant `index`: its CSV and plots in `out`, its summary, and its plotted columns.
+fn run_one(plan: &Plan, index: usize, out: &Path, stem: &str, label: &str) -> Result<(RunSummary, Results)> {
+    let (_, values) = plan.values(index as u64);
+    let fmus = open_fmus(&plan.system_spec(index, &values)?)?;
+    // Every recorded column streams to the CSV; only the plotted ones are kept in memory.
+    let csv_path = out.join(format!("{stem}.csv"));
+    let mut sinks = (Results::keeping(&plotted()), CsvWriter::create(&csv_path)?);
+    let (report, measured) = plan.run_into(&fmus, index as u64, &mut sinks)?;
+    let (kept, csv) = sinks;
+    csv.finish()?;
+    let corrective = plan.variants[index].fixed.get("controller.corrective").and_then(|v| v.as_bool()).unwrap_or(true);
+    let mut s = summarize(plan, label, corrective, &measured)?;
+    s.cut_short = report.discarded.first().map(|d| d.to_string());
+    s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();
+    Ok((s, kept))
+}
+
+/// The largest |x|, |y|, |phi| difference of two runs recorded at the same times, over the rows both have.
+fn pose_gap(a: &Results, b: &Results) -> Result<[f64; 3]> {
+    let mut gap = [0.0f64; 3];
+    for (k, (axis, _)) in AXES.iter().enumerate() {
+        let name = format!("plant.{axis}");
+        let (p, q) = (a.column(&name), b.column(&name));
+        let (Some(p), Some(q)) = (p, q) else {
+            return Err(Error::Invalid(format!("the paper run does not record {name}")));
+        };
+        gap[k] = p.iter().zip(q).map(|(u, v)| (u - v).abs()).fold(0.0, f64::max);
+    }
+    Ok(gap)
 }
 
 /// `summary.json`: what was run and each run's figures.

@@ -12,11 +12,12 @@ import closed_loop
 from conftest import FMU_DIR
 from fmi_raw import CO_SIMULATION, MODEL_EXCHANGE, OK, RawFMU
 
-ALL = ["CableRobotPlant", "CableRobotController", "CableRobotDrives", "examples/MassSpring", "examples/Passthrough"]
+ALL = ["CableRobotPlant", "CableRobotController", "CableRobotDrives", "examples/MassSpring", "examples/Passthrough",
+       "examples/BouncingBall"]
 STATES = {"CableRobotPlant": 14, "CableRobotController": 3, "CableRobotDrives": 8, "examples/MassSpring": 2,
-          "examples/Passthrough": 0}
+          "examples/Passthrough": 0, "examples/BouncingBall": 2}
 INDICATORS = {"CableRobotPlant": 4, "CableRobotController": 0, "CableRobotDrives": 8, "examples/MassSpring": 0,
-              "examples/Passthrough": 0}
+              "examples/Passthrough": 0, "examples/BouncingBall": 1}
 
 
 def path(name):
@@ -59,6 +60,19 @@ def test_the_me_mass_spring_is_the_closed_form_damped_oscillator():
     exact = 0.5 * np.exp(-zeta * w * t) * (np.cos(wd * t) + zeta * w / wd * np.sin(wd * t))
     assert np.max(np.abs(result["x"] - exact)) < 1e-7
     assert result["der(v)"][0] == pytest.approx(-k * 0.5 / m)
+
+
+def test_the_me_bouncing_ball_bounces_where_the_closed_form_says():
+    result = simulate_fmu(path("examples/BouncingBall"), fmi_type="ModelExchange", solver="CVode",
+                          relative_tolerance=1e-10, stop_time=1.0, output_interval=1e-3, record_events=True)
+    first = np.sqrt(2.0 / 9.81)
+    t = result["time"]
+    events = t[1:][t[1:] == t[:-1]]
+    assert abs(events[0] - first) < 1e-8, (events[0], first)
+    k = np.argmin(np.abs(t - 0.9))
+    since = t[k] - first
+    v1 = 0.7 * 9.81 * first
+    assert abs(result["h"][k] - (v1 * since - 0.5 * 9.81 * since**2)) < 1e-7
 
 
 def held(times, values, names):

@@ -55,7 +55,8 @@ def run_line(line, folder):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 8, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 9, CABLESIM_LINES
+    assert any("--model-exchange" in line for line in CABLESIM_LINES)
     assert any("--step-of" in line for line in CABLESIM_LINES)
     assert any("MassSpring.fmu target/fmu/examples/MassSpring.fmu" in line for line in CABLESIM_LINES)
     assert sum(" sweep " in line for line in CABLESIM_LINES) == 2

@@ -42,6 +42,16 @@ pub struct EventOutcome {
     pub terminate: Option<usize>,
 }
 
+/// How an [`Continuous::advance`] ended short of its end time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stop {
+    /// The member with this slave index asked to end the simulation at `at`.
+    Terminated { slave: usize, at: f64 },
+    /// The solver could not go on from `at` within its tolerance (its step fell below the time resolution):
+    /// the model has a discontinuity no event indicator announces, or it ran away.
+    Stuck { at: f64, reason: String },
+}
+
 /// Counters of one run, for the user and for tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Statistics {
@@ -123,8 +133,8 @@ impl Continuous {
     }
 
     /// Integrates from `t` to `end`, handling every event on the way; the members are left at `end` with the
-    /// joint state. Returns the slave index of a member that asked to terminate, and when.
-    pub fn advance(&mut self, rhs: &mut impl Rhs, mut t: f64, end: f64) -> Result<Option<(usize, f64)>> {
+    /// joint state, or the reason it stopped short is returned.
+    pub fn advance(&mut self, rhs: &mut impl Rhs, mut t: f64, end: f64) -> Result<Option<Stop>> {
         if self.x.is_empty() && self.z.is_empty() && self.next_time_event.is_none() {
             // Nothing to integrate: the members only need the time.
             rhs.derivatives(&self.members, end, &self.x, &mut self.scratch)?;
@@ -146,10 +156,11 @@ impl Continuous {
                 self.statistics.rejected_steps += 1;
                 self.h = h * (0.9 * error.powf(-0.2)).clamp(0.2, 1.0);
                 if !(self.h > resolution(t)) {
-                    return Err(fail!(
-                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e})",
+                    let reason = format!(
+                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e} times the tolerance)",
                         resolution(t)
-                    ));
+                    );
+                    return Ok(Some(Stop::Stuck { at: t, reason }));
                 }
                 continue;
             }
@@ -168,7 +179,7 @@ impl Continuous {
             self.h = if state_event || h < proposal { proposal.max(grown) } else { grown };
             let (step_event, terminate) = rhs.completed_step(&self.members)?;
             if let Some(slave) = terminate {
-                return Ok(Some((slave, t)));
+                return Ok(Some(Stop::Terminated { slave, at: t }));
             }
             let time_event = time_event.is_some() && !state_event;
             if state_event || time_event || step_event {
@@ -177,7 +188,7 @@ impl Continuous {
                 let outcome = rhs.event_iteration(&self.members, t, true, &mut self.x)?;
                 self.next_time_event = outcome.next_time_event;
                 if let Some(slave) = outcome.terminate {
-                    return Ok(Some((slave, t)));
+                    return Ok(Some(Stop::Terminated { slave, at: t }));
                 }
                 self.refresh_indicators(rhs, t)?;
             }

@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
-use super::continuous::{Continuous, EventOutcome, Member, Rhs};
+use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
 use super::error::{fail, Context, Result};
 use super::fmu::Fmu;
 use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType};
@@ -620,16 +620,26 @@ impl System {
     }
 
     /// Integrates the model-exchange members from `t` to `t + h` (their inputs from co-simulation components
-    /// held); a member that asks to end the simulation becomes a discard, and every member is held.
+    /// held). A member that asks to end the simulation, or a solver that cannot go on, is a discard (as a
+    /// co-simulation FMU that cannot take its step), and every member is held from then on.
     fn advance_continuous(&mut self, t: f64, h: f64, held: &mut [bool], discards: &mut Vec<Discard>) -> Result<()> {
         let Some(advanced) = self.with_continuous(|c, system| c.advance(system, t, t + h)) else { return Ok(()) };
-        if let Some((slave, at)) = advanced? {
-            for i in self.members() {
-                held[i] = true;
-            }
-            let (component, log) = (self.slaves[slave].name.clone(), self.slaves[slave].log_tail(3));
-            discards.push(Discard { component, time: t, last_successful_time: at, terminated: true, log });
+        let Some(stop) = advanced? else { return Ok(()) };
+        let members = self.members();
+        for &i in &members {
+            held[i] = true;
         }
+        discards.push(match stop {
+            Stop::Terminated { slave, at } => {
+                let (component, log) = (self.slaves[slave].name.clone(), self.slaves[slave].log_tail(3));
+                Discard { component, time: t, last_successful_time: at, terminated: true, log }
+            }
+            Stop::Stuck { at, reason } => {
+                let names: Vec<&str> = members.iter().map(|&i| self.slaves[i].name.as_str()).collect();
+                let component = format!("the model-exchange components ({})", names.join(", "));
+                Discard { component, time: t, last_successful_time: at, terminated: false, log: vec![reason] }
+            }
+        });
         Ok(())
     }
 

@@ -254,6 +254,8 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
         ),
         ("sampels = 3\n".into(), "unknown field `sampels`"),
         ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is Real: cannot use \"soft\""),
+        ("model_exchange = [\"a\", \"bb\"]\n".into(), "model_exchange[1]: no component is named bb (did you mean b?)"),
+        ("model_exchange = [\"*\"]\ntolerance = 0.0\n".into(), "tolerance: must be in (0, 1), got 0"),
     ] {
         let spec = write_study(&w.0, &format!("{base}{extra}"));
         let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out"], &w.0);
@@ -422,4 +424,30 @@ fn the_plots_say_what_they_show_with_units_round_ticks_a_colour_bar_and_the_boun
     assert_eq!((l.x_axis.as_str(), l.y_axis.as_str()), ("b.k [N/m]", "b_max [m]"));
     assert_eq!(l.legend, ["nominal", "pass: <= 0.1 m"]);
     assert!(l.x_ticks.iter().all(|t| ["1", "2", "5", "10", "20", "50"].contains(&t.as_str())), "{:?}", l.x_ticks);
+}
+
+#[test]
+fn a_study_runs_its_components_as_model_exchange_when_its_spec_says_so() {
+    // The same study, its two oscillators integrated by cablesim as one ODE: each run's b_final (b.x where the
+    // run ended: at 6 s, or where |b.x| first passed 0.3) is the
+    // co-simulated run's to within the sampled loop's first-order error (a.x is held over 10 ms steps there).
+    let w = scratch("study-me");
+    let text = |extra: &str| format!("{extra}{STUDY}");
+    let mut finals = vec![];
+    for (extra, out) in [("", "cs"), ("model_exchange = [\"a\", \"b\"]\ntolerance = 1e-10\n", "me")] {
+        let spec = write_study(&w.0, &text(extra));
+        let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", out, "--no-plots"], &w.0);
+        assert_eq!(code, 0, "{stderr}");
+        let (header, rows) = rows(&w.0.join(out).join("runs.csv"));
+        finals.push(rows.iter().map(|r| cell(&header, r, "b_final").parse::<f64>().unwrap()).collect::<Vec<f64>>());
+    }
+    assert_eq!(finals[0].len(), finals[1].len());
+    for (cs, me) in finals[0].iter().zip(&finals[1]) {
+        assert!(cs != me && (cs - me).abs() < 0.02 * cs.abs().max(0.01), "CS {cs} vs ME {me}");
+    }
+    let resolved = cablesim(&["sweep", path(&w.0.join("study.toml")), "--resolved"], &w.0).1;
+    assert!(
+        resolved.contains("model_exchange = [\"a\", \"b\"]") && resolved.contains("tolerance = 1e-10"),
+        "{resolved}"
+    );
 }

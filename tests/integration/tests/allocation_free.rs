@@ -189,6 +189,15 @@ fn the_masters_step_loop_does_not_allocate() {
         step: 1e-3,
         ..SystemSpec::default()
     };
-    let (allocated, rows) = master_allocations(spec, false);
+    let (allocated, rows) = master_allocations(spec.clone(), false);
     assert_eq!((allocated, rows), (0, 2001));
+    // The same system as model exchange, integrated by cablesim's own solver, under both schedules.
+    for schedule in [Schedule::GaussSeidel, Schedule::Jacobi] {
+        let mut me = SystemSpec { schedule, ..spec.clone() };
+        for c in &mut me.components {
+            c.interface = cablesim::slave::Interface::ModelExchange;
+        }
+        let (allocated, rows) = master_allocations(me, false);
+        assert_eq!((allocated, rows), (0, 2001), "{schedule:?}");
+    }
 }

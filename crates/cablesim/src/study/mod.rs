@@ -228,7 +228,8 @@ impl Plan {
             spec_error!("system", "is missing: name the SSP system (relative to the spec), or give --system")
         })?;
         let system = SspSystem::open(&ssp).map_err(|e| spec_error!("system", "{e}"))?;
-        let components = system.component_specs();
+        let mut components = system.component_specs();
+        Self::model_exchange(&spec, &mut components)?;
         let known = Components {
             names: components.iter().map(|c| c.name.clone()).collect(),
             descriptions: components.iter().map(|c| read_description_as(&c.fmu, &c.shown)).collect::<Result<_>>()?,
@@ -310,6 +311,27 @@ impl Plan {
             step,
             _system: system,
         })
+    }
+
+    /// Marks the components `model_exchange` names (each name or pattern must match one) and checks `tolerance`.
+    fn model_exchange(spec: &StudySpec, components: &mut [ComponentSpec]) -> Result<()> {
+        for (k, pattern) in spec.model_exchange.iter().enumerate() {
+            let mut found = false;
+            for c in components.iter_mut().filter(|c| crate::names::matches(pattern, &c.name)) {
+                c.interface = crate::slave::Interface::ModelExchange;
+                found = true;
+            }
+            if !found {
+                let hint = crate::names::did_you_mean(pattern, components.iter().map(|c| c.name.as_str()));
+                return Err(spec_error!(format!("model_exchange[{k}]"), "no component is named {pattern}{hint}"));
+            }
+        }
+        if let Some(t) = spec.tolerance {
+            if !(t > 0.0 && t < 1.0) {
+                return Err(spec_error!("tolerance", "must be in (0, 1), got {t}"));
+            }
+        }
+        Ok(())
     }
 
     /// Start, stop and base step: the spec's, else the system's, else its first FMU's default experiment.
@@ -630,6 +652,7 @@ impl Plan {
             step: self.step,
             schedule: self.schedule,
             outputs: Some(Outputs { names: self.recorded.clone(), origin: format!("{}: record", self.file.display()) }),
+            tolerance: self.spec.tolerance,
             ..SystemSpec::default()
         })
     }

@@ -33,6 +33,12 @@ pub struct StudySpec {
     /// Draws per grid point; required when a parameter is random.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub samples: Option<u64>,
+    /// Components run as model exchange (names or patterns): cablesim integrates them together as one ODE.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub model_exchange: Vec<String>,
+    /// The model-exchange solver's relative tolerance (default 1e-8).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     /// `"component.variable" = value` set in every run.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub fixed: BTreeMap<String, toml::Value>,
@@ -269,6 +275,10 @@ impl StudySpec {
         if !own.plots.is_empty() {
             self.plots = own.plots;
         }
+        if !own.model_exchange.is_empty() {
+            self.model_exchange = own.model_exchange;
+        }
+        self.tolerance = own.tolerance.or(self.tolerance);
         self
     }
 
