@@ -447,7 +447,7 @@ fn a_study_runs_its_components_as_model_exchange_when_its_spec_says_so() {
     }
     let resolved = cablesim(&["sweep", path(&w.0.join("study.toml")), "--resolved"], &w.0).1;
     assert!(
-        resolved.contains("model_exchange = [\"a\", \"b\"]") && resolved.contains("tolerance = 1e-10"),
+        resolved.contains("model_exchange = [\"a\", \"b\"]") && resolved.contains("tolerance = 0.0000000001"),
         "{resolved}"
     );
 }
