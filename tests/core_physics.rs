@@ -3,7 +3,7 @@
 
 use cablerobot::control::{CompositeController, ControllerParams, DistributionRule, Reference};
 use cablerobot::geometry::Geometry;
-use cablerobot::integrate::{Solver, SolverMemory};
+use cablerobot::integrate::{OdeState, Solver, SolverMemory};
 use cablerobot::kinematics::Kinematics;
 use cablerobot::plant::{
     CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams, RigidPlant, RigidState,
@@ -347,4 +347,83 @@ fn caspr_bar_is_not_stabilised_by_the_paper_gains() {
     )
     .unwrap();
     assert!(summary.diverged_at.is_some(), "{summary:?}");
+}
+
+/// A state and input near the paper's with every component excited (cables taut, some friction), and a random
+/// direction: the exact directional derivatives against central finite differences of the derivative and the
+/// outputs, for both cable models; and a slack cable contributes nothing.
+#[test]
+fn the_plants_sensitivity_is_its_jacobian_along_a_direction() {
+    let mut params = paper_plant_params();
+    params.viscous_friction = Vector3::new(0.3, 0.2, 0.05);
+    params.coulomb_friction = Vector3::new(0.5, 0.4, 0.02);
+    let mut rng = Rng(0x5DEE_CE66_D1CE_4E5B);
+    for model in [CableModel::Unilateral, CableModel::Bilateral] {
+        params.cable_model = model;
+        let plant = ElasticPlant::new(params.clone()).unwrap();
+        let start = plant.initial_state(Vector3::new(0.05, 0.3, 0.05), 5.0).unwrap();
+        for _ in 0..20 {
+            let mut state = start.state;
+            state.pose_rate = Vector3::from_fn(|_, _| rng.uniform(-0.3, 0.3));
+            state.motor_rates = SVector::from_fn(|_, _| rng.uniform(-0.5, 0.5));
+            let input = PlantInput { torques: start.holding_torques, disturbance: Vector3::new(0.2, -0.1, 0.01) };
+            let d_state = ElasticState {
+                pose: Vector3::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+                pose_rate: Vector3::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+                motor_angles: SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+                motor_rates: SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+            };
+            let d_input = PlantInput {
+                torques: SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+                disturbance: Vector3::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+            };
+            let exact = plant.sensitivity(&state, &d_state, &d_input).unwrap();
+            let h = 1e-6;
+            let at = |e: f64| {
+                let mut s = state;
+                s.pose += d_state.pose * e;
+                s.pose_rate += d_state.pose_rate * e;
+                s.motor_angles += d_state.motor_angles * e;
+                s.motor_rates += d_state.motor_rates * e;
+                let i = PlantInput {
+                    torques: input.torques + d_input.torques * e,
+                    disturbance: input.disturbance + d_input.disturbance * e,
+                };
+                (plant.derivative(&s, &i).unwrap(), plant.outputs(&s, &i).unwrap())
+            };
+            let ((f_plus, o_plus), (f_minus, o_minus)) = (at(h), at(-h));
+            let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
+            let check = |what: &str, exact: f64, fd: f64| {
+                assert!((exact - fd).abs() < 1e-6 * fd.abs().max(1.0), "{model:?} {what}: {exact} vs {fd}");
+            };
+            for (k, (p, m)) in f_plus.components().zip(f_minus.components()).enumerate() {
+                check(&format!("derivative {k}"), exact.derivative.components().nth(k).unwrap(), fd(p, m));
+            }
+            for i in 0..4 {
+                check("L1", exact.cable_lengths[i], fd(o_plus.cable_lengths[i], o_minus.cable_lengths[i]));
+                check(
+                    "L1dot",
+                    exact.cable_length_rates[i],
+                    fd(o_plus.cable_length_rates[i], o_minus.cable_length_rates[i]),
+                );
+                check("L2", exact.motor_lengths[i], fd(o_plus.motor_lengths[i], o_minus.motor_lengths[i]));
+                check(
+                    "L2dot",
+                    exact.motor_length_rates[i],
+                    fd(o_plus.motor_length_rates[i], o_minus.motor_length_rates[i]),
+                );
+                check("tension", exact.tensions[i], fd(o_plus.tensions[i], o_minus.tensions[i]));
+            }
+        }
+    }
+    // A slack cable (motor wound out far) has no tension, and no sensitivity of it.
+    params.cable_model = CableModel::Unilateral;
+    let plant = ElasticPlant::new(params).unwrap();
+    let mut state = plant.initial_state(Vector3::new(0.0, 0.3, 0.0), 5.0).unwrap().state;
+    state.motor_angles[0] += 1.0;
+    let input = PlantInput::torques(SVector::zeros());
+    let unit = ElasticState { pose: Vector3::x(), ..state };
+    let s = plant.sensitivity(&state, &unit, &PlantInput::torques(SVector::zeros())).unwrap();
+    assert_eq!(plant.outputs(&state, &input).unwrap().tensions[0], 0.0);
+    assert_eq!(s.tensions[0], 0.0);
 }

@@ -143,6 +143,71 @@ impl<const N: usize> ElasticPlant<N> {
     }
 }
 
+/// The directional derivatives of eqs. 10-11 and of the plant's outputs at a state and input, along a direction
+/// `d_state`, `d_input`: exact (the Jacobian times the direction), for an importing tool's implicit solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensitivity<const N: usize> {
+    /// d of (xdot, xddot, qdot, qddot).
+    pub derivative: ElasticState<N>,
+    /// d of L1, L1dot, L2, L2dot and the tensions (the pose and motor outputs are the state's own directions).
+    pub cable_lengths: SVector<f64, N>,
+    pub cable_length_rates: SVector<f64, N>,
+    pub motor_lengths: SVector<f64, N>,
+    pub motor_length_rates: SVector<f64, N>,
+    pub tensions: SVector<f64, N>,
+}
+
+impl<const N: usize> ElasticPlant<N> {
+    /// [`ElasticPlant::derivative`] and the outputs differentiated along (`d_state`, `d_input`) at `state` (the
+    /// model is affine in its inputs, so their values do not matter). Where a unilateral cable is exactly at zero
+    /// stretch the one-sided derivative of the slack side (0) is taken.
+    pub fn sensitivity(
+        &self,
+        state: &ElasticState<N>,
+        d_state: &ElasticState<N>,
+        d_input: &PlantInput<N>,
+    ) -> Result<Sensitivity<N>, ModelError> {
+        let p = &self.params;
+        let kin = Kinematics::at(&p.geometry, &state.pose)?;
+        let tau = self.tensions(&kin.cable_lengths, &state.motor_angles);
+        let stretch = kin.cable_lengths - self.motor_lengths(&state.motor_angles);
+        // dL1 = J dx; dJ along dx is J's time derivative with xdot = dx.
+        let d_lengths = kin.jacobian * d_state.pose;
+        let d_jacobian = kin.jacobian_dot(&d_state.pose);
+        let d_stretch = d_lengths - d_state.motor_angles * p.pulley_radius;
+        let d_tau = SVector::<f64, N>::from_fn(|i, _| match p.cable_model {
+            CableModel::Unilateral if !(stretch[i] > 0.0) => 0.0,
+            _ => p.stiffness * d_stretch[i],
+        });
+        // d(G + Fd xdot + Fs tanh(xdot / vs) + Td) = Fd dxdot + Fs (1 - tanh^2) / vs dxdot + dTd.
+        let d_load = Vector3::from_fn(|k, _| {
+            let coulomb = if p.coulomb_friction[k] == 0.0 {
+                0.0
+            } else {
+                let th = (state.pose_rate[k] / p.coulomb_velocity).tanh();
+                p.coulomb_friction[k] * (1.0 - th * th) / p.coulomb_velocity
+            };
+            (p.viscous_friction[k] + coulomb) * d_state.pose_rate[k] + d_input.disturbance[k]
+        });
+        let d_force = -(d_jacobian.transpose() * tau + kin.jacobian.transpose() * d_tau) - d_load;
+        let d_motor_accel =
+            (d_input.torques - d_state.motor_rates * p.motor_damping + d_tau * p.pulley_radius) / p.motor_inertia;
+        Ok(Sensitivity {
+            derivative: ElasticState {
+                pose: d_state.pose_rate,
+                pose_rate: d_force.component_div(&p.mass_matrix()),
+                motor_angles: d_state.motor_rates,
+                motor_rates: d_motor_accel,
+            },
+            cable_lengths: d_lengths,
+            cable_length_rates: d_jacobian * state.pose_rate + kin.jacobian * d_state.pose_rate,
+            motor_lengths: d_state.motor_angles * p.pulley_radius,
+            motor_length_rates: d_state.motor_rates * p.pulley_radius,
+            tensions: d_tau,
+        })
+    }
+}
+
 struct HeldInput<'a, const N: usize> {
     plant: &'a ElasticPlant<N>,
     input: &'a PlantInput<N>,

@@ -10,7 +10,7 @@ use crate::error::{require_non_negative, require_positive, ModelError};
 use crate::geometry::Geometry;
 use crate::integrate::{Solver, SolverMemory};
 
-pub use elastic::{ElasticPlant, ElasticState};
+pub use elastic::{ElasticPlant, ElasticState, Sensitivity};
 pub use rigid::{RigidPlant, RigidState};
 
 /// How a cable transmits force.

@@ -185,7 +185,9 @@ def test_status_queries(fmu):
     s = c_int()
     assert fmu.GetStatus(c, 0, byref(s)) == DISCARD
     assert fmu.CancelStep(c) == ERROR
-    assert fmu.GetDirectionalDerivative(c, None, 0, None, 0, None, None) == ERROR
+    # Nothing asked: the plant provides directional derivatives (an empty answer), the others do not.
+    provided = fmu.md.coSimulation.providesDirectionalDerivative
+    assert fmu.GetDirectionalDerivative(c, None, 0, None, 0, None, None) == (OK if provided else ERROR)
 
 
 def test_set_debug_logging(fmu):

@@ -3,6 +3,8 @@ simulates it with CVODE, and the ME equations are the CS model's (the plant fed 
 CS plant; the ME controller's derivatives are its tracking errors and its outputs those of the CS controller for
 the same inputs and integral; the drives' limits are events)."""
 
+import ctypes
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -10,7 +12,7 @@ from fmpy.validation import validate_fmu
 
 import closed_loop
 from conftest import FMU_DIR
-from fmi_raw import CO_SIMULATION, MODEL_EXCHANGE, OK, RawFMU
+from fmi_raw import CO_SIMULATION, ERROR, MODEL_EXCHANGE, OK, RawFMU
 
 ALL = ["CableRobotPlant", "CableRobotController", "CableRobotDrives", "examples/MassSpring", "examples/Passthrough",
        "examples/BouncingBall"]
@@ -198,3 +200,51 @@ def test_the_me_controllers_derivatives_are_its_errors_and_its_outputs_the_cs_co
     status, derivatives = me.array("GetDerivatives", c, 3)
     assert status == OK and derivatives == me.get_real(c, ["e_x", "e_y", "e_phi"])[1], "dI/dt = e"
     assert me.get_real(c, [f"der({n})" for n in integral])[1] == derivatives
+
+
+def test_the_plants_directional_derivatives_are_its_jacobian_by_finite_differences(plant_fmu, tmp_path):
+    """fmi2GetDirectionalDerivative of the ME plant: every state derivative and output along random directions of
+    all states and inputs, against central differences of fmi2GetDerivatives and fmi2GetReal at a taut, moving
+    state; and a known that is no state or input is refused by name."""
+    raw = RawFMU(plant_fmu, tmp_path)
+    md = raw.md
+    assert md.modelExchange.providesDirectionalDerivative and md.coSimulation.providesDirectionalDerivative
+    c = raw.instantiate(kind=MODEL_EXCHANGE)
+    assert raw.EnterInitializationMode(c) == OK and raw.ExitInitializationMode(c) == OK
+    assert raw.new_discrete_states(c)[0] == OK and raw.EnterContinuousTimeMode(c) == OK
+    status, x0 = raw.array("GetContinuousStates", c, 14)
+    x0 = np.array(x0) + 0.01 * np.array([((-1) ** k) * (k % 5) for k in range(14)])  # moving, cables taut
+    inputs = [f"u[{i}]" for i in range(1, 5)] + [f"Td[{i}]" for i in range(1, 4)]
+    u0 = np.array([-1.0, -2.0, -0.5, -1.5, 0.2, -0.1, 0.01])
+    state_vrs = [u.variable.derivative.valueReference for u in md.derivatives]
+    derivative_vrs = [u.variable.valueReference for u in md.derivatives]
+    outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+    unknowns = derivative_vrs + outputs
+    known = state_vrs + [raw.vr[n] for n in inputs]
+    uint, real = ctypes.c_uint, ctypes.c_double
+
+    def evaluate(x, u):
+        assert raw.set_states(c, list(x)) == OK and raw.set_real(c, inputs, list(u)) == OK
+        status, dx = raw.array("GetDerivatives", c, 14)
+        out = (real * len(outputs))()
+        assert status == OK and raw.GetReal(c, (uint * len(outputs))(*outputs), len(outputs), out) == OK
+        return np.array(dx + list(out))
+
+    def directional(seed):
+        out = (real * len(unknowns))()
+        status = raw.GetDirectionalDerivative(c, (uint * len(unknowns))(*unknowns), len(unknowns),
+                                              (uint * len(known))(*known), len(known), (real * len(seed))(*seed), out)
+        assert status == OK, raw.text()[-300:]
+        return np.array(list(out))
+
+    h = 1e-6
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        dx, du = rng.uniform(-1, 1, 14), rng.uniform(-1, 1, 7)
+        fd = (evaluate(x0 + h * dx, u0 + h * du) - evaluate(x0 - h * dx, u0 - h * du)) / (2 * h)
+        evaluate(x0, u0)
+        exact = directional(list(dx) + list(du))
+        assert np.allclose(exact, fd, rtol=1e-6, atol=1e-6), np.max(np.abs(exact - fd))
+    out = (real * 1)()
+    status = raw.GetDirectionalDerivative(c, (uint * 1)(derivative_vrs[3]), 1, (uint * 1)(raw.vr["K"]), 1, (real * 1)(1.0), out)
+    assert status == ERROR and "(K) is neither a continuous state nor a Real input" in raw.text()

@@ -26,7 +26,7 @@ MASKS = {  # the standard's table
     "SetDebugLogging": ANY, "Reset": ANY, "SetupExperiment": {INST}, "EnterInitializationMode": {INST},
     "ExitInitializationMode": {INIT}, "Terminate": {STEP, FAILED}, "Get": {INIT, STEP, FAILED, TERMINATED, ERR},
     "Set": {INST, INIT, STEP}, "FMUstate": ANY, "DoStep": {STEP}, "Status": {STEP, FAILED, TERMINATED},
-    "CancelStep": {STEP}, "Derivatives": ANY,
+    "CancelStep": {STEP}, "Derivatives": ANY, "DirectionalDerivative": {INIT, STEP, FAILED, TERMINATED},
 }
 EVENT, CONT = "eventMode", "continuousTimeMode"
 ANY_ME = {INST, INIT, EVENT, CONT, TERMINATED, ERR}
@@ -35,6 +35,7 @@ ME_MASKS = {  # the standard's table for model exchange (section 3.2.3), lenient
     "ExitInitializationMode": {INIT}, "Terminate": {EVENT, CONT}, "Get": {INIT, EVENT, CONT, TERMINATED, ERR},
     "Set": {INST, INIT, EVENT, CONT}, "SetDiscrete": {INST, INIT, EVENT}, "FMUstate": ANY_ME,
     "DoStep": set(), "Status": set(), "CancelStep": set(), "Derivatives": ANY_ME,
+    "DirectionalDerivative": {INIT, EVENT, CONT, TERMINATED},
     "EnterEventMode": {EVENT, CONT}, "NewDiscreteStates": {EVENT}, "EnterContinuousTimeMode": {EVENT},
     "CompletedIntegratorStep": {CONT}, "SetTime": {EVENT, CONT}, "SetContinuousStates": {CONT},
     "GetEventIndicators": {INIT, EVENT, CONT, TERMINATED}, "GetContinuousStates": {INIT, EVENT, CONT, TERMINATED},
@@ -321,14 +322,18 @@ class Runner:
 
     def unsupported(self):
         which = self.rng.choice(["CancelStep", "GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives"])
+        expected = ERROR
         if which == "CancelStep":
             status = self.raw.CancelStep(self.c)
         elif which == "GetDirectionalDerivative":
+            # Nothing asked: fine where the FMU provides directional derivatives and the state allows them.
             status = self.raw.GetDirectionalDerivative(self.c, None, 0, None, 0, None, None)
+            if self.md.modelExchange.providesDirectionalDerivative and self.ref.allowed("DirectionalDerivative"):
+                expected = OK
         else:
             vr, order, value = (c_uint * 1)(self.reals[0].valueReference), (c_int * 1)(1), (c_double * 1)(0.5)
             status = getattr(self.raw, which)(self.c, vr, 1, order, value)
-        self.check(which, status, ERROR)
+        self.check(which, status, expected)
 
     def recover(self):
         """Reset, then a short simulation: the instance is usable again."""

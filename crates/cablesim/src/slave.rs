@@ -395,24 +395,26 @@ impl Slave {
         self.check("fmi2SetContinuousStates", st)
     }
 
+    /// One of the four model-exchange getters of arrays (they share their C signature).
+    fn get_array(&self, function: &str, get: s::fmi2GetDerivativesTYPE, out: &mut [f64]) -> Result<()> {
+        let st = unsafe { get(self.component, out.as_mut_ptr(), out.len()) };
+        self.check(function, st)
+    }
+
     pub fn get_derivatives(&self, dx: &mut [f64]) -> Result<()> {
-        let st = unsafe { (self.me().fmi2GetDerivatives)(self.component, dx.as_mut_ptr(), dx.len()) };
-        self.check("fmi2GetDerivatives", st)
+        self.get_array("fmi2GetDerivatives", self.me().fmi2GetDerivatives, dx)
     }
 
     pub fn get_event_indicators(&self, z: &mut [f64]) -> Result<()> {
-        let st = unsafe { (self.me().fmi2GetEventIndicators)(self.component, z.as_mut_ptr(), z.len()) };
-        self.check("fmi2GetEventIndicators", st)
+        self.get_array("fmi2GetEventIndicators", self.me().fmi2GetEventIndicators, z)
     }
 
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Result<()> {
-        let st = unsafe { (self.me().fmi2GetContinuousStates)(self.component, x.as_mut_ptr(), x.len()) };
-        self.check("fmi2GetContinuousStates", st)
+        self.get_array("fmi2GetContinuousStates", self.me().fmi2GetContinuousStates, x)
     }
 
     pub fn get_nominals(&self, x: &mut [f64]) -> Result<()> {
-        let st = unsafe { (self.me().fmi2GetNominalsOfContinuousStates)(self.component, x.as_mut_ptr(), x.len()) };
-        self.check("fmi2GetNominalsOfContinuousStates", st)
+        self.get_array("fmi2GetNominalsOfContinuousStates", self.me().fmi2GetNominalsOfContinuousStates, x)
     }
 
     /// The last `n` lines of the instance's log.

@@ -100,6 +100,7 @@ pub fn write<M: Model>(table: &Table, guid: &str) -> String {
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
+            ("providesDirectionalDerivative", M::PROVIDES_DIRECTIONAL_DERIVATIVE.to_string()),
         ],
     );
     x.empty(
@@ -110,6 +111,7 @@ pub fn write<M: Model>(table: &Table, guid: &str) -> String {
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
+            ("providesDirectionalDerivative", M::PROVIDES_DIRECTIONAL_DERIVATIVE.to_string()),
         ],
     );
     let used: Vec<&str> = {

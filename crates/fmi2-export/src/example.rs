@@ -32,6 +32,10 @@ pub struct MassSpring {
     velocity: f64,
 }
 
+/// The examples' version and the tool that made them: this crate.
+const VERSION: &str = env!("CARGO_PKG_VERSION");
+const GENERATION_TOOL: &str = concat!("fmi2-export ", env!("CARGO_PKG_VERSION"));
+
 /// The largest internal step (s).
 const MAX_STEP: f64 = 1e-3;
 
@@ -41,8 +45,8 @@ impl Model for MassSpring {
         model_name: "MassSpring",
         model_identifier: "MassSpring",
         description: "A damped mass on a spring driven by a force: m x'' = F - k x - c x'",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
         start_time: 0.0,
         stop_time: 10.0,
         step_size: 1e-2,
@@ -143,8 +147,8 @@ impl Model for Passthrough {
         model_name: "Passthrough",
         model_identifier: "Passthrough",
         description: "y = u: a model that costs nothing, for measuring masters",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
         start_time: 0.0,
         stop_time: 1.0,
         step_size: 1e-3,
@@ -209,8 +213,8 @@ impl Model for BouncingBall {
         model_name: "BouncingBall",
         model_identifier: "BouncingBall",
         description: "A ball bouncing on the floor: h'' = -g, and v := -e v where h reaches 0 falling",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: concat!("fmi2-export ", env!("CARGO_PKG_VERSION")),
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
         start_time: 0.0,
         stop_time: 3.0,
         step_size: 1e-2,

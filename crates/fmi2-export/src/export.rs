@@ -647,6 +647,35 @@ pub unsafe fn no_status<M: Model>(c: fmi2Component, function: &str) -> fmi2Statu
 }
 
 /// # Safety
+/// The arguments of `fmi2GetDirectionalDerivative`.
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    unknown: *const fmi2ValueReference,
+    n_unknown: usize,
+    known: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+        return unsafe { unsupported::<M>(c, F, "providesDirectionalDerivative") };
+    }
+    unsafe {
+        guard::<M>(c, F, GET_DIRECTIONAL_DERIVATIVE, |inst| {
+            let arrays = (slice(unknown, n_unknown), slice(known, n_known), slice(dv_known, n_known));
+            let (Some(unknowns), Some(knowns), Some(seed)) = arrays else {
+                return null_array(inst, F, "vUnknown_ref, vKnown_ref or dvKnown", n_unknown.max(n_known));
+            };
+            let Some(out) = slice_mut(dv_unknown, n_unknown) else {
+                return null_array(inst, F, "dvUnknown", n_unknown);
+            };
+            inst.get_directional_derivative(unknowns, knowns, seed, out)
+        })
+    }
+}
+
+/// # Safety
 /// `c` from `instantiate::<M>`. A capability this FMU does not declare.
 pub unsafe fn unsupported<M: Model>(c: fmi2Component, function: &str, capability: &str) -> fmi2Status {
     unsafe {
@@ -1007,14 +1036,14 @@ macro_rules! export_fmu {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: s::fmi2Component,
-                _u: *const s::fmi2ValueReference,
-                _nu: usize,
-                _k: *const s::fmi2ValueReference,
-                _nk: usize,
-                _dk: *const s::fmi2Real,
-                _du: *mut s::fmi2Real,
+                u: *const s::fmi2ValueReference,
+                nu: usize,
+                k: *const s::fmi2ValueReference,
+                nk: usize,
+                dk: *const s::fmi2Real,
+                du: *mut s::fmi2Real,
             ) -> s::fmi2Status {
-                unsafe { x::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative") }
+                unsafe { x::get_directional_derivative::<M>(c, u, nu, k, nk, dk, du) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(

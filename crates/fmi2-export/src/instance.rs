@@ -53,6 +53,8 @@ pub mod states {
     pub const GET_CONTINUOUS_STATES: State = GET_EVENT_INDICATORS;
     /// Lenient: also in initialization mode, where the derivatives are initial unknowns that GetReal returns.
     pub const GET_DERIVATIVES: State = INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED;
+    pub const GET_DIRECTIONAL_DERIVATIVE: State =
+        INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED;
     /// Lenient: also in initialization mode.
     pub const GET_NOMINALS: State = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED;
 }
@@ -117,6 +119,9 @@ pub struct Instance<M: Model> {
     pub(crate) string_cache: Vec<CString>,
     /// Room for the state derivatives (allocated once, so that a Get of them allocates nothing).
     derivatives: Vec<f64>,
+    /// The seed and the result of a directional derivative, by value reference (allocated once, if provided).
+    seed: Vec<f64>,
+    sensitivity: Vec<f64>,
     pub resource_dir: Option<PathBuf>,
 }
 
@@ -148,6 +153,7 @@ impl<M: Model> Instance<M> {
         log: LogFn,
     ) -> Self {
         let definition_states = definition.table.states.len();
+        let definition_variables = definition.table.len();
         let instance = Instance {
             core: Snapshot::instantiated(&definition),
             definition,
@@ -157,6 +163,8 @@ impl<M: Model> Instance<M> {
             categories: [logging_on, true, true, logging_on],
             string_cache: vec![],
             derivatives: vec![0.0; definition_states],
+            seed: vec![0.0; if M::PROVIDES_DIRECTIONAL_DERIVATIVE { definition_variables } else { 0 }],
+            sensitivity: vec![0.0; if M::PROVIDES_DIRECTIONAL_DERIVATIVE { definition_variables } else { 0 }],
             resource_dir,
         };
         instance.event(&format!(
@@ -632,6 +640,70 @@ impl<M: Model> Instance<M> {
             },
             Err(message) => self.fail(function, &message),
         }
+    }
+
+    /// fmi2GetDirectionalDerivative: the unknowns (state derivatives and Real outputs) along the direction
+    /// `seed` of the knowns (continuous states and Real inputs).
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        let table = &self.definition.table;
+        let name = |vr: u32| table.get(vr as usize).map(|v| v.name.as_str());
+        for &vr in knowns {
+            let known = table.get(vr as usize).is_some_and(|v| {
+                table.states.contains(&(vr as usize))
+                    || (v.causality == Causality::Input && v.var_type() == VarType::Real)
+            });
+            if !known {
+                let message = match name(vr) {
+                    Some(n) => format!("vKnown_ref {vr} ({n}) is neither a continuous state nor a Real input"),
+                    None => format!("vKnown_ref {vr} is no value reference of this FMU"),
+                };
+                return self.fail(F, &message);
+            }
+        }
+        for &vr in unknowns {
+            let unknown = table.get(vr as usize).is_some_and(|v| {
+                v.derivative_of.is_some() || (v.causality == Causality::Output && v.var_type() == VarType::Real)
+            });
+            if !unknown {
+                let message = match name(vr) {
+                    Some(n) => format!("vUnknown_ref {vr} ({n}) is neither a state derivative nor a Real output"),
+                    None => format!("vUnknown_ref {vr} is no value reference of this FMU"),
+                };
+                return self.fail(F, &message);
+            }
+        }
+        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
+            return self.fail(F, &format!("dvKnown[{k}] = {} is not finite", seed[k]));
+        }
+        if let Err(message) = self.ensure_model() {
+            return self.fail(F, &message);
+        }
+        self.seed.fill(0.0);
+        for (&vr, &d) in knowns.iter().zip(seed) {
+            self.seed[vr as usize] += d;
+        }
+        let core = &self.core;
+        let model = core.model.as_ref().expect("built above");
+        if let Err(message) = model.directional_derivative(
+            &core.values,
+            &self.definition.vars,
+            core.time,
+            &self.seed,
+            &mut self.sensitivity,
+        ) {
+            return self.fail(F, &message);
+        }
+        for (slot, &vr) in out.iter_mut().zip(unknowns) {
+            *slot = self.sensitivity[vr as usize];
+        }
+        Status::Ok
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {

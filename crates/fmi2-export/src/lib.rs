@@ -13,8 +13,8 @@
 //! model-exchange and co-simulation FMU into a `cdylib`, each checked at compile time against the standard's
 //! function type ([`fmi2_sys`]); [`export`] is the only `unsafe extern "C"` code, and no panic crosses it.
 //!
-//! What it is not: no directional derivatives or input interpolation yet (those functions exist and return
-//! `fmi2Error`), no asynchronous steps, no zip packaging (a build tool zips the binary, the description and the
+//! What it is not: no input interpolation (those functions exist and return `fmi2Error`; directional
+//! derivatives are a model's choice, [`Model::directional_derivative`]), no asynchronous steps, no zip packaging (a build tool zips the binary, the description and the
 //! documentation), and nothing about any particular model.
 //!
 //! [`example::MassSpring`] is a complete model and the template for a new one; `examples/mass_spring.rs`
@@ -128,6 +128,24 @@ pub trait Model: Sized + Clone + 'static {
     /// happens where one changes sign.
     fn event_indicators(&self, _values: &Values, _vars: &Self::Vars, _time: f64, _z: &mut [f64]) -> Result<(), String> {
         Ok(())
+    }
+
+    /// Whether the model provides [`Model::directional_derivative`] (`providesDirectionalDerivative`).
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+
+    /// The directional derivative of every state derivative and every Real output along a direction of the
+    /// continuous states and Real inputs (fmi2GetDirectionalDerivative): `seed[vr]` is the direction's component
+    /// for each state and input, 0 for every other variable; the result goes into `out[vr]` of every derivative
+    /// and output (both indexed by value reference).
+    fn directional_derivative(
+        &self,
+        _values: &Values,
+        _vars: &Self::Vars,
+        _time: f64,
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this model provides no directional derivatives".into())
     }
 
     /// Model exchange: the nominal magnitude of each continuous state (for an importing solver's error norm).

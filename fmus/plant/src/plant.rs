@@ -45,6 +45,8 @@ pub struct PlantVars {
     solver_step: usize,
     rtol: usize,
     atol: usize,
+    /// der(x) ... der(qdot[4]), in state order.
+    derivatives: [usize; STATES],
 }
 
 /// Declares the 14 state derivatives (eqs. 10-11), in the state order pose, pose rate, motor angles, motor
@@ -59,23 +61,33 @@ fn declare_derivatives(
     q_dot: [usize; CABLES],
     u: [usize; CABLES],
     td: [usize; 3],
-) {
+) -> [usize; STATES] {
+    let mut derivatives = [0; STATES];
     for k in 0..3 {
-        t.state_derivative(pose[k], Some(AXES[k].3), &format!("d{}/dt = {}", AXES[k].0, AXES[k].1), &[pose_rate[k]]);
+        derivatives[k] = t.state_derivative(
+            pose[k],
+            Some(AXES[k].3),
+            &format!("d{}/dt = {}", AXES[k].0, AXES[k].1),
+            &[pose_rate[k]],
+        );
     }
     for k in 0..3 {
         let deps = [pose.as_slice(), &q, &[pose_rate[k], td[k]]].concat();
         let unit = ["m/s2", "m/s2", "1/s2"][k];
-        t.state_derivative(pose_rate[k], Some(unit), &format!("d{}/dt from eq. 10", AXES[k].1), &deps);
+        derivatives[3 + k] =
+            t.state_derivative(pose_rate[k], Some(unit), &format!("d{}/dt from eq. 10", AXES[k].1), &deps);
     }
     for i in 0..CABLES {
-        t.state_derivative(q[i], Some("rad/s"), &format!("dq_{}/dt = qdot_{}", i + 1, i + 1), &[q_dot[i]]);
+        derivatives[6 + i] =
+            t.state_derivative(q[i], Some("rad/s"), &format!("dq_{}/dt = qdot_{}", i + 1, i + 1), &[q_dot[i]]);
     }
     for i in 0..CABLES {
         let deps = [pose.as_slice(), &[q[i], q_dot[i], u[i]]].concat();
-        t.state_derivative(q_dot[i], Some("1/s2"), &format!("dqdot_{}/dt from eq. 11", i + 1), &deps);
+        derivatives[6 + CABLES + i] =
+            t.state_derivative(q_dot[i], Some("1/s2"), &format!("dqdot_{}/dt from eq. 11", i + 1), &deps);
     }
     t.event_indicators(CABLES);
+    derivatives
 }
 
 /// The number of continuous states: pose, pose rate, motor angles, motor rates.
@@ -209,8 +221,9 @@ impl Model for PlantFmu {
         let rtol = t.parameter("rtol", defaults.0, None, "Dormand-Prince relative tolerance");
         let atol = t.parameter("atol", defaults.1, None, "Dormand-Prince absolute tolerance");
         // Last, so that the value references of the co-simulation variables stay as they were.
-        declare_derivatives(t, pose, pose_rate, q, q_dot, u, td);
+        let derivatives = declare_derivatives(t, pose, pose_rate, q, q_dot, u, td);
         PlantVars {
+            derivatives,
             u,
             td,
             pose,
@@ -335,6 +348,45 @@ impl Model for PlantFmu {
         let out = self.plant.outputs(&self.state, &Self::input(values, v)).map_err(|e| e.to_string())?;
         for (i, slot) in z.iter_mut().enumerate() {
             *slot = out.cable_lengths[i] - out.motor_lengths[i];
+        }
+        Ok(())
+    }
+
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// Exact: `ElasticPlant::sensitivity` along the seeded states and inputs (checked against finite differences
+    /// in the core's tests and through the FMU).
+    fn directional_derivative(
+        &self,
+        _values: &Values,
+        v: &PlantVars,
+        _time: f64,
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let d_state = ElasticState {
+            pose: Vector3::from_fn(|k, _| seed[v.pose[k]]),
+            pose_rate: Vector3::from_fn(|k, _| seed[v.pose_rate[k]]),
+            motor_angles: SVector::from_fn(|i, _| seed[v.q[i]]),
+            motor_rates: SVector::from_fn(|i, _| seed[v.q_dot[i]]),
+        };
+        let d_input = PlantInput {
+            torques: SVector::from_fn(|i, _| seed[v.u[i]]),
+            disturbance: Vector3::from_fn(|k, _| seed[v.td[k]]),
+        };
+        let s = self.plant.sensitivity(&self.state, &d_state, &d_input).map_err(|e| e.to_string())?;
+        for (&vr, value) in v.derivatives.iter().zip(s.derivative.components()) {
+            out[vr] = value;
+        }
+        for (&vr, value) in v.pose.iter().chain(&v.pose_rate).chain(&v.q).chain(&v.q_dot).zip(d_state.components()) {
+            out[vr] = value;
+        }
+        for i in 0..CABLES {
+            out[v.l1[i]] = s.cable_lengths[i];
+            out[v.l1_dot[i]] = s.cable_length_rates[i];
+            out[v.l2[i]] = s.motor_lengths[i];
+            out[v.l2_dot[i]] = s.motor_length_rates[i];
+            out[v.tension[i]] = s.tensions[i];
         }
         Ok(())
     }
