@@ -360,7 +360,7 @@ fn the_plants_sensitivity_is_its_jacobian_along_a_direction() {
     let mut rng = Rng(0x5DEE_CE66_D1CE_4E5B);
     for model in [CableModel::Unilateral, CableModel::Bilateral] {
         params.cable_model = model;
-        let plant = ElasticPlant::new(params.clone()).unwrap();
+        let plant = ElasticPlant::new(params).unwrap();
         let start = plant.initial_state(Vector3::new(0.05, 0.3, 0.05), 5.0).unwrap();
         for _ in 0..20 {
             let mut state = start.state;
