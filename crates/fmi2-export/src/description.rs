@@ -90,30 +90,23 @@ pub fn write<M: Model>(table: &Table, guid: &str) -> String {
             ("numberOfEventIndicators", table.event_indicators.to_string()),
         ],
     );
-    // Both interfaces in one archive and one binary, as the Reference FMUs do.
-    x.empty(
-        "ModelExchange",
-        &[
-            ("modelIdentifier", info.model_identifier.into()),
-            // fmi2CompletedIntegratorStep does nothing here: no model asks for an event after a step.
-            ("completedIntegratorStepNotNeeded", "true".into()),
-            ("canNotUseMemoryManagementFunctions", "true".into()),
-            ("canGetAndSetFMUstate", "true".into()),
-            ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", M::PROVIDES_DIRECTIONAL_DERIVATIVE.to_string()),
-        ],
-    );
-    x.empty(
-        "CoSimulation",
-        &[
-            ("modelIdentifier", info.model_identifier.into()),
-            ("canHandleVariableCommunicationStepSize", "true".into()),
-            ("canNotUseMemoryManagementFunctions", "true".into()),
-            ("canGetAndSetFMUstate", "true".into()),
-            ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", M::PROVIDES_DIRECTIONAL_DERIVATIVE.to_string()),
-        ],
-    );
+    // Both interfaces in one archive and one binary, as the Reference FMUs do, with the same capabilities.
+    let interface = |x: &mut Xml, element: &str, own: (&'static str, String)| {
+        x.empty(
+            element,
+            &[
+                ("modelIdentifier", info.model_identifier.into()),
+                own,
+                ("canNotUseMemoryManagementFunctions", "true".into()),
+                ("canGetAndSetFMUstate", "true".into()),
+                ("canSerializeFMUstate", "true".into()),
+                ("providesDirectionalDerivative", M::PROVIDES_DIRECTIONAL_DERIVATIVE.to_string()),
+            ],
+        )
+    };
+    // fmi2CompletedIntegratorStep does nothing here: no model asks for an event after a step.
+    interface(&mut x, "ModelExchange", ("completedIntegratorStepNotNeeded", "true".into()));
+    interface(&mut x, "CoSimulation", ("canHandleVariableCommunicationStepSize", "true".into()));
     let used: Vec<&str> = {
         let mut u: Vec<&str> = table.iter().filter_map(|v| v.unit).collect();
         u.sort_unstable();
