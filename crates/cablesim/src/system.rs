@@ -11,6 +11,11 @@
 //! at the base points k with k % d = 0. A connection is propagated only at the points where both of its ends
 //! are (k % lcm(d_source, d_target) = 0), so a slow component's inputs are sampled where it steps and its
 //! outputs are held in between. With every d = 1 this is the single-rate schedule above.
+//!
+//! Model exchange: components marked [`Interface::ModelExchange`] take no step of their own. At each base step
+//! they are integrated together, in the place of the first of them, by [`super::continuous`]: one ODE of all their
+//! states, their connections to each other passed at every evaluation, their inputs from co-simulation components
+//! held over the step.
 
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
