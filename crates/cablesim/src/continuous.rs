@@ -147,7 +147,8 @@ impl Continuous {
         while end - t > resolution(end) {
             let proposal = self.h;
             let mut h = proposal.min(end - t);
-            let time_event = self.next_time_event.filter(|&te| te <= t + h + resolution(te));
+            // A next event time that is not after now (a sloppy FMU's) is no event to wait for.
+            let time_event = self.next_time_event.filter(|&te| te > t && te <= t + h + resolution(te));
             if let Some(te) = time_event {
                 h = te - t;
             }
