@@ -3,7 +3,7 @@
 //! slashes), the SSP system, and the export crate's example FMU. `cargo xtask descriptions` rewrites the
 //! checked-in modelDescription/*.xml from the variable tables.
 //!
-//! Every FMU crate carries the same 34 `fmi2*` symbols, so no binary can link two of them: each FMU's
+//! Every FMU crate carries the same 44 `fmi2*` symbols, so no binary can link two of them: each FMU's
 //! description and documentation come from its `<crate>-describe` example, which links only that crate.
 
 // `!(x > 0.0)` is deliberate: unlike `x <= 0.0` it also rejects NaN.

@@ -1,5 +1,6 @@
 //! Opening an FMU: a `.fmu` zip (extracted to a private temporary folder, removed on drop) or an extracted
-//! folder; reading and checking its modelDescription.xml; loading its binary with all 34 functions resolved.
+//! folder; reading and checking its modelDescription.xml; loading its binary with all 34 functions resolved (and
+//! the 10 of model exchange where it declares `<ModelExchange>`).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
