@@ -171,27 +171,20 @@ impl Fmu {
         })?;
         // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
         // table lives in the same Fmu as the library, which is dropped after every instance (Slave owns the Fmu).
-        let functions = unsafe {
-            Fmi2Functions::load(|name| {
-                library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol)
-            })
-        }
-        .map_err(|missing| fail!("{shown}: {binary_entry} does not export {missing}"))?;
+        let symbol = |name: &std::ffi::CStr| {
+            // SAFETY: only the symbol's address is read; `load` gives it the standard's type for that name.
+            unsafe { library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()) }.ok().map(|symbol| *symbol)
+        };
+        let functions = unsafe { Fmi2Functions::load(symbol) }
+            .map_err(|missing| fail!("{shown}: {binary_entry} does not export {missing}"))?;
         // Model exchange from the same binary (as the Reference FMUs and ours ship it); an FMU whose two
         // interfaces are separate binaries runs as co-simulation only.
         let same_binary = description.model_exchange.as_ref().is_some_and(|m| m.model_identifier == model_identifier);
         let me_functions = if same_binary {
             // SAFETY: as for `functions`.
-            Some(
-                unsafe {
-                    Fmi2MeFunctions::load(|name| {
-                        library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()).ok().map(|symbol| *symbol)
-                    })
-                }
-                .map_err(|missing| {
-                    fail!("{shown}: declares <ModelExchange> but {binary_entry} does not export {missing}")
-                })?,
-            )
+            Some(unsafe { Fmi2MeFunctions::load(symbol) }.map_err(|missing| {
+                fail!("{shown}: declares <ModelExchange> but {binary_entry} does not export {missing}")
+            })?)
         } else {
             None
         };
