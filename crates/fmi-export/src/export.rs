@@ -342,10 +342,11 @@ pub unsafe fn get_real<M: Model>(
     out: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        get::<M, _>(c, "fmi2GetReal", vr, nvr, out, VarType::Real, |v, o, _| {
-            if let Value::Real(x) = v {
-                *o = *x
-            }
+        guard::<M>(c, "fmi2GetReal", GET, |inst| {
+            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, nvr)) else {
+                return null_arrays(inst, "fmi2GetReal", nvr);
+            };
+            inst.get_reals("fmi2GetReal", refs, out)
         })
     }
 }
@@ -410,7 +411,14 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     v: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { set::<M, _>(c, "fmi2SetReal", SET, vr, nvr, v, |x| Ok(Value::Real(x))) }
+    unsafe {
+        guard::<M>(c, "fmi2SetReal", SET, |inst| {
+            let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(v, nvr)) else {
+                return null_arrays(inst, "fmi2SetReal", nvr);
+            };
+            inst.set_reals("fmi2SetReal", refs, vals)
+        })
+    }
 }
 
 /// # Safety

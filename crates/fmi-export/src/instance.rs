@@ -4,7 +4,7 @@
 use std::ffi::CString;
 use std::path::PathBuf;
 
-use super::variables::{Causality, Value, Values, VarType, Variability};
+use super::variables::{Causality, Settable, Value, Values, VarType, Variability};
 use super::{Definition, EventUpdate, Model, StepError, LOG_CATEGORIES};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -410,22 +410,22 @@ impl<M: Model> Instance<M> {
     fn check_refs(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<bool, Status> {
         let mut derivatives = false;
         for &vr in refs {
-            match self.definition.table.get(vr as usize) {
-                None => {
-                    return Err(self.fail(
-                        function,
-                        &format!("unknown value reference {vr} (this FMU has 0..{})", self.definition.table.len() - 1),
-                    ))
-                }
-                Some(v) if v.var_type() != ty => {
-                    let message =
-                        format!("value reference {vr} ({}) is {}, not {}", v.name, v.var_type().name(), ty.name());
-                    return Err(self.fail(function, &message));
-                }
-                Some(v) => derivatives |= v.derivative_of.is_some(),
+            match self.definition.access.get(vr as usize) {
+                Some(a) if a.ty == ty => derivatives |= a.derivative,
+                _ => return Err(self.refuse_ref(function, vr, ty)),
             }
         }
         Ok(derivatives)
+    }
+
+    /// Why `vr` cannot be read or written as a `ty`: unknown, or of another type.
+    #[cold]
+    fn refuse_ref(&mut self, function: &str, vr: u32, ty: VarType) -> Status {
+        let message = match self.definition.table.get(vr as usize) {
+            None => format!("unknown value reference {vr} (this FMU has 0..{})", self.definition.table.len() - 1),
+            Some(v) => format!("value reference {vr} ({}) is {}, not {}", v.name, v.var_type().name(), ty.name()),
+        };
+        self.fail(function, &message)
     }
 
     /// Hands the current value of each of `refs` to `write` (index in `refs`, value), recomputing outputs first
@@ -437,27 +437,44 @@ impl<M: Model> Instance<M> {
         ty: VarType,
         mut write: impl FnMut(usize, &Value),
     ) -> Status {
-        let derivatives = match self.check_refs(function, refs, ty) {
-            Ok(derivatives) => derivatives,
-            Err(status) => return status,
-        };
-        if self.core.state & (INITIALIZATION_MODE | STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME_MODE) != 0 {
-            let refreshed = self.refresh().and_then(|_| if derivatives { self.refresh_derivatives() } else { Ok(()) });
-            if let Err(message) = refreshed {
-                return self.fail(function, &message);
-            }
+        if let Err(status) = self.prepare_get(function, refs, ty) {
+            return status;
         }
-        let values = self.core.values.all();
+        let values = &self.core.values;
         for (k, &vr) in refs.iter().enumerate() {
-            write(k, &values[vr as usize]);
+            values.with_value(vr as usize, |v| write(k, v));
         }
         Status::Ok
     }
 
+    /// [`Instance::get_each`] for Reals into a slice as long as `refs` (fmi2GetReal).
+    pub fn get_reals(&mut self, function: &str, refs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(status) = self.prepare_get(function, refs, VarType::Real) {
+            return status;
+        }
+        for (slot, &vr) in out.iter_mut().zip(refs) {
+            *slot = self.core.values.real(vr as usize);
+        }
+        Status::Ok
+    }
+
+    /// What every Get does before it reads: the references checked, and the outputs (and the derivatives, if
+    /// asked for) brought up to date where the state allows computing them.
+    fn prepare_get(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<(), Status> {
+        let derivatives = self.check_refs(function, refs, ty)?;
+        if self.core.state & (INITIALIZATION_MODE | STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME_MODE) != 0 {
+            let refreshed = self.refresh().and_then(|_| if derivatives { self.refresh_derivatives() } else { Ok(()) });
+            if let Err(message) = refreshed {
+                return Err(self.fail(function, &message));
+            }
+        }
+        Ok(())
+    }
+
     /// The current values of `refs`, as [`Instance::get_each`] reads them (for tests and tools; it allocates).
-    pub fn get(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<Vec<&Value>, Status> {
+    pub fn get(&mut self, function: &str, refs: &[u32], ty: VarType) -> Result<Vec<Value>, Status> {
         match self.get_each(function, refs, ty, |_, _| {}) {
-            Status::Ok => Ok(refs.iter().map(|&vr| &self.core.values.all()[vr as usize]).collect()),
+            Status::Ok => Ok(refs.iter().map(|&vr| self.core.values.value(vr as usize)).collect()),
             status => Err(status),
         }
     }
@@ -484,46 +501,37 @@ impl<M: Model> Instance<M> {
         let initialized = self.core.state & (STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME_MODE) != 0;
         let continuous_time = self.core.state == CONTINUOUS_TIME_MODE;
         for (&vr, value) in refs.iter().zip(values.clone()) {
-            let value = &value;
-            let v = &self.definition.table[vr as usize];
-            let refusal = match (v.causality, v.variability) {
-                (Causality::Output, _) => Some(format!("{} is a calculated output and cannot be set", v.name)),
-                (Causality::Local, _) => {
-                    Some(format!("{} is a local variable the model calculates and cannot be set", v.name))
+            let a = self.definition.access[vr as usize];
+            let allowed = match a.settable {
+                Settable::Input => true,
+                Settable::TunableParameter => !continuous_time,
+                Settable::FixedParameter => !initialized,
+                Settable::Calculated => false,
+            };
+            let valid = match value {
+                Value::Real(x) => x.is_finite() && !a.ranged,
+                Value::Integer(_) => !a.ranged,
+                _ => true,
+            };
+            if !(allowed && valid) {
+                if let Some(message) = self.refusal(vr, &value, initialized, continuous_time) {
+                    return self.fail(function, &message);
                 }
-                (Causality::Parameter, Variability::Tunable) if continuous_time => Some(format!(
-                    "{} is a tunable parameter: set it in event mode, not in continuous-time mode",
-                    v.name
-                )),
-                (Causality::Parameter, Variability::Fixed) if initialized => {
-                    Some(format!("{} is a fixed parameter and cannot be set after initialization", v.name))
-                }
-                _ => None,
-            }
-            .or_else(|| match value {
-                Value::Real(x) if !x.is_finite() => Some(format!("{} = {x} is not finite", v.name)),
-                Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
-                    Some(format!("{} = {x} is outside {}", v.name, range_text(v.min, v.max)))
-                }
-                Value::Integer(i)
-                    if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) =>
-                {
-                    Some(format!("{} = {i} is outside {}", v.name, range_text(v.min, v.max)))
-                }
-                _ => None,
-            });
-            if let Some(message) = refusal {
-                return self.fail(function, &message);
             }
         }
+        let mut feeds_outputs = false;
         for (&vr, value) in refs.iter().zip(values) {
-            let causality = self.definition.table[vr as usize].causality;
-            *self.core.values.slot(vr as usize) = value;
-            if causality == Causality::Parameter {
+            let a = self.definition.access[vr as usize];
+            self.core.values.store(vr as usize, value);
+            feeds_outputs |= a.feeds_outputs;
+            if matches!(a.settable, Settable::FixedParameter | Settable::TunableParameter) {
                 self.core.model_stale = true;
             }
         }
-        self.invalidate();
+        // Outputs that depend on none of these values stay as they are (a plant's outputs after its torques are
+        // set): they are computed again only when something they depend on changes.
+        self.core.outputs_stale |= feeds_outputs;
+        self.core.derivatives_stale = true;
         if self.core.model_stale && initialized {
             // A tunable parameter changed mid-run: rebuild but keep the model's state.
             let mut saved = vec![];
@@ -539,6 +547,60 @@ impl<M: Model> Instance<M> {
             }
         }
         Status::Ok
+    }
+
+    /// [`Instance::set_each`] for Reals from a slice, with the common case, inputs with no range set to finite
+    /// values, checked and written in one pass each without building a [`Value`] per number; anything else
+    /// (a parameter, a refusal, a range) goes the general way, so messages and rules are the same.
+    pub fn set_reals(&mut self, function: &str, refs: &[u32], values: &[f64]) -> Status {
+        let access = &self.definition.access;
+        let plain = refs.len() == values.len()
+            && refs.iter().zip(values).all(|(&vr, x)| {
+                access.get(vr as usize).is_some_and(|a| {
+                    a.ty == VarType::Real && a.settable == Settable::Input && !a.ranged && x.is_finite()
+                })
+            });
+        if !plain {
+            return self.set_each(function, refs, values.iter().map(|&x| Value::Real(x)));
+        }
+        let mut feeds_outputs = false;
+        for (&vr, &x) in refs.iter().zip(values) {
+            self.core.values.set_real(vr as usize, x);
+            feeds_outputs |= access[vr as usize].feeds_outputs;
+        }
+        self.core.outputs_stale |= feeds_outputs;
+        self.core.derivatives_stale = true;
+        Status::Ok
+    }
+
+    /// Why setting `vr` to `value` is refused, if it is: its causality and variability in this state, a Real
+    /// that is not finite, or a value outside its range. Only called for a value the fast checks did not pass.
+    #[cold]
+    fn refusal(&self, vr: u32, value: &Value, initialized: bool, continuous_time: bool) -> Option<String> {
+        let v = &self.definition.table[vr as usize];
+        match (v.causality, v.variability) {
+            (Causality::Output, _) => Some(format!("{} is a calculated output and cannot be set", v.name)),
+            (Causality::Local, _) => {
+                Some(format!("{} is a local variable the model calculates and cannot be set", v.name))
+            }
+            (Causality::Parameter, Variability::Tunable) if continuous_time => {
+                Some(format!("{} is a tunable parameter: set it in event mode, not in continuous-time mode", v.name))
+            }
+            (Causality::Parameter, Variability::Fixed) if initialized => {
+                Some(format!("{} is a fixed parameter and cannot be set after initialization", v.name))
+            }
+            _ => None,
+        }
+        .or_else(|| match value {
+            Value::Real(x) if !x.is_finite() => Some(format!("{} = {x} is not finite", v.name)),
+            Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
+                Some(format!("{} = {x} is outside {}", v.name, range_text(v.min, v.max)))
+            }
+            Value::Integer(i) if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) => {
+                Some(format!("{} = {i} is outside {}", v.name, range_text(v.min, v.max)))
+            }
+            _ => None,
+        })
     }
 
     pub fn do_step(&mut self, current: f64, h: f64) -> Status {

@@ -176,6 +176,8 @@ pub struct Definition<M: Model> {
     pub table: Table,
     pub vars: M::Vars,
     guid: String,
+    /// Each variable as Get and Set check it (see [`variables::Access`]).
+    pub(crate) access: Vec<variables::Access>,
 }
 
 impl<M: Model> Definition<M> {
@@ -184,7 +186,8 @@ impl<M: Model> Definition<M> {
         let vars = M::declare(&mut builder);
         let table = builder.finish();
         let guid = description::fingerprint(&description::write::<M>(&table, ""));
-        Definition { table, vars, guid }
+        let access = variables::Access::of_table(&table);
+        Definition { table, vars, guid, access }
     }
 
     /// The GUID: a fingerprint of the description written with an empty guid.

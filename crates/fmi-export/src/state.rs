@@ -26,9 +26,9 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
     for t in [snapshot.time, snapshot.start_time, snapshot.stop_time.unwrap_or(0.0), snapshot.last_successful_time] {
         out.extend_from_slice(&t.to_le_bytes());
     }
-    out.extend_from_slice(&(snapshot.values.all().len() as u32).to_le_bytes());
-    for v in snapshot.values.all() {
-        match v {
+    out.extend_from_slice(&(snapshot.values.len() as u32).to_le_bytes());
+    for vr in 0..snapshot.values.len() {
+        match snapshot.values.value(vr) {
             Value::Real(x) => {
                 out.push(0);
                 out.extend_from_slice(&x.to_le_bytes());
@@ -39,7 +39,7 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
             }
             Value::Boolean(b) => {
                 out.push(2);
-                out.push(*b as u8);
+                out.push(b as u8);
             }
             Value::String(s) => {
                 out.push(3);
@@ -146,7 +146,7 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
                 v.var_type().name()
             ));
         }
-        *values.slot(vr) = value;
+        values.store(vr, value);
     }
     let n = r.u32()? as usize;
     let mut model_state = Vec::with_capacity(n.min(payload.len() / 8));

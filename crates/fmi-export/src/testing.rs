@@ -56,7 +56,7 @@ pub fn vr<M: Model>(name: &str) -> u32 {
 /// When the variable is not a Real or Get fails.
 pub fn real<M: Model>(i: &mut Instance<M>, name: &str) -> f64 {
     match i.get("get", &[vr::<M>(name)], VarType::Real).unwrap_or_else(|s| panic!("get {name}: {s:?}"))[0] {
-        Value::Real(x) => *x,
+        Value::Real(x) => x,
         _ => unreachable!("get with VarType::Real returns Reals"),
     }
 }
@@ -173,4 +173,57 @@ pub fn assert_state_round_trips<M: Model, Other: Model>(
         .err()
         .expect("another model's state is refused")
         .contains("another FMU"));
+}
+
+/// Setting an input leaves the outputs as they are unless some output declares a dependency on it (the Set
+/// skips recomputing them): that is only right if the declarations are complete. After initialization and one
+/// step, each input in turn is set to a new value, and every output then read equals the outputs recomputed
+/// from scratch.
+///
+/// # Panics
+/// On the first output that the model computes from an input it does not declare, naming both.
+pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
+    use crate::variables::Causality;
+    let definition = Definition::<M>::new();
+    let table = &definition.table;
+    let outputs: Vec<u32> =
+        (0..table.len()).filter(|&vr| table[vr].causality == Causality::Output).map(|vr| vr as u32).collect();
+    let read = |i: &mut Instance<M>| -> Vec<Value> {
+        outputs
+            .iter()
+            .map(|&o| i.get("get", &[o], table[o as usize].var_type()).expect("outputs can be read").remove(0))
+            .collect()
+    };
+    let (mut i, _) = instance::<M>();
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.do_step(M::INFO.start_time, M::INFO.step_size), Status::Ok);
+    read(&mut i);
+    for input in (0..table.len()).filter(|&vr| table[vr].causality == Causality::Input) {
+        let changed = match i.get("get", &[input as u32], table[input].var_type()).expect("inputs can be read")[0] {
+            Value::Real(x) => Value::Real(x + 0.25 * (1.0 + x.abs())),
+            Value::Integer(n) => Value::Integer(n + 1),
+            Value::Boolean(b) => Value::Boolean(!b),
+            Value::String(ref s) => Value::String(format!("{s}!")),
+        };
+        if i.set("set", &[input as u32], vec![changed]) != Status::Ok {
+            continue;
+        }
+        let kept = read(&mut i);
+        i.core.outputs_stale = true;
+        let recomputed = read(&mut i);
+        for ((&o, a), b) in outputs.iter().zip(&kept).zip(&recomputed) {
+            let same = match (a, b) {
+                (Value::Real(x), Value::Real(y)) => x.to_bits() == y.to_bits(),
+                _ => a == b,
+            };
+            assert!(
+                same,
+                "{}: output {} changes with input {} ({a:?} kept, {b:?} recomputed) but does not declare it",
+                M::INFO.model_identifier,
+                table[o as usize].name,
+                table[input].name
+            );
+        }
+    }
 }

@@ -275,57 +275,162 @@ impl std::ops::DerefMut for Table {
     }
 }
 
-/// The current values of all variables, indexed by value reference.
+/// The current values of all variables, indexed by value reference. The Reals, nearly every value a model
+/// has and the ones every step reads and writes, live in a plain `f64` array beside the others, so that
+/// reading or writing one is an index (the slot of a Real in `others` only records its type).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Values(Vec<Value>);
+pub struct Values {
+    reals: Vec<f64>,
+    others: Vec<Value>,
+}
 
 impl Values {
     pub fn from_starts(table: &[Variable]) -> Self {
-        Values(table.iter().map(|v| v.start.clone()).collect())
+        let reals = table.iter().map(|v| if let Value::Real(x) = v.start { x } else { 0.0 }).collect();
+        let others = table
+            .iter()
+            .map(|v| if let Value::Real(_) = v.start { Value::Real(0.0) } else { v.start.clone() })
+            .collect();
+        Values { reals, others }
     }
 
-    pub fn all(&self) -> &[Value] {
-        &self.0
+    /// How many variables there are.
+    pub fn len(&self) -> usize {
+        self.others.len()
     }
 
-    pub(crate) fn slot(&mut self, vr: usize) -> &mut Value {
-        &mut self.0[vr]
+    pub fn is_empty(&self) -> bool {
+        self.others.is_empty()
     }
 
-    /// The Real at `vr`. Panics on a type mismatch: that is a bug in a model's own table, not a user error.
-    pub fn real(&self, vr: usize) -> f64 {
-        match self.0[vr] {
-            Value::Real(v) => v,
-            ref other => panic!("value reference {vr} is {other:?}, not Real"),
+    /// The value at `vr` (a copy; a String is cloned).
+    pub fn value(&self, vr: usize) -> Value {
+        match &self.others[vr] {
+            Value::Real(_) => Value::Real(self.reals[vr]),
+            other => other.clone(),
         }
     }
 
+    /// Hands the value at `vr` to `f` without copying a String.
+    #[inline]
+    pub(crate) fn with_value<R>(&self, vr: usize, f: impl FnOnce(&Value) -> R) -> R {
+        match &self.others[vr] {
+            Value::Real(_) => f(&Value::Real(self.reals[vr])),
+            other => f(other),
+        }
+    }
+
+    /// Stores `value` at `vr`, whose type it has (checked by the caller against the table).
+    #[inline]
+    pub(crate) fn store(&mut self, vr: usize, value: Value) {
+        match value {
+            Value::Real(x) => self.reals[vr] = x,
+            other => self.others[vr] = other,
+        }
+    }
+
+    /// The Real at `vr`. A model that reads another type's variable as a Real has a bug in its own table: debug
+    /// builds (every test) panic on it; release builds read the Real store, which for it holds 0.
+    #[inline]
+    pub fn real(&self, vr: usize) -> f64 {
+        debug_assert!(
+            matches!(self.others[vr], Value::Real(_)),
+            "value reference {vr} is {:?}, not Real",
+            self.others[vr]
+        );
+        self.reals[vr]
+    }
+
+    #[inline]
     pub fn integer(&self, vr: usize) -> i32 {
-        match self.0[vr] {
+        match self.others[vr] {
             Value::Integer(v) => v,
             ref other => panic!("value reference {vr} is {other:?}, not Integer"),
         }
     }
 
+    #[inline]
     pub fn boolean(&self, vr: usize) -> bool {
-        match self.0[vr] {
+        match self.others[vr] {
             Value::Boolean(v) => v,
             ref other => panic!("value reference {vr} is {other:?}, not Boolean"),
         }
     }
 
     pub fn string(&self, vr: usize) -> &str {
-        match &self.0[vr] {
+        match &self.others[vr] {
             Value::String(v) => v,
             other => panic!("value reference {vr} is {other:?}, not String"),
         }
     }
 
+    /// Writes the Real at `vr`; as [`Values::real`], a type mismatch panics in debug builds.
+    #[inline]
     pub fn set_real(&mut self, vr: usize, v: f64) {
-        self.0[vr] = Value::Real(v);
+        debug_assert!(
+            matches!(self.others[vr], Value::Real(_)),
+            "value reference {vr} is {:?}, not Real",
+            self.others[vr]
+        );
+        self.reals[vr] = v;
     }
 
+    #[inline]
     pub fn set_boolean(&mut self, vr: usize, v: bool) {
-        self.0[vr] = Value::Boolean(v);
+        match &mut self.others[vr] {
+            Value::Boolean(x) => *x = v,
+            other => panic!("value reference {vr} is {other:?}, not Boolean"),
+        }
+    }
+}
+
+/// What a Set may do to a variable, from its causality and variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Settable {
+    Input,
+    FixedParameter,
+    TunableParameter,
+    /// An output or a local variable: the model calculates it.
+    Calculated,
+}
+
+/// One variable as Get and Set check it, read once from the table so that a call's per-value work is a lookup
+/// (the table's variables hold names, strings and dependency lists the hot path never needs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Access {
+    pub ty: VarType,
+    pub settable: Settable,
+    /// A state derivative (computed only when a Get asks for one).
+    pub derivative: bool,
+    /// The variable has a min or a max a Set is checked against.
+    pub ranged: bool,
+    /// Some output depends on it directly: setting it makes the outputs out of date (a parameter always does).
+    pub feeds_outputs: bool,
+}
+
+impl Access {
+    pub(crate) fn of_table(table: &Table) -> Vec<Access> {
+        let mut feeds = vec![false; table.len()];
+        for v in table.iter().filter(|v| v.causality == Causality::Output) {
+            for &d in &v.dependencies {
+                feeds[d] = true;
+            }
+        }
+        table
+            .iter()
+            .zip(feeds)
+            .map(|(v, feeds_outputs)| Access {
+                ty: v.var_type(),
+                settable: match (v.causality, v.variability) {
+                    (Causality::Input, _) => Settable::Input,
+                    (Causality::Parameter, Variability::Tunable) => Settable::TunableParameter,
+                    (Causality::Parameter, _) => Settable::FixedParameter,
+                    _ => Settable::Calculated,
+                },
+                derivative: v.derivative_of.is_some(),
+                ranged: v.min.is_some() || v.max.is_some(),
+                feeds_outputs: feeds_outputs || v.causality == Causality::Parameter,
+            })
+            .collect()
     }
 }

@@ -171,3 +171,47 @@ fn get_after_set_recomputes_direct_feedthrough() {
 fn the_example_description_is_sound() {
     fmi_export::testing::assert_description_is_sound::<MassSpring, Gain>();
 }
+
+#[test]
+fn the_examples_outputs_depend_on_no_input_they_do_not_declare() {
+    use fmi_export::example::{BouncingBall, Passthrough};
+    use fmi_export::testing::assert_outputs_depend_only_on_declared_inputs;
+    assert_outputs_depend_only_on_declared_inputs::<MassSpring>();
+    assert_outputs_depend_only_on_declared_inputs::<Passthrough>();
+    assert_outputs_depend_only_on_declared_inputs::<BouncingBall>();
+    assert_outputs_depend_only_on_declared_inputs::<Gain>();
+}
+
+/// Gain's output without its declared dependency: Set then leaves it stale, which the check must catch.
+#[derive(Debug, Clone)]
+struct Undeclared(Gain);
+
+impl Model for Undeclared {
+    type Vars = (usize, usize);
+    const INFO: ModelInfo = ModelInfo { model_identifier: "Undeclared", ..Gain::INFO };
+    fn declare(t: &mut TableBuilder) -> (usize, usize) {
+        let u = t.input("u", 0.0, None, "input");
+        (u, t.output("y", None, "2 u, its dependency on u not declared", &[]))
+    }
+    fn build(values: &Values, vars: &(usize, usize)) -> Result<Self, String> {
+        Gain::build(values, vars).map(Undeclared)
+    }
+    fn update_outputs(&mut self, values: &mut Values, vars: &(usize, usize), time: f64) -> Result<(), String> {
+        self.0.update_outputs(values, vars, time)
+    }
+    fn do_step(&mut self, values: &Values, vars: &(usize, usize), time: f64, h: f64) -> Result<(), StepError> {
+        self.0.do_step(values, vars, time, h)
+    }
+    fn save_state(&self, out: &mut Vec<f64>) {
+        self.0.save_state(out)
+    }
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        self.0.load_state(state)
+    }
+}
+
+#[test]
+#[should_panic(expected = "output y changes with input u")]
+fn an_output_computed_from_an_undeclared_input_is_caught() {
+    fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<Undeclared>();
+}

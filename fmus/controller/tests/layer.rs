@@ -84,3 +84,8 @@ fn every_single_bit_flip_of_a_serialized_state_is_rejected() {
         }
     }
 }
+
+#[test]
+fn outputs_depend_on_no_input_they_do_not_declare() {
+    fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<ControllerFmu>();
+}

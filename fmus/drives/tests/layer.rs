@@ -144,3 +144,8 @@ fn the_torque_constant_the_limits_the_resistance_and_steady_start_act_through_th
     assert_eq!(i.exit_initialization_mode(), Status::Error);
     assert!(log.borrow().last().unwrap().2.contains("solver_step"), "{:?}", log.borrow().last());
 }
+
+#[test]
+fn outputs_depend_on_no_input_they_do_not_declare() {
+    fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<DrivesFmu>();
+}

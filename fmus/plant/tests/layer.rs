@@ -40,3 +40,8 @@ fn serialized_state_round_trips_and_rejects_damage() {
         "y",
     );
 }
+
+#[test]
+fn outputs_depend_on_no_input_they_do_not_declare() {
+    fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<PlantFmu>();
+}
