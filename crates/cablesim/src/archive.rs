@@ -68,6 +68,8 @@ struct Planned {
     relative: std::path::PathBuf,
     directory: bool,
     size: u64,
+    /// The CRC-32 of the entry's bytes, as its header declares (the zip reader checks it while unpacking).
+    crc32: u32,
 }
 
 fn entry_name<R: std::io::Read>(entry: &zip::read::ZipFile<'_, R>) -> String {
@@ -124,9 +126,9 @@ impl Checked {
                     human(limits.max_unpacked)
                 ));
             }
-            let (directory, size) = (entry.is_dir(), entry.size());
+            let (directory, size, crc32) = (entry.is_dir(), entry.size(), entry.crc32());
             drop(entry);
-            entries.push(Planned { index, name, relative, directory, size });
+            entries.push(Planned { index, name, relative, directory, size, crc32 });
         }
         Ok(Checked { path: shown.into(), zip, entries })
     }
@@ -167,6 +169,28 @@ impl Checked {
             return Err(self.oversize(name, size));
         }
         String::from_utf8(bytes).map(Some).map_err(|e| fail!("{shown}: {name} is not UTF-8 text ({e})"))
+    }
+
+    /// A fingerprint of what unpacking the entries `wanted` selects writes: each one's name, size and CRC-32 (the
+    /// archive's own record of its content, checked against the bytes as they are unpacked), in archive order,
+    /// hashed with FNV-1a over 128 bits. Two archives that unpack to different files differ in it unless some
+    /// entry keeps its size and its CRC-32 while its bytes change.
+    pub fn fingerprint(&self, wanted: &dyn Fn(&str) -> bool) -> u128 {
+        const PRIME: u128 = 0x0000000001000000000000000000013B;
+        let mut hash: u128 = 0x6c62272e07bb014262b821756295c58d;
+        let mut eat = |bytes: &[u8]| {
+            for &b in bytes {
+                hash = (hash ^ b as u128).wrapping_mul(PRIME);
+            }
+        };
+        for e in self.entries.iter().filter(|e| wanted(&e.name)) {
+            eat(&(e.name.len() as u64).to_le_bytes());
+            eat(e.name.as_bytes());
+            eat(&[e.directory as u8]);
+            eat(&e.size.to_le_bytes());
+            eat(&e.crc32.to_le_bytes());
+        }
+        hash
     }
 
     /// Unpacks the entries `wanted` selects into `dir`. Ctrl-C stops it.

@@ -82,14 +82,59 @@ impl Drop for TempDir {
     }
 }
 
-/// Extracts a whole zip archive into `dir` within the archive limits (see [`super::archive`]).
-pub fn extract_zip(archive: &Path, dir: &Path) -> Result<()> {
-    super::archive::extract(archive, dir, &|_| true)
+/// Where an archive was unpacked: the unpack cache (shared, kept), or a private temporary folder (removed on drop).
+#[derive(Debug)]
+pub enum Unpacked {
+    Cached(super::cache::Entry),
+    Temp(TempDir),
 }
 
-/// Parses an FMU's modelDescription.xml text; errors name `shown`, the FMU as the user gave it.
+impl Unpacked {
+    pub fn path(&self) -> &Path {
+        match self {
+            Unpacked::Cached(entry) => &entry.path,
+            Unpacked::Temp(dir) => &dir.0,
+        }
+    }
+}
+
+/// Unpacks the entries of the checked `archive` that `wanted` selects: into the unpack cache when there is one
+/// and `private` is false, else into a new temporary folder named after `label`.
+pub fn unpack(
+    archive: &mut super::archive::Checked,
+    label: &str,
+    private: bool,
+    wanted: &dyn Fn(&str) -> bool,
+) -> Result<Unpacked> {
+    if let Some(cache) = super::cache::current().filter(|_| !private) {
+        if let Some(entry) = cache.unpack(archive, wanted)? {
+            return Ok(Unpacked::Cached(entry));
+        }
+    }
+    let dir = TempDir::new(label)?;
+    archive.extract(&dir.0, wanted)?;
+    Ok(Unpacked::Temp(dir))
+}
+
+/// Parses an FMU's modelDescription.xml text; errors name `shown`, the FMU as the user gave it. A run reads
+/// each description more than once (the system's checks, then the open), and a sweep's workers each open the
+/// same FMUs: the last few texts parsed are remembered with their description, since parsing costs far more
+/// than comparing the text.
 fn parse_named(xml: &str, shown: &Path) -> Result<ModelDescription> {
-    parse(xml).context(|| format!("{}: modelDescription.xml", shown.display()))
+    const REMEMBERED: usize = 16;
+    static PARSED: std::sync::Mutex<Vec<(String, ModelDescription)>> = std::sync::Mutex::new(Vec::new());
+    let found =
+        PARSED.lock().unwrap_or_else(|e| e.into_inner()).iter().find(|(text, _)| text == xml).map(|p| p.1.clone());
+    if let Some(description) = found {
+        return Ok(description);
+    }
+    let description = parse(xml).context(|| format!("{}: modelDescription.xml", shown.display()))?;
+    let mut parsed = PARSED.lock().unwrap_or_else(|e| e.into_inner());
+    if parsed.len() == REMEMBERED {
+        parsed.remove(0);
+    }
+    parsed.push((xml.to_owned(), description.clone()));
+    Ok(description)
 }
 
 /// The description in an extracted FMU folder `root`.
@@ -112,6 +157,22 @@ fn description_of(archive: &mut super::archive::Checked, shown: &Path) -> Result
 /// Reads an FMU's modelDescription.xml (from a `.fmu` or an extracted folder) without extracting or loading it.
 pub fn read_description(path: &Path) -> Result<ModelDescription> {
     read_description_as(path, &path.display().to_string())
+}
+
+/// Reads the descriptions of `fmus` (path, shown) on a thread each, so that the reads and opens that follow,
+/// in order, find them parsed: a system of several FMUs pays for one parse instead of all. Errors are left for
+/// those reads to report, in order.
+pub fn prefetch_descriptions(fmus: &[(&Path, &str)]) {
+    if fmus.len() < 2 {
+        return;
+    }
+    std::thread::scope(|scope| {
+        for &(path, shown) in fmus {
+            scope.spawn(move || {
+                let _ = read_description_as(path, shown);
+            });
+        }
+    });
 }
 
 /// [`read_description`], its errors naming the FMU `shown` (an FMU inside an SSP is shown as the SSP's entry).
@@ -142,7 +203,7 @@ pub struct Fmu {
     /// Whether the binary serves model exchange too (it declares `<ModelExchange>` with the same identifier).
     pub has_model_exchange: bool,
     _library: libloading::Library,
-    _extracted: Option<TempDir>,
+    _extracted: Option<Unpacked>,
 }
 
 impl std::fmt::Debug for Fmu {
@@ -194,14 +255,16 @@ impl Fmu {
                 if archive.size_of(&binary_entry).is_none() {
                     return Err(fail!("{shown}: no binary for this platform: {binary_entry} is missing"));
                 }
-                // Only what an instance uses: the description, this platform's binaries and the resources.
-                let dir =
-                    TempDir::new(&path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())?;
+                // Only what an instance uses: the description, this platform's binaries and the resources. An
+                // FMU whose binary keeps state across instances gets a private copy for each open, as before the
+                // cache: a second load of one file would share that state.
                 let binaries = format!("binaries/{platform}/");
-                archive.extract(&dir.0, &|name| {
+                let private = cs.can_be_instantiated_only_once_per_process;
+                let label = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                let unpacked = unpack(&mut archive, &label, private, &|name| {
                     name == "modelDescription.xml" || name.starts_with(&binaries) || name.starts_with("resources/")
                 })?;
-                (dir.0.clone(), Some(dir))
+                (unpacked.path().to_path_buf(), Some(unpacked))
             }
         };
         let binary = root.join(&binary_entry);

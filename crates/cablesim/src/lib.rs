@@ -18,6 +18,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod archive;
+pub mod cache;
 pub mod cli;
 pub mod continuous;
 pub mod cross_check;

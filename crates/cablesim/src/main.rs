@@ -35,6 +35,14 @@ struct Cli {
     /// Most entries one .fmu or .ssp may hold.
     #[arg(long, global = true, value_name = "N", default_value_t = cablesim::archive::DEFAULT_LIMITS.max_entries)]
     max_entries: u64,
+    /// Where .fmu and .ssp archives are unpacked once and reused (by content), or `off` for a temporary folder
+    /// per open. Default: $CABLESIM_CACHE, else $XDG_CACHE_HOME/cablesim, else ~/.cache/cablesim.
+    #[arg(long, global = true, value_name = "DIR|off")]
+    cache: Option<PathBuf>,
+    /// The unpack cache's size limit (K, M, G): the least recently used entries go beyond it.
+    /// Default: $CABLESIM_CACHE_SIZE, else 1G.
+    #[arg(long, global = true, value_name = "SIZE", value_parser = parse_size)]
+    cache_size: Option<u64>,
 }
 
 fn parse_size(text: &str) -> std::result::Result<u64, String> {
@@ -255,6 +263,8 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
     } else {
         (fmu_components(args)?, vec![], None)
     };
+    let fmus: Vec<(&Path, &str)> = components.iter().map(|c| (c.fmu.as_path(), c.shown.as_str())).collect();
+    cablesim::fmu::prefetch_descriptions(&fmus);
     let description = read_description_as(&components[0].fmu, &components[0].shown)?;
     let de = &description.default_experiment;
     let sys = system.as_ref();
@@ -531,6 +541,15 @@ fn main() -> ExitCode {
         max_unpacked: cli.max_unpacked,
         max_entries: cli.max_entries,
     });
+    if cli.cache.is_some() || cli.cache_size.is_some() {
+        let from_env = cablesim::cache::current();
+        let dir = match &cli.cache {
+            Some(setting) => cablesim::cache::location(Some(setting.as_os_str())),
+            None => from_env.as_ref().map(|c| c.dir.clone()),
+        };
+        let limit = cli.cache_size.or(from_env.map(|c| c.limit)).unwrap_or(cablesim::cache::DEFAULT_SIZE);
+        cablesim::cache::configure(dir.map(|dir| cablesim::cache::Cache { dir, limit }));
+    }
     // Ctrl-C and SIGTERM become an error that unwinds: temporary folders and partial CSVs are removed.
     cablesim::interrupt::install();
     let result = match cli.command {

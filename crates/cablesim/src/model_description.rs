@@ -105,6 +105,8 @@ pub struct CoSimulation {
     pub model_identifier: String,
     pub can_handle_variable_communication_step_size: bool,
     pub can_get_and_set_fmu_state: bool,
+    /// The binary keeps state of its own across instances: each instance needs its own copy of it.
+    pub can_be_instantiated_only_once_per_process: bool,
 }
 
 /// The `<ModelExchange>` element: what an importer that integrates the FMU itself needs to know.
@@ -232,6 +234,8 @@ struct RawCoSimulation {
     can_handle_variable_communication_step_size: Option<String>,
     #[serde(rename = "@canGetAndSetFMUstate")]
     can_get_and_set_fmu_state: Option<String>,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -418,6 +422,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             model_identifier: c.model_identifier,
             can_handle_variable_communication_step_size: flag(&c.can_handle_variable_communication_step_size),
             can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
+            can_be_instantiated_only_once_per_process: flag(&c.once_per_process),
         }),
         model_exchange: raw.model_exchange.map(|m| ModelExchange {
             model_identifier: m.model_identifier,

@@ -47,6 +47,8 @@ struct RawInterface {
     variable_step: Option<String>,
     #[serde(rename = "@canGetAndSetFMUState")]
     fmu_state: Option<String>,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: Option<String>,
     #[serde(rename = "@needsCompletedIntegratorStep")]
     needs_completed_integrator_step: Option<String>,
     #[serde(rename = "@providesDirectionalDerivatives")]
@@ -337,6 +339,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             model_identifier: c.model_identifier,
             can_handle_variable_communication_step_size: flag(&c.variable_step),
             can_get_and_set_fmu_state: flag(&c.fmu_state),
+            can_be_instantiated_only_once_per_process: flag(&c.once_per_process),
         }),
         model_exchange: raw.model_exchange.map(|m| ModelExchange {
             model_identifier: m.model_identifier,

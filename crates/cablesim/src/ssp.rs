@@ -4,8 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
+use super::archive::Checked;
 use super::error::{fail, Context, Result};
-use super::fmu::{extract_zip, TempDir};
+use super::fmu::{unpack, Unpacked};
 use super::system::{ComponentSpec, ConnectionSpec};
 use super::xml::from_xml;
 
@@ -44,7 +45,7 @@ pub struct SspSystem {
     pub base_step: Option<f64>,
     /// The folder the components' sources are relative to (an extracted `.ssp` is removed on drop).
     pub root: PathBuf,
-    _extracted: Option<TempDir>,
+    _extracted: Option<Unpacked>,
 }
 
 /// The SSD and SSV documents as serde reads them: only what the master uses, attributes as text, prefixes
@@ -375,9 +376,9 @@ impl SspSystem {
         } else if path.extension().is_some_and(|e| e == "ssd") {
             (path.parent().unwrap_or(Path::new(".")).to_path_buf(), path.to_path_buf(), None)
         } else {
-            let dir = TempDir::new("ssp")?;
-            extract_zip(path, &dir.0)?;
-            (dir.0.clone(), dir.0.join("SystemStructure.ssd"), Some(dir))
+            let unpacked = unpack(&mut Checked::open(path)?, "ssp", false, &|_| true)?;
+            let root = unpacked.path().to_path_buf();
+            (root.clone(), root.join("SystemStructure.ssd"), Some(unpacked))
         };
         let bytes = std::fs::read(&ssd).map_err(|_| fail!("{}: no SystemStructure.ssd", path.display()))?;
         let xml = String::from_utf8(bytes)
@@ -422,7 +423,7 @@ mod tests {
     use super::*;
 
     fn system(ssd: &str, files: &[(&str, &str)]) -> Result<SspSystem> {
-        let dir = TempDir::new("ssp-test").unwrap();
+        let dir = crate::fmu::TempDir::new("ssp-test").unwrap();
         std::fs::write(dir.0.join("SystemStructure.ssd"), ssd).unwrap();
         for (name, text) in files {
             std::fs::create_dir_all(dir.0.join(name).parent().unwrap()).unwrap();

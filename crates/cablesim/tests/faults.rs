@@ -84,10 +84,21 @@ fn a_full_disk_during_a_run_is_a_clear_error_and_leaves_nothing_half_written() {
     for name in ["r.csv", "r.csv.partial", "r.incomplete.csv"] {
         assert!(!work.0.join(name).exists(), "{name}");
     }
-    // Unpacking the FMUs into a full temporary folder: the same.
-    let (ok, stderr) = limited(&work.0, 64, &format!("run {} --stop 1 --csv r.csv", ssp.display()));
-    assert!(!ok && stderr.contains("File too large"), "{stderr}");
-    assert!(!work.0.join("r.csv").exists() && !work.0.join("r.csv.partial").exists());
+    // Unpacking the FMUs into a full temporary folder, or into the unpack cache on a full disk: the same, and
+    // the cache keeps no partial entry (its fill folder goes).
+    let cache = work.0.join("fresh-cache");
+    for setting in ["off", cache.to_str().unwrap()] {
+        let (ok, stderr) =
+            limited(&work.0, 64, &format!("--cache {setting} run {} --stop 1 --csv r.csv", ssp.display()));
+        assert!(!ok && stderr.contains("File too large"), "{setting}: {stderr}");
+        assert!(!work.0.join("r.csv").exists() && !work.0.join("r.csv.partial").exists());
+    }
+    let left: Vec<_> = std::fs::read_dir(&cache)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.ends_with(".lock"))
+        .collect();
+    assert!(left.is_empty(), "the cache holds only lock files after failed fills: {left:?}");
 }
 
 const SHORT_RUNS: &str = "system = \"coupled.ssp\"\nstop = 0.02\nstep = 0.01\n[[parameter]]\nname = \"b.m\"\nstart = 2.0\nstop = 3.0\ncount = 60000\n[[metric]]\nname = \"b_max\"\nvariables = [\"b.x\"]\nreduce = \"max_abs\"\n";

@@ -176,7 +176,7 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        let definition = super::Definition::<M>::new();
+        let definition = super::Definition::<M>::shared();
         match unsafe { c_str(guid) } {
             Some(g) if g == definition.guid() => {}
             Some(g) => {

@@ -71,7 +71,7 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        let definition = super::Definition::<M>::new();
+        let definition = super::Definition::<M>::shared();
         let expected = definition.instantiation_token();
         match unsafe { c_str(token) } {
             Some(t) if t == expected => {}

@@ -129,7 +129,7 @@ pub struct Snapshot<M: Model> {
 }
 
 pub struct Instance<M: Model> {
-    pub(crate) definition: Definition<M>,
+    pub(crate) definition: std::sync::Arc<Definition<M>>,
     pub(crate) core: Snapshot<M>,
     interface: Interface,
     version: Version,
@@ -168,7 +168,7 @@ impl<M: Model> Snapshot<M> {
 
 impl<M: Model> Instance<M> {
     pub fn new(
-        definition: Definition<M>,
+        definition: impl Into<std::sync::Arc<Definition<M>>>,
         name: &str,
         interface: Interface,
         version: Version,
@@ -176,9 +176,9 @@ impl<M: Model> Instance<M> {
         resource_dir: Option<PathBuf>,
         log: LogFn,
     ) -> Self {
+        let definition = definition.into();
         let definition_states = definition.table.states.len();
-        let layout =
-            (version == Version::Fmi3).then(|| std::sync::Arc::new(crate::fmi3::Layout::of(&definition.table)));
+        let layout = (version == Version::Fmi3).then(|| definition.fmi3_layout());
         let definition_variables = definition.table.len();
         let instance = Instance {
             core: Snapshot::instantiated(&definition),

@@ -94,7 +94,7 @@ pub struct EventUpdate {
 /// states keeps the defaults of the model-exchange methods.
 pub trait Model: Sized + Clone + 'static {
     /// Value references of the model's variables, as returned by the [`TableBuilder`].
-    type Vars: Clone;
+    type Vars: Clone + Send + Sync;
     const INFO: ModelInfo;
 
     fn declare(table: &mut TableBuilder) -> Self::Vars;
@@ -170,7 +170,8 @@ pub trait Model: Sized + Clone + 'static {
     }
 }
 
-/// A model's table, value references and GUID, built once per instance (cheap) so no global state is needed.
+/// A model's table, value references and GUID. Built once per process and shared by its instances
+/// ([`Definition::shared`]): the GUID is a fingerprint of the whole description, which takes writing it.
 #[derive(Debug, Clone)]
 pub struct Definition<M: Model> {
     pub table: Table,
@@ -178,7 +179,14 @@ pub struct Definition<M: Model> {
     guid: String,
     /// Each variable as Get and Set check it (see [`variables::Access`]).
     pub(crate) access: Vec<variables::Access>,
+    /// The FMI 3.0 view of the table and its instantiationToken, made when first asked for.
+    layout3: std::sync::OnceLock<std::sync::Arc<fmi3::Layout>>,
+    token: std::sync::OnceLock<String>,
 }
+
+/// One shared definition per model type in this process (a generic function cannot own a static).
+static SHARED: std::sync::Mutex<Vec<(std::any::TypeId, Box<dyn std::any::Any + Send + Sync>)>> =
+    std::sync::Mutex::new(Vec::new());
 
 impl<M: Model> Definition<M> {
     pub fn new() -> Self {
@@ -187,7 +195,21 @@ impl<M: Model> Definition<M> {
         let table = builder.finish();
         let guid = description::fingerprint(&description::write::<M>(&table, ""));
         let access = variables::Access::of_table(&table);
-        Definition { table, vars, guid, access }
+        Definition { table, vars, guid, access, layout3: Default::default(), token: Default::default() }
+    }
+
+    /// This process's definition of `M`, built by the first caller.
+    pub fn shared() -> std::sync::Arc<Self> {
+        let mut shared = SHARED.lock().unwrap_or_else(|e| e.into_inner());
+        let id = std::any::TypeId::of::<M>();
+        if let Some(found) = shared.iter().find(|(t, _)| *t == id) {
+            if let Some(definition) = found.1.downcast_ref::<std::sync::Arc<Self>>() {
+                return definition.clone();
+            }
+        }
+        let definition = std::sync::Arc::new(Self::new());
+        shared.push((id, Box::new(definition.clone())));
+        definition
     }
 
     /// The GUID: a fingerprint of the description written with an empty guid.
@@ -200,14 +222,21 @@ impl<M: Model> Definition<M> {
         description::write::<M>(&self.table, &self.guid)
     }
 
+    /// The variables as FMI 3.0 addresses them.
+    pub fn fmi3_layout(&self) -> std::sync::Arc<fmi3::Layout> {
+        self.layout3.get_or_init(|| std::sync::Arc::new(fmi3::Layout::of(&self.table))).clone()
+    }
+
     /// The FMI 3.0 instantiationToken: a fingerprint of the FMI 3.0 description written with an empty token.
     pub fn instantiation_token(&self) -> String {
-        description::fingerprint(&fmi3::write::<M>(&self.table, &fmi3::Layout::of(&self.table), ""))
+        self.token
+            .get_or_init(|| description::fingerprint(&fmi3::write::<M>(&self.table, &self.fmi3_layout(), "")))
+            .clone()
     }
 
     /// The complete FMI 3.0 modelDescription.xml.
     pub fn model_description_fmi3(&self) -> String {
-        fmi3::write::<M>(&self.table, &fmi3::Layout::of(&self.table), &self.instantiation_token())
+        fmi3::write::<M>(&self.table, &self.fmi3_layout(), &self.instantiation_token())
     }
 }
 

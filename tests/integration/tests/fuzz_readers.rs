@@ -212,7 +212,7 @@ fn ssp_dir() -> &'static Path {
         let dir = TempDir::new("fuzz-ssp").unwrap();
         let ssp = root().join("target/fmu/CableRobot.ssp");
         assert!(ssp.exists(), "{} is missing: run `cargo xtask fmu` first", ssp.display());
-        cablesim::fmu::extract_zip(&ssp, &dir.0).unwrap();
+        cablesim::archive::extract(&ssp, &dir.0, &|_| true).unwrap();
         dir
     })
     .0
