@@ -7,6 +7,11 @@
 2. The master's own cost per step: two Passthrough FMUs (y = u, built with our export layer), one Real each way,
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
+   The cost over the physics: examples/physics_loop.rs runs the same 20 s loop in Rust with no FMI (the plant's
+   Dormand-Prince step, its outputs, the composite law); cablesim's per-step cost through both FMUs is the paper
+   run's time less a one-step run's, over its 20 000 steps; the ratio is what the FMI layer and the master add.
+   Start-up: a one-step run of CableRobot.ssp against `cablesim --version`, with the unpack cache warm (as every
+   run after the first) and off (every archive unpacked to a temporary folder, as before the cache).
 3. cablesim's peak RSS (its VmHWM) for 2 000 s against 20 s of the paper system, recording the same columns.
 4. A sweep of the 20 s paper scenario (composite law, m and K uncertain): `cablesim sweep` on both cores in runs
    per second; the same runs the way an fmpy user would write them (FMU2Slave loops in two processes); and the
@@ -32,6 +37,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU_DIR = TARGET / "fmu"
 CABLESIM = TARGET / "release" / "cablesim"
+PHYSICS = TARGET / "release" / "examples" / "physics_loop"
 SSP = FMU_DIR / "CableRobot.ssp"
 DRIVES = FMU_DIR / "CableRobotWithDrives.ssp"
 PASSTHROUGH = FMU_DIR / "examples" / "Passthrough.fmu"
@@ -125,6 +131,14 @@ def fmpy_pair_loop(steps):
     a.close()
     b.close()
     return elapsed
+
+
+def physics_loop(runs):
+    """Best wall time of the paper loop with no FMI (examples/physics_loop.rs), in seconds."""
+    out = subprocess.run([str(PHYSICS), "--runs", str(runs)], check=True, capture_output=True, text=True).stdout
+    seconds, steps = out.split()
+    assert int(steps) == 20000, out
+    return float(seconds)
 
 
 def libcosim_paper():
@@ -251,6 +265,14 @@ def main():
         paper = ["run", str(SSP), "--outputs", "plant.y", "--stop", "20", "--csv", "paper.csv"]
         runs = args.runs
         cablesim_paper = best(runs, lambda: process(paper, work)[0])
+        one_step = ["run", str(SSP), "--outputs", "plant.y", "--stop", "0.001", "--csv", "one.csv"]
+        startup_runs = max(runs, 15)
+        version = best(startup_runs, lambda: process(["--version"], work)[0])
+        process(one_step, work)  # fills the unpack cache if it is cold
+        one_step_warm = best(startup_runs, lambda: process(one_step, work)[0])
+        one_step_cold = best(startup_runs, lambda: process(["--cache", "off", *one_step], work)[0])
+        physics_step = physics_loop(runs) / 20000
+        through_step = (cablesim_paper - one_step_warm) / 20000
         fmpy_paper = best(runs, fmpy_paper_loop)
         cosim_paper = best(runs, libcosim_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
@@ -279,6 +301,17 @@ def main():
           f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | {cosim_drives / cablesim_drives:.1f}x |")
     print(f"| master's cost per step, two Passthrough FMUs, one Real each way | {cablesim_step * 1e6:.3f} us | {fmpy_step * 1e6:.2f} us | "
           f"{cosim_step * 1e6:.2f} us | {fmpy_step / cablesim_step:.0f}x | {cosim_step / cablesim_step:.0f}x |")
+    print("\nthe cost over the physics, and start-up (cablesim alone):\n")
+    print("| what | time | against |")
+    print("|---|---|---|")
+    print(f"| the paper loop's physics alone, per step (no FMI: plant step, outputs, law) | {physics_step * 1e6:.3f} us | |")
+    print(f"| the same through both FMUs in cablesim, per step | {through_step * 1e6:.3f} us | "
+          f"FMI and master add {(through_step / physics_step - 1) * 100:.0f} % of the physics |")
+    print(f"| `cablesim --version` (an empty process) | {version * 1e3:.2f} ms | |")
+    print(f"| one-step run of CableRobot.ssp, unpack cache warm | {one_step_warm * 1e3:.2f} ms | "
+          f"{(one_step_warm - version) * 1e3:.2f} ms more than an empty process |")
+    print(f"| the same, cache off (every archive unpacked) | {one_step_cold * 1e3:.2f} ms | "
+          f"{(one_step_cold - version) * 1e3:.2f} ms more |")
     print(f"\ncablesim peak RSS, paper system, every output recorded: {rss_20 / 1024:.1f} MiB for 20 s, "
           f"{rss_2000 / 1024:.1f} MiB for 2 000 s ({(rss_2000 / rss_20 - 1) * 100:+.1f} %)")
     print(f"\nsweep of {args.sweep_samples} runs of the 20 s paper scenario (runs per second, both cores):\n")

@@ -7,11 +7,17 @@ use crate::error::ModelError;
 pub trait OdeState: Copy {
     /// self += a * d
     fn axpy(&mut self, a: f64, d: &Self);
-    /// Every scalar component, in a fixed order (for error norms and finiteness checks).
-    fn components(&self) -> impl Iterator<Item = f64> + '_;
+    /// The parts as slices, in a fixed order: their concatenation is the state vector. Error norms run over
+    /// these slice by slice (a chain of per-number iterators compiles to a branch per number).
+    fn parts(&self) -> impl Iterator<Item = &[f64]> + '_;
+
+    /// Every scalar component, in the order of [`OdeState::parts`].
+    fn components(&self) -> impl Iterator<Item = f64> + '_ {
+        self.parts().flat_map(|p| p.iter().copied())
+    }
 
     fn is_finite(&self) -> bool {
-        self.components().all(f64::is_finite)
+        self.parts().all(|p| p.iter().all(|x| x.is_finite()))
     }
 }
 
@@ -197,11 +203,13 @@ fn dormand_prince<S: OdeSystem>(
                 err.axpy(E7, k7);
                 let mut sum = 0.0;
                 let mut count = 0usize;
-                for ((e, a), b) in err.components().zip(y.components()).zip(y_new.components()) {
-                    let scale = atol + rtol * a.abs().max(b.abs());
-                    let r = h_try * e / scale;
-                    sum += r * r;
-                    count += 1;
+                for ((e, a), b) in err.parts().zip(y.parts()).zip(y_new.parts()) {
+                    for ((e, a), b) in e.iter().zip(a).zip(b) {
+                        let scale = atol + rtol * a.abs().max(b.abs());
+                        let r = h_try * e / scale;
+                        sum += r * r;
+                    }
+                    count += e.len();
                 }
                 (sum / count.max(1) as f64).sqrt()
             }
@@ -249,8 +257,8 @@ mod tests {
         fn axpy(&mut self, a: f64, d: &Self) {
             self.0 += a * d.0;
         }
-        fn components(&self) -> impl Iterator<Item = f64> + '_ {
-            std::iter::once(self.0)
+        fn parts(&self) -> impl Iterator<Item = &[f64]> + '_ {
+            std::iter::once(std::slice::from_ref(&self.0))
         }
     }
     struct Decay;

@@ -499,6 +499,7 @@ fn test() -> Result<(), String> {
 fn bench(extra: &[String]) -> Result<(), String> {
     build_fmus()?;
     run(&cargo(), &["build", "--release", "--package", "cablesim", "--bin", "cablesim"], "cargo build of cablesim")?;
+    run(&cargo(), &["build", "--release", "--example", "physics_loop"], "cargo build of the physics loop")?;
     let python = python_venv()?;
     let mut args: Vec<&str> = vec!["benches/compare.py"];
     args.extend(extra.iter().map(String::as_str));

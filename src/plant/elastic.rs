@@ -25,13 +25,9 @@ impl<const N: usize> OdeState for ElasticState<N> {
         self.motor_angles.axpy(a, &d.motor_angles, 1.0);
         self.motor_rates.axpy(a, &d.motor_rates, 1.0);
     }
-    fn components(&self) -> impl Iterator<Item = f64> + '_ {
-        self.pose
-            .iter()
-            .chain(self.pose_rate.iter())
-            .chain(self.motor_angles.iter())
-            .chain(self.motor_rates.iter())
-            .copied()
+    fn parts(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        [self.pose.as_slice(), self.pose_rate.as_slice(), self.motor_angles.as_slice(), self.motor_rates.as_slice()]
+            .into_iter()
     }
 }
 

@@ -21,8 +21,8 @@ impl OdeState for RigidState {
         self.pose.axpy(a, &d.pose, 1.0);
         self.pose_rate.axpy(a, &d.pose_rate, 1.0);
     }
-    fn components(&self) -> impl Iterator<Item = f64> + '_ {
-        self.pose.iter().chain(self.pose_rate.iter()).copied()
+    fn parts(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        [self.pose.as_slice(), self.pose_rate.as_slice()].into_iter()
     }
 }
 

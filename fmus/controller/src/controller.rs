@@ -48,6 +48,8 @@ pub const REFERENCE_EXTERNAL: i32 = 2;
 pub struct ControllerFmu {
     controller: CompositeController<CABLES>,
     external_reference: bool,
+    /// The paper trajectory's last sample and its time: a step at t reads the sample its outputs at t took.
+    sampled: Option<(f64, ReferenceSample)>,
 }
 
 const AXES: [(&str, &str, &str, &str); 3] =
@@ -78,7 +80,26 @@ fn declare_integral(
 
 impl ControllerFmu {
     fn input(&self, values: &Values, v: &ControllerVars, time: f64) -> ControllerInput<CABLES> {
-        let reference = if self.external_reference {
+        Self::input_with(values, v, self.reference(values, v, time))
+    }
+
+    fn input_with(values: &Values, v: &ControllerVars, reference: ReferenceSample) -> ControllerInput<CABLES> {
+        ControllerInput {
+            pose: Self::pose(values, v),
+            pose_rate: Vector3::from(v.pose_rate.map(|vr| values.real(vr))),
+            cable_length_rates: SVector::from(v.l1_dot.map(|vr| values.real(vr))),
+            motor_length_rates: SVector::from(v.l2_dot.map(|vr| values.real(vr))),
+            reference,
+        }
+    }
+
+    fn pose(values: &Values, v: &ControllerVars) -> Vector3<f64> {
+        Vector3::from(v.pose.map(|vr| values.real(vr)))
+    }
+
+    /// x_d(t) and its rates: the external inputs, or the paper trajectory.
+    fn reference(&self, values: &Values, v: &ControllerVars, time: f64) -> ReferenceSample {
+        if self.external_reference {
             ReferenceSample {
                 position: Vector3::from(v.reference_position.map(|vr| values.real(vr))),
                 velocity: Vector3::from(v.reference_velocity.map(|vr| values.real(vr))),
@@ -86,13 +107,18 @@ impl ControllerFmu {
             }
         } else {
             Reference::Paper.sample(time)
-        };
-        ControllerInput {
-            pose: Vector3::from(v.pose.map(|vr| values.real(vr))),
-            pose_rate: Vector3::from(v.pose_rate.map(|vr| values.real(vr))),
-            cable_length_rates: SVector::from(v.l1_dot.map(|vr| values.real(vr))),
-            motor_length_rates: SVector::from(v.l2_dot.map(|vr| values.real(vr))),
-            reference,
+        }
+    }
+
+    /// [`ControllerFmu::reference`], the paper trajectory sampled once per time.
+    fn reference_once(&mut self, values: &Values, v: &ControllerVars, time: f64) -> ReferenceSample {
+        match self.sampled {
+            Some((t, sample)) if t == time && !self.external_reference => sample,
+            _ => {
+                let sample = self.reference(values, v, time);
+                self.sampled = Some((time, sample));
+                sample
+            }
         }
     }
 }
@@ -273,11 +299,11 @@ impl Model for ControllerFmu {
             corrective: values.boolean(v.corrective),
         };
         let controller = CompositeController::new(params).map_err(|e| e.to_string())?;
-        Ok(ControllerFmu { controller, external_reference })
+        Ok(ControllerFmu { controller, external_reference, sampled: None })
     }
 
     fn update_outputs(&mut self, values: &mut Values, v: &ControllerVars, time: f64) -> Result<(), String> {
-        let input = self.input(values, v, time);
+        let input = Self::input_with(values, v, self.reference_once(values, v, time));
         let out = self.controller.evaluate(&input).map_err(|e| format!("at t = {time}: {e}"))?;
         for i in 0..CABLES {
             values.set_real(v.u[i], out.torques[i]);
@@ -296,8 +322,7 @@ impl Model for ControllerFmu {
     }
 
     fn do_step(&mut self, values: &Values, v: &ControllerVars, time: f64, h: f64) -> Result<(), StepError> {
-        let input = self.input(values, v, time);
-        let error = input.reference.position - input.pose;
+        let error = self.reference_once(values, v, time).position - Self::pose(values, v);
         self.controller.advance_integral(&error, h);
         if !self.controller.integral().iter().all(|x| x.is_finite()) {
             return Err(StepError::Error(format!(

@@ -19,7 +19,6 @@ use std::rc::Rc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rand::SeedableRng;
-use rayon::prelude::*;
 
 use crate::error::{spec_error, Error, Result};
 use crate::fmu::{read_description_as, Fmu};
@@ -736,23 +735,26 @@ impl Plan {
             .build()
             .map_err(|e| crate::error::fail!("starting {threads} threads: {e}"))?;
         let done = AtomicU64::new(0);
-        let rows: Vec<Option<RunRow>> = pool.install(|| {
-            range
-                .into_par_iter()
-                .map_init(
-                    || None,
-                    |worker, index| {
-                        if INTERRUPTED.load(Ordering::Relaxed) {
-                            return None;
-                        }
-                        let row = self.run_one(worker, index)?;
-                        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                        Some(row)
-                    },
-                )
-                .collect()
+        // One worker per thread, each taking the next run index as it finishes one, so that each opens the
+        // system's FMUs once (rayon's splitting of a range would open them again for every piece it steals).
+        let next = AtomicU64::new(range.start);
+        let per_thread: Vec<Vec<RunRow>> = pool.broadcast(|_| {
+            let mut worker = None;
+            let mut rows = vec![];
+            loop {
+                let index = next.fetch_add(1, Ordering::Relaxed);
+                if index >= range.end || INTERRUPTED.load(Ordering::Relaxed) {
+                    break;
+                }
+                let Some(row) = self.run_one(&mut worker, index) else { break };
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+                rows.push(row);
+            }
+            rows
         });
-        Ok(rows.into_iter().flatten().collect())
+        let mut rows: Vec<RunRow> = per_thread.into_iter().flatten().collect();
+        rows.sort_by_key(|r| r.index);
+        Ok(rows)
     }
 }
 
