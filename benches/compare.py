@@ -48,14 +48,14 @@ def best(runs, measure):
     return min(measure() for _ in range(runs))
 
 
-def process(args, cwd, memory=False):
+def process(args, cwd, memory=False, binary=None):
     """Wall time of one cablesim process, and with `memory` its peak RSS (KiB).
 
     The peak is the child's own VmHWM, read from /proc while it runs (so that run's time is not a timing):
     wait4's ru_maxrss would report this Python process's size at the fork instead, as Linux carries the parent's
     high-water mark across fork and exec."""
     began = time.perf_counter()
-    child = subprocess.Popen([str(CABLESIM), *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    child = subprocess.Popen([str(binary or CABLESIM), *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     if not memory:
         child.wait()
         elapsed = time.perf_counter() - began
@@ -223,6 +223,28 @@ def fmpy_run(values):
     return worst
 
 
+def cablesim_sweep_rate(work, samples, runs, root=ROOT, target=TARGET, label="sweep"):
+    """Runs per second of `cablesim sweep` of the paper scenario on both cores, for the checkout at `root`."""
+    spec = work / f"{label}.toml"
+    ssp = target / "fmu" / "CableRobot.ssp"
+    spec.write_text(SWEEP.format(paper=root / "examples" / "paper" / "paper.toml", ssp=ssp, samples=samples))
+    binary = target / "release" / "cablesim"
+    out = work / label
+    return samples / best(runs, lambda: process(["sweep", str(spec), "--out", str(out), "--no-plots"], work, binary=binary)[0])
+
+
+def baseline(checkout, work, runs, samples):
+    """The paper loop, a one-step run and the sweep with another checkout's build (its target/: `cargo xtask fmu`
+    and a release cablesim), measured in this run: what this change gained on this machine."""
+    target = checkout / "target"
+    binary = target / "release" / "cablesim"
+    ssp = target / "fmu" / "CableRobot.ssp"
+    paper = best(runs, lambda: process(["run", str(ssp), "--outputs", "plant.y", "--stop", "20", "--csv", "b.csv"], work, binary=binary)[0])
+    one = best(max(runs, 15), lambda: process(["run", str(ssp), "--outputs", "plant.y", "--stop", "0.001", "--csv", "b1.csv"], work, binary=binary)[0])
+    sweep = cablesim_sweep_rate(work, samples, runs, root=checkout, target=target, label="baseline-sweep")
+    return paper, one, sweep
+
+
 def sweep_rates(work, samples, runs):
     """Runs per second: cablesim sweep on both cores, fmpy in two processes, Dask on one and two workers."""
     import multiprocessing
@@ -233,7 +255,7 @@ def sweep_rates(work, samples, runs):
 
     spec = work / "sweep.toml"
     spec.write_text(SWEEP.format(paper=ROOT / "examples" / "paper" / "paper.toml", ssp=SSP, samples=samples))
-    cablesim_seconds = best(runs, lambda: process(["sweep", str(spec), "--out", str(work / "sweep"), "--no-plots"], work)[0])
+    rate = cablesim_sweep_rate(work, samples, runs)
     draws = [(2.5 * (0.8 + 0.4 * (k % 7) / 6), 1000.0 * (0.5 + 1.5 * (k % 5) / 4)) for k in range(samples)]
     began = time.perf_counter()
     with multiprocessing.get_context("spawn").Pool(2) as pool:
@@ -247,13 +269,15 @@ def sweep_rates(work, samples, runs):
                 cablerobot_dask.sweep(spec, client, work / f"dask{workers}", cablesim=str(CABLESIM), chunk_size=max(1, samples // (4 * workers)))
                 return time.perf_counter() - began
             dask_seconds[workers] = best(max(1, runs // 2), once)
-    return samples / cablesim_seconds, samples / fmpy_seconds, samples / dask_seconds[1], samples / dask_seconds[2]
+    return rate, samples / fmpy_seconds, samples / dask_seconds[1], samples / dask_seconds[2]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="runs of each measurement; the best counts")
     parser.add_argument("--sweep-samples", type=int, default=200, help="runs of the sweep measurement")
+    parser.add_argument("--baseline", type=pathlib.Path, help="another checkout, built (cargo xtask fmu and a release "
+                        "cablesim), to measure against in the same run")
     args = parser.parse_args()
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.ERROR)
@@ -288,6 +312,7 @@ def main():
         rss_20 = max(process(["run", str(SSP), "--stop", "20", "--csv", "rss.csv"], work, memory=True)[1] for _ in range(3))
         rss_2000 = max(process(["run", str(SSP), "--stop", "2000", "--csv", "rss.csv"], work, memory=True)[1] for _ in range(2))
         sweep_cablesim, sweep_fmpy, sweep_dask1, sweep_dask2 = sweep_rates(work, args.sweep_samples, min(runs, 3))
+        before = baseline(args.baseline.resolve(), work, runs, args.sweep_samples) if args.baseline else None
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -312,6 +337,14 @@ def main():
           f"{(one_step_warm - version) * 1e3:.2f} ms more than an empty process |")
     print(f"| the same, cache off (every archive unpacked) | {one_step_cold * 1e3:.2f} ms | "
           f"{(one_step_cold - version) * 1e3:.2f} ms more |")
+    if before:
+        base_paper, base_one, base_sweep = before
+        print(f"\nagainst {args.baseline} (its build, measured in this run):\n")
+        print("| what | before | now | now / before |")
+        print("|---|---|---|---|")
+        print(f"| paper loop, 20 s, whole process | {base_paper:.3f} s | {cablesim_paper:.3f} s | {base_paper / cablesim_paper:.2f}x faster |")
+        print(f"| one-step run of CableRobot.ssp | {base_one * 1e3:.2f} ms | {one_step_warm * 1e3:.2f} ms | {base_one / one_step_warm:.2f}x faster |")
+        print(f"| sweep, runs per second | {base_sweep:.1f} | {sweep_cablesim:.1f} | {sweep_cablesim / base_sweep:.2f}x |")
     print(f"\ncablesim peak RSS, paper system, every output recorded: {rss_20 / 1024:.1f} MiB for 20 s, "
           f"{rss_2000 / 1024:.1f} MiB for 2 000 s ({(rss_2000 / rss_20 - 1) * 100:+.1f} %)")
     print(f"\nsweep of {args.sweep_samples} runs of the 20 s paper scenario (runs per second, both cores):\n")

@@ -149,12 +149,24 @@ pub struct SystemSpec {
 /// The model-exchange solver's tolerance when none is given.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 
-/// Opens the FMU of every component of `spec`, in order (names checked once, in [`System::with_fmus`]).
+/// Opens the FMU of every component of `spec` (names checked once, in [`System::with_fmus`]): each on a thread
+/// of its own, as unpacking, reading the description and loading the binary of one FMU need nothing of another;
+/// the first failure in component order is the one reported.
 pub fn open_fmus(spec: &SystemSpec) -> Result<Vec<Rc<Fmu>>> {
-    spec.components
-        .iter()
-        .map(|c| Fmu::open_as(&c.fmu, &c.shown).context(|| format!("component {}", c.name)).map(Rc::new))
-        .collect()
+    let open = |c: &ComponentSpec| Fmu::open_as(&c.fmu, &c.shown).context(|| format!("component {}", c.name));
+    let opened: Vec<Result<Fmu>> = if spec.components.len() < 2 {
+        spec.components.iter().map(open).collect()
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = spec.components.iter().map(|c| scope.spawn(move || open(c))).collect();
+            handles
+                .into_iter()
+                .zip(&spec.components)
+                .map(|(h, c)| h.join().unwrap_or_else(|_| Err(fail!("component {}: opening its FMU panicked", c.name))))
+                .collect()
+        })
+    };
+    opened.into_iter().map(|r| r.map(Rc::new)).collect()
 }
 
 /// What a run tells its observer as it goes.
