@@ -54,6 +54,10 @@ def process(args, cwd, memory=False, binary=None):
     The peak is the child's own VmHWM, read from /proc while it runs (so that run's time is not a timing):
     wait4's ru_maxrss would report this Python process's size at the fork instead, as Linux carries the parent's
     high-water mark across fork and exec."""
+    # A CSV left by the previous run is removed first: replacing a file costs the filesystem a millisecond or
+    # more of freeing its blocks, which is no part of the run being measured.
+    if "--csv" in args:
+        (pathlib.Path(cwd) / args[args.index("--csv") + 1]).unlink(missing_ok=True)
     began = time.perf_counter()
     child = subprocess.Popen([str(binary or CABLESIM), *args], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     if not memory:
@@ -134,11 +138,14 @@ def fmpy_pair_loop(steps):
 
 
 def physics_loop(runs):
-    """Best wall time of the paper loop with no FMI (examples/physics_loop.rs), in seconds."""
-    out = subprocess.run([str(PHYSICS), "--runs", str(runs)], check=True, capture_output=True, text=True).stdout
-    seconds, steps = out.split()
-    assert int(steps) == 20000, out
-    return float(seconds)
+    """Best wall time of the paper loop with no FMI (examples/physics_loop.rs), in seconds: one run per process,
+    as each cablesim run is one process (a loop repeated in one process runs faster from the second time on)."""
+    def once():
+        out = subprocess.run([str(PHYSICS), "--runs", "1"], check=True, capture_output=True, text=True).stdout
+        seconds, steps = out.split()
+        assert int(steps) == 20000, out
+        return float(seconds)
+    return best(runs, once)
 
 
 def libcosim_paper():
