@@ -8,8 +8,9 @@
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
    The cost over the physics: examples/physics_loop.rs runs the same 20 s loop in Rust with no FMI (the plant's
-   Dormand-Prince step, its outputs, the composite law); cablesim's per-step cost through both FMUs is the paper
-   run's time less a one-step run's, over its 20 000 steps; the ratio is what the FMI layer and the master add.
+   Dormand-Prince step, its outputs, the composite law); cablesim's per-step cost through both FMUs is a 200 s
+   run's time less a one-step run's, over its 200 000 steps, against the physics over the same 200 s; the ratio
+   is what the FMI layer and the master add.
    Start-up: a one-step run of CableRobot.ssp against `cablesim --version`, with the unpack cache warm (as every
    run after the first) and off (every archive unpacked to a temporary folder, as before the cache).
 3. cablesim's peak RSS (its VmHWM) for 2 000 s against 20 s of the paper system, recording the same columns.
@@ -137,13 +138,14 @@ def fmpy_pair_loop(steps):
     return elapsed
 
 
-def physics_loop(runs):
-    """Best wall time of the paper loop with no FMI (examples/physics_loop.rs), in seconds: one run per process,
-    as each cablesim run is one process (a loop repeated in one process runs faster from the second time on)."""
+def physics_loop(runs, stop):
+    """Best wall time of `stop` seconds of the paper loop with no FMI (examples/physics_loop.rs), in seconds: one
+    run per process, as each cablesim run is one process (a loop repeated in one process runs faster from the
+    second time on)."""
     def once():
-        out = subprocess.run([str(PHYSICS), "--runs", "1"], check=True, capture_output=True, text=True).stdout
+        out = subprocess.run([str(PHYSICS), "--runs", "1", "--stop", str(stop)], check=True, capture_output=True, text=True).stdout
         seconds, steps = out.split()
-        assert int(steps) == 20000, out
+        assert int(steps) == round(stop * 1000), out
         return float(seconds)
     return best(runs, once)
 
@@ -302,8 +304,11 @@ def main():
         process(one_step, work)  # fills the unpack cache if it is cold
         one_step_warm = best(startup_runs, lambda: process(one_step, work)[0])
         one_step_cold = best(startup_runs, lambda: process(["--cache", "off", *one_step], work)[0])
-        physics_step = physics_loop(runs) / 20000
-        through_step = (cablesim_paper - one_step_warm) / 20000
+        # Per step over 200 s of the scenario (the first 20 s and their transients included in both), so that
+        # a millisecond of noise in a run is a twentieth of what it would be over 20 s.
+        long_paper = ["run", str(SSP), "--outputs", "plant.y", "--stop", "200", "--csv", "long.csv"]
+        physics_step = physics_loop(runs, 200) / 200000
+        through_step = (best(runs, lambda: process(long_paper, work)[0]) - one_step_warm) / 200000
         fmpy_paper = best(runs, fmpy_paper_loop)
         cosim_paper = best(runs, libcosim_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])

@@ -3,7 +3,8 @@
 //! `cargo xtask bench` compares the same loop through both FMUs in cablesim with it: what the FMI layer and the
 //! master cost over the physics. The parameters pass through `black_box`, so that, as in an FMU, they are known
 //! only at run time (the compiler would otherwise fold the paper's constants into the loop).
-//! Prints the best wall time of `--runs N` (default 5) in seconds, and the steps of one run.
+//! `--stop SECONDS` (default 20) runs the loop longer; prints the best wall time of `--runs N` (default 5) in
+//! seconds, and the steps of one run.
 
 use std::time::Instant;
 
@@ -18,11 +19,14 @@ use nalgebra::Vector3;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let runs = match args.as_slice() {
-        [] => 5,
-        [flag, n] if flag == "--runs" => n.parse().expect("--runs takes a positive number"),
-        _ => panic!("usage: physics_loop [--runs N]"),
-    };
+    let (mut runs, mut stop) = (5, 20.0);
+    for pair in args.chunks(2) {
+        match pair {
+            [flag, n] if flag == "--runs" => runs = n.parse().expect("--runs takes a positive number"),
+            [flag, t] if flag == "--stop" => stop = t.parse().expect("--stop takes a number of seconds"),
+            _ => panic!("usage: physics_loop [--runs N] [--stop SECONDS]"),
+        }
+    }
     let mut best = f64::INFINITY;
     let mut steps = 0u64;
     for _ in 0..runs {
@@ -33,7 +37,7 @@ fn main() {
         let mut controller = CompositeController::new(black_box(paper_controller_params())).expect("the law");
         let (step, solver) = (black_box(PAPER_STEP), black_box(PAPER_SOLVER));
         let summary =
-            run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, 20.0, step, &solver, 5.0, |_| {
+            run_closed_loop(&plant, &mut state, &mut controller, &Reference::Paper, stop, step, &solver, 5.0, |_| {
                 samples += 1
             })
             .expect("the paper run");

@@ -30,6 +30,19 @@ fn perp(a: &Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-a.y, a.x)
 }
 
+/// The error of a cable of zero length; out of line, so that the loop that computes the cables stays small.
+#[cold]
+#[inline(never)]
+fn zero_length(i: usize, pose: &Vector3<f64>) -> ModelError {
+    ModelError::InvalidGeometry(format!(
+        "cable {} has zero length at pose ({}, {}, {}): its attachment point lies on its anchor",
+        i + 1,
+        pose.x,
+        pose.y,
+        pose.z
+    ))
+}
+
 /// Everything about the cables that depends on the pose alone. Plain values, no allocation.
 #[derive(Debug, Clone, Copy)]
 pub struct Kinematics<const N: usize> {
@@ -57,13 +70,7 @@ impl<const N: usize> Kinematics<N> {
             let l = geometry.anchor(i) - p - rb;
             let length = l.norm();
             if !(length > 1e-12) {
-                return Err(ModelError::InvalidGeometry(format!(
-                    "cable {} has zero length at pose ({}, {}, {}): its attachment point lies on its anchor",
-                    i + 1,
-                    pose.x,
-                    pose.y,
-                    pose.z
-                )));
+                return Err(zero_length(i, pose));
             }
             let u = l / length;
             rotated_attachments[i] = rb;
