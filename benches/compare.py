@@ -7,7 +7,7 @@
 2. The master's own cost per step: two Passthrough FMUs (y = u, built with our export layer), one Real each way,
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
-   The cost over the physics: examples/physics_loop.rs runs the same 20 s loop in Rust with no FMI (the plant's
+   The cost over the physics: examples/physics_loop.rs runs the same loop in Rust with no FMI (the plant's
    Dormand-Prince step, its outputs, the composite law); cablesim's per-step cost through both FMUs is a 200 s
    run's time less a one-step run's, over its 200 000 steps, against the physics over the same 200 s; the ratio
    is what the FMI layer and the master add.
@@ -138,6 +138,11 @@ def fmpy_pair_loop(steps):
     return elapsed
 
 
+def paper_run(ssp, stop, csv):
+    """The arguments of a cablesim run of the paper system `ssp` for `stop` seconds, recording plant.y into `csv`."""
+    return ["run", str(ssp), "--outputs", "plant.y", "--stop", str(stop), "--csv", csv]
+
+
 def physics_loop(runs, stop):
     """Best wall time of `stop` seconds of the paper loop with no FMI (examples/physics_loop.rs), in seconds: one
     run per process, as each cablesim run is one process (a loop repeated in one process runs faster from the
@@ -248,8 +253,8 @@ def baseline(checkout, work, runs, samples):
     target = checkout / "target"
     binary = target / "release" / "cablesim"
     ssp = target / "fmu" / "CableRobot.ssp"
-    paper = best(runs, lambda: process(["run", str(ssp), "--outputs", "plant.y", "--stop", "20", "--csv", "b.csv"], work, binary=binary)[0])
-    one = best(max(runs, 15), lambda: process(["run", str(ssp), "--outputs", "plant.y", "--stop", "0.001", "--csv", "b1.csv"], work, binary=binary)[0])
+    paper = best(runs, lambda: process(paper_run(ssp, 20, "b.csv"), work, binary=binary)[0])
+    one = best(max(runs, 15), lambda: process(paper_run(ssp, 0.001, "b1.csv"), work, binary=binary)[0])
     sweep = cablesim_sweep_rate(work, samples, runs, root=checkout, target=target, label="baseline-sweep")
     return paper, one, sweep
 
@@ -295,10 +300,10 @@ def main():
         for name in ("a", "b"):
             shutil.copy(PASSTHROUGH, work / f"{name}.fmu")
         pair = ["a.fmu", "b.fmu", "--connect", "a.y=b.u", "--connect", "b.y=a.u", "--outputs", "a.y", "--step", "0.001", "--csv", "pair.csv"]
-        paper = ["run", str(SSP), "--outputs", "plant.y", "--stop", "20", "--csv", "paper.csv"]
+        paper = paper_run(SSP, 20, "paper.csv")
         runs = args.runs
         cablesim_paper = best(runs, lambda: process(paper, work)[0])
-        one_step = ["run", str(SSP), "--outputs", "plant.y", "--stop", "0.001", "--csv", "one.csv"]
+        one_step = paper_run(SSP, 0.001, "one.csv")
         startup_runs = max(runs, 15)
         version = best(startup_runs, lambda: process(["--version"], work)[0])
         process(one_step, work)  # fills the unpack cache if it is cold
@@ -306,7 +311,7 @@ def main():
         one_step_cold = best(startup_runs, lambda: process(["--cache", "off", *one_step], work)[0])
         # Per step over 200 s of the scenario (the first 20 s and their transients included in both), so that
         # a millisecond of noise in a run is a twentieth of what it would be over 20 s.
-        long_paper = ["run", str(SSP), "--outputs", "plant.y", "--stop", "200", "--csv", "long.csv"]
+        long_paper = paper_run(SSP, 200, "long.csv")
         physics_step = physics_loop(runs, 200) / 200000
         through_step = (best(runs, lambda: process(long_paper, work)[0]) - one_step_warm) / 200000
         fmpy_paper = best(runs, fmpy_paper_loop)

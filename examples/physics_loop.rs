@@ -6,9 +6,8 @@
 //! `--stop SECONDS` (default 20) runs the loop longer; prints the best wall time of `--runs N` (default 5) in
 //! seconds, and the steps of one run.
 
-use std::time::Instant;
-
 use std::hint::black_box;
+use std::time::Instant;
 
 use cablerobot::control::{CompositeController, Reference};
 use cablerobot::plant::ElasticPlant;

@@ -49,15 +49,21 @@ pub fn current() -> Option<Cache> {
     if let Some(chosen) = CHOSEN.lock().unwrap_or_else(|e| e.into_inner()).clone() {
         return chosen;
     }
-    let limit = std::env::var("CABLESIM_CACHE_SIZE")
-        .ok()
-        .and_then(|s| super::archive::parse_size(&s).ok())
+    from_settings(None, None)
+}
+
+/// The cache a location setting (a folder, or `off`) and a size limit give, each falling back on the
+/// environment (`CABLESIM_CACHE`, `CABLESIM_CACHE_SIZE`) and then on the defaults.
+pub fn from_settings(setting: Option<&std::ffi::OsStr>, limit: Option<u64>) -> Option<Cache> {
+    let limit = limit
+        .or_else(|| std::env::var("CABLESIM_CACHE_SIZE").ok().and_then(|s| super::archive::parse_size(&s).ok()))
         .unwrap_or(DEFAULT_SIZE);
-    location(std::env::var_os("CABLESIM_CACHE").as_deref()).map(|dir| Cache { dir, limit })
+    let from_env = std::env::var_os("CABLESIM_CACHE");
+    location(setting.or(from_env.as_deref())).map(|dir| Cache { dir, limit })
 }
 
 /// The folder `setting` names (`off`: none), or the default location when there is no setting.
-pub fn location(setting: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
+fn location(setting: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
     match setting {
         Some(s) if s == "off" => None,
         Some(s) if !s.is_empty() => Some(PathBuf::from(s)),
@@ -174,25 +180,6 @@ impl Cache {
                 }
             }
         }
-    }
-
-    /// The entries, their sizes and the total (for `cablesim cache`).
-    pub fn usage(&self) -> (u64, u64) {
-        let Ok(listing) = fs::read_dir(&self.dir) else { return (0, 0) };
-        let dirs: Vec<PathBuf> = listing
-            .flatten()
-            .filter(|i| !i.file_name().to_string_lossy().starts_with('.'))
-            .map(|i| i.path())
-            .filter(|p| p.is_dir())
-            .collect();
-        (dirs.len() as u64, dirs.iter().map(|d| size_of(d)).sum())
-    }
-
-    /// Removes every entry no process holds; returns how many were removed.
-    pub fn clear(&self) -> u64 {
-        let before = self.usage().0;
-        Cache { dir: self.dir.clone(), limit: 0 }.evict("");
-        before - self.usage().0
     }
 }
 

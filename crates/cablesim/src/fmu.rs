@@ -159,22 +159,6 @@ pub fn read_description(path: &Path) -> Result<ModelDescription> {
     read_description_as(path, &path.display().to_string())
 }
 
-/// Reads the descriptions of `fmus` (path, shown) on a thread each, so that the reads and opens that follow,
-/// in order, find them parsed: a system of several FMUs pays for one parse instead of all. Errors are left for
-/// those reads to report, in order.
-pub fn prefetch_descriptions(fmus: &[(&Path, &str)]) {
-    if fmus.len() < 2 {
-        return;
-    }
-    std::thread::scope(|scope| {
-        for &(path, shown) in fmus {
-            scope.spawn(move || {
-                let _ = read_description_as(path, shown);
-            });
-        }
-    });
-}
-
 /// [`read_description`], its errors naming the FMU `shown` (an FMU inside an SSP is shown as the SSP's entry).
 pub fn read_description_as(path: &Path, shown: &str) -> Result<ModelDescription> {
     let shown_path = Path::new(shown);

@@ -263,8 +263,6 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
     } else {
         (fmu_components(args)?, vec![], None)
     };
-    let fmus: Vec<(&Path, &str)> = components.iter().map(|c| (c.fmu.as_path(), c.shown.as_str())).collect();
-    cablesim::fmu::prefetch_descriptions(&fmus);
     let description = read_description_as(&components[0].fmu, &components[0].shown)?;
     let de = &description.default_experiment;
     let sys = system.as_ref();
@@ -541,15 +539,10 @@ fn main() -> ExitCode {
         max_unpacked: cli.max_unpacked,
         max_entries: cli.max_entries,
     });
-    if cli.cache.is_some() || cli.cache_size.is_some() {
-        let from_env = cablesim::cache::current();
-        let dir = match &cli.cache {
-            Some(setting) => cablesim::cache::location(Some(setting.as_os_str())),
-            None => from_env.as_ref().map(|c| c.dir.clone()),
-        };
-        let limit = cli.cache_size.or(from_env.map(|c| c.limit)).unwrap_or(cablesim::cache::DEFAULT_SIZE);
-        cablesim::cache::configure(dir.map(|dir| cablesim::cache::Cache { dir, limit }));
-    }
+    cablesim::cache::configure(cablesim::cache::from_settings(
+        cli.cache.as_deref().map(Path::as_os_str),
+        cli.cache_size,
+    ));
     // Ctrl-C and SIGTERM become an error that unwinds: temporary folders and partial CSVs are removed.
     cablesim::interrupt::install();
     let result = match cli.command {

@@ -28,7 +28,7 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
     }
     out.extend_from_slice(&(snapshot.values.len() as u32).to_le_bytes());
     for vr in 0..snapshot.values.len() {
-        match snapshot.values.value(vr) {
+        snapshot.values.with_value(vr, |v| match v {
             Value::Real(x) => {
                 out.push(0);
                 out.extend_from_slice(&x.to_le_bytes());
@@ -39,14 +39,14 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
             }
             Value::Boolean(b) => {
                 out.push(2);
-                out.push(b as u8);
+                out.push(*b as u8);
             }
             Value::String(s) => {
                 out.push(3);
                 out.extend_from_slice(&(s.len() as u32).to_le_bytes());
                 out.extend_from_slice(s.as_bytes());
             }
-        }
+        });
     }
     let mut model_state = vec![];
     if let Some(m) = &snapshot.model {

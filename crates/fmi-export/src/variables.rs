@@ -305,10 +305,7 @@ impl Values {
 
     /// The value at `vr` (a copy; a String is cloned).
     pub fn value(&self, vr: usize) -> Value {
-        match &self.others[vr] {
-            Value::Real(_) => Value::Real(self.reals[vr]),
-            other => other.clone(),
-        }
+        self.with_value(vr, Value::clone)
     }
 
     /// Hands the value at `vr` to `f` without copying a String.
