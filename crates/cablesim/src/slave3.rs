@@ -199,20 +199,23 @@ impl Slave {
         }
     }
 
-    pub(crate) fn get_real3(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+    /// Walks `refs` in runs for `each(scalar, k, run)`: `Some(n)` when `refs[k..k + n]` are a whole array (or a
+    /// scalar variable) in order, moved in one call; `None` for an element read or written on its own.
+    fn in_runs(
+        &self,
+        refs: &[u32],
+        mut each: impl FnMut(Fmi3Scalar, usize, Option<usize>) -> Result<()>,
+    ) -> Result<()> {
         let mut k = 0;
         while k < refs.len() {
             let e = self.scalar(refs[k]);
             match self.whole(&refs[k..]) {
                 0 => {
-                    let mut all = self.scratch.borrow_mut();
-                    all.resize(e.len, 0.0);
-                    self.read_floats(e, &mut all)?;
-                    out[k] = all[e.element];
+                    each(e, k, None)?;
                     k += 1;
                 }
                 n => {
-                    self.read_floats(e, &mut out[k..k + n])?;
+                    each(e, k, Some(n))?;
                     k += n;
                 }
             }
@@ -220,27 +223,31 @@ impl Slave {
         Ok(())
     }
 
-    pub(crate) fn set_real3(&self, refs: &[u32], values: &[f64]) -> Result<()> {
-        let mut k = 0;
-        while k < refs.len() {
-            let e = self.scalar(refs[k]);
-            match self.whole(&refs[k..]) {
-                0 => {
-                    // One element: the others keep their values.
-                    let mut all = self.scratch.borrow_mut();
-                    all.resize(e.len, 0.0);
-                    self.read_floats(e, &mut all)?;
-                    all[e.element] = values[k];
-                    self.write_floats(e, &all)?;
-                    k += 1;
-                }
-                n => {
-                    self.write_floats(e, &values[k..k + n])?;
-                    k += n;
-                }
+    pub(crate) fn get_real3(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+        self.in_runs(refs, |e, k, run| match run {
+            Some(n) => self.read_floats(e, &mut out[k..k + n]),
+            None => {
+                let mut all = self.scratch.borrow_mut();
+                all.resize(e.len, 0.0);
+                self.read_floats(e, &mut all)?;
+                out[k] = all[e.element];
+                Ok(())
             }
-        }
-        Ok(())
+        })
+    }
+
+    pub(crate) fn set_real3(&self, refs: &[u32], values: &[f64]) -> Result<()> {
+        self.in_runs(refs, |e, k, run| match run {
+            Some(n) => self.write_floats(e, &values[k..k + n]),
+            None => {
+                // One element: the others keep their values.
+                let mut all = self.scratch.borrow_mut();
+                all.resize(e.len, 0.0);
+                self.read_floats(e, &mut all)?;
+                all[e.element] = values[k];
+                self.write_floats(e, &all)
+            }
+        })
     }
 
     /// Element `e.element` of an integer variable, as i64, by its exact type.
