@@ -24,7 +24,7 @@ use std::process::{Command, ExitCode};
 
 use cablesim::model_description::{parse, ModelDescription};
 use fmi_export::documentation::{escape, html};
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Stair};
 use fmi_export::{Definition, Model};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
@@ -394,6 +394,11 @@ fn build_fmus() -> Result<PathBuf, String> {
             "bouncing_ball",
             &release,
             "<p>A bouncing ball: the export crate's example of a model with events (its event indicator is the height).</p>",
+        ),
+        Packaged::linked::<Stair>(
+            "stair",
+            &release,
+            "<p>A counter that steps up every second and ends the simulation at 9 s: the export crate's example of a model without continuous states, with time events, that ends the simulation.</p>",
         ),
     ];
     let mut examples_written = vec![];

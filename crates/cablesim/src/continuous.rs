@@ -145,6 +145,9 @@ impl Continuous {
         }
         let resolution = |t: f64| 1e-12 * t.abs().max(1.0);
         while end - t > resolution(end) {
+            // Ctrl-C or SIGTERM within a long communication step (a stiff model takes millions of steps in one):
+            // an atomic load beside seven evaluations of the model.
+            super::interrupt::check()?;
             let proposal = self.h;
             let mut h = proposal.min(end - t);
             // A next event time that is not after now (a sloppy FMU's) is no event to wait for.

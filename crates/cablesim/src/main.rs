@@ -172,10 +172,11 @@ struct RunArgs {
     /// states together with its own variable-step solver, locating their events; the others co-simulate.
     #[arg(long = "model-exchange", value_name = "COMPONENTS", value_delimiter = ',')]
     model_exchange: Vec<String>,
-    /// The model-exchange solver's relative tolerance (its absolute tolerance is this times each state's
-    /// nominal).
-    #[arg(long, default_value_t = cablesim::system::DEFAULT_TOLERANCE)]
-    tolerance: f64,
+    /// The relative tolerance: the model-exchange solver's (its absolute tolerance is this times each state's
+    /// nominal; default 1e-8), and the one given to each co-simulation FMU's own solver (default: the FMU's
+    /// DefaultExperiment tolerance, as fmpy gives it).
+    #[arg(long)]
+    tolerance: Option<f64>,
     /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
     /// folder name of an extracted FMU).
     #[arg(long = "name", value_name = "NAME")]
@@ -183,8 +184,9 @@ struct RunArgs {
     /// Name components after their FMU's modelIdentifier instead of their file.
     #[arg(long)]
     identifier_names: bool,
-    /// When a component discards a step, hold it and go on with the others, and exit 0 (by default the run
-    /// ends there, its rows are kept as <stem>.incomplete.csv and the exit status is 1).
+    /// When a component discards a step (it cannot take it), hold it at its last successful time and go on with
+    /// the others, and exit 0 (by default the run ends there, its rows are kept as <stem>.incomplete.csv and the
+    /// exit status is 1). A component that asks to end the simulation ends the run normally either way.
     #[arg(long)]
     allow_discard: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
@@ -309,8 +311,8 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
             return Err(Error::option("--model-exchange", pattern, format!("no component is named {pattern}{hint}")));
         }
     }
-    if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
-        return Err(Error::option("--tolerance", &args.tolerance.to_string(), "the tolerance must be in (0, 1)"));
+    if let Some(t) = args.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
+        return Err(Error::option("--tolerance", &t.to_string(), "the tolerance must be in (0, 1)"));
     }
     let outputs = match &args.outputs {
         None => None,
@@ -336,7 +338,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         log_all: args.log,
         output_interval: args.output_interval,
         on_discard,
-        tolerance: Some(args.tolerance),
+        tolerance: args.tolerance,
         input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
     };
     Ok((spec, system))
@@ -359,6 +361,7 @@ impl Reporter {
     fn event(&mut self, event: &Event) {
         match event {
             Event::Discarded(d) => eprintln!("{}cablesim: {d}", if self.drawn { "\n" } else { "" }),
+            Event::Ended(e) => eprintln!("{}cablesim: {e}", if self.drawn { "\n" } else { "" }),
             Event::EndsEarly { at, stop } => {
                 eprintln!("cablesim: stopping at t = {at}: not every FMU can take the shorter last step to {stop}")
             }
@@ -416,7 +419,7 @@ fn run(args: RunArgs) -> Result<()> {
         return Err(keep(
             csv,
             Error::Invalid(format!(
-                "{d}: the run ended at t = {} (--allow-discard goes on without it)",
+                "{d}: the run ended at t = {} (--allow-discard holds it there and goes on with the others)",
                 report.end_time
             )),
         ));

@@ -139,6 +139,8 @@ pub struct DefaultExperiment {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
+    /// The relative tolerance the model was made for (a master passes it to fmi2SetupExperiment).
+    pub tolerance: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -282,6 +284,8 @@ pub(crate) struct RawDefaultExperiment {
     stop_time: Option<String>,
     #[serde(rename = "@stepSize")]
     step_size: Option<String>,
+    #[serde(rename = "@tolerance")]
+    tolerance: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -345,6 +349,7 @@ pub(crate) fn default_experiment(raw: Option<RawDefaultExperiment>) -> Result<De
         start_time: field(|e| &e.start_time, "startTime")?,
         stop_time: field(|e| &e.stop_time, "stopTime")?,
         step_size: field(|e| &e.step_size, "stepSize")?,
+        tolerance: field(|e| &e.tolerance, "tolerance")?,
     })
 }
 

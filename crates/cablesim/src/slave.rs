@@ -116,12 +116,24 @@ pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
     Completed,
-    /// The FMU discarded the step; it stays at `last_successful_time`. `terminated`: it asked the master
-    /// to end the simulation (fmi2Terminated), rather than failing to take the step.
+    /// The FMU could not take the step; it stays at `last_successful_time`.
     Discarded {
         last_successful_time: f64,
-        terminated: bool,
     },
+    /// The FMU asked the master to end the simulation (FMI 2.0: a Discard with fmi2Terminated; FMI 3.0:
+    /// terminateSimulation), having reached `at`: a normal end, not a failure.
+    Terminated {
+        at: f64,
+    },
+}
+
+/// What a master tells an instance of the run before initializing it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Experiment {
+    pub start: f64,
+    pub stop: Option<f64>,
+    /// The relative tolerance the FMU's own solver (co-simulation) or its algebraic solvers are to keep.
+    pub tolerance: Option<f64>,
 }
 
 /// Which interface an instance serves.
@@ -149,8 +161,8 @@ pub struct Slave {
     pub fmu: Rc<Fmu>,
     pub(crate) component: *mut c_void,
     pub(crate) log: Box<LogSink>,
-    /// FMI 3.0: the experiment's start and stop, given to fmi3EnterInitializationMode.
-    pub(crate) experiment: std::cell::Cell<(f64, Option<f64>)>,
+    /// FMI 3.0: the experiment, given to fmi3EnterInitializationMode.
+    pub(crate) experiment: std::cell::Cell<Experiment>,
     /// FMI 3.0: room for a whole array when only some of its elements are read or written.
     pub(crate) scratch: std::cell::RefCell<Vec<f64>>,
     // Kept alive for the instance's lifetime: some FMUs keep the pointer although they should copy it.
@@ -227,7 +239,7 @@ impl Slave {
             fmu,
             component,
             log,
-            experiment: std::cell::Cell::new((0.0, None)),
+            experiment: std::cell::Cell::new(Experiment::default()),
             scratch: std::cell::RefCell::default(),
             _callbacks: callbacks,
             _name_c: name_c,
@@ -281,16 +293,18 @@ impl Slave {
         }
     }
 
-    pub fn setup_experiment(&self, start: f64, stop: Option<f64>) -> Result<()> {
+    /// fmi2SetupExperiment (FMI 3.0: kept for fmi3EnterInitializationMode).
+    pub fn setup_experiment(&self, experiment: Experiment) -> Result<()> {
         let Some(f) = self.fmi2() else {
-            self.experiment.set((start, stop));
+            self.experiment.set(experiment);
             return Ok(());
         };
+        let Experiment { start, stop, tolerance } = experiment;
         let st = unsafe {
             (f.fmi2SetupExperiment)(
                 self.component,
-                0,
-                0.0,
+                tolerance.is_some() as s::fmi2Boolean,
+                tolerance.unwrap_or(0.0),
                 start,
                 stop.is_some() as s::fmi2Boolean,
                 stop.unwrap_or(0.0),
@@ -404,9 +418,10 @@ impl Slave {
             }
             let mut terminated: s::fmi2Boolean = 0;
             let ts = unsafe { (f.fmi2GetBooleanStatus)(self.component, s::fmi2Terminated, &mut terminated) };
-            return Ok(StepOutcome::Discarded {
-                last_successful_time: last,
-                terminated: ts == s::fmi2OK && terminated != 0,
+            return Ok(if ts == s::fmi2OK && terminated != 0 {
+                StepOutcome::Terminated { at: last }
+            } else {
+                StepOutcome::Discarded { last_successful_time: last }
             });
         }
         if st <= s::fmi2Warning {
@@ -474,14 +489,22 @@ impl Slave {
         self.check("fmi2SetTime", st)
     }
 
+    /// Sets the continuous states (nothing is called for a model without states: some FMUs refuse nx = 0).
     pub fn set_continuous_states(&self, x: &[f64]) -> Result<()> {
+        if x.is_empty() {
+            return Ok(());
+        }
         let Some(me) = self.me() else { return self.set_continuous_states3(x) };
         let st = unsafe { (me.fmi2SetContinuousStates)(self.component, x.as_ptr(), x.len()) };
         self.check("fmi2SetContinuousStates", st)
     }
 
-    /// One of the four model-exchange getters of arrays (they share their C signature in both standards).
+    /// One of the four model-exchange getters of arrays (they share their C signature in both standards). An
+    /// empty array is not asked for: OpenModelica's FMUs answer nx = 0 with an error ("Invalid argument").
     pub(crate) fn get_array(&self, function: &str, get: s::fmi2GetDerivativesTYPE, out: &mut [f64]) -> Result<()> {
+        if out.is_empty() {
+            return Ok(());
+        }
         let st = unsafe { get(self.component, out.as_mut_ptr(), out.len()) };
         self.check(function, st)
     }

@@ -138,10 +138,19 @@ impl Slave {
     }
 
     pub(crate) fn enter_initialization_mode3(&self) -> Result<()> {
-        let (start, stop) = self.experiment.get();
+        let super::slave::Experiment { start, stop, tolerance } = self.experiment.get();
         let enter = self.function("fmi3EnterInitializationMode", |f| f.fmi3EnterInitializationMode)?;
         // SAFETY: a live instance.
-        let st = unsafe { enter(self.component, false, 0.0, start, stop.is_some(), stop.unwrap_or(0.0)) };
+        let st = unsafe {
+            enter(
+                self.component,
+                tolerance.is_some(),
+                tolerance.unwrap_or(0.0),
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi3EnterInitializationMode", st)
     }
 
@@ -375,8 +384,17 @@ impl Slave {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
         // SAFETY: a live instance; the four outputs are valid.
         let st = unsafe { step(self.component, t, h, true, &mut event, &mut terminate, &mut early, &mut last) };
-        if st == s3::fmi3Discard || (st <= s3::fmi3Warning && terminate) {
-            return Ok(StepOutcome::Discarded { last_successful_time: last, terminated: terminate });
+        if st <= s3::fmi3Warning && terminate {
+            // A completed step ends at t + h; one that returned early says where it stopped.
+            let at = if early || last > t { last } else { t + h };
+            return Ok(StepOutcome::Terminated { at });
+        }
+        if st == s3::fmi3Discard {
+            return Ok(if terminate {
+                StepOutcome::Terminated { at: last }
+            } else {
+                StepOutcome::Discarded { last_successful_time: last }
+            });
         }
         if st <= s3::fmi3Warning {
             return Ok(StepOutcome::Completed);

@@ -28,7 +28,7 @@ use super::input::InputTable;
 use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
 use super::names::{did_you_mean, select};
 use super::sinks::Sink;
-use super::slave::{parse_value, Interface, Slave, StepOutcome, Value};
+use super::slave::{parse_value, Experiment, Interface, Slave, StepOutcome, Value};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Schedule {
@@ -140,7 +140,8 @@ pub struct SystemSpec {
     /// Record every k-th communication point (0 or 1: all of them); the first and the last are always recorded.
     pub output_interval: u64,
     pub on_discard: OnDiscard,
-    /// The model-exchange solver's relative tolerance (absolute: it times each state's nominal); `None`: 1e-8.
+    /// The relative tolerance: the model-exchange solver's (absolute: it times each state's nominal; `None`:
+    /// 1e-8), and the one every co-simulation FMU is given (`None`: its DefaultExperiment's, if it has one).
     pub tolerance: Option<f64>,
     /// Input signals over time (`--input`), set at every communication point before the components step.
     pub input: Option<InputTable>,
@@ -174,6 +175,8 @@ pub fn open_fmus(spec: &SystemSpec) -> Result<Vec<Rc<Fmu>>> {
 pub enum Event<'a> {
     /// A component discarded a step (see [`SystemSpec::on_discard`]).
     Discarded(&'a Discard),
+    /// A component asked to end the simulation, which ends the run (normally) after the row at that time.
+    Ended(&'a EndRequest),
     /// Not every FMU can take the shorter last step to the stop time: the run ends at `at`.
     EndsEarly { at: f64, stop: f64 },
     /// Every 4096 steps: the time reached and the fraction of the run done.
@@ -187,27 +190,42 @@ pub struct Discard {
     /// The start of the step it refused.
     pub time: f64,
     pub last_successful_time: f64,
-    /// It asked to end the simulation (fmi2Terminated) rather than failing to take the step.
-    pub terminated: bool,
     /// The last lines the FMU logged: why.
     pub log: Vec<String>,
 }
 
 impl std::fmt::Display for Discard {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.terminated {
-            write!(f, "{} asked to end the simulation at t = {}", self.component, self.last_successful_time)?;
-        } else {
-            write!(
-                f,
-                "{} discarded the step from t = {} (last successful time {})",
-                self.component, self.time, self.last_successful_time
-            )?;
-        }
-        match self.log.last() {
-            Some(why) => write!(f, ": {why}"),
-            None => Ok(()),
-        }
+        write!(
+            f,
+            "{} discarded the step from t = {} (last successful time {})",
+            self.component, self.time, self.last_successful_time
+        )?;
+        with_last_line(f, &self.log)
+    }
+}
+
+/// A component that asked to end the simulation (FMI's terminateSimulation): the run's normal end, at `at`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndRequest {
+    pub component: String,
+    pub at: f64,
+    /// The last lines the FMU logged (its reason, if it gave one).
+    pub log: Vec<String>,
+}
+
+impl std::fmt::Display for EndRequest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ended the simulation at t = {}", self.component, self.at)?;
+        with_last_line(f, &self.log)
+    }
+}
+
+/// `: <the last line logged>`, if there is one.
+fn with_last_line(f: &mut std::fmt::Formatter<'_>, log: &[String]) -> std::fmt::Result {
+    match log.last() {
+        Some(why) => write!(f, ": {why}"),
+        None => Ok(()),
     }
 }
 
@@ -220,7 +238,9 @@ pub struct RunReport {
     pub end_time: f64,
     /// Components that discarded a step.
     pub discarded: Vec<Discard>,
-    /// The run reached its stop time (no discard ended it, no sink stopped it).
+    /// The component that ended the run by asking to end the simulation (the run's last row is at that time).
+    pub ended_by: Option<EndRequest>,
+    /// The run reached its stop time, or a component ended it (no discard ended it, no sink stopped it).
     pub complete: bool,
 }
 
@@ -700,11 +720,18 @@ impl System {
         Ok(self.recorder()?.1)
     }
 
-    /// Sets every component's start values, initializes it, and settles the connections at the start time.
-    fn initialize(&mut self) -> Result<()> {
+    /// Sets every component's start values, initializes it, and settles the connections at the start time; a
+    /// model-exchange component may ask to end the simulation right there.
+    fn initialize(&mut self) -> Result<Option<EndRequest>> {
         let (start, stop) = (self.spec.start, self.spec.stop);
         for (slave, c) in self.slaves.iter().zip(&self.spec.components) {
-            slave.setup_experiment(start, Some(stop))?;
+            // The run's tolerance, else the one the FMU was made for (as fmpy passes it); model exchange gets
+            // the solver's.
+            let tolerance = match c.interface {
+                Interface::CoSimulation => self.spec.tolerance.or(slave.fmu.description.default_experiment.tolerance),
+                Interface::ModelExchange => Some(self.spec.tolerance.unwrap_or(DEFAULT_TOLERANCE)),
+            };
+            slave.setup_experiment(Experiment { start, stop: Some(stop), tolerance })?;
             for s in &c.values {
                 let v = slave.variable(&s.variable)?;
                 slave.set(v, &parse_value(v, &s.value)?).context(|| s.origin.clone())?;
@@ -735,8 +762,9 @@ impl System {
         self.continuous.as_ref().map(|c| c.members.iter().map(|m| m.slave).collect()).unwrap_or_default()
     }
 
-    /// The model-exchange members' first event iteration, their states and nominals read.
-    fn start_continuous(&mut self, start: f64) -> Result<()> {
+    /// The model-exchange members' first event iteration, their states and nominals read; a member may ask
+    /// to end the simulation there.
+    fn start_continuous(&mut self, start: f64) -> Result<Option<EndRequest>> {
         let started = self.with_continuous(|c, system| {
             let n = c.members.last().map_or(0, |m| m.states.end);
             let (mut x, mut nominal) = (vec![0.0; n], vec![1.0; n]);
@@ -746,35 +774,32 @@ impl System {
             }
             c.start(system, start, x, nominal)
         });
-        match started.transpose()?.flatten() {
-            Some(slave) => {
-                Err(fail!("{} asked to end the simulation at its start, t = {start}", self.slaves[slave].name))
-            }
-            None => Ok(()),
-        }
+        Ok(started.transpose()?.flatten().map(|slave| self.end_request(slave, start)))
+    }
+
+    /// What component `slave`'s request to end the simulation at `at` says.
+    fn end_request(&self, slave: usize, at: f64) -> EndRequest {
+        EndRequest { component: self.slaves[slave].name.clone(), at, log: self.slaves[slave].log_tail(3) }
     }
 
     /// Integrates the model-exchange members from `t` to `t + h` (their inputs from co-simulation components
-    /// held). A member that asks to end the simulation, or a solver that cannot go on, is a discard (as a
-    /// co-simulation FMU that cannot take its step), and every member is held from then on.
-    fn advance_continuous(&mut self, t: f64, h: f64, held: &mut [bool], discards: &mut Vec<Discard>) -> Result<()> {
+    /// held). A member that asks to end the simulation ends the run there; a solver that cannot go on is a
+    /// discard (as a co-simulation FMU that cannot take its step), and every member is held from then on.
+    fn advance_continuous(&mut self, t: f64, h: f64, held: &mut [bool], report: &mut RunReport) -> Result<()> {
         let Some(advanced) = self.with_continuous(|c, system| c.advance(system, t, t + h)) else { return Ok(()) };
         let Some(stop) = advanced? else { return Ok(()) };
-        let members = self.members();
-        for &i in &members {
-            held[i] = true;
-        }
-        discards.push(match stop {
-            Stop::Terminated { slave, at } => {
-                let (component, log) = (self.slaves[slave].name.clone(), self.slaves[slave].log_tail(3));
-                Discard { component, time: t, last_successful_time: at, terminated: true, log }
-            }
+        match stop {
+            Stop::Terminated { slave, at } => report.ended_by = Some(self.end_request(slave, at)),
             Stop::Stuck { at, reason } => {
+                let members = self.members();
+                for &i in &members {
+                    held[i] = true;
+                }
                 let names: Vec<&str> = members.iter().map(|&i| self.slaves[i].name.as_str()).collect();
                 let component = format!("the model-exchange components ({})", names.join(", "));
-                Discard { component, time: t, last_successful_time: at, terminated: false, log: vec![reason] }
+                report.discarded.push(Discard { component, time: t, last_successful_time: at, log: vec![reason] });
             }
-        });
+        }
         Ok(())
     }
 
@@ -800,17 +825,12 @@ impl System {
     }
 
     /// Steps every component due at base point `k` from `t` by `h` (a slow component by its own step); a
-    /// component that discards is held from then on and added to `discards`. Whether any did.
-    fn step_components(
-        &mut self,
-        k: u64,
-        t: f64,
-        h: f64,
-        held: &mut [bool],
-        discards: &mut Vec<Discard>,
-    ) -> Result<bool> {
+    /// component that discards is held from then on and added to the report's discards, and the first that asks
+    /// to end the simulation is its `ended_by` (the components after it in this round still step). Whether any
+    /// discarded.
+    fn step_components(&mut self, k: u64, t: f64, h: f64, held: &mut [bool], report: &mut RunReport) -> Result<bool> {
         let gauss_seidel = self.spec.schedule == Schedule::GaussSeidel;
-        let before = discards.len();
+        let before = report.discarded.len();
         let first_member = self.continuous.as_ref().and_then(|c| c.members.first()).map(|m| m.slave);
         for i in 0..held.len() {
             let d = self.decimation[i];
@@ -827,7 +847,7 @@ impl System {
                             self.propagate(m, k)?;
                         }
                     }
-                    self.advance_continuous(t, h, held, discards)?;
+                    self.advance_continuous(t, h, held, report)?;
                 }
                 continue;
             }
@@ -835,29 +855,38 @@ impl System {
                 self.propagate(i, k)?;
             }
             let h = if d == 1 { h } else { d as f64 * self.spec.step };
-            if let StepOutcome::Discarded { last_successful_time, terminated } = self.slaves[i].do_step(t, h)? {
-                held[i] = true;
-                let (component, log) = (self.slaves[i].name.clone(), self.slaves[i].log_tail(3));
-                discards.push(Discard { component, time: t, last_successful_time, terminated, log });
+            match self.slaves[i].do_step(t, h)? {
+                StepOutcome::Completed => {}
+                StepOutcome::Discarded { last_successful_time } => {
+                    held[i] = true;
+                    let (component, log) = (self.slaves[i].name.clone(), self.slaves[i].log_tail(3));
+                    report.discarded.push(Discard { component, time: t, last_successful_time, log });
+                }
+                StepOutcome::Terminated { at } => {
+                    if report.ended_by.is_none() {
+                        report.ended_by = Some(self.end_request(i, at));
+                    }
+                }
             }
         }
-        Ok(discards.len() > before)
+        Ok(report.discarded.len() > before)
     }
 
     /// Initializes, steps to the stop time, terminates; every recorded row goes to `sink` as the run goes
-    /// (every `output_interval`-th communication point, and the last), and `observer` hears of discards and
-    /// progress. A sink that returns `false` ends the run at that row. The step loop allocates nothing.
+    /// (every `output_interval`-th communication point, and the last), and `observer` hears of discards, of a
+    /// component's request to end and of progress. A sink that returns `false` ends the run at that row; a
+    /// component that asks to end the simulation ends it after a last row at the time it asked (the other
+    /// components as that round of steps left them). The step loop allocates nothing.
     pub fn run(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
         let (mut rec, names) = self.recorder()?;
         sink.begin(&names)?;
-        self.initialize()?;
+        let mut report = RunReport { complete: true, ended_by: self.initialize()?, ..RunReport::default() };
         let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
         let (total, last_short) = self.steps()?;
         if !last_short && start + total as f64 * step < stop - 1e-9 * step {
             observer(&Event::EndsEarly { at: start + total as f64 * step, stop });
         }
         let interval = self.spec.output_interval.max(1);
-        let mut report = RunReport { complete: true, ..RunReport::default() };
         let mut row = vec![0.0; rec.width];
         let mut held = vec![false; self.slaves.len()];
         for k in 0..=total {
@@ -870,8 +899,9 @@ impl System {
             if self.spec.schedule == Schedule::Jacobi {
                 self.propagate_all(k)?;
             }
-            // Once no component is left stepping there is nothing more to record: this row is the last.
-            let last = k == total || held.iter().all(|&h| h);
+            // Once no component is left stepping, or one asked to end, there is nothing more to record: this row
+            // is the last.
+            let last = k == total || held.iter().all(|&h| h) || report.ended_by.is_some();
             if k % interval == 0 || last {
                 self.record(&mut rec, &mut row)?;
                 report.rows += 1;
@@ -891,7 +921,7 @@ impl System {
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
             let known = report.discarded.len();
-            if self.step_components(k, t, h, &mut held, &mut report.discarded)? {
+            if self.step_components(k, t, h, &mut held, &mut report)? {
                 for d in &report.discarded[known..] {
                     observer(&Event::Discarded(d));
                 }
@@ -900,9 +930,22 @@ impl System {
                     break;
                 }
             }
+            if let Some(at) = report.ended_by.as_ref().map(|e| e.at) {
+                // The row at the time it asked to end (at t already recorded, if it went no further).
+                if at > t {
+                    self.record(&mut rec, &mut row)?;
+                    report.rows += 1;
+                    report.end_time = at;
+                    sink.row(at, &row)?;
+                }
+                break;
+            }
             if k % 4096 == 0 {
                 observer(&Event::Progress { time: t + h, fraction: (k + 1) as f64 / total as f64 });
             }
+        }
+        if let Some(end) = &report.ended_by {
+            observer(&Event::Ended(end));
         }
         for (s, held) in self.slaves.iter().zip(&held) {
             if !held {
@@ -936,11 +979,13 @@ impl Rhs for System {
 
     fn event_iteration(&mut self, members: &[Member], t: f64, enter: bool, x: &mut [f64]) -> Result<EventOutcome> {
         const ITERATIONS: usize = 100;
-        for m in members {
-            if enter {
+        if enter {
+            // The time is set in continuous-time mode, before the event: after fmi2ExitInitializationMode the
+            // members are in event mode at the start time already, and Dymola's FMUs refuse fmi2SetTime there.
+            for m in members {
+                self.slaves[m.slave].set_time(t)?;
                 self.slaves[m.slave].enter_event_mode()?;
             }
-            self.slaves[m.slave].set_time(t)?;
         }
         let mut outcome = EventOutcome::default();
         for iteration in 0.. {

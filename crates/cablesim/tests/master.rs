@@ -306,7 +306,7 @@ fn a_discard_ends_the_run_unless_the_component_is_to_be_held() {
     let report = report.unwrap();
     assert!(!report.complete);
     let d = &report.discarded[0];
-    assert_eq!((d.component.as_str(), d.terminated), ("spring", false));
+    assert_eq!((d.component.as_str(), report.ended_by.as_ref()), ("spring", None));
     assert_eq!(events, report.discarded, "the observer hears of it");
     assert!(d.to_string().contains("the state is not finite"), "the FMU's reason: {d}");
     assert_eq!(report.end_time, d.time, "the last row is the last time both components reached");

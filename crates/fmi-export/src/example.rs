@@ -7,7 +7,7 @@
 //! Runge-Kutta ([`crate::integrate::rk4`]) at steps of at most 1 ms inside each communication step. It is
 //! exported by `examples/mass_spring.rs` and tested as an FMU (fmpy validates and simulates it both ways).
 
-use crate::{integrate, EventUpdate, Model, ModelInfo, StepError, TableBuilder, Values};
+use crate::{integrate, EventUpdate, Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
 /// Value references of the mass-spring's variables, as [`Model::declare`] returns them.
 #[derive(Debug, Clone)]
@@ -293,5 +293,99 @@ impl Model for BouncingBall {
             return Ok(EventUpdate { states_changed: true, ..EventUpdate::default() });
         }
         Ok(EventUpdate::default())
+    }
+}
+
+/// A counter that starts at 1 and steps up by one at every whole second, and asks the master to end the
+/// simulation at `end` (9 s, where it reads 10), as the Reference FMUs' Stair does: the template for a model
+/// without continuous states, with time events, and that ends the simulation. Model exchange announces each
+/// second as a time event and says terminateSimulation at `end`; co-simulation ends the step that reaches `end`
+/// there ([`StepError::Terminate`]). `examples/stair.rs` exports it.
+#[derive(Debug, Clone)]
+pub struct Stair {
+    counter: i32,
+    end: f64,
+}
+
+/// Value references of [`Stair`]'s variables.
+#[derive(Debug, Clone)]
+pub struct StairVars {
+    counter: usize,
+    end: usize,
+}
+
+/// A time within this of a whole second is that second (masters accumulate t += h in floating point).
+const STAIR_EPSILON: f64 = 1e-9;
+
+impl Stair {
+    /// The count at `time`: 1 plus the whole seconds reached.
+    fn count_at(time: f64) -> i32 {
+        1 + (time + STAIR_EPSILON).floor() as i32
+    }
+}
+
+impl Model for Stair {
+    type Vars = StairVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Stair",
+        model_identifier: "Stair",
+        description: "A counter that steps up every second and ends the simulation at `end`",
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 0.2,
+    };
+
+    fn declare(t: &mut TableBuilder) -> StairVars {
+        let counter = t.output_of("counter", Value::Integer(1), "1 plus the whole seconds since 0", &[]);
+        let end = t.parameter("end", 9.0, Some("s"), "the time at which the model ends the simulation");
+        StairVars { counter, end }
+    }
+
+    fn build(values: &Values, v: &StairVars) -> Result<Self, String> {
+        let end = values.real(v.end);
+        if !(end > 0.0 && end < 1e9) {
+            return Err(format!("parameter end must be in (0, 1e9) s, got {end}"));
+        }
+        Ok(Stair { counter: 1, end })
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &StairVars, _time: f64) -> Result<(), String> {
+        values.set_integer(v.counter, self.counter);
+        Ok(())
+    }
+
+    fn do_step(&mut self, _: &Values, _: &StairVars, time: f64, h: f64) -> Result<(), StepError> {
+        if time + h >= self.end - STAIR_EPSILON {
+            self.counter = Self::count_at(self.end);
+            return Err(StepError::Terminate(self.end));
+        }
+        self.counter = Self::count_at(time + h);
+        Ok(())
+    }
+
+    fn event(&mut self, _: &Values, _: &StairVars, time: f64) -> Result<EventUpdate, String> {
+        self.counter = Self::count_at(time);
+        let next = (time + STAIR_EPSILON).floor() + 1.0;
+        Ok(EventUpdate {
+            next_event_time: Some(next.min(self.end)),
+            terminate: time >= self.end - STAIR_EPSILON,
+            ..EventUpdate::default()
+        })
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.push(self.counter as f64);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        match state {
+            [c] if c.fract() == 0.0 && c.abs() < i32::MAX as f64 => {
+                self.counter = *c as i32;
+                Ok(())
+            }
+            _ => Err(format!("the stair's state is one whole number, got {state:?}")),
+        }
     }
 }

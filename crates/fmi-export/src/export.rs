@@ -636,10 +636,9 @@ pub unsafe fn get_boolean_status<M: Model>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        guard_for::<M>(c, "fmi2GetBooleanStatus", STATUS, Interface::CoSimulation, |_| {
+        guard_for::<M>(c, "fmi2GetBooleanStatus", STATUS, Interface::CoSimulation, |inst| {
             if kind == sys::fmi2Terminated && !value.is_null() {
-                // The FMU never asks the master to end the simulation.
-                *value = 0;
+                *value = inst.end_requested as fmi2Boolean;
                 Status::Ok
             } else {
                 Status::Discard

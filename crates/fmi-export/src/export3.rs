@@ -563,10 +563,15 @@ pub unsafe fn do_step<M: Model>(
         guard_for::<M>(c, "fmi3DoStep", STEP_COMPLETE, Interface::CoSimulation, |inst| {
             let status = inst.do_step(current, h);
             put(event_handling_needed, false);
-            put(terminate, false);
+            put(terminate, inst.end_requested);
             put(early_return, false);
             put(last_successful_time, inst.core.last_successful_time);
-            status
+            // FMI 3.0 ends a step that reached the model's end normally, saying terminateSimulation.
+            if inst.end_requested && status == Status::Discard {
+                Status::Ok
+            } else {
+                status
+            }
         })
     })
 }

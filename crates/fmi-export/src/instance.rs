@@ -146,6 +146,9 @@ pub struct Instance<M: Model> {
     pub resource_dir: Option<PathBuf>,
     /// The variables as FMI 3.0 addresses them (an FMI 3.0 instance only).
     pub(crate) layout: Option<std::sync::Arc<crate::fmi3::Layout>>,
+    /// A co-simulation step ended where the model asked the master to end the simulation
+    /// ([`StepError::Terminate`]): fmi2Terminated, FMI 3.0's terminateSimulation.
+    pub(crate) end_requested: bool,
 }
 
 impl<M: Model> Snapshot<M> {
@@ -194,6 +197,7 @@ impl<M: Model> Instance<M> {
             sensitivity: vec![0.0; if M::PROVIDES_DIRECTIONAL_DERIVATIVE { definition_variables } else { 0 }],
             resource_dir,
             layout,
+            end_requested: false,
         };
         instance.event(&format!(
             "fmi2Instantiate: instance {name} of {} for {}",
@@ -402,6 +406,7 @@ impl<M: Model> Instance<M> {
 
     pub fn reset(&mut self) -> Status {
         self.core = Snapshot::instantiated(&self.definition);
+        self.end_requested = false;
         self.event("fmi2Reset");
         Status::Ok
     }
@@ -647,6 +652,19 @@ impl<M: Model> Instance<M> {
                 Status::Discard
             }
             Err(StepError::Error(message)) => self.fail(F, &message),
+            Err(StepError::Terminate(at)) => {
+                // The step went as far as `at`: the state and outputs are there, and only Get, Terminate,
+                // Reset and Free follow (FMI 2.0: a Discard with fmi2Terminated).
+                core.model = Some(model);
+                (core.time, core.last_successful_time, core.state) = (at, at, STEP_FAILED);
+                self.end_requested = true;
+                self.invalidate();
+                if let Err(message) = self.refresh() {
+                    return self.fail(F, &message);
+                }
+                self.event(&format!("{F}: the model ends the simulation at t = {at}"));
+                Status::Discard
+            }
         }
     }
 

@@ -49,7 +49,8 @@ pub fn rk4<M: Model, const N: usize, const Z: usize>(
             left -= after;
             let update = model.event(values, vars, t).map_err(StepError::Error)?;
             if update.terminate {
-                return Err(StepError::Discard(format!("the model ended the simulation at t = {t}")));
+                // The model is at the event (locate left it there, and the event updated it).
+                return Err(StepError::Terminate(t));
             }
             model.continuous_states(&mut x);
             indicators(model, values, vars, t, &mut z)?;

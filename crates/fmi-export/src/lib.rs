@@ -74,6 +74,10 @@ pub enum StepError {
     Discard(String),
     /// The model is unusable from here on.
     Error(String),
+    /// The model asks the master to end the simulation at this time, which it has reached (its state is the
+    /// state there, and the step ends there): FMI 2.0's Discard with fmi2Terminated, FMI 3.0's
+    /// terminateSimulation.
+    Terminate(f64),
 }
 
 /// What a model reports after handling an event ([`Model::event`]): the fields of fmi2EventInfo that a model

@@ -373,6 +373,14 @@ impl Values {
     }
 
     #[inline]
+    pub fn set_integer(&mut self, vr: usize, v: i32) {
+        match &mut self.others[vr] {
+            Value::Integer(x) => *x = v,
+            other => panic!("value reference {vr} is {other:?}, not Integer"),
+        }
+    }
+
+    #[inline]
     pub fn set_boolean(&mut self, vr: usize, v: bool) {
         match &mut self.others[vr] {
             Value::Boolean(x) => *x = v,

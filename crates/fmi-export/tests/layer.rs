@@ -174,11 +174,12 @@ fn the_example_description_is_sound() {
 
 #[test]
 fn the_examples_outputs_depend_on_no_input_they_do_not_declare() {
-    use fmi_export::example::{BouncingBall, Passthrough};
+    use fmi_export::example::{BouncingBall, Passthrough, Stair};
     use fmi_export::testing::assert_outputs_depend_only_on_declared_inputs;
     assert_outputs_depend_only_on_declared_inputs::<MassSpring>();
     assert_outputs_depend_only_on_declared_inputs::<Passthrough>();
     assert_outputs_depend_only_on_declared_inputs::<BouncingBall>();
+    assert_outputs_depend_only_on_declared_inputs::<Stair>();
     assert_outputs_depend_only_on_declared_inputs::<Gain>();
 }
 

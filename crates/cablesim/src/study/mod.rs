@@ -95,7 +95,8 @@ pub struct Criterion {
 pub enum RunStatus {
     /// It ran to the stop time.
     Ok,
-    /// The spec's stop condition ended it (`stop_when`).
+    /// The spec's stop condition ended it (`stop_when`), or a component asked to end the simulation (its
+    /// reason in the row).
     Stopped,
     /// A component discarded a step, which ended it.
     Discarded,
@@ -702,13 +703,17 @@ impl Plan {
         };
         match outcome {
             Ok((report, measured)) => {
-                row.status = match (report.discarded.first(), measured.stopped_at) {
-                    (Some(d), _) => {
+                row.status = match (report.discarded.first(), &report.ended_by, measured.stopped_at) {
+                    (Some(d), _, _) => {
                         row.reason = d.to_string();
                         RunStatus::Discarded
                     }
-                    (None, Some(_)) => RunStatus::Stopped,
-                    (None, None) => RunStatus::Ok,
+                    (None, Some(end), _) => {
+                        row.reason = end.to_string();
+                        RunStatus::Stopped
+                    }
+                    (None, None, Some(_)) => RunStatus::Stopped,
+                    (None, None, None) => RunStatus::Ok,
                 };
                 row.passes = self.passes(row.status, &measured);
                 row.measured = Some(measured);

@@ -36,7 +36,8 @@ pub struct StudySpec {
     /// Components run as model exchange (names or patterns): cablesim integrates them together as one ODE.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub model_exchange: Vec<String>,
-    /// The model-exchange solver's relative tolerance (default 1e-8).
+    /// The relative tolerance: the model-exchange solver's (default 1e-8) and each co-simulation FMU's (default its
+    /// DefaultExperiment tolerance).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
     /// `"component.variable" = value` set in every run.

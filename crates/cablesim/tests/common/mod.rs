@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Stair};
 use fmi_export::{Definition, Model};
 
 /// The target folder: `CARGO_TARGET_DIR` when set (a relative one is the workspace's), else the workspace's.
@@ -35,23 +35,35 @@ fn examples() -> &'static PathBuf {
         write_fmu::<MassSpring>(&dir, "mass_spring");
         write_fmu::<Passthrough>(&dir, "passthrough");
         write_fmu::<BouncingBall>(&dir, "bouncing_ball");
+        write_fmu::<Stair>(&dir, "stair");
         dir
     })
 }
 
+/// The example as an FMI 2.0 FMU folder `dir/<id>`, and as an FMI 3.0 one `dir/fmi3/<id>` (the same binary).
 fn write_fmu<M: Model>(dir: &Path, example: &str) {
     let id = M::INFO.model_identifier;
-    let root = dir.join(id);
-    let binaries = root.join("binaries/linux64");
-    std::fs::create_dir_all(&binaries).unwrap();
-    std::fs::write(root.join("modelDescription.xml"), Definition::<M>::new().model_description()).unwrap();
+    let definition = Definition::<M>::new();
     let built = target_dir().join("release/examples").join(format!("lib{example}.so"));
-    std::fs::copy(&built, binaries.join(format!("{id}.so"))).unwrap_or_else(|e| panic!("{}: {e}", built.display()));
+    for (root, platform, description) in [
+        (dir.join(id), "linux64", definition.model_description()),
+        (dir.join("fmi3").join(id), "x86_64-linux", definition.model_description_fmi3()),
+    ] {
+        let binaries = root.join("binaries").join(platform);
+        std::fs::create_dir_all(&binaries).unwrap();
+        std::fs::write(root.join("modelDescription.xml"), description).unwrap();
+        std::fs::copy(&built, binaries.join(format!("{id}.so"))).unwrap_or_else(|e| panic!("{}: {e}", built.display()));
+    }
 }
 
-/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough` or `BouncingBall`.
+/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough`, `BouncingBall` or `Stair`.
 pub fn example_fmu(id: &str) -> PathBuf {
     examples().join(id)
+}
+
+/// The example model's FMI 3.0 FMU (an extracted folder).
+pub fn example_fmu3(id: &str) -> PathBuf {
+    examples().join("fmi3").join(id)
 }
 
 /// The example FMU as a `.fmu` archive in `dir`, named `name`.
