@@ -1,12 +1,13 @@
-//! Opening an FMU: a `.fmu` zip (extracted to a private temporary folder, removed on drop) or an extracted
-//! folder; reading and checking its modelDescription.xml; loading its binary with its functions resolved: for
-//! FMI 2.0 all 34 (and the 10 of model exchange where it declares `<ModelExchange>`), for FMI 3.0 those the
-//! master calls for the interfaces the FMU declares.
+//! Opening an FMU: a `.fmu` zip (unpacked into the cache, or a private temporary folder removed on drop) or an
+//! extracted folder; reading and checking its modelDescription.xml; loading the binary of each interface it
+//! declares and ships for this platform (co-simulation, model exchange: one library when they share a
+//! modelIdentifier, two when not) with its functions resolved: for FMI 2.0 the 25 common ones and the 9 of
+//! co-simulation and the 10 of model exchange as the binary serves them, for FMI 3.0 those the master calls.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use fmi2_sys::{Fmi2Functions, Fmi2MeFunctions};
+use fmi2_sys::{Fmi2CsFunctions, Fmi2Functions, Fmi2MeFunctions};
 use fmi3_sys::Fmi3Functions;
 
 use super::error::{fail, Context, IoContext, Result};
@@ -19,13 +20,23 @@ pub const PLATFORM3: &str = "x86_64-linux";
 /// The functions of an FMU's binary, by the standard it implements.
 pub enum Api {
     Fmi2 {
-        /// The 34 functions, valid while the library is loaded.
+        /// The 25 common functions, valid while the library is loaded.
         functions: Box<Fmi2Functions>,
-        /// The 10 model-exchange functions, when the FMU declares `<ModelExchange>` in the same binary.
+        /// The 9 co-simulation functions, when this binary serves `<CoSimulation>`.
+        cs: Option<Box<Fmi2CsFunctions>>,
+        /// The 10 model-exchange functions, when this binary serves `<ModelExchange>`.
         me: Option<Box<Fmi2MeFunctions>>,
     },
     /// Every function the binary exports (the master checked those it calls when it opened the FMU).
     Fmi3(Box<Fmi3Functions>),
+}
+
+/// One loaded binary of an FMU: `binaries/<platform>/<modelIdentifier>.so` and its functions.
+pub struct Binary {
+    pub model_identifier: String,
+    /// The binary's functions, valid while `_library` is loaded.
+    pub api: Api,
+    _library: libloading::Library,
 }
 
 /// The FMI 3.0 functions a co-simulation master calls, and those model exchange adds.
@@ -181,18 +192,21 @@ pub struct Fmu {
     pub shown: String,
     pub root: PathBuf,
     pub description: ModelDescription,
-    pub model_identifier: String,
-    /// The binary's functions, valid while `_library` is loaded.
-    pub api: Api,
-    /// Whether the binary serves model exchange too (it declares `<ModelExchange>` with the same identifier).
-    pub has_model_exchange: bool,
-    _library: libloading::Library,
+    /// The binary of `<CoSimulation>`, if the FMU declares it and ships it for this platform.
+    pub co_simulation: Option<Binary>,
+    /// The binary of `<ModelExchange>` (loaded once more when both share a modelIdentifier: the same library).
+    pub model_exchange: Option<Binary>,
     _extracted: Option<Unpacked>,
 }
 
 impl std::fmt::Debug for Fmu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Fmu").field("path", &self.path).field("model_identifier", &self.model_identifier).finish()
+        let id = |b: &Option<Binary>| b.as_ref().map(|b| b.model_identifier.clone());
+        f.debug_struct("Fmu")
+            .field("path", &self.path)
+            .field("co_simulation", &id(&self.co_simulation))
+            .field("model_exchange", &id(&self.model_exchange))
+            .finish()
     }
 }
 
@@ -223,27 +237,28 @@ impl Fmu {
             ));
         }
         let platform = if fmi3 { PLATFORM3 } else { PLATFORM };
-        let Some(cs) = &description.co_simulation else {
-            let kind = if description.model_exchange.is_some() {
-                "a model-exchange-only FMU"
-            } else {
-                "not a co-simulation FMU"
-            };
-            return Err(fail!("{shown}: {kind}; this master needs <CoSimulation>"));
-        };
-        let model_identifier = cs.model_identifier.clone();
-        let binary_entry = format!("binaries/{platform}/{model_identifier}.so");
+        let cs_id = description.co_simulation.as_ref().map(|c| c.model_identifier.clone());
+        let me_id = description.model_exchange.as_ref().map(|m| m.model_identifier.clone());
+        if cs_id.is_none() && me_id.is_none() {
+            return Err(fail!("{shown}: declares neither <CoSimulation> nor <ModelExchange>"));
+        }
+        let entry = |id: &str| format!("binaries/{platform}/{id}.so");
         let (root, extracted) = match archive {
             None => (path.to_path_buf(), None),
             Some(mut archive) => {
-                if archive.size_of(&binary_entry).is_none() {
-                    return Err(fail!("{shown}: no binary for this platform: {binary_entry} is missing"));
+                let shipped = |id: &Option<String>| id.as_ref().is_some_and(|id| archive.size_of(&entry(id)).is_some());
+                if !shipped(&cs_id) && !shipped(&me_id) {
+                    return Err(missing_binaries(shown, &[&cs_id, &me_id], &entry));
                 }
                 // Only what an instance uses: the description, this platform's binaries and the resources. An
                 // FMU whose binary keeps state across instances gets a private copy for each open, as before the
                 // cache: a second load of one file would share that state.
                 let binaries = format!("binaries/{platform}/");
-                let private = cs.can_be_instantiated_only_once_per_process;
+                let private = description
+                    .co_simulation
+                    .as_ref()
+                    .is_some_and(|c| c.can_be_instantiated_only_once_per_process)
+                    || description.model_exchange.as_ref().is_some_and(|m| m.can_be_instantiated_only_once_per_process);
                 let label = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
                 let unpacked = unpack(&mut archive, &label, private, &|name| {
                     name == "modelDescription.xml" || name.starts_with(&binaries) || name.starts_with("resources/")
@@ -251,67 +266,32 @@ impl Fmu {
                 (unpacked.path().to_path_buf(), Some(unpacked))
             }
         };
-        let binary = root.join(&binary_entry);
-        if !binary.exists() {
-            return Err(fail!("{shown}: no binary for this platform: {binary_entry} is missing"));
+        let present = |id: &Option<String>| id.clone().filter(|id| root.join(entry(id)).exists());
+        let (cs_present, me_present) = (present(&cs_id), present(&me_id));
+        if cs_present.is_none() && me_present.is_none() {
+            return Err(missing_binaries(shown, &[&cs_id, &me_id], &entry));
         }
-        // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
-        let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
-            let hint = if root.join(PYTHONFMU_MARKER).exists() {
-                " (a pythonfmu FMU needs libpython loaded first: cablesim run --preload libpython3.X.so, or LD_PRELOAD)"
-            } else {
-                ""
-            };
-            // The loader's message names the file it loaded, in a folder of ours: say the entry instead.
-            let why = e.to_string().replace(&format!("{}/", root.display()), "");
-            fail!("{shown}: cannot load its binary {binary_entry}: {why}{hint}")
-        })?;
-        // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
-        // table lives in the same Fmu as the library, which is dropped after every instance (Slave owns the Fmu).
-        let symbol = |name: &std::ffi::CStr| {
-            // SAFETY: only the symbol's address is read; `load` gives it the standard's type for that name.
-            unsafe { library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()) }.ok().map(|symbol| *symbol)
-        };
-        // Model exchange from the same binary (as the Reference FMUs and ours ship it); an FMU whose two
-        // interfaces are separate binaries runs as co-simulation only.
-        let same_binary = description.model_exchange.as_ref().is_some_and(|m| m.model_identifier == model_identifier);
-        let api = if fmi3 {
-            // SAFETY: as below; every FMI 3.0 function is optional until the master needs it.
-            let functions = unsafe { Fmi3Functions::load(symbol) };
-            let needed = FMI3_COMMON.iter().chain(&FMI3_CO_SIMULATION).chain(if same_binary {
-                &FMI3_MODEL_EXCHANGE[..]
-            } else {
-                &[]
-            });
-            let names = functions.exported();
-            if let Some(missing) = needed.into_iter().find(|n| !names.contains(n)) {
-                return Err(fail!("{shown}: {binary_entry} does not export {missing}"));
-            }
-            Api::Fmi3(Box::new(functions))
-        } else {
-            let functions = unsafe { Fmi2Functions::load(symbol) }
-                .map_err(|missing| fail!("{shown}: {binary_entry} does not export {missing}"))?;
-            let me = if same_binary {
-                // SAFETY: as for `functions`.
-                Some(Box::new(unsafe { Fmi2MeFunctions::load(symbol) }.map_err(|missing| {
-                    fail!("{shown}: declares <ModelExchange> but {binary_entry} does not export {missing}")
-                })?))
-            } else {
-                None
-            };
-            Api::Fmi2 { functions: Box::new(functions), me }
-        };
+        let same = cs_present.is_some() && cs_present == me_present;
+        let load = |id: &str, cs: bool, me: bool| load_binary(&root, shown, platform, id, (fmi3, cs, me));
+        let co_simulation = cs_present.as_deref().map(|id| load(id, true, same)).transpose()?;
+        let model_exchange = me_present.as_deref().map(|id| load(id, same, true)).transpose()?;
         Ok(Fmu {
-            api,
-            has_model_exchange: same_binary,
+            co_simulation,
+            model_exchange,
             path: path.to_path_buf(),
             shown: shown.to_owned(),
             root,
             description,
-            model_identifier,
-            _library: library,
             _extracted: extracted,
         })
+    }
+
+    /// The binary that serves `interface`, if the FMU has it for this platform.
+    pub fn binary(&self, interface: super::slave::Interface) -> Option<&Binary> {
+        match interface {
+            super::slave::Interface::CoSimulation => self.co_simulation.as_ref(),
+            super::slave::Interface::ModelExchange => self.model_exchange.as_ref(),
+        }
     }
 
     /// The `file:///` URI of the FMU's resources folder (percent-encoded): FMI 2.0's resourceLocation.
@@ -324,6 +304,73 @@ impl Fmu {
         let absolute = std::path::absolute(self.root.join("resources")).unwrap_or_else(|_| self.root.join("resources"));
         format!("{}/", absolute.display())
     }
+}
+
+/// The error for an FMU none of whose interfaces has a binary for this platform.
+fn missing_binaries(shown: &str, ids: &[&Option<String>], entry: &dyn Fn(&str) -> String) -> super::error::Error {
+    let mut entries: Vec<String> = ids.iter().filter_map(|id| id.as_deref()).map(entry).collect();
+    entries.dedup();
+    fail!("{shown}: no binary for this platform: {} is missing", entries.join(" and "))
+}
+
+/// Loads the binary of modelIdentifier `id` under `root` and resolves the functions of the standard (FMI 3.0 or
+/// 2.0) and of the interfaces it serves (co-simulation, model exchange); errors name its entry.
+fn load_binary(
+    root: &Path,
+    shown: &str,
+    platform: &str,
+    id: &str,
+    (fmi3, cs, me): (bool, bool, bool),
+) -> Result<Binary> {
+    let entry = &format!("binaries/{platform}/{id}.so");
+    let binary = root.join(entry);
+    // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
+    let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
+        let hint = if root.join(PYTHONFMU_MARKER).exists() {
+            " (a pythonfmu FMU needs libpython loaded first: cablesim run --preload libpython3.X.so, or LD_PRELOAD)"
+        } else {
+            ""
+        };
+        // The loader's message names the file it loaded, in a folder of ours: say the entry instead.
+        let why = e.to_string().replace(&format!("{}/", root.display()), "");
+        fail!("{shown}: cannot load its binary {entry}: {why}{hint}")
+    })?;
+    // SAFETY: each symbol is looked up by the standard's name, so has the standard's type (fmi2-sys); the
+    // table lives in the same Binary as the library, which is dropped after every instance (Slave owns the Fmu).
+    let symbol = |name: &std::ffi::CStr| {
+        // SAFETY: only the symbol's address is read; `load` gives it the standard's type for that name.
+        unsafe { library.get::<*const std::ffi::c_void>(name.to_bytes_with_nul()) }.ok().map(|symbol| *symbol)
+    };
+    let missing = |what: &str, name: &str| fail!("{shown}: {what}{entry} does not export {name}");
+    let api = if fmi3 {
+        // SAFETY: as below; every FMI 3.0 function is optional until the master needs it.
+        let functions = unsafe { Fmi3Functions::load(symbol) };
+        let needed = FMI3_COMMON.iter().chain(if cs { &FMI3_CO_SIMULATION[..] } else { &[] }).chain(if me {
+            &FMI3_MODEL_EXCHANGE[..]
+        } else {
+            &[]
+        });
+        let names = functions.exported();
+        if let Some(name) = needed.into_iter().find(|n| !names.contains(n)) {
+            return Err(missing("", name));
+        }
+        Api::Fmi3(Box::new(functions))
+    } else {
+        // SAFETY: as for `symbol`.
+        let functions = unsafe { Fmi2Functions::load(symbol) }.map_err(|name| missing("", name))?;
+        let cs = cs
+            .then(|| {
+                unsafe { Fmi2CsFunctions::load(symbol) }.map_err(|name| missing("declares <CoSimulation> but ", name))
+            })
+            .transpose()?;
+        let me = me
+            .then(|| {
+                unsafe { Fmi2MeFunctions::load(symbol) }.map_err(|name| missing("declares <ModelExchange> but ", name))
+            })
+            .transpose()?;
+        Api::Fmi2 { functions: Box::new(functions), cs: cs.map(Box::new), me: me.map(Box::new) }
+    };
+    Ok(Binary { model_identifier: id.to_owned(), api, _library: library })
 }
 
 /// A `file:///` URI for an absolute path, percent-encoding everything but unreserved characters and '/'.

@@ -236,7 +236,8 @@ fn fmu_components(args: &RunArgs) -> Result<Vec<ComponentSpec>> {
             Some(name) => name.clone(),
             None if args.identifier_names => {
                 let d = read_description(path)?;
-                d.co_simulation.map(|c| c.model_identifier).unwrap_or(d.model_name)
+                let me = d.model_exchange.map(|m| m.model_identifier);
+                d.co_simulation.map(|c| c.model_identifier).or(me).unwrap_or(d.model_name)
             }
             None => component_name(path)?,
         };

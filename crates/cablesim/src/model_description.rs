@@ -116,6 +116,8 @@ pub struct ModelExchange {
     pub completed_integrator_step_not_needed: bool,
     pub provides_directional_derivative: bool,
     pub can_get_and_set_fmu_state: bool,
+    /// The binary keeps state of its own across instances: each instance needs its own copy of it.
+    pub can_be_instantiated_only_once_per_process: bool,
 }
 
 /// An unknown of `<ModelStructure>`: its variable (an index into [`ModelDescription::variables`], from 0) and the
@@ -250,6 +252,8 @@ struct RawModelExchange {
     provides_directional_derivative: Option<String>,
     #[serde(rename = "@canGetAndSetFMUstate")]
     can_get_and_set_fmu_state: Option<String>,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -434,6 +438,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             completed_integrator_step_not_needed: flag(&m.completed_integrator_step_not_needed),
             provides_directional_derivative: flag(&m.provides_directional_derivative),
             can_get_and_set_fmu_state: flag(&m.can_get_and_set_fmu_state),
+            can_be_instantiated_only_once_per_process: flag(&m.once_per_process),
         }),
         number_of_event_indicators: match raw.number_of_event_indicators {
             None => 0,

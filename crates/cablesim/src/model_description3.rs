@@ -346,6 +346,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             completed_integrator_step_not_needed: !flag(&m.needs_completed_integrator_step),
             provides_directional_derivative: flag(&m.directional_derivatives),
             can_get_and_set_fmu_state: flag(&m.fmu_state),
+            can_be_instantiated_only_once_per_process: flag(&m.once_per_process),
         }),
         number_of_event_indicators,
         default_experiment: default_experiment(raw.default_experiment)?,

@@ -184,18 +184,21 @@ pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
 
 impl Slave {
     pub fn instantiate(fmu: Rc<Fmu>, name: &str, logging_on: bool, interface: Interface) -> Result<Slave> {
-        if interface == Interface::ModelExchange && !fmu.has_model_exchange {
-            return Err(fail!(
-                "{name} ({}): cannot run as model exchange: the FMU has no <ModelExchange> in its co-simulation binary",
-                fmu.shown
-            ));
-        }
+        let Some(binary) = fmu.binary(interface) else {
+            let (declared, word) = match interface {
+                Interface::CoSimulation => (fmu.description.co_simulation.is_some(), "co-simulation"),
+                Interface::ModelExchange => (fmu.description.model_exchange.is_some(), "model exchange"),
+            };
+            let why =
+                if declared { "it ships no binary of it for this platform" } else { "the FMU does not declare it" };
+            return Err(fail!("{name} ({}): cannot run as {word}: {why}", fmu.shown));
+        };
         let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default(), instance: name.to_owned() });
         let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
         let guid = CString::new(fmu.description.guid.clone())
             .map_err(|_| fail!("{}: the GUID contains a NUL byte", fmu.path.display()))?;
-        let resources = match fmu.api {
+        let resources = match binary.api {
             Api::Fmi2 { .. } => fmu.resource_uri(),
             Api::Fmi3(_) => fmu.resource_path(),
         };
@@ -205,7 +208,7 @@ impl Slave {
         // doing it at once abort the process). It costs nothing beside a run.
         static INSTANTIATING: Mutex<()> = Mutex::new(());
         let guard = INSTANTIATING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let component = match &fmu.api {
+        let component = match &binary.api {
             // SAFETY: all strings are NUL-terminated and outlive the call; callbacks outlives the instance.
             Api::Fmi2 { functions, .. } => unsafe {
                 (functions.fmi2Instantiate)(
@@ -261,8 +264,20 @@ impl Slave {
         }
     }
 
+    /// Whether the instance can take a step of another length (model exchange: cablesim's solver takes any).
     pub fn can_handle_variable_step(&self) -> bool {
-        self.fmu.description.co_simulation.as_ref().is_some_and(|c| c.can_handle_variable_communication_step_size)
+        self.interface == Interface::ModelExchange
+            || self
+                .fmu
+                .description
+                .co_simulation
+                .as_ref()
+                .is_some_and(|c| c.can_handle_variable_communication_step_size)
+    }
+
+    /// The functions of the binary this instance came from ([`Slave::instantiate`] checked it exists).
+    fn api(&self) -> &Api {
+        &self.fmu.binary(self.interface).expect("instantiated from this binary").api
     }
 
     pub(crate) fn check(&self, function: &str, status: s::fmi2Status) -> Result<()> {
@@ -280,14 +295,14 @@ impl Slave {
 
     /// The FMI 2.0 functions (an FMI 2.0 instance), or the FMI 3.0 ones.
     fn fmi2(&self) -> Option<&s::Fmi2Functions> {
-        match &self.fmu.api {
+        match self.api() {
             Api::Fmi2 { functions, .. } => Some(functions),
             Api::Fmi3(_) => None,
         }
     }
 
     pub(crate) fn fmi3(&self) -> Option<&fmi3_sys::Fmi3Functions> {
-        match &self.fmu.api {
+        match self.api() {
             Api::Fmi2 { .. } => None,
             Api::Fmi3(functions) => Some(functions),
         }
@@ -408,7 +423,12 @@ impl Slave {
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> Result<StepOutcome> {
-        let Some(f) = self.fmi2() else { return self.do_step3(t, h) };
+        let f = match self.api() {
+            Api::Fmi2 { cs, .. } => {
+                cs.as_deref().ok_or_else(|| fail!("{}: a model-exchange instance takes no step", self.name))?
+            }
+            Api::Fmi3(_) => return self.do_step3(t, h),
+        };
         let st = unsafe { (f.fmi2DoStep)(self.component, t, h, 1) };
         if st == s::fmi2Discard {
             let mut last = f64::NAN;
@@ -434,7 +454,7 @@ impl Slave {
     /// The FMI 2.0 model-exchange functions, or None for an FMI 3.0 instance (only an ME instance calls them:
     /// [`Slave::instantiate`] checked they exist).
     fn me(&self) -> Option<&s::Fmi2MeFunctions> {
-        match &self.fmu.api {
+        match self.api() {
             Api::Fmi2 { me, .. } => Some(me.as_deref().expect("an ME instance has the ME functions")),
             Api::Fmi3(_) => None,
         }
@@ -546,7 +566,7 @@ impl Slave {
 impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: the component came from this binding and is freed exactly once.
-        match &self.fmu.api {
+        match self.api() {
             Api::Fmi2 { functions, .. } => unsafe { (functions.fmi2FreeInstance)(self.component) },
             Api::Fmi3(functions) => {
                 if let Some(free) = functions.fmi3FreeInstance {

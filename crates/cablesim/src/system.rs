@@ -381,7 +381,12 @@ impl System {
             if slaves.iter().any(|s: &Slave| s.name == c.name) {
                 return Err(fail!("two components are named {}", c.name));
             }
-            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all, c.interface)?);
+            // An FMU that serves model exchange alone runs so without being asked.
+            let interface = match (c.interface, &fmu.co_simulation, &fmu.model_exchange) {
+                (Interface::CoSimulation, None, Some(_)) => Interface::ModelExchange,
+                (interface, _, _) => interface,
+            };
+            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all, interface)?);
         }
         let decimation =
             spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
@@ -727,7 +732,7 @@ impl System {
         for (slave, c) in self.slaves.iter().zip(&self.spec.components) {
             // The run's tolerance, else the one the FMU was made for (as fmpy passes it); model exchange gets
             // the solver's.
-            let tolerance = match c.interface {
+            let tolerance = match slave.interface {
                 Interface::CoSimulation => self.spec.tolerance.or(slave.fmu.description.default_experiment.tolerance),
                 Interface::ModelExchange => Some(self.spec.tolerance.unwrap_or(DEFAULT_TOLERANCE)),
             };

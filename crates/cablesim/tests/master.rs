@@ -52,13 +52,21 @@ fn bad_fmus_give_errors_that_name_the_problem() {
     assert!(open_error(&empty_zip).contains("no modelDescription.xml"));
     let malformed = broken(w, "malformed", |t| t.replace("</ModelVariables>", ""));
     assert!(open_error(&malformed).contains("malformed XML"), "{}", open_error(&malformed));
-    // The example holds both interfaces; without its <CoSimulation> it is model exchange only.
-    let me_only = broken(w, "me", |t| {
-        let start = t.find("<CoSimulation").unwrap();
-        let end = start + t[start..].find("/>").unwrap() + 2;
-        format!("{}{}", &t[..start], &t[end..])
+    // Neither interface declared.
+    let neither = broken(w, "neither", |t| {
+        let mut t = t.to_owned();
+        for element in ["<CoSimulation", "<ModelExchange"] {
+            let start = t.find(element).unwrap();
+            let end = start + t[start..].find("/>").unwrap() + 2;
+            t = format!("{}{}", &t[..start], &t[end..]);
+        }
+        t
     });
-    assert!(open_error(&me_only).contains("model-exchange-only"), "{}", open_error(&me_only));
+    assert!(
+        open_error(&neither).contains("declares neither <CoSimulation> nor <ModelExchange>"),
+        "{}",
+        open_error(&neither)
+    );
     let fmi1 = broken(w, "fmi1", |t| t.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\""));
     assert!(open_error(&fmi1).contains("fmiVersion is \"1.0\""));
     let causality = broken(w, "causality", |t| t.replacen("causality=\"input\"", "causality=\"inptu\"", 1));

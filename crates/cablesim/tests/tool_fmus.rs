@@ -6,7 +6,7 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use common::{cablesim, example_fmu, example_fmu3, scratch};
 
@@ -82,5 +82,93 @@ fn model_exchange_calls_nothing_a_strict_fmu_refuses() {
             let asked: Vec<&String> = calls.iter().filter(|c| arrays.iter().any(|a| c.contains(a))).collect();
             assert!(asked.is_empty(), "a model without states or indicators is asked for no array: {asked:?}");
         }
+    }
+}
+
+/// A copy of an example FMU folder with its description edited and its binary under the names in `binaries`.
+fn variant(source: &Path, dir: &Path, platform: &str, edit: impl Fn(&str) -> String, binaries: &[&str]) -> PathBuf {
+    let folder = dir.join("binaries").join(platform);
+    std::fs::create_dir_all(&folder).unwrap();
+    let id = source.file_name().unwrap().to_str().unwrap();
+    for name in binaries {
+        std::fs::copy(
+            source.join("binaries").join(platform).join(format!("{id}.so")),
+            folder.join(format!("{name}.so")),
+        )
+        .unwrap();
+    }
+    let text = std::fs::read_to_string(source.join("modelDescription.xml")).unwrap();
+    std::fs::write(dir.join("modelDescription.xml"), edit(&text)).unwrap();
+    dir.to_path_buf()
+}
+
+/// The description without its `<CoSimulation .../>`.
+fn without_co_simulation(text: &str) -> String {
+    let start = text.find("<CoSimulation").unwrap();
+    let end = start + text[start..].find("/>").unwrap() + 2;
+    format!("{}{}", &text[..start], &text[end..])
+}
+
+#[test]
+fn model_exchange_with_its_own_binary_and_model_exchange_alone_run() {
+    let work = scratch("separate");
+    let run = |fmu: &Path, me: bool, label: &str| {
+        let csv = work.0.join(format!("{label}.csv"));
+        let mut args = vec!["run", fmu.to_str().unwrap(), "--stop", "1", "--name", "spring"];
+        args.extend(["--csv", csv.to_str().unwrap()]);
+        if me {
+            args.extend(["--model-exchange", "spring"]);
+        }
+        let (code, stdout, stderr) = cablesim(&args, &work.0);
+        (code, std::fs::read_to_string(&csv).unwrap_or_default(), format!("{stdout}{stderr}"))
+    };
+    for (standard, source, platform) in
+        [("fmi2", example_fmu("MassSpring"), "linux64"), ("fmi3", example_fmu3("MassSpring"), "x86_64-linux")]
+    {
+        let own_id = |t: &str| {
+            t.replace(
+                "<ModelExchange modelIdentifier=\"MassSpring\"",
+                "<ModelExchange modelIdentifier=\"MassSpringME\"",
+            )
+        };
+        let separate = variant(
+            &source,
+            &work.0.join(format!("{standard}-separate")),
+            platform,
+            own_id,
+            &["MassSpring", "MassSpringME"],
+        );
+        let me_only = variant(
+            &source,
+            &work.0.join(format!("{standard}-me-only")),
+            platform,
+            |t| without_co_simulation(&own_id(t)),
+            &["MassSpringME"],
+        );
+        let (_, reference_cs, _) = run(&source, false, &format!("{standard}-reference-cs"));
+        let (_, reference_me, _) = run(&source, true, &format!("{standard}-reference-me"));
+        assert!(reference_cs.lines().count() > 100 && reference_me.lines().count() > 100, "{standard}");
+        let (code, cs, out) = run(&separate, false, &format!("{standard}-separate-cs"));
+        assert_eq!((code, cs == reference_cs), (0, true), "{standard}, separate binaries, CS: {out}");
+        let (code, me, out) = run(&separate, true, &format!("{standard}-separate-me"));
+        assert_eq!(
+            (code, me == reference_me),
+            (0, true),
+            "{standard}, separate binaries, ME from MassSpringME.so: {out}"
+        );
+        let (code, alone, out) = run(&me_only, false, &format!("{standard}-me-only"));
+        assert_eq!((code, alone == reference_me), (0, true), "{standard}, ME alone runs as ME unasked: {out}");
+        // The ME binary missing: CS still runs, ME says what is missing.
+        std::fs::remove_file(separate.join("binaries").join(platform).join("MassSpringME.so")).unwrap();
+        assert_eq!(run(&separate, false, &format!("{standard}-cs-left")).0, 0, "{standard}");
+        let (code, _, out) = run(&separate, true, &format!("{standard}-me-missing"));
+        assert!(
+            code != 0 && out.contains("cannot run as model exchange: it ships no binary of it for this platform"),
+            "{standard}: {out}"
+        );
+        std::fs::remove_file(me_only.join("binaries").join(platform).join("MassSpringME.so")).unwrap();
+        let (code, _, out) = run(&me_only, false, &format!("{standard}-nothing"));
+        let missing = format!("no binary for this platform: binaries/{platform}/MassSpringME.so is missing");
+        assert!(code != 0 && out.contains(&missing), "{standard}: {out}");
     }
 }

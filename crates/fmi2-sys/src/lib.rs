@@ -4,7 +4,7 @@
 //!
 //! What it is: plain declarations, so that an FMU written in Rust can check each exported function against
 //! the standard's type at compile time, and a master can hold the functions it loads from an FMU's shared
-//! library in [`Fmi2Functions`]. It needs no bindgen, no libclang and no copy of the standard's headers.
+//! library in [`Fmi2Functions`] (and [`Fmi2CsFunctions`], [`Fmi2MeFunctions`]). It needs no bindgen, no libclang and no copy of the standard's headers.
 //!
 //! Beside the C declaration, [`scalar`] has the four scalar types as a Rust enum, which an FMU's and a master's
 //! code both use to carry values across the interface.
@@ -193,9 +193,8 @@ macro_rules! function_types {
 }
 
 function_types! {
-    /// The 34 functions of a co-simulation FMU's shared library (the common ones and those of co-simulation),
-    /// resolved by name.
-    Fmi2Functions, FUNCTION_TYPES, 34;
+    /// The 25 functions every FMU's shared library exports, whichever interface it serves, resolved by name.
+    Fmi2Functions, FUNCTION_TYPES, 25;
     fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE() -> *const c_char;
     fmi2GetVersion: fmi2GetVersionTYPE() -> *const c_char;
     fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status;
@@ -221,6 +220,11 @@ function_types! {
     fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status;
     fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status;
     fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE(c: fmi2Component, vUnknown_ref: *const fmi2ValueReference, nUnknown: usize, vKnown_ref: *const fmi2ValueReference, nKnown: usize, dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real) -> fmi2Status;
+}
+
+function_types! {
+    /// The 9 functions a co-simulation FMU exports beside the common ones, resolved by name.
+    Fmi2CsFunctions, CS_FUNCTION_TYPES, 9;
     fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status;
     fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status;
     fmi2DoStep: fmi2DoStepTYPE(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status;
@@ -247,14 +251,15 @@ function_types! {
     fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status;
 }
 
-/// The names of the 34 functions a co-simulation FMU exports, in the standard's order.
+/// The names of the 34 functions a co-simulation FMU exports (the common ones, then those of co-simulation), in
+/// the standard's order.
 pub fn function_names() -> impl Iterator<Item = &'static str> {
-    FUNCTION_TYPES.iter().map(|f| f.name)
+    FUNCTION_TYPES.iter().chain(CS_FUNCTION_TYPES.iter()).map(|f| f.name)
 }
 
-/// All 44 function types: the 34 of co-simulation, then the 10 of model exchange.
+/// All 44 function types: the 25 common ones, the 9 of co-simulation, then the 10 of model exchange.
 pub fn all_function_types() -> impl Iterator<Item = &'static FunctionType> {
-    FUNCTION_TYPES.iter().chain(ME_FUNCTION_TYPES.iter())
+    FUNCTION_TYPES.iter().chain(CS_FUNCTION_TYPES.iter()).chain(ME_FUNCTION_TYPES.iter())
 }
 
 /// The C spelling of a Rust type of this declaration ([`c_render::c_type`] for FMI 2.0).
@@ -338,9 +343,10 @@ mod tests {
         let err = unsafe { Fmi2Functions::load(|_| None) }.unwrap_err();
         assert_eq!(err, "fmi2GetTypesPlatform");
         extern "C" fn dummy() {}
-        let err =
-            unsafe { Fmi2Functions::load(|name| (name.to_bytes() != b"fmi2DoStep").then_some(dummy as *const c_void)) }
-                .unwrap_err();
+        let err = unsafe {
+            Fmi2CsFunctions::load(|name| (name.to_bytes() != b"fmi2DoStep").then_some(dummy as *const c_void))
+        }
+        .unwrap_err();
         assert_eq!(err, "fmi2DoStep");
     }
 }
