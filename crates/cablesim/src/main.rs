@@ -189,6 +189,10 @@ struct RunArgs {
     /// exit status is 1). A component that asks to end the simulation ends the run normally either way.
     #[arg(long)]
     allow_discard: bool,
+    /// Record outputs that are NaN or infinite and go on (by default the first such value ends the run with an
+    /// error naming the variable and the time, its earlier rows kept as <stem>.incomplete.csv, exit status 1).
+    #[arg(long)]
+    allow_nonfinite: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
@@ -341,6 +345,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         on_discard,
         tolerance: args.tolerance,
         input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
+        allow_nonfinite: args.allow_nonfinite,
     };
     Ok((spec, system))
 }

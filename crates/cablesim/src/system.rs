@@ -15,14 +15,14 @@
 //! Model exchange: components marked [`Interface::ModelExchange`] take no step of their own. At each base step
 //! they are integrated together, in the place of the first of them, by [`super::continuous`]: one ODE of all their
 //! states, their connections to each other passed at every evaluation, their inputs from co-simulation components
-//! held over the step.
+//! held over the step, and their continuous inputs from an input file interpolated at every evaluation.
 
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use super::cli::qualified;
 use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
-use super::error::{fail, Context, Result};
+use super::error::{fail, Context, Error, Result};
 use super::fmu::Fmu;
 use super::input::InputTable;
 use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
@@ -145,6 +145,8 @@ pub struct SystemSpec {
     pub tolerance: Option<f64>,
     /// Input signals over time (`--input`), set at every communication point before the components step.
     pub input: Option<InputTable>,
+    /// Record Reals that are NaN or infinite and go on (by default such a value ends the run with an error).
+    pub allow_nonfinite: bool,
 }
 
 /// The model-exchange solver's tolerance when none is given.
@@ -330,6 +332,8 @@ struct Recorder {
     reals: Vec<RecordedReals>,
     others: Vec<(usize, ScalarVariable, usize)>,
     width: usize,
+    /// The columns' names, for the error about a value that is not finite.
+    names: Vec<String>,
 }
 
 fn as_number(v: &Value) -> f64 {
@@ -482,14 +486,9 @@ impl System {
     /// Sets every input the table feeds to its value at `t` (Reals interpolated, the others held). Allocates
     /// nothing.
     fn feed(&mut self, t: f64) -> Result<()> {
+        self.feed_reals(t, false)?;
         let Some(table) = &self.spec.input else { return Ok(()) };
         let row = table.row_at(t);
-        for f in &mut self.feeds.reals {
-            for (v, &column) in f.values.iter_mut().zip(&f.columns) {
-                *v = table.value_from(row, column, t, false);
-            }
-            self.slaves[f.slave].set_real(&f.refs, &f.values)?;
-        }
         for (slave, var, column) in &self.feeds.discrete {
             let held = table.value_from(row, *column, t, true);
             let value = match var.var_type {
@@ -498,6 +497,25 @@ impl System {
                 _ => Value::Integer(held as i32),
             };
             self.slaves[*slave].set(var, &value).context(|| format!("{} at t = {t}", table.origin))?;
+        }
+        Ok(())
+    }
+
+    /// Sets the continuous Real inputs the table feeds to their values at `t`: all of them, or (`members_only`)
+    /// those of the model-exchange members, which the solver evaluates between communication points, so that
+    /// a continuous-time result does not depend on the output step. Allocates nothing.
+    fn feed_reals(&mut self, t: f64, members_only: bool) -> Result<()> {
+        let Some(table) = &self.spec.input else { return Ok(()) };
+        let row = table.row_at(t);
+        for f in &mut self.feeds.reals {
+            let slave = &self.slaves[f.slave];
+            if members_only && slave.interface != Interface::ModelExchange {
+                continue;
+            }
+            for (v, &column) in f.values.iter_mut().zip(&f.columns) {
+                *v = table.value_from(row, column, t, false);
+            }
+            slave.set_real(&f.refs, &f.values)?;
         }
         Ok(())
     }
@@ -623,11 +641,11 @@ impl System {
     fn recorder(&self) -> Result<(Recorder, Vec<String>)> {
         let wanted = self.recorded()?;
         let single = self.slaves.len() == 1;
-        let names = wanted
+        let names: Vec<String> = wanted
             .iter()
             .map(|(i, v)| if single { v.name.clone() } else { format!("{}.{}", self.slaves[*i].name, v.name) })
             .collect();
-        let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len() };
+        let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len(), names: names.clone() };
         for (col, (i, v)) in wanted.into_iter().enumerate() {
             if v.var_type == VarType::Real {
                 match rec.reals.iter_mut().find(|r| r.slave == i) {
@@ -650,11 +668,18 @@ impl System {
         Ok((rec, names))
     }
 
-    /// Reads the recorded variables into `row`: one fmi2GetReal per component, nothing allocated.
-    fn record(&self, rec: &mut Recorder, row: &mut [f64]) -> Result<()> {
+    /// Reads the recorded variables at time `t` into `row`: one fmi2GetReal per component, nothing allocated. A
+    /// Real that is not finite is an error naming it, unless the spec allows them.
+    fn record(&self, rec: &mut Recorder, row: &mut [f64], t: f64) -> Result<()> {
         for r in &mut rec.reals {
             self.slaves[r.slave].get_real(&r.refs, &mut r.values)?;
             for (&c, &v) in r.columns.iter().zip(&r.values) {
+                if !v.is_finite() && !self.spec.allow_nonfinite {
+                    return Err(Error::Invalid(format!(
+                        "{} is {v} at t = {t} (--allow-nonfinite records such values and goes on)",
+                        rec.names[c]
+                    )));
+                }
                 row[c] = v;
             }
         }
@@ -908,7 +933,7 @@ impl System {
             // is the last.
             let last = k == total || held.iter().all(|&h| h) || report.ended_by.is_some();
             if k % interval == 0 || last {
-                self.record(&mut rec, &mut row)?;
+                self.record(&mut rec, &mut row, t)?;
                 report.rows += 1;
                 report.end_time = t;
                 if !sink.row(t, &row)? {
@@ -938,7 +963,7 @@ impl System {
             if let Some(at) = report.ended_by.as_ref().map(|e| e.at) {
                 // The row at the time it asked to end (at t already recorded, if it went no further).
                 if at > t {
-                    self.record(&mut rec, &mut row)?;
+                    self.record(&mut rec, &mut row, at)?;
                     report.rows += 1;
                     report.end_time = at;
                     sink.row(at, &row)?;
@@ -968,6 +993,7 @@ impl Rhs for System {
             s.set_time(t)?;
             s.set_continuous_states(&x[m.states.clone()])?;
         }
+        self.feed_reals(t, true)?;
         self.pass_to_members(members)?;
         for m in members {
             self.slaves[m.slave].get_derivatives(&mut dx[m.states.clone()])?;

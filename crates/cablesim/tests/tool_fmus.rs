@@ -172,3 +172,24 @@ fn model_exchange_with_its_own_binary_and_model_exchange_alone_run() {
         assert!(code != 0 && out.contains(&missing), "{standard}: {out}");
     }
 }
+
+#[test]
+fn a_model_exchange_input_from_a_file_is_interpolated_inside_the_step_so_the_output_step_does_not_matter() {
+    let work = scratch("me-input");
+    // The force ramps from 0 to -20 N over the first second, then holds.
+    std::fs::write(work.0.join("F.csv"), "time,F\n0,0\n1,-20\n2,-20\n").unwrap();
+    let fmu = example_fmu("MassSpring");
+    let x_at_2 = |step: &str| {
+        let csv = work.0.join(format!("r{step}.csv"));
+        let args = ["run", fmu.to_str().unwrap(), "--model-exchange", "MassSpring", "--input", "F.csv", "--stop", "2"];
+        let more = ["--step", step, "--tolerance", "1e-10", "--outputs", "x", "--csv", csv.to_str().unwrap()];
+        let (code, stdout, stderr) = cablesim(&[&args[..], &more[..]].concat(), &work.0);
+        assert_eq!(code, 0, "{stdout}{stderr}");
+        let last = rows(&csv).pop().unwrap();
+        assert_eq!(last[0].parse::<f64>().unwrap(), 2.0);
+        last[1].parse::<f64>().unwrap()
+    };
+    let (coarse, fine) = (x_at_2("0.5"), x_at_2("0.001"));
+    // Held over each 0.5 s step the force would lag the ramp by up to 5 N: x(2) would differ by about 1 m.
+    assert!((coarse - fine).abs() < 1e-7, "x(2) = {coarse} at a 0.5 s output step, {fine} at 1 ms");
+}
