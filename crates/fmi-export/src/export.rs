@@ -869,6 +869,7 @@ macro_rules! export_fmu {
             use $crate::export as x;
             use $crate::export::sys as s;
             type M = $model;
+            $crate::release_at_unload!();
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

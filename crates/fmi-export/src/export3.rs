@@ -674,6 +674,7 @@ macro_rules! export_fmu3 {
             use $crate::export3::sys as s;
             use $crate::instance::states as m;
             use $crate::instance::Interface as I;
+            $crate::release_at_unload!();
             use $crate::variables::{Value as V, VarType as T};
             type M = $model;
             fn st(code: $crate::fmi2_sys::fmi2Status) -> s::fmi3Status {

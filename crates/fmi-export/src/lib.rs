@@ -244,6 +244,34 @@ impl<M: Model> Definition<M> {
     }
 }
 
+/// Drops this library's shared definitions. The export macros run it when the FMU's shared library is unloaded,
+/// so that a master that loads and unloads an FMU again and again (fmpy's `FMU2Slave` with `freeLibrary`, a
+/// tool that opens the FMU per run) does not keep one more copy per load: Rust never drops a static. An instance
+/// still alive keeps its own reference; a later instantiation builds the definition again.
+#[doc(hidden)]
+pub extern "C" fn release_definitions() {
+    let taken = std::mem::take(&mut *SHARED.lock().unwrap_or_else(|e| e.into_inner()));
+    drop(taken);
+}
+
+/// Registers [`release_definitions`] as a destructor of the shared library (ELF `.fini_array`, Mach-O
+/// `__mod_term_func`), which the dynamic loader runs at dlclose. Used by the export macros; on other platforms
+/// nothing is registered (the definition lives until the process ends).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! release_at_unload {
+    () => {
+        #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
+        #[used]
+        #[unsafe(link_section = ".fini_array")]
+        static RELEASE_DEFINITIONS: extern "C" fn() = $crate::release_definitions;
+        #[cfg(target_vendor = "apple")]
+        #[used]
+        #[unsafe(link_section = "__DATA,__mod_term_func")]
+        static RELEASE_DEFINITIONS: extern "C" fn() = $crate::release_definitions;
+    };
+}
+
 impl<M: Model> Default for Definition<M> {
     fn default() -> Self {
         Self::new()
