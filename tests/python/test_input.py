@@ -96,3 +96,44 @@ def test_an_input_a_connection_sets_already_is_refused(cablesim, cable_robot_ssp
     (tmp_path / "in.csv").write_text('"time","plant.u[1]"\n0,1\n')
     result = run_failing(cablesim, [cable_robot_ssp, "--input", "in.csv", "--stop", "0.1"], tmp_path)
     assert "column 2 (plant.u[1]): plant.u[1] is set by a connection already" in result.stderr, result.stderr
+
+
+@pytest.fixture(scope="module")
+def switch_fmu(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("switch")
+    pythonfmu = pathlib.Path(sys.executable).parent / "pythonfmu"
+    subprocess.run([str(pythonfmu), "build", "-f", str(HERE / "models" / "Switch.py"), "-d", str(folder)], check=True,
+                   capture_output=True)
+    return str(folder / "Switch.fmu")
+
+
+def test_integer_and_boolean_inputs_from_a_file_are_held_as_fmpy_holds_them(cablesim, tmp_path, switch_fmu):
+    with open(tmp_path / "in.csv", "w") as f:
+        f.write("time,n,on\n0,3,False\n0.5,-7,True\n1,2147483647,true\n1.5,0,0\n")
+    run(cablesim, [switch_fmu, "--input", "in.csv", "--stop", "2", "--step", "0.1", "--preload", str(libpython()),
+                   "--csv", "r.csv"], tmp_path)
+    header, ours = read_csv(tmp_path / "r.csv")
+    table = np.array([(0, 3, False), (0.5, -7, True), (1, 2147483647, True), (1.5, 0, False)],
+                     dtype=[("time", float), ("n", np.int32), ("on", np.bool_)])
+    reference = simulate_fmu(switch_fmu, stop_time=2.0, step_size=0.1, output_interval=0.1, input=table)
+    assert header == ["time", "y"] and len(ours) == len(reference) == 21
+    assert ours[:, 1].tolist() == reference["y"].tolist()
+    assert max(ours[:, 1]) == 2147483647 and min(ours[:, 1]) == -7
+
+
+@pytest.mark.parametrize("column, cell, says", [
+    ("n", "2.5e9", "n is an Integer, and 2500000000 is not one (a whole number from -2147483648 to 2147483647)"),
+    ("n", "-1.5", "n is an Integer, and -1.5 is not one"),
+    ("on", "0.3", "on is a Boolean, and 0.3 is not one (0, 1, true or false)"),
+    ("on", "2", "on is a Boolean, and 2 is not one"),
+])
+def test_a_value_a_discrete_input_cannot_hold_is_refused_naming_line_and_column(cablesim, tmp_path, switch_fmu,
+                                                                               column, cell, says):
+    n, on = (cell, "1") if column == "n" else ("1", cell)
+    with open(tmp_path / "in.csv", "w") as f:
+        f.write(f"time,n,on\n0,1,0\n\n1,{n},{on}\n")
+    result = run_failing(cablesim, [switch_fmu, "--input", "in.csv", "--stop", "2", "--preload", str(libpython()),
+                                    "--csv", "r.csv"], tmp_path)
+    position = "column 2 (n)" if column == "n" else "column 3 (on)"
+    assert f"in.csv: line 4, {position}: {says}" in result.stderr, result.stderr
+    assert not (tmp_path / "r.csv").exists()

@@ -17,13 +17,15 @@ pub struct InputTable {
     pub times: Vec<f64>,
     /// `values[row][column]`.
     pub values: Vec<Vec<f64>>,
+    /// The file's line (from 1) of each row, for errors about a value.
+    pub lines: Vec<usize>,
 }
 
-/// One cell's text as a number: a decimal number, or `true`/`false` (1/0) for a Boolean column.
+/// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column.
 fn number(text: &str) -> Option<f64> {
     match text.trim() {
-        "true" => Some(1.0),
-        "false" => Some(0.0),
+        "true" | "True" => Some(1.0),
+        "false" | "False" => Some(0.0),
         t => t.parse::<f64>().ok().filter(|v| v.is_finite()),
     }
 }
@@ -56,7 +58,7 @@ impl InputTable {
                 return Err(fail!("{origin}: line 1: column {} ({c}) is named twice", k + 2));
             }
         }
-        let (mut times, mut values) = (vec![], vec![]);
+        let (mut times, mut values, mut line_numbers) = (vec![], vec![], vec![]);
         for (index, line) in lines {
             let row = index + 1;
             let cells: Vec<&str> = line.split(',').collect();
@@ -87,11 +89,12 @@ impl InputTable {
             }
             times.push(t);
             values.push(numbers);
+            line_numbers.push(row);
         }
         if times.is_empty() {
             return Err(fail!("{origin}: the input file has a header but no rows"));
         }
-        Ok(InputTable { origin: origin.to_owned(), columns, times, values })
+        Ok(InputTable { origin: origin.to_owned(), columns, times, values, lines: line_numbers })
     }
 
     /// The row that holds at `t`: the last row at or before `t` (the later of rows at the same time), or the

@@ -104,8 +104,8 @@ pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
         VarType::Real => Value::Real(t.parse().map_err(|_| bad())?),
         VarType::Integer => Value::Integer(t.parse().map_err(|_| bad())?),
         VarType::Boolean => Value::Boolean(match t {
-            "true" | "1" => true,
-            "false" | "0" => false,
+            "true" | "True" | "1" => true,
+            "false" | "False" | "0" => false,
             _ => return Err(bad()),
         }),
         VarType::String => Value::String(text.to_owned()),

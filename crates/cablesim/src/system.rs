@@ -477,10 +477,39 @@ impl System {
                     }),
                 },
                 VarType::String => return Err(fail!("{}: {name} is a String, which an input file cannot give", at())),
-                _ => feeds.discrete.push((slave, var, column)),
+                _ => {
+                    Self::check_discrete_column(table, column, &var)?;
+                    feeds.discrete.push((slave, var, column));
+                }
             }
         }
         Ok(feeds)
+    }
+
+    /// Refuses a value in column `column` that `var` (an Integer or a Boolean) cannot hold, naming the line: a
+    /// Boolean is 0 or 1 (`true`, `false`), an Integer a whole number within 32 bits (the master's Integer).
+    fn check_discrete_column(table: &InputTable, column: usize, var: &ScalarVariable) -> Result<()> {
+        let allowed = |v: f64| match var.var_type {
+            VarType::Boolean => v == 0.0 || v == 1.0,
+            VarType::Integer => v.fract() == 0.0 && v >= i32::MIN as f64 && v <= i32::MAX as f64,
+            _ => true,
+        };
+        let what = match var.var_type {
+            VarType::Boolean => "a Boolean, and {v} is not one (0, 1, true or false)".to_owned(),
+            _ => format!("an Integer, and {{v}} is not one (a whole number from {} to {})", i32::MIN, i32::MAX),
+        };
+        match table.values.iter().position(|row| !allowed(row[column])) {
+            None => Ok(()),
+            Some(k) => Err(fail!(
+                "{}: line {}, column {} ({}): {} is {}",
+                table.origin,
+                table.lines[k],
+                column + 2,
+                table.columns[column],
+                var.name,
+                what.replace("{v}", &table.values[k][column].to_string())
+            )),
+        }
     }
 
     /// Sets every input the table feeds to its value at `t` (Reals interpolated, the others held). Allocates
