@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{ae65716f-6d72-7115-d1b7-163c60069178}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{849168b1-007b-a5eb-500f-880bf353d584}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="CableRobotDrives" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -246,34 +246,34 @@
       <Unknown index="44" dependencies="4 16 36"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 25 26 27 28 29 30 31 32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CableRobotController" instantiationToken="{12495c35-20b3-7630-bcbb-92d74b270605}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CableRobotController" instantiationToken="{8a03935a-fc76-6c9d-e858-62b8562dca36}" description="Robust PID with internal force plus corrective term for an elastic cable robot (Khosravi &amp; Taghirad, eqs. 3, 4, 12)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="CableRobotController" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <CoSimulation modelIdentifier="CableRobotController" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <UnitDefinitions>
@@ -121,21 +121,21 @@
     <ContinuousStateDerivative valueReference="65" dependencies="0 14"/>
     <ContinuousStateDerivative valueReference="66" dependencies="1 15"/>
     <ContinuousStateDerivative valueReference="67" dependencies="2 16"/>
-    <InitialUnknown valueReference="20"/>
-    <InitialUnknown valueReference="24"/>
-    <InitialUnknown valueReference="25"/>
-    <InitialUnknown valueReference="26"/>
-    <InitialUnknown valueReference="27"/>
-    <InitialUnknown valueReference="28"/>
-    <InitialUnknown valueReference="29"/>
-    <InitialUnknown valueReference="30"/>
-    <InitialUnknown valueReference="34"/>
-    <InitialUnknown valueReference="35"/>
-    <InitialUnknown valueReference="62"/>
-    <InitialUnknown valueReference="63"/>
-    <InitialUnknown valueReference="64"/>
-    <InitialUnknown valueReference="65"/>
-    <InitialUnknown valueReference="66"/>
-    <InitialUnknown valueReference="67"/>
+    <InitialUnknown valueReference="20" dependencies="0 1 2 3 4 5 6 10 14 15 16 17 18 19 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="24" dependencies="0 14 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="25" dependencies="1 15 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="26" dependencies="2 16 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="27" dependencies="14 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="28" dependencies="15 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="29" dependencies="16 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="30" dependencies="0 1 2 3 4 5 14 15 16 17 18 19 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="34" dependencies="0 1 2 3 4 5 14 15 16 17 18 19 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="35" dependencies="0 1 2 3 4 5 14 15 16 17 18 19 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="62" dependencies="36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="63" dependencies="36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="64" dependencies="36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="65" dependencies="0 14 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="66" dependencies="1 15 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
+    <InitialUnknown valueReference="67" dependencies="2 16 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61"/>
   </ModelStructure>
 </fmiModelDescription>

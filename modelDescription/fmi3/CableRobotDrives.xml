@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{a36d696b-1f16-8bc0-f2be-20b4f09a5379}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{cf6fc1e2-0061-652d-48c6-07fcf373f275}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="CableRobotDrives" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <UnitDefinitions>
@@ -86,13 +86,13 @@
     <Output valueReference="20" dependencies="0 12 32"/>
     <ContinuousStateDerivative valueReference="36" dependencies="0 4 12 32"/>
     <ContinuousStateDerivative valueReference="40" dependencies="0 12 32"/>
-    <InitialUnknown valueReference="8"/>
-    <InitialUnknown valueReference="12"/>
-    <InitialUnknown valueReference="16"/>
-    <InitialUnknown valueReference="20"/>
-    <InitialUnknown valueReference="32"/>
-    <InitialUnknown valueReference="36"/>
-    <InitialUnknown valueReference="40"/>
+    <InitialUnknown valueReference="8" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="12" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="16" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="20" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="32" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="36" dependencies="0 4 24 25 26 27 28 29 30 31"/>
+    <InitialUnknown valueReference="40" dependencies="0 4 24 25 26 27 28 29 30 31"/>
     <EventIndicator valueReference="45"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CableRobotPlant" instantiationToken="{37d22bc5-0176-a0f4-86d7-eea0cd51a5b9}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CableRobotPlant" instantiationToken="{55b34501-683f-16f4-c53a-a68a19be73b4}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="CableRobotPlant" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true"/>
   <CoSimulation modelIdentifier="CableRobotPlant" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true"/>
   <UnitDefinitions>
@@ -165,27 +165,27 @@
     <ContinuousStateDerivative valueReference="85" dependencies="6 7 8 9 12 29"/>
     <ContinuousStateDerivative valueReference="86" dependencies="33"/>
     <ContinuousStateDerivative valueReference="90" dependencies="0 7 8 9 29 33"/>
-    <InitialUnknown valueReference="7"/>
-    <InitialUnknown valueReference="8"/>
-    <InitialUnknown valueReference="9"/>
-    <InitialUnknown valueReference="10"/>
-    <InitialUnknown valueReference="11"/>
-    <InitialUnknown valueReference="12"/>
-    <InitialUnknown valueReference="13"/>
-    <InitialUnknown valueReference="17"/>
-    <InitialUnknown valueReference="21"/>
-    <InitialUnknown valueReference="25"/>
-    <InitialUnknown valueReference="29"/>
-    <InitialUnknown valueReference="33"/>
-    <InitialUnknown valueReference="37"/>
-    <InitialUnknown valueReference="80"/>
-    <InitialUnknown valueReference="81"/>
-    <InitialUnknown valueReference="82"/>
-    <InitialUnknown valueReference="83"/>
-    <InitialUnknown valueReference="84"/>
-    <InitialUnknown valueReference="85"/>
-    <InitialUnknown valueReference="86"/>
-    <InitialUnknown valueReference="90"/>
+    <InitialUnknown valueReference="7" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="8" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="9" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="10" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="11" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="12" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="13" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="17" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="21" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="25" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="29" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="33" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="37" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="80" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="81" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="82" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="83" dependencies="4 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="84" dependencies="5 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="85" dependencies="6 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="86" dependencies="41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <InitialUnknown valueReference="90" dependencies="0 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
     <EventIndicator valueReference="95"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -208,14 +208,14 @@ pub fn write<M: Model>(table: &Table, guid: &str) -> String {
         x.close("ScalarVariable");
     }
     x.close("ModelVariables");
-    write_model_structure(&mut x, table);
+    write_model_structure(&mut x, table, M::INITIALIZATION_READS_INPUTS);
     x.close("fmiModelDescription");
     x.finish()
 }
 
 /// `<ModelStructure>`: the outputs and the state derivatives, each with the inputs and states it depends on
 /// directly (the knowns of model exchange; "" means none), and the initial unknowns.
-fn write_model_structure(x: &mut Xml, table: &Table) {
+fn write_model_structure(x: &mut Xml, table: &Table, reads_inputs: bool) {
     let unknown = |x: &mut Xml, vr: usize, v: &Variable| {
         let deps: Vec<String> = v.dependencies.iter().map(|d| (d + 1).to_string()).collect();
         x.empty("Unknown", &[("index", (vr + 1).to_string()), ("dependencies", deps.join(" "))]);
@@ -234,8 +234,9 @@ fn write_model_structure(x: &mut Xml, table: &Table) {
     list(x, "Outputs", &outputs);
     list(x, "Derivatives", &table.derivatives);
     // Every output, state and derivative here is initial="calculated" (the default for outputs, written for
-    // locals), so each is an initial unknown. In initialization the parameters are knowns too and each of them
-    // depends on some, so no dependencies attribute: "depends on all knowns" is the honest claim.
+    // locals), so each is an initial unknown, depending on the parameters and on the inputs it reads (without
+    // the attribute it would depend on every known, inputs included: OMSimulator then sees algebraic loops
+    // between connected FMUs at initialization that are not there).
     let mut initial: Vec<usize> = outputs;
     initial
         .extend(table.states.iter().chain(&table.derivatives).filter(|&&vr| table[vr].causality == Causality::Local));
@@ -243,7 +244,9 @@ fn write_model_structure(x: &mut Xml, table: &Table) {
     if !initial.is_empty() {
         x.open("InitialUnknowns", &[]);
         for vr in initial {
-            x.empty("Unknown", &[("index", (vr + 1).to_string())]);
+            let deps: Vec<String> =
+                table.initial_dependencies(vr, reads_inputs).iter().map(|d| (d + 1).to_string()).collect();
+            x.empty("Unknown", &[("index", (vr + 1).to_string()), ("dependencies", deps.join(" "))]);
         }
         x.close("InitialUnknowns");
     }

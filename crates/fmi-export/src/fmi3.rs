@@ -208,7 +208,7 @@ pub fn write<M: Model>(table: &Table, layout: &Layout, token: &str) -> String {
         write_variable(&mut x, table, layout, v);
     }
     x.close("ModelVariables");
-    write_model_structure(&mut x, table, layout);
+    write_model_structure(&mut x, table, layout, M::INITIALIZATION_READS_INPUTS);
     x.close("fmiModelDescription");
     x.finish()
 }
@@ -279,7 +279,7 @@ fn write_variable(x: &mut Xml, table: &Table, layout: &Layout, v: &Variable3) {
 
 /// `<ModelStructure>`: outputs, state derivatives (each with the variables it depends on directly, an array
 /// depending on what any of its elements depends on), initial unknowns and the event indicators.
-fn write_model_structure(x: &mut Xml, table: &Table, layout: &Layout) {
+fn write_model_structure(x: &mut Xml, table: &Table, layout: &Layout, reads_inputs: bool) {
     let of_table = |causality: Causality| {
         layout.variables.iter().filter(move |v| v.elements().next().is_some_and(|s| table[s].causality == causality))
     };
@@ -299,7 +299,7 @@ fn write_model_structure(x: &mut Xml, table: &Table, layout: &Layout) {
         );
     }
     // As in FMI 2.0: every output, and every state and derivative that is a local, is calculated in
-    // initialization from all knowns (so no dependencies attribute).
+    // initialization from the parameters and the inputs it reads.
     let states = layout.owners_of(table.states.iter().copied());
     let mut initial: Vec<u32> = of_table(Causality::Output).map(|v| v.value_reference).collect();
     initial.extend(
@@ -312,7 +312,10 @@ fn write_model_structure(x: &mut Xml, table: &Table, layout: &Layout) {
     );
     initial.sort_unstable();
     for vr in initial {
-        x.empty("InitialUnknown", &[("valueReference", vr.to_string())]);
+        let owner = layout.variables.iter().find(|v| v.value_reference == vr).expect("a variable of the layout");
+        let scalars = owner.elements().flat_map(|s| table.initial_dependencies(s, reads_inputs));
+        let deps = layout.owners_of(scalars).iter().map(u32::to_string).collect::<Vec<_>>().join(" ");
+        x.empty("InitialUnknown", &[("valueReference", vr.to_string()), ("dependencies", deps)]);
     }
     for v in layout.variables.iter().filter(|v| matches!(v.holds, Holds::EventIndicators(_))) {
         x.empty("EventIndicator", &[("valueReference", v.value_reference.to_string())]);

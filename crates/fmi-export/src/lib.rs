@@ -143,6 +143,11 @@ pub trait Model: Sized + Clone + 'static {
         Ok(())
     }
 
+    /// Whether [`Model::exit_initialization`] makes the start state follow the inputs: then every initial
+    /// unknown depends on every input (`<InitialUnknowns>` says so); otherwise only on the inputs each output
+    /// declares, and on the parameters.
+    const INITIALIZATION_READS_INPUTS: bool = false;
+
     /// Whether the model provides [`Model::directional_derivative`] (`providesDirectionalDerivative`).
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
 

@@ -227,3 +227,55 @@ pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
         }
     }
 }
+
+/// Checks that `<InitialUnknowns>` declares every input an initial unknown reads: for each input in turn, a
+/// fresh model-exchange instance is initialized with that input changed, and every initial unknown (the
+/// outputs, the local states and derivatives) that then differs from an initialization without the change must
+/// list the input in [`crate::variables::Table::initial_dependencies`]. Parameters are all declared, so only
+/// inputs are tried.
+///
+/// # Panics
+/// On the first initial unknown that reads an input it does not declare, naming both.
+pub fn assert_initial_unknowns_depend_only_on_declared_knowns<M: Model>() {
+    use crate::variables::Causality;
+    let definition = Definition::<M>::new();
+    let table = &definition.table;
+    let mut unknowns: Vec<usize> = (0..table.len()).filter(|&vr| table[vr].causality == Causality::Output).collect();
+    unknowns
+        .extend(table.states.iter().chain(&table.derivatives).filter(|&&vr| table[vr].causality == Causality::Local));
+    let initialized = |change: Option<(usize, Value)>| -> Vec<Value> {
+        let (mut i, _) = instance_for::<M>(Interface::ModelExchange);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        if let Some((input, value)) = change {
+            assert_eq!(i.set("set", &[input as u32], vec![value]), Status::Ok, "input {}", table[input].name);
+        }
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        unknowns
+            .iter()
+            .map(|&u| i.get("get", &[u as u32], table[u].var_type()).expect("initial unknowns can be read").remove(0))
+            .collect()
+    };
+    let baseline = initialized(None);
+    for input in (0..table.len()).filter(|&vr| table[vr].causality == Causality::Input) {
+        let changed = match table[input].start {
+            Value::Real(x) => Value::Real(x + 0.25 * (1.0 + x.abs())),
+            Value::Integer(n) => Value::Integer(n + 1),
+            Value::Boolean(b) => Value::Boolean(!b),
+            Value::String(ref s) => Value::String(format!("{s}!")),
+        };
+        let after = initialized(Some((input, changed)));
+        for ((&u, a), b) in unknowns.iter().zip(&baseline).zip(&after) {
+            let same = match (a, b) {
+                (Value::Real(x), Value::Real(y)) => x.to_bits() == y.to_bits(),
+                _ => a == b,
+            };
+            assert!(
+                same || table.initial_dependencies(u, M::INITIALIZATION_READS_INPUTS).contains(&input),
+                "{}: initial unknown {} changes with input {} ({a:?}, then {b:?}) but <InitialUnknowns> does not declare it",
+                M::INFO.model_identifier,
+                table[u].name,
+                table[input].name
+            );
+        }
+    }
+}

@@ -262,6 +262,24 @@ pub struct Table {
     pub event_indicators: usize,
 }
 
+impl Table {
+    /// The knowns of initialization that the initial unknown `vr` (an output, or a local state or derivative)
+    /// depends on, sorted: every parameter (the model is built from them), and the inputs it depends on
+    /// directly, or every input when the model's initialization reads its inputs ([`crate::Model::INITIALIZATION_READS_INPUTS`]).
+    pub fn initial_dependencies(&self, vr: usize, reads_inputs: bool) -> Vec<usize> {
+        let is = |c: Causality| move |&k: &usize| self.variables[k].causality == c;
+        let mut knowns: Vec<usize> = (0..self.variables.len()).filter(is(Causality::Parameter)).collect();
+        if reads_inputs {
+            knowns.extend((0..self.variables.len()).filter(is(Causality::Input)));
+        } else {
+            knowns.extend(self.variables[vr].dependencies.iter().copied().filter(is(Causality::Input)));
+        }
+        knowns.sort_unstable();
+        knowns.dedup();
+        knowns
+    }
+}
+
 impl std::ops::Deref for Table {
     type Target = [Variable];
     fn deref(&self) -> &[Variable] {

@@ -181,6 +181,12 @@ fn the_examples_outputs_depend_on_no_input_they_do_not_declare() {
     assert_outputs_depend_only_on_declared_inputs::<BouncingBall>();
     assert_outputs_depend_only_on_declared_inputs::<Stair>();
     assert_outputs_depend_only_on_declared_inputs::<Gain>();
+    use fmi_export::testing::assert_initial_unknowns_depend_only_on_declared_knowns as initially;
+    initially::<MassSpring>();
+    initially::<Passthrough>();
+    initially::<BouncingBall>();
+    initially::<Stair>();
+    initially::<Gain>();
 }
 
 /// Gain's output without its declared dependency: Set then leaves it stale, which the check must catch.

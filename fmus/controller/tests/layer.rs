@@ -89,3 +89,8 @@ fn every_single_bit_flip_of_a_serialized_state_is_rejected() {
 fn outputs_depend_on_no_input_they_do_not_declare() {
     fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<ControllerFmu>();
 }
+
+#[test]
+fn initial_unknowns_declare_every_input_they_read() {
+    fmi_export::testing::assert_initial_unknowns_depend_only_on_declared_knowns::<ControllerFmu>();
+}

@@ -109,6 +109,9 @@ impl Model for DrivesFmu {
         stop_time: 20.0,
         step_size: 1e-4,
     };
+    /// The drives start settled on their first command (exit_initialization): every initial unknown reads the
+    /// inputs.
+    const INITIALIZATION_READS_INPUTS: bool = true;
 
     fn declare(t: &mut TableBuilder) -> DrivesVars {
         let p = REFERENCE_DRIVE;

@@ -149,3 +149,8 @@ fn the_torque_constant_the_limits_the_resistance_and_steady_start_act_through_th
 fn outputs_depend_on_no_input_they_do_not_declare() {
     fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<DrivesFmu>();
 }
+
+#[test]
+fn initial_unknowns_declare_every_input_they_read() {
+    fmi_export::testing::assert_initial_unknowns_depend_only_on_declared_knowns::<DrivesFmu>();
+}

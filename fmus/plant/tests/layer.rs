@@ -45,3 +45,8 @@ fn serialized_state_round_trips_and_rejects_damage() {
 fn outputs_depend_on_no_input_they_do_not_declare() {
     fmi_export::testing::assert_outputs_depend_only_on_declared_inputs::<PlantFmu>();
 }
+
+#[test]
+fn initial_unknowns_declare_every_input_they_read() {
+    fmi_export::testing::assert_initial_unknowns_depend_only_on_declared_knowns::<PlantFmu>();
+}
