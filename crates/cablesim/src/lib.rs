@@ -1,18 +1,22 @@
-//! cablesim: an FMI 2.0 master for co-simulation and model-exchange FMUs, as a library and the `cablesim`
-//! binary. It knows no model: what it runs, records and measures is said by the user, on the command line or in a
-//! study spec.
+//! cablesim: an FMI 2.0 and FMI 3.0 master for co-simulation and model-exchange FMUs, as a library and the
+//! `cablesim` binary. It knows no model: what it runs, records and measures is said by the user, on the command
+//! line or in a study spec.
 //!
-//! [`fmu`] opens an `.fmu` (or an extracted folder), reads its description ([`model_description`]) and loads
-//! its binary with all 34 functions (and the 10 of model exchange) through `libloading` and [`fmi2_sys`];
-//! [`slave`] wraps one instance in safe calls whose errors ([`error`]) keep the instance, the function, the status
-//! and the FMU's log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and steps them (Gauss-Seidel,
-//! Jacobi or sampled, each component at its own rate; the model-exchange components integrated together by
-//! [`continuous`]) into [`sinks`] (memory, streamed CSV); [`study`] runs a system many times from a spec (grids,
-//! random draws, variants) and measures, judges and plots each run; [`archive`] unpacks archives within limits,
-//! and [`interrupt`] turns Ctrl-C into an error that cleans up.
+//! [`fmu`] opens an `.fmu` (or an extracted folder), reads its description ([`model_description`] for FMI 2.0,
+//! [`model_description3`] for FMI 3.0) and loads the binary of each interface it declares (co-simulation, model
+//! exchange; one library when they share a modelIdentifier) through `libloading`, [`fmi2_sys`] and [`fmi3_sys`];
+//! [`slave`] (and [`slave3`]) wrap one instance in safe calls whose errors ([`error`]) keep the instance, the
+//! function, the status and the FMU's log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and
+//! steps them (Gauss-Seidel, Jacobi or sampled, each component at its own rate; the model-exchange components
+//! integrated together by [`continuous`]) into [`sinks`] (memory, streamed CSV), feeding [`input`] files; a
+//! component's request to end the simulation is the run's normal end; [`study`] runs a system many times from a
+//! spec (grids, random draws, variants) and measures, judges and plots each run; [`cross_check`] runs an FMI
+//! cross-check vendor tree; [`archive`] unpacks archives within limits into the unpack [`cache`], and
+//! [`interrupt`] turns Ctrl-C into an error that cleans up.
 //!
-//! What it is not: no FMI 1.0 or 3.0, no model-exchange-only binaries (ME runs from an FMU that also has
-//! co-simulation in the same binary), no physics, no plots of any particular model.
+//! What it is not: no FMI 1.0, no scheduled execution, no stiff solver (model exchange is integrated by an
+//! explicit Dormand-Prince 5(4)), integers kept in 32 bits, Binary and Clock variables neither read nor written; no
+//! physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

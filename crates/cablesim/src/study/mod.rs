@@ -83,7 +83,7 @@ impl Bound {
 
 #[derive(Debug, Clone)]
 pub struct Criterion {
-    /// Index into [`Plan::metrics`].
+    /// Index into the plan's metrics.
     pub metric: usize,
     pub bound: Bound,
     pub source: Option<String>,
