@@ -240,7 +240,14 @@ impl Fmu {
         let cs_id = description.co_simulation.as_ref().map(|c| c.model_identifier.clone());
         let me_id = description.model_exchange.as_ref().map(|m| m.model_identifier.clone());
         if cs_id.is_none() && me_id.is_none() {
-            return Err(fail!("{shown}: declares neither <CoSimulation> nor <ModelExchange>"));
+            let only = if description.scheduled_execution {
+                " (only <ScheduledExecution>, which it does not run)"
+            } else {
+                ""
+            };
+            return Err(fail!(
+                "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}; cablesim runs those"
+            ));
         }
         let entry = |id: &str| format!("binaries/{platform}/{id}.so");
         let (root, extracted) = match archive {

@@ -56,8 +56,11 @@ pub fn table(listings: &[Listing]) -> String {
     let mut text = String::new();
     for l in listings {
         let d = &l.description;
-        let kinds =
-            [d.co_simulation.as_ref().map(|_| "co-simulation"), d.model_exchange.as_ref().map(|_| "model exchange")];
+        let kinds = [
+            d.co_simulation.as_ref().map(|_| "co-simulation"),
+            d.model_exchange.as_ref().map(|_| "model exchange"),
+            d.scheduled_execution.then_some("scheduled execution (which cablesim does not run)"),
+        ];
         let kinds: Vec<&str> = kinds.into_iter().flatten().collect();
         let name = l.component.as_ref().map(|c| format!("component {c}: ")).unwrap_or_default();
         text += &format!(

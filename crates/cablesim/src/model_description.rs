@@ -152,6 +152,8 @@ pub struct ModelDescription {
     pub guid: String,
     pub co_simulation: Option<CoSimulation>,
     pub model_exchange: Option<ModelExchange>,
+    /// FMI 3.0's `<ScheduledExecution>` is declared (cablesim does not run it).
+    pub scheduled_execution: bool,
     pub number_of_event_indicators: u32,
     pub default_experiment: DefaultExperiment,
     pub variables: Vec<ScalarVariable>,
@@ -424,6 +426,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
         })
         .collect::<Result<_>>()?;
     Ok(ModelDescription {
+        scheduled_execution: false,
         fmi_version: raw.fmi_version,
         model_name: raw.model_name,
         guid: raw.guid,

@@ -29,6 +29,8 @@ struct Raw {
     co_simulation: Option<RawInterface>,
     #[serde(rename = "ModelExchange")]
     model_exchange: Option<RawInterface>,
+    #[serde(rename = "ScheduledExecution")]
+    scheduled_execution: Option<RawInterface>,
     #[serde(rename = "TypeDefinitions")]
     type_definitions: Option<RawTypes>,
     #[serde(rename = "DefaultExperiment")]
@@ -332,6 +334,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
     }
     let number_of_event_indicators = unknowns(&structure.event_indicators, "EventIndicator")?.len() as u32;
     Ok(ModelDescription {
+        scheduled_execution: raw.scheduled_execution.is_some(),
         fmi_version: raw.fmi_version,
         model_name: raw.model_name,
         guid: raw.instantiation_token,
@@ -536,6 +539,16 @@ mod tests {
         let me = md.model_exchange.unwrap();
         assert!(me.completed_integrator_step_not_needed && me.provides_directional_derivative);
         assert_eq!(md.default_experiment.step_size, Some(0.1));
+    }
+
+    #[test]
+    fn a_scheduled_execution_only_fmu_says_so() {
+        let start = XML.find("  <ModelExchange").unwrap();
+        let end = XML.find("  <TypeDefinitions").unwrap();
+        let xml = format!("{}  <ScheduledExecution modelIdentifier=\"m\"/>\n{}", &XML[..start], &XML[end..]);
+        let md = parse(&xml).unwrap();
+        assert!(md.scheduled_execution && md.co_simulation.is_none() && md.model_exchange.is_none());
+        assert!(!parse(XML).unwrap().scheduled_execution);
     }
 
     #[test]

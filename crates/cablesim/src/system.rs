@@ -644,7 +644,7 @@ impl System {
     }
 
     /// Every output of every component, or what `outputs` names (patterns expanded, each variable once, in the
-    /// order named).
+    /// order named, the independent variable left out: it is the `time` column).
     fn recorded(&self) -> Result<Vec<(usize, ScalarVariable)>> {
         let Some(outputs) = &self.spec.outputs else {
             return Ok(self
@@ -659,6 +659,10 @@ impl System {
         let mut wanted: Vec<(usize, ScalarVariable)> = vec![];
         for name in &outputs.names {
             for found in self.select(name).context(|| format!("{} {name}", outputs.origin))? {
+                // The independent variable (FMI 3.0's `time`) is the first column already.
+                if found.1.causality == Causality::Independent {
+                    continue;
+                }
                 if !wanted.iter().any(|w| w.0 == found.0 && w.1.name == found.1.name) {
                     wanted.push(found);
                 }

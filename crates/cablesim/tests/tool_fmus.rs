@@ -193,3 +193,16 @@ fn a_model_exchange_input_from_a_file_is_interpolated_inside_the_step_so_the_out
     // Held over each 0.5 s step the force would lag the ramp by up to 5 N: x(2) would differ by about 1 m.
     assert!((coarse - fine).abs() < 1e-7, "x(2) = {coarse} at a 0.5 s output step, {fine} at 1 ms");
 }
+
+#[test]
+fn every_variable_of_an_fmi3_fmu_records_time_once() {
+    let work = scratch("star");
+    let fmu = example_fmu3("MassSpring");
+    let csv = work.0.join("all.csv");
+    let args = ["run", fmu.to_str().unwrap(), "--outputs", "*", "--stop", "0.02", "--csv", csv.to_str().unwrap()];
+    let (code, stdout, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let header = rows(&csv).remove(0);
+    assert_eq!(header.iter().filter(|c| *c == "time").count(), 1, "{header:?}");
+    assert_eq!(header.len(), 11, "time and the 10 other variables: {header:?}");
+}
