@@ -137,3 +137,25 @@ def test_a_value_a_discrete_input_cannot_hold_is_refused_naming_line_and_column(
     position = "column 2 (n)" if column == "n" else "column 3 (on)"
     assert f"in.csv: line 4, {position}: {says}" in result.stderr, result.stderr
     assert not (tmp_path / "r.csv").exists()
+
+
+def test_an_fmi3_array_column_feeds_the_array_as_its_scalars_do(cablesim, tmp_path):
+    """The Reference FMUs' convention for FMI 3.0 arrays: one column `u` whose cells hold the elements."""
+    fmu = pair("CableRobotPlant")[1]
+    times = np.linspace(0.0, 0.5, 11)
+    rows = [(t, -0.3 + 0.05 * np.sin(3 * t), -0.78, -0.3, -0.78 - 0.01 * t) for t in times]
+    write_table(tmp_path / "scalars.csv", [f"u[{i}]" for i in range(1, 5)], rows)
+    with open(tmp_path / "array.csv", "w") as f:
+        f.write('"time","u"\n')
+        for r in rows:
+            f.write(f"{float(r[0])!r},{' '.join(repr(float(v)) for v in r[1:])}\n")
+    common = ["--stop", "0.5", "--step", "0.01", "--outputs", "x,y,phi"]
+    run(cablesim, [fmu, "--input", "scalars.csv", *common, "--csv", "a.csv"], tmp_path)
+    run(cablesim, [fmu, "--input", "array.csv", *common, "--csv", "b.csv"], tmp_path)
+    assert (tmp_path / "a.csv").read_text() == (tmp_path / "b.csv").read_text()
+    _, rows_b = read_csv(tmp_path / "b.csv")
+    assert np.ptp(rows_b[:, 1]) > 0
+    # Three elements for a four-element array: refused, naming the column.
+    (tmp_path / "short.csv").write_text("time,u\n0,1 2 3\n")
+    result = run_failing(cablesim, [fmu, "--input", "short.csv", *common, "--csv", "c.csv"], tmp_path)
+    assert "short.csv: column 2 (u[1]): u has 4 elements, the file gives 3" in result.stderr, result.stderr

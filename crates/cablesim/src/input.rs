@@ -2,7 +2,9 @@
 //! `<Model>_in.csv` form: a `time` column, then one column per input, names quoted or not, one row per time.
 //! Times may repeat (a discontinuity: the later row holds from that time on) but never go back. Continuous Reals
 //! are interpolated linearly between rows; discrete Reals, Integers and Booleans are held from their row on; both
-//! ends are held.
+//! ends are held. An FMI 3.0 array is one column whose cells hold its elements separated by spaces, flattened in
+//! row-major order (the Reference FMUs' convention: `u` holding `1 2`); the table keeps one column per element,
+//! named `u[1]`, `u[2]`, … and remembering the array and the element's place in it.
 
 use std::path::Path;
 
@@ -19,6 +21,11 @@ pub struct InputTable {
     pub values: Vec<Vec<f64>>,
     /// The file's line (from 1) of each row, for errors about a value.
     pub lines: Vec<usize>,
+    /// For each column that is an element of an array column of the file: the array's name and the element's
+    /// place in it (from 0, row-major); `None` for a scalar column.
+    pub elements: Vec<Option<(String, usize)>>,
+    /// For each column, its column in the file (from 1; `time` is 1), for errors.
+    pub file_columns: Vec<usize>,
 }
 
 /// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column.
@@ -59,6 +66,8 @@ impl InputTable {
             }
         }
         let (mut times, mut values, mut line_numbers) = (vec![], vec![], vec![]);
+        // The number of elements in each column of the file, set by its first row.
+        let mut widths: Vec<usize> = vec![];
         for (index, line) in lines {
             let row = index + 1;
             let cells: Vec<&str> = line.split(',').collect();
@@ -71,15 +80,33 @@ impl InputTable {
             }
             let mut numbers = Vec::with_capacity(cells.len());
             for (k, cell) in cells.iter().enumerate() {
-                let v = number(unquoted(cell)).ok_or_else(|| {
-                    fail!(
-                        "{origin}: line {row}, column {} ({}): \"{}\" is not a finite number",
+                let text = unquoted(cell);
+                let parts: Vec<&str> = text.split_whitespace().collect();
+                let parts = if parts.is_empty() { vec![text] } else { parts };
+                let width = *widths.get(k).unwrap_or(&parts.len());
+                if k == 0 && width != 1 || parts.len() != width {
+                    return Err(fail!(
+                        "{origin}: line {row}, column {} ({}): {} values, {}",
                         k + 1,
                         names[k],
-                        cell.trim()
-                    )
-                })?;
-                numbers.push(v);
+                        parts.len(),
+                        if k == 0 { "a time is one number".to_owned() } else { format!("the first row has {width}") }
+                    ));
+                }
+                if widths.len() == k {
+                    widths.push(width);
+                }
+                for part in parts {
+                    let v = number(part).ok_or_else(|| {
+                        fail!(
+                            "{origin}: line {row}, column {} ({}): \"{}\" is not a finite number",
+                            k + 1,
+                            names[k],
+                            cell.trim()
+                        )
+                    })?;
+                    numbers.push(v);
+                }
             }
             let t = numbers.remove(0);
             if let Some(&previous) = times.last() {
@@ -94,7 +121,19 @@ impl InputTable {
         if times.is_empty() {
             return Err(fail!("{origin}: the input file has a header but no rows"));
         }
-        Ok(InputTable { origin: origin.to_owned(), columns, times, values, lines: line_numbers })
+        let (mut flat, mut elements, mut file_columns) = (vec![], vec![], vec![]);
+        for (k, (name, &width)) in columns.iter().zip(&widths[1..]).enumerate() {
+            if width == 1 {
+                flat.push(name.clone());
+                elements.push(None);
+            } else {
+                flat.extend((1..=width).map(|e| format!("{name}[{e}]")));
+                elements.extend((0..width).map(|e| Some((name.clone(), e))));
+            }
+            file_columns.extend(std::iter::repeat_n(k + 2, width));
+        }
+        let lines = line_numbers;
+        Ok(InputTable { origin: origin.to_owned(), columns: flat, times, values, lines, elements, file_columns })
     }
 
     /// The row that holds at `t`: the last row at or before `t` (the later of rows at the same time), or the
@@ -140,6 +179,15 @@ mod tests {
     }
 
     #[test]
+    fn an_array_column_is_a_column_per_element_that_remembers_its_array() {
+        let t = InputTable::parse("time,u,k\n0,1 2 3,7\n1,\"3 4 5\",8\n", "in.csv").unwrap();
+        assert_eq!(t.columns, ["u[1]", "u[2]", "u[3]", "k"]);
+        assert_eq!(t.elements[1], Some(("u".to_owned(), 1)));
+        assert_eq!(t.elements[3], None);
+        assert_eq!((t.value(1, 0.5, false), t.value(3, 1.0, false)), (3.0, 8.0));
+    }
+
+    #[test]
     fn bad_tables_are_refused_naming_the_line_and_the_column() {
         for (text, expected) in [
             ("", "in.csv: the input file is empty"),
@@ -150,6 +198,9 @@ mod tests {
             ("time,u\n0,1\n1,inf\n", "line 3, column 2 (u): \"inf\" is not a finite number"),
             ("time,u\n0,1\n2,1\n1,1\n", "in.csv: line 4: time 1 is before the previous row's 2"),
             ("time,u\n0,1,2\n", "line 2: 3 values, the header has 2 columns"),
+            ("time,u\n0,1 2\n1,3\n", "in.csv: line 3, column 2 (u): 1 values, the first row has 2"),
+            ("time,u\n0 1,1\n", "line 2, column 1 (time): 2 values, a time is one number"),
+            ("time,u\n0,1 x\n", "line 2, column 2 (u): \"1 x\" is not a finite number"),
         ] {
             let err = InputTable::parse(text, "in.csv").unwrap_err().to_string();
             assert!(err.contains(expected), "{text:?}: {err}");

@@ -450,10 +450,24 @@ impl System {
         let names: Vec<&str> = slaves.iter().map(|s| s.name.as_str()).collect();
         let mut feeds = Feeds::default();
         for (column, name) in table.columns.iter().enumerate() {
-            let at = || format!("{}: column {} ({name})", table.origin, column + 2);
+            let at = || format!("{}: column {} ({name})", table.origin, table.file_columns[column]);
             let (component, variable) = qualified(name, &names, "--input", name).context(at)?;
             let slave = names.iter().position(|&n| n == component).expect("qualified names a component");
-            let var = slaves[slave].variable(&variable).context(at)?.clone();
+            let var = match &table.elements[column] {
+                None => slaves[slave].variable(&variable).context(at)?.clone(),
+                // An element of an array column (FMI 3.0's convention): the array's element in row-major order,
+                // the array as long as the file's cells.
+                Some((column_name, k)) => {
+                    let (_, array) = qualified(column_name, &names, "--input", column_name).context(at)?;
+                    let all = slaves[slave].elements(&array).context(at)?;
+                    let given =
+                        table.elements.iter().filter(|e| e.as_ref().is_some_and(|(a, _)| a == column_name)).count();
+                    if all.len() != given {
+                        return Err(fail!("{}: {array} has {} elements, the file gives {given}", at(), all.len()));
+                    }
+                    all[*k].clone()
+                }
+            };
             if var.causality != Causality::Input {
                 return Err(fail!("{}: {name} is not an input (causality {})", at(), var.causality.word()));
             }
@@ -504,7 +518,7 @@ impl System {
                 "{}: line {}, column {} ({}): {} is {}",
                 table.origin,
                 table.lines[k],
-                column + 2,
+                table.file_columns[column],
                 table.columns[column],
                 var.name,
                 what.replace("{v}", &table.values[k][column].to_string())

@@ -109,7 +109,10 @@ fn the_description_declares_both_interfaces_the_states_and_their_derivatives() {
     );
     assert!(derivatives.contains(&dv), "{derivatives}");
     let initial = xml.split("<InitialUnknowns>").nth(1).unwrap();
-    assert!(initial.contains(&format!("<Unknown index=\"{}\"/>", index("der(v)"))), "derivatives are initial unknowns");
+    // der(v) at initialization: from the force and the parameters (the states it reads are built from them).
+    let parameters = ["m", "k", "c", "x0", "v0"].map(|p| index(p).to_string()).join(" ");
+    let dv = format!("<Unknown index=\"{}\" dependencies=\"{} {parameters}\"/>", index("der(v)"), index("F"));
+    assert!(initial.contains(&dv), "derivatives are initial unknowns: {initial}");
 }
 
 const G: f64 = 9.81;
