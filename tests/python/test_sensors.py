@@ -65,9 +65,10 @@ def test_delay_shifts_every_measurement_by_whole_steps_and_noise_follows_its_see
 def test_a_delay_that_is_not_whole_steps_is_refused_with_the_reason(cablesim, built, tmp_path):
     out = subprocess.run([cablesim, "run", built["fmu"], "--step", "1e-3", "--stop", "0.01", "--set", "delay=0.0015", "--csv", str(tmp_path / "s.csv"),
                           "--preload", built["libpython"], "--log"], capture_output=True, text=True)
-    # pythonfmu logs only with logging on (--log), and answers a refused step with discard and "terminated".
+    # pythonfmu logs only with logging on (--log), and answers a refused step with discard and "terminated": with
+    # the error it logged, cablesim takes that for the failed step it is, not for a request to end.
     assert "Error (logStatusError): delay = 0.0015 s is not a whole number of steps of 0.001 s" in out.stderr, out.stderr
-    assert "Sensors asked to end the simulation at t = 0" in out.stderr, out.stderr
+    assert "Sensors discarded the step from t = 0" in out.stderr and out.returncode == 1, out.stderr
 
 
 def test_the_sensor_system_runs_in_cablesim_and_in_fmpy_with_the_same_schedule(cablesim, built, tmp_path):

@@ -35,6 +35,8 @@ pub struct LogSink {
     pub lines: Mutex<Vec<String>>,
     /// The instance's name, for FMI 3.0 (whose logger is not told it).
     pub instance: String,
+    /// How many messages came with status Error or Fatal.
+    pub errors: std::sync::atomic::AtomicUsize,
 }
 
 impl LogSink {
@@ -85,6 +87,9 @@ impl LogSink {
     /// echoed: they come back in the error (or the discard) that reports the failed call.
     pub fn push(&self, instance: &str, status: c_uint, category: &str, message: &str) {
         let line = format!("[{instance}] {} ({category}): {message}", Status::from_raw(status));
+        if status >= s::fmi2Error {
+            self.errors.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
         if self.echo_all || status == s::fmi2Warning {
             eprintln!("{line}");
         }
@@ -193,7 +198,12 @@ impl Slave {
                 if declared { "it ships no binary of it for this platform" } else { "the FMU does not declare it" };
             return Err(fail!("{name} ({}): cannot run as {word}: {why}", fmu.shown));
         };
-        let log = Box::new(LogSink { echo_all: logging_on, lines: Mutex::default(), instance: name.to_owned() });
+        let log = Box::new(LogSink {
+            echo_all: logging_on,
+            lines: Mutex::default(),
+            instance: name.to_owned(),
+            errors: Default::default(),
+        });
         let callbacks = Box::new(callbacks(&log));
         let name_c = CString::new(name).map_err(|_| fail!("instance name {name:?} contains a NUL byte"))?;
         let guid = CString::new(fmu.description.guid.clone())
@@ -422,7 +432,21 @@ impl Slave {
         self.check(&format!("fmi2Set{} of {}", value.var_type().name(), var.name), st)
     }
 
+    /// One communication step. A request to end that comes with an error logged during the step is a discard,
+    /// not an end: pythonfmu answers every failed step with a Discard and fmi2Terminated.
     pub fn do_step(&self, t: f64, h: f64) -> Result<StepOutcome> {
+        use std::sync::atomic::Ordering;
+        let errors = self.log.errors.load(Ordering::Relaxed);
+        let outcome = self.step_once(t, h)?;
+        Ok(match outcome {
+            StepOutcome::Terminated { at } if self.log.errors.load(Ordering::Relaxed) > errors => {
+                StepOutcome::Discarded { last_successful_time: at }
+            }
+            other => other,
+        })
+    }
+
+    fn step_once(&self, t: f64, h: f64) -> Result<StepOutcome> {
         let f = match self.api() {
             Api::Fmi2 { cs, .. } => {
                 cs.as_deref().ok_or_else(|| fail!("{}: a model-exchange instance takes no step", self.name))?

@@ -530,7 +530,7 @@ impl System {
     /// nothing.
     fn feed(&mut self, t: f64) -> Result<()> {
         self.feed_reals(t, false)?;
-        let Some(table) = &self.spec.input else { return Ok(()) };
+        let Some(table) = self.spec.input.as_ref().filter(|_| !self.feeds.discrete.is_empty()) else { return Ok(()) };
         let row = table.row_at(t);
         for (slave, var, column) in &self.feeds.discrete {
             let held = table.value_from(row, *column, t, true);
