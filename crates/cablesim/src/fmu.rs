@@ -249,13 +249,13 @@ impl Fmu {
                 "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}; cablesim runs those"
             ));
         }
-        let entry = |id: &str| format!("binaries/{platform}/{id}.so");
+        let entry = |id: &str| binary_entry(platform, id);
         let (root, extracted) = match archive {
             None => (path.to_path_buf(), None),
             Some(mut archive) => {
                 let shipped = |id: &Option<String>| id.as_ref().is_some_and(|id| archive.size_of(&entry(id)).is_some());
                 if !shipped(&cs_id) && !shipped(&me_id) {
-                    return Err(missing_binaries(shown, &[&cs_id, &me_id], &entry));
+                    return Err(missing_binaries(shown, platform, &[&cs_id, &me_id]));
                 }
                 // Only what an instance uses: the description, this platform's binaries and the resources. An
                 // FMU whose binary keeps state across instances gets a private copy for each open, as before the
@@ -276,7 +276,7 @@ impl Fmu {
         let present = |id: &Option<String>| id.clone().filter(|id| root.join(entry(id)).exists());
         let (cs_present, me_present) = (present(&cs_id), present(&me_id));
         if cs_present.is_none() && me_present.is_none() {
-            return Err(missing_binaries(shown, &[&cs_id, &me_id], &entry));
+            return Err(missing_binaries(shown, platform, &[&cs_id, &me_id]));
         }
         let same = cs_present.is_some() && cs_present == me_present;
         let load = |id: &str, cs: bool, me: bool| load_binary(&root, shown, platform, id, (fmi3, cs, me));
@@ -313,9 +313,15 @@ impl Fmu {
     }
 }
 
-/// The error for an FMU none of whose interfaces has a binary for this platform.
-fn missing_binaries(shown: &str, ids: &[&Option<String>], entry: &dyn Fn(&str) -> String) -> super::error::Error {
-    let mut entries: Vec<String> = ids.iter().filter_map(|id| id.as_deref()).map(entry).collect();
+/// The archive entry of the binary of modelIdentifier `id` for `platform`.
+fn binary_entry(platform: &str, id: &str) -> String {
+    format!("binaries/{platform}/{id}.so")
+}
+
+/// The error for an FMU none of whose interfaces (modelIdentifiers `ids`) has a binary for `platform`.
+fn missing_binaries(shown: &str, platform: &str, ids: &[&Option<String>]) -> super::error::Error {
+    let mut entries: Vec<String> =
+        ids.iter().filter_map(|id| id.as_deref()).map(|id| binary_entry(platform, id)).collect();
     entries.dedup();
     fail!("{shown}: no binary for this platform: {} is missing", entries.join(" and "))
 }
@@ -329,7 +335,7 @@ fn load_binary(
     id: &str,
     (fmi3, cs, me): (bool, bool, bool),
 ) -> Result<Binary> {
-    let entry = &format!("binaries/{platform}/{id}.so");
+    let entry = &binary_entry(platform, id);
     let binary = root.join(entry);
     // SAFETY: loading a shared library runs its initialisers; an FMU is trusted code by design.
     let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {

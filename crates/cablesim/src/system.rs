@@ -332,7 +332,7 @@ struct Recorder {
     reals: Vec<RecordedReals>,
     others: Vec<(usize, ScalarVariable, usize)>,
     width: usize,
-    /// The columns' names, for the error about a value that is not finite.
+    /// The columns' names (the sink's header, and the error about a value that is not finite).
     names: Vec<String>,
 }
 
@@ -508,22 +508,14 @@ impl System {
             VarType::Integer => v.fract() == 0.0 && v >= i32::MIN as f64 && v <= i32::MAX as f64,
             _ => true,
         };
+        let Some(k) = table.values.iter().position(|row| !allowed(row[column])) else { return Ok(()) };
+        let v = table.values[k][column];
         let what = match var.var_type {
-            VarType::Boolean => "a Boolean, and {v} is not one (0, 1, true or false)".to_owned(),
-            _ => format!("an Integer, and {{v}} is not one (a whole number from {} to {})", i32::MIN, i32::MAX),
+            VarType::Boolean => format!("a Boolean, and {v} is not one (0, 1, true or false)"),
+            _ => format!("an Integer, and {v} is not one (a whole number from {} to {})", i32::MIN, i32::MAX),
         };
-        match table.values.iter().position(|row| !allowed(row[column])) {
-            None => Ok(()),
-            Some(k) => Err(fail!(
-                "{}: line {}, column {} ({}): {} is {}",
-                table.origin,
-                table.lines[k],
-                table.file_columns[column],
-                table.columns[column],
-                var.name,
-                what.replace("{v}", &table.values[k][column].to_string())
-            )),
-        }
+        let (line, file_column, name) = (table.lines[k], table.file_columns[column], &table.columns[column]);
+        Err(fail!("{}: line {line}, column {file_column} ({name}): {} is {what}", table.origin, var.name))
     }
 
     /// Sets every input the table feeds to its value at `t` (Reals interpolated, the others held). Allocates
@@ -685,14 +677,14 @@ impl System {
         Ok(wanted)
     }
 
-    fn recorder(&self) -> Result<(Recorder, Vec<String>)> {
+    fn recorder(&self) -> Result<Recorder> {
         let wanted = self.recorded()?;
         let single = self.slaves.len() == 1;
         let names: Vec<String> = wanted
             .iter()
             .map(|(i, v)| if single { v.name.clone() } else { format!("{}.{}", self.slaves[*i].name, v.name) })
             .collect();
-        let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len(), names: names.clone() };
+        let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len(), names };
         for (col, (i, v)) in wanted.into_iter().enumerate() {
             if v.var_type == VarType::Real {
                 match rec.reals.iter_mut().find(|r| r.slave == i) {
@@ -712,7 +704,7 @@ impl System {
                 rec.others.push((i, v, col));
             }
         }
-        Ok((rec, names))
+        Ok(rec)
     }
 
     /// Reads the recorded variables at time `t` into `row`: one fmi2GetReal per component, nothing allocated. A
@@ -734,6 +726,21 @@ impl System {
             row[*col] = as_number(&self.slaves[*i].get(var)?);
         }
         Ok(())
+    }
+
+    /// Records the row at `t` into `sink` and counts it in `report`; whether the sink wants more rows.
+    fn emit(
+        &self,
+        rec: &mut Recorder,
+        row: &mut [f64],
+        t: f64,
+        report: &mut RunReport,
+        sink: &mut impl Sink,
+    ) -> Result<bool> {
+        self.record(rec, row, t)?;
+        report.rows += 1;
+        report.end_time = t;
+        sink.row(t, row)
     }
 
     /// Sets the inputs of component `dst` from their sources' current outputs, for the connections due at base
@@ -794,7 +801,7 @@ impl System {
 
     /// The recorded columns' names (`component.variable`, or the variable alone with one component).
     pub fn recorded_names(&self) -> Result<Vec<String>> {
-        Ok(self.recorder()?.1)
+        Ok(self.recorder()?.names)
     }
 
     /// Sets every component's start values, initializes it, and settles the connections at the start time; a
@@ -955,8 +962,8 @@ impl System {
     /// component that asks to end the simulation ends it after a last row at the time it asked (the other
     /// components as that round of steps left them). The step loop allocates nothing.
     pub fn run(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
-        let (mut rec, names) = self.recorder()?;
-        sink.begin(&names)?;
+        let mut rec = self.recorder()?;
+        sink.begin(&rec.names)?;
         let mut report = RunReport { complete: true, ended_by: self.initialize()?, ..RunReport::default() };
         let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);
         let (total, last_short) = self.steps()?;
@@ -979,14 +986,9 @@ impl System {
             // Once no component is left stepping, or one asked to end, there is nothing more to record: this row
             // is the last.
             let last = k == total || held.iter().all(|&h| h) || report.ended_by.is_some();
-            if k % interval == 0 || last {
-                self.record(&mut rec, &mut row, t)?;
-                report.rows += 1;
-                report.end_time = t;
-                if !sink.row(t, &row)? {
-                    report.complete = false;
-                    break;
-                }
+            if (k % interval == 0 || last) && !self.emit(&mut rec, &mut row, t, &mut report, sink)? {
+                report.complete = false;
+                break;
             }
             if last {
                 break;
@@ -1010,10 +1012,7 @@ impl System {
             if let Some(at) = report.ended_by.as_ref().map(|e| e.at) {
                 // The row at the time it asked to end (at t already recorded, if it went no further).
                 if at > t {
-                    self.record(&mut rec, &mut row, at)?;
-                    report.rows += 1;
-                    report.end_time = at;
-                    sink.row(at, &row)?;
+                    self.emit(&mut rec, &mut row, at, &mut report, sink)?;
                 }
                 break;
             }
