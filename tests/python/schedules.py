@@ -137,3 +137,8 @@ class System:
             s.terminate()
             s.freeInstance()
         return np.array(rows)
+
+
+def run_system(ssp, tmp_path, stop, schedule, **options):
+    """System(ssp, tmp_path, **options).run(stop, schedule): the form a child process can be asked for."""
+    return System(ssp, tmp_path, **options).run(stop, schedule)

@@ -15,6 +15,7 @@ from fmpy.cross_check.validate_vendor_repo import read_csv, validate_repo
 from fmpy.util import read_ref_opt_file
 
 from conftest import TARGET
+from apart import simulate_apart
 
 TREE = TARGET / "cross-check"
 VERSION = "0.1.0"
@@ -104,7 +105,7 @@ def test_cablesim_imports_a_vendor_tree_of_another_tools_fmu_and_fmpys_validator
     fmu = tmp_path / "Oscillator.fmu"
     inputs = np.array([(0.0, 0.0), (1.0, 2.0), (3.0, -1.0), (5.0, 0.5)], dtype=[("time", float), ("F", float)])
     options = {"StartTime": 0.0, "StopTime": 5.0, "StepSize": 0.01, "RelTol": 1e-4}
-    reference = simulate_fmu(str(fmu), stop_time=5.0, output_interval=0.01, input=inputs, output=["x", "v"])
+    reference = simulate_apart(fmu, stop_time=5.0, output_interval=0.01, input=inputs, output=["x", "v"])
     vendor = tmp_path / "vendor"
     vendor_tree_of(fmu, "Oscillator", "pythonfmu", inputs, reference, options, vendor)
     off = reference.copy()

@@ -12,6 +12,7 @@ from fmpy import simulate_fmu
 
 from test_master import HERE, libpython, read_csv
 from test_fmi3 import pair
+from apart import simulate_apart
 
 
 def write_table(path, names, rows):
@@ -45,7 +46,7 @@ def test_a_pythonfmu_fmu_fed_from_a_file_equals_fmpy_fed_the_same_table(cablesim
     run(cablesim, [fmu, "--input", "in.csv", "--stop", "5", "--step", "0.01", "--preload", str(lib), "--csv", "r.csv"],
         tmp_path)
     header, ours = read_csv(tmp_path / "r.csv")
-    reference = simulate_fmu(fmu, stop_time=5.0, step_size=0.01, output_interval=0.01, input=table)
+    reference = simulate_apart(fmu, stop_time=5.0, step_size=0.01, output_interval=0.01, input=table)
     assert len(reference) == len(ours) == 501
     for k, name in enumerate(header[1:], start=1):
         assert np.max(np.abs(ours[:, k] - reference[name])) < 1e-12, name
@@ -115,7 +116,7 @@ def test_integer_and_boolean_inputs_from_a_file_are_held_as_fmpy_holds_them(cabl
     header, ours = read_csv(tmp_path / "r.csv")
     table = np.array([(0, 3, False), (0.5, -7, True), (1, 2147483647, True), (1.5, 0, False)],
                      dtype=[("time", float), ("n", np.int32), ("on", np.bool_)])
-    reference = simulate_fmu(switch_fmu, stop_time=2.0, step_size=0.1, output_interval=0.1, input=table)
+    reference = simulate_apart(switch_fmu, stop_time=2.0, step_size=0.1, output_interval=0.1, input=table)
     assert header == ["time", "y"] and len(ours) == len(reference) == 21
     assert ours[:, 1].tolist() == reference["y"].tolist()
     assert max(ours[:, 1]) == 2147483647 and min(ours[:, 1]) == -7

@@ -9,9 +9,8 @@ import subprocess
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
 
-from schedules import System
+from apart import call_apart, simulate_apart
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 spec = importlib.util.spec_from_file_location("make_system", ROOT / "examples" / "sensors" / "make_system.py")
@@ -34,7 +33,7 @@ def sensor_run(fmu, inputs, stop=0.02, step=1e-3, **start_values):
     """The sensor FMU alone in fmpy, its inputs given as {name: function of time}."""
     t = np.arange(0.0, stop + step / 2, step)
     signal = np.array([tuple([x] + [f(x) for f in inputs.values()]) for x in t], dtype=[("time", float)] + [(n, float) for n in inputs])
-    return simulate_fmu(fmu, stop_time=stop, step_size=step, output_interval=step, start_values=start_values, input=signal)
+    return simulate_apart(fmu, stop_time=stop, step_size=step, output_interval=step, start_values=start_values, input=signal)
 
 
 def test_encoders_quantize_the_angle_and_difference_it_over_the_step(built):
@@ -74,7 +73,8 @@ def test_a_delay_that_is_not_whole_steps_is_refused_with_the_reason(cablesim, bu
 def test_the_sensor_system_runs_in_cablesim_and_in_fmpy_with_the_same_schedule(cablesim, built, tmp_path):
     stop = 0.3
     values = {"sensors": {"counts": 16384, "delay": 0.002, "pose_noise": 1e-4, "seed": 3}}
-    expected = System(built["ssp"], tmp_path, values=values).run(stop, "gauss-seidel")
+    # The hand-written loop loads the pythonfmu sensors in its own process (see apart.py).
+    expected = call_apart("schedules", "run_system", built["ssp"], tmp_path, stop, "gauss-seidel", values=values)
     csv = tmp_path / "sensors.csv"
     sets = [a for k, v in values["sensors"].items() for a in ("--set", f"sensors.{k}={v}")]
     out = subprocess.run([cablesim, "run", str(built["ssp"]), "--stop", str(stop), "--csv", str(csv), "--preload", built["libpython"], *sets],
