@@ -24,7 +24,7 @@ use std::process::{Command, ExitCode};
 
 use cablesim::model_description::{parse, ModelDescription};
 use fmi_export::documentation::{escape, html};
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Stair};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair};
 use fmi_export::{Definition, Model};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
@@ -399,6 +399,11 @@ fn build_fmus() -> Result<PathBuf, String> {
             "stair",
             &release,
             "<p>A counter that steps up every second and ends the simulation at 9 s: the export crate's example of a model without continuous states, with time events, that ends the simulation.</p>",
+        ),
+        Packaged::linked::<Robertson>(
+            "robertson",
+            &release,
+            "<p>Robertson's chemical kinetics: the export crate's example of a stiff model (run it as model exchange with a stiff solver, <code>cablesim run Robertson.fmu --model-exchange '*' --solver bdf</code>).</p>",
         ),
     ];
     let mut examples_written = vec![];

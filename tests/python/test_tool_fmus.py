@@ -66,3 +66,24 @@ def test_an_output_that_is_not_finite_ends_the_run_naming_it_unless_allowed(cabl
     assert allowed.returncode == 0, allowed.stderr
     _, rows = read_csv(tmp_path / "r.csv")
     assert len(rows) == 101 and not np.all(np.isfinite(rows))
+
+
+@pytest.mark.parametrize("standard", ["2.0", "3.0"])
+def test_a_stiff_model_exchange_fmu_runs_with_bdf_as_fmpy_runs_it_with_cvode(cablesim, tmp_path, standard):
+    """Robertson's kinetics (the export crate's stiff example, as the Reference FMUs' Roberts is) with
+    --solver bdf against fmpy's CVODE (BDF too) at the same tolerance: every output at every point."""
+    path = FMU_DIR / ("examples" if standard == "2.0" else "fmi3/examples") / "Robertson.fmu"
+    args = [cablesim, "run", str(path), "--model-exchange", "*", "--solver", "bdf", "--tolerance", "1e-8",
+            "--step", "0.4", "--csv", "r.csv"]
+    result = subprocess.run(args, capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    header, ours = read_csv(tmp_path / "r.csv")
+    assert header == ["time", "y1", "y2", "y3"] and ours[-1][0] == 40.0
+    reference = simulate_fmu(str(path), fmi_type="ModelExchange", stop_time=40.0, output_interval=0.4,
+                             relative_tolerance=1e-8)
+    for row in ours:
+        at = np.nonzero(np.abs(reference["time"] - row[0]) < 1e-9)[0]
+        assert len(at) >= 1, row[0]
+        for k, name in enumerate(header[1:], start=1):
+            want = reference[name][at[-1]]
+            assert abs(row[k] - want) <= 1e-5 * abs(want) + 1e-12, (name, row[0], row[k], want)

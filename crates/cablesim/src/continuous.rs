@@ -1,7 +1,10 @@
-//! The model-exchange components of a system, integrated together as one ODE by cablesim's own variable-step
-//! solver: Dormand-Prince 5(4) with per-state error control (|err_i| <= tol (nominal_i + |x_i|)), state events
-//! located from the event indicators by bisection on the step, time events landed on exactly, and
-//! fmi2CompletedIntegratorStep called after every accepted step, as the standard's master loop does.
+//! The model-exchange components of a system, integrated together as one ODE by one of cablesim's own
+//! variable-step solvers ([`Solver`]): Dormand-Prince 5(4) with per-state error control
+//! (|err_i| <= tol (nominal_i + |x_i|)), or for stiff models the BDF of [`super::bdf`] (the same weights, as a
+//! root mean square). State events are located from the event indicators by bisection (on the step for
+//! Dormand-Prince, on the interpolating polynomial for BDF, which restarts at order 1 after every event), time
+//! events are landed on exactly, and fmi2CompletedIntegratorStep is called after every accepted step, as the
+//! standard's master loop does.
 //!
 //! The solver only sees the joint state vector and a right-hand side; [`Rhs`] is how a system evaluates it: set
 //! every member's time and states, pass the connections between members, read the derivatives. Between the
@@ -9,7 +12,30 @@
 
 use std::ops::Range;
 
+use super::bdf::{Bdf, Step};
 use super::error::{fail, Result};
+
+/// The model-exchange solver (`--solver`, a spec's `solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// Explicit Runge-Kutta, Dormand-Prince 5(4): for models that are not stiff.
+    #[default]
+    DormandPrince,
+    /// Backward differentiation formulas of orders 1 to 5 with a Newton iteration on a finite-difference
+    /// Jacobian: for stiff models (fast modes the explicit method must resolve at every step).
+    Bdf,
+}
+
+impl Solver {
+    /// The name `--solver` and a spec take.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::DormandPrince => "dormand-prince",
+            Solver::Bdf => "bdf",
+        }
+    }
+}
 
 /// One model-exchange component: its slave index in the system and its parts of the state and indicator vectors.
 #[derive(Debug, Clone)]
@@ -59,6 +85,8 @@ pub struct Statistics {
     pub rejected_steps: u64,
     pub state_events: u64,
     pub time_events: u64,
+    /// Jacobians the BDF solver computed (by finite differences, one evaluation per state).
+    pub jacobians: u64,
 }
 
 /// The Dormand-Prince 5(4) tableau (the 5th-order solution is the 7th stage's point: first same as last).
@@ -80,6 +108,10 @@ const E: [f64; 7] =
 pub struct Continuous {
     pub members: Vec<Member>,
     tolerance: f64,
+    solver: Solver,
+    /// The BDF solver's memory, and whether it must start afresh (after initialization and every event).
+    bdf: Option<Bdf>,
+    restart: bool,
     x: Vec<f64>,
     nominal: Vec<f64>,
     z: Vec<f64>,
@@ -94,7 +126,7 @@ pub struct Continuous {
 }
 
 impl Continuous {
-    pub fn new(members: Vec<Member>, tolerance: f64) -> Result<Continuous> {
+    pub fn new(members: Vec<Member>, tolerance: f64, solver: Solver) -> Result<Continuous> {
         if !(tolerance > 0.0 && tolerance < 1.0) {
             return Err(fail!("the model-exchange tolerance must be in (0, 1), got {tolerance}"));
         }
@@ -103,6 +135,9 @@ impl Continuous {
         Ok(Continuous {
             members,
             tolerance,
+            solver,
+            bdf: None,
+            restart: true,
             x: vec![0.0; n],
             nominal: vec![1.0; n],
             z: vec![0.0; nz],
@@ -120,6 +155,10 @@ impl Continuous {
     /// `nominal`), after the first event iteration at `t`.
     pub fn start(&mut self, rhs: &mut impl Rhs, t: f64, x: Vec<f64>, nominal: Vec<f64>) -> Result<Option<usize>> {
         self.x = x;
+        if self.solver == Solver::Bdf {
+            self.bdf = Some(Bdf::new(self.tolerance, nominal.clone()));
+            self.restart = true;
+        }
         self.nominal = nominal;
         let outcome = rhs.event_iteration(&self.members, t, false, &mut self.x)?;
         self.next_time_event = outcome.next_time_event;
@@ -134,16 +173,27 @@ impl Continuous {
 
     /// Integrates from `t` to `end`, handling every event on the way; the members are left at `end` with the
     /// joint state, or the reason it stopped short is returned.
-    pub fn advance(&mut self, rhs: &mut impl Rhs, mut t: f64, end: f64) -> Result<Option<Stop>> {
+    pub fn advance(&mut self, rhs: &mut impl Rhs, t: f64, end: f64) -> Result<Option<Stop>> {
         if self.x.is_empty() && self.z.is_empty() && self.next_time_event.is_none() {
             // Nothing to integrate: the members only need the time.
             rhs.derivatives(&self.members, end, &self.x, &mut self.scratch)?;
             return Ok(None);
         }
+        let stop = match self.solver {
+            Solver::DormandPrince => self.advance_explicit(rhs, t, end)?,
+            Solver::Bdf => self.advance_bdf(rhs, t, end)?,
+        };
+        if stop.is_none() {
+            // Leave every member at `end` with the joint state (the last step may have ended a rounding away).
+            rhs.derivatives(&self.members, end, &self.x, &mut self.scratch)?;
+        }
+        Ok(stop)
+    }
+
+    fn advance_explicit(&mut self, rhs: &mut impl Rhs, mut t: f64, end: f64) -> Result<Option<Stop>> {
         if self.h <= 0.0 {
             self.h = (end - t) * 1e-2;
         }
-        let resolution = |t: f64| 1e-12 * t.abs().max(1.0);
         while end - t > resolution(end) {
             // Ctrl-C or SIGTERM within a long communication step (a stiff model takes millions of steps in one):
             // an atomic load beside seven evaluations of the model.
@@ -161,7 +211,7 @@ impl Continuous {
                 self.h = h * (0.9 * error.powf(-0.2)).clamp(0.2, 1.0);
                 if !(self.h > resolution(t)) {
                     let reason = format!(
-                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e} times the tolerance)",
+                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e} times the tolerance; a stiff model needs --solver bdf)",
                         resolution(t)
                     );
                     return Ok(Some(Stop::Stuck { at: t, reason }));
@@ -177,37 +227,107 @@ impl Continuous {
                 Some(te) if !state_event => te,
                 _ => t + taken,
             };
-            self.statistics.accepted_steps += 1;
             // A step cut short by the communication point or an event says nothing against the proposal.
             let grown = h * (0.9 * error.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
             self.h = if state_event || h < proposal { proposal.max(grown) } else { grown };
-            let (step_event, terminate) = rhs.completed_step(&self.members)?;
-            if let Some(slave) = terminate {
-                return Ok(Some(Stop::Terminated { slave, at: t }));
-            }
-            let time_event = time_event.is_some() && !state_event;
-            if state_event || time_event || step_event {
-                self.statistics.state_events += state_event as u64;
-                self.statistics.time_events += time_event as u64;
-                let outcome = rhs.event_iteration(&self.members, t, true, &mut self.x)?;
-                self.next_time_event = outcome.next_time_event;
-                if let Some(slave) = outcome.terminate {
-                    return Ok(Some(Stop::Terminated { slave, at: t }));
-                }
-                self.refresh_indicators(rhs, t)?;
+            if let Some(stop) = self.completed(rhs, t, state_event, time_event.is_some() && !state_event)? {
+                return Ok(Some(stop));
             }
         }
-        // Leave every member at `end` with the joint state (the last step may have ended a rounding away).
-        rhs.derivatives(&self.members, end, &self.x, &mut self.scratch)?;
         Ok(None)
+    }
+
+    fn advance_bdf(&mut self, rhs: &mut impl Rhs, mut t: f64, end: f64) -> Result<Option<Stop>> {
+        while end - t > resolution(end) {
+            let time_event = self.next_time_event.filter(|&te| te > t && te <= end + resolution(te));
+            let bound = time_event.unwrap_or(end);
+            let Continuous { members, bdf, x, stages, statistics, .. } = self;
+            let bdf = bdf.as_mut().expect("the BDF solver is made at the start");
+            let mut f = |t: f64, x: &[f64], dx: &mut [f64]| rhs.derivatives(members, t, x, dx);
+            if std::mem::take(&mut self.restart) {
+                bdf.restart(&mut f, t, x, &stages[0], bound - t)?;
+            }
+            let step = bdf.step(&mut f, bound)?;
+            statistics.jacobians = bdf.jacobian_evaluations;
+            let t_new = match step {
+                Step::Accepted { t, rejected } => {
+                    statistics.rejected_steps += rejected;
+                    t
+                }
+                Step::Stuck { at, rejected, reason } => {
+                    statistics.rejected_steps += rejected;
+                    return Ok(Some(Stop::Stuck { at, reason }));
+                }
+            };
+            // The members at the step's end (the last evaluation was the Newton iteration's, before its update).
+            self.trial.copy_from_slice(bdf.state());
+            rhs.derivatives(&self.members, t_new, &self.trial, &mut self.scratch)?;
+            rhs.indicators(&self.members, &mut self.z_trial)?;
+            let state_event = crossed(&self.z, &self.z_trial);
+            let reached = if state_event { self.locate_interpolated(rhs, t, t_new)? } else { t_new };
+            std::mem::swap(&mut self.x, &mut self.trial);
+            std::mem::swap(&mut self.z, &mut self.z_trial);
+            t = reached;
+            let time_event = !state_event && time_event == Some(t_new);
+            if let Some(stop) = self.completed(rhs, t, state_event, time_event)? {
+                return Ok(Some(stop));
+            }
+        }
+        Ok(None)
+    }
+
+    /// After an accepted step to `t`: fmi2CompletedIntegratorStep, then the event iteration where an event is
+    /// due (the BDF solver restarts after it).
+    fn completed(&mut self, rhs: &mut impl Rhs, t: f64, state_event: bool, time_event: bool) -> Result<Option<Stop>> {
+        self.statistics.accepted_steps += 1;
+        let (step_event, terminate) = rhs.completed_step(&self.members)?;
+        if let Some(slave) = terminate {
+            return Ok(Some(Stop::Terminated { slave, at: t }));
+        }
+        if state_event || time_event || step_event {
+            self.statistics.state_events += state_event as u64;
+            self.statistics.time_events += time_event as u64;
+            let outcome = rhs.event_iteration(&self.members, t, true, &mut self.x)?;
+            self.next_time_event = outcome.next_time_event;
+            if let Some(slave) = outcome.terminate {
+                return Ok(Some(Stop::Terminated { slave, at: t }));
+            }
+            self.refresh_indicators(rhs, t)?;
+            self.restart = true;
+        }
+        Ok(None)
+    }
+
+    /// The earliest time in the BDF step from `t` to `t_new` at which an indicator has changed sign, to about
+    /// 1e-12 s, from the solver's interpolating polynomial; `trial` and `z_trial` hold that point, where the
+    /// members are left.
+    fn locate_interpolated(&mut self, rhs: &mut impl Rhs, t: f64, t_new: f64) -> Result<f64> {
+        let Continuous { members, bdf, trial, scratch, z, z_trial, .. } = self;
+        let bdf = bdf.as_ref().expect("the BDF solver is made at the start");
+        let (mut before, mut after) = (t, t_new);
+        let mut at = |s: f64, trial: &mut Vec<f64>, z_trial: &mut Vec<f64>| -> Result<bool> {
+            bdf.interpolate(s, trial);
+            rhs.derivatives(members, s, trial, scratch)?;
+            rhs.indicators(members, z_trial)?;
+            Ok(crossed(z, z_trial))
+        };
+        while after - before > resolution(t_new) {
+            let mid = 0.5 * (before + after);
+            if at(mid, trial, z_trial)? {
+                after = mid;
+            } else {
+                before = mid;
+            }
+        }
+        at(after, trial, z_trial)?;
+        Ok(after)
     }
 
     /// The shortest step from (`t`, x) after which an indicator has changed sign, to about 1e-12 s; `trial` and
     /// `z_trial` hold that step's end, where the members are left.
     fn locate(&mut self, rhs: &mut impl Rhs, t: f64, h: f64) -> Result<f64> {
         let (mut before, mut after) = (0.0, h);
-        let resolution = 1e-12 * (t + h).abs().max(1.0);
-        while after - before > resolution {
+        while after - before > resolution(t + h) {
             let mid = 0.5 * (before + after);
             self.step(rhs, t, mid)?;
             rhs.indicators(&self.members, &mut self.z_trial)?;
@@ -255,6 +375,11 @@ impl Continuous {
     pub fn states(&self) -> &[f64] {
         &self.x
     }
+}
+
+/// The time resolution at `t`: steps shorter than this are no steps.
+fn resolution(t: f64) -> f64 {
+    1e-12 * t.abs().max(1.0)
 }
 
 /// Whether any indicator is on another side of zero (zero counts as negative, where a crossing from above lands).

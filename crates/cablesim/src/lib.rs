@@ -8,20 +8,21 @@
 //! [`slave`] (and [`slave3`]) wrap one instance in safe calls whose errors ([`error`]) keep the instance, the
 //! function, the status and the FMU's log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and
 //! steps them (Gauss-Seidel, Jacobi or sampled, each component at its own rate; the model-exchange components
-//! integrated together by [`continuous`]) into [`sinks`] (memory, streamed CSV), feeding [`input`] files; a
+//! integrated together by [`continuous`], explicitly or with the stiff [`bdf`] solver) into [`sinks`] (memory, streamed CSV), feeding [`input`] files; a
 //! component's request to end the simulation is the run's normal end; [`study`] runs a system many times from a
 //! spec (grids, random draws, variants) and measures, judges and plots each run; [`cross_check`] runs an FMI
 //! cross-check vendor tree; [`archive`] unpacks archives within limits into the unpack [`cache`], and
 //! [`interrupt`] turns Ctrl-C into an error that cleans up.
 //!
-//! What it is not: no FMI 1.0, no scheduled execution, no stiff solver (model exchange is integrated by an
-//! explicit Dormand-Prince 5(4)), integers kept in 32 bits, Binary and Clock variables neither read nor written; no
+//! What it is not: no FMI 1.0, no scheduled execution, no Jacobians from the FMUs' directional derivatives in the
+//! stiff solver (finite differences), integers kept in 32 bits, Binary and Clock variables neither read nor written; no
 //! physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod archive;
+pub mod bdf;
 pub mod cache;
 pub mod cli;
 pub mod continuous;

@@ -177,6 +177,10 @@ struct RunArgs {
     /// DefaultExperiment tolerance, as fmpy gives it).
     #[arg(long)]
     tolerance: Option<f64>,
+    /// The model-exchange solver: dormand-prince (explicit, for models that are not stiff) or bdf (implicit,
+    /// orders 1 to 5, for stiff models such as chemical kinetics or very stiff springs).
+    #[arg(long, value_enum, default_value_t = cablesim::continuous::Solver::DormandPrince)]
+    solver: cablesim::continuous::Solver,
     /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
     /// folder name of an extracted FMU).
     #[arg(long = "name", value_name = "NAME")]
@@ -344,6 +348,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         output_interval: args.output_interval,
         on_discard,
         tolerance: args.tolerance,
+        solver: args.solver,
         input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
         allow_nonfinite: args.allow_nonfinite,
     };

@@ -143,6 +143,8 @@ pub struct SystemSpec {
     /// The relative tolerance: the model-exchange solver's (absolute: it times each state's nominal; `None`:
     /// 1e-8), and the one every co-simulation FMU is given (`None`: its DefaultExperiment's, if it has one).
     pub tolerance: Option<f64>,
+    /// The model-exchange solver.
+    pub solver: super::continuous::Solver,
     /// Input signals over time (`--input`), set at every communication point before the components step.
     pub input: Option<InputTable>,
     /// Record Reals that are NaN or infinite and go on (by default such a value ends the run with an error).
@@ -575,7 +577,7 @@ impl System {
         if members.is_empty() {
             return Ok(None);
         }
-        Continuous::new(members, spec.tolerance.unwrap_or(DEFAULT_TOLERANCE)).map(Some)
+        Continuous::new(members, spec.tolerance.unwrap_or(DEFAULT_TOLERANCE), spec.solver).map(Some)
     }
 
     /// The counters of the model-exchange solver (None without model-exchange components).

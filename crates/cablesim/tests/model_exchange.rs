@@ -5,6 +5,7 @@
 
 mod common;
 
+use cablesim::continuous::Solver;
 use cablesim::sinks::Results;
 use cablesim::slave::Interface;
 use cablesim::system::{ComponentSpec, ConnectionSpec, Outputs, System, SystemSpec};
@@ -29,19 +30,27 @@ fn free_oscillation(t: f64) -> f64 {
 }
 
 #[test]
-fn the_oscillator_as_model_exchange_is_the_closed_form_at_every_tolerance() {
-    for (tolerance, bound) in [(1e-6, 1e-5), (1e-8, 1e-7), (1e-10, 1e-9)] {
+fn the_oscillator_as_model_exchange_is_the_closed_form_at_every_tolerance_with_either_solver() {
+    for (solver, tolerance, bound) in [
+        (Solver::DormandPrince, 1e-6, 1e-5),
+        (Solver::DormandPrince, 1e-8, 1e-7),
+        (Solver::DormandPrince, 1e-10, 1e-9),
+        (Solver::Bdf, 1e-6, 1e-5),
+        (Solver::Bdf, 1e-8, 1e-7),
+        (Solver::Bdf, 1e-10, 1e-9),
+    ] {
         let spec = SystemSpec {
             components: vec![component("spring", "MassSpring", Interface::ModelExchange)],
             stop: 10.0,
             step: 1e-2,
             tolerance: Some(tolerance),
+            solver,
             ..SystemSpec::default()
         };
         let (r, system) = run(spec);
         let x = r.column("x").unwrap();
         let worst = r.times.iter().zip(x).map(|(&t, &x)| (x - free_oscillation(t)).abs()).fold(0.0, f64::max);
-        assert!(worst < bound, "tolerance {tolerance}: {worst:.2e}");
+        assert!(worst < bound, "{solver:?}, tolerance {tolerance}: {worst:.2e}");
         let stats = system.solver_statistics().unwrap();
         assert!(stats.accepted_steps >= 1000, "at least one step per communication step: {stats:?}");
         assert_eq!((stats.state_events, stats.time_events), (0, 0));
@@ -49,12 +58,19 @@ fn the_oscillator_as_model_exchange_is_the_closed_form_at_every_tolerance() {
 }
 
 #[test]
-fn the_bouncing_balls_bounces_are_located_as_the_closed_form_says() {
+fn the_bouncing_balls_bounces_are_located_as_the_closed_form_says_by_either_solver() {
+    for solver in [Solver::DormandPrince, Solver::Bdf] {
+        bounces_located_by(solver);
+    }
+}
+
+fn bounces_located_by(solver: Solver) {
     let spec = SystemSpec {
         components: vec![component("ball", "BouncingBall", Interface::ModelExchange)],
         stop: 3.0,
         step: 1e-2,
         tolerance: Some(1e-10),
+        solver,
         ..SystemSpec::default()
     };
     let (r, system) = run(spec);
@@ -78,10 +94,41 @@ fn the_bouncing_balls_bounces_are_located_as_the_closed_form_says() {
     };
     let h = r.column("h").unwrap();
     for (&t, &h) in r.times.iter().zip(h).filter(|(&t, _)| t < bounces[5] - 1e-3) {
-        assert!((h - exact(t)).abs() < 1e-8, "t = {t}: {h} vs {}", exact(t));
+        assert!((h - exact(t)).abs() < 1e-8, "{solver:?}, t = {t}: {h} vs {}", exact(t));
     }
     let stats = system.solver_statistics().unwrap();
     assert!(stats.state_events >= 6, "{stats:?}");
+}
+
+/// Robertson's stiff kinetics (the export crate's example): BDF reaches Hairer and Wanner's reference solution
+/// at 40 s in a few hundred steps, where the explicit solver needs fifty times as many (stability, not accuracy,
+/// bounds its step: the fast mode's eigenvalue stays near -3e3), and both agree.
+#[test]
+fn a_stiff_model_takes_few_bdf_steps_and_reaches_the_reference_solution() {
+    let robertson = |solver: Solver, stop: f64| {
+        let spec = SystemSpec {
+            components: vec![component("kinetics", "Robertson", Interface::ModelExchange)],
+            stop,
+            step: stop / 100.0,
+            tolerance: Some(1e-8),
+            solver,
+            ..SystemSpec::default()
+        };
+        let (r, system) = run(spec);
+        let last = |name: &str| *r.column(name).unwrap().last().unwrap();
+        ([last("y1"), last("y2"), last("y3")], system.solver_statistics().unwrap())
+    };
+    let (y, stats) = robertson(Solver::Bdf, 40.0);
+    let reference = [0.7158270687193772, 9.18553476455727e-6, 0.2841637457458586];
+    for (got, want) in y.iter().zip(reference) {
+        assert!((got - want).abs() <= 1e-6 * want, "{y:?} against {reference:?}");
+    }
+    assert!(stats.accepted_steps < 1000 && stats.jacobians >= 1, "{stats:?}");
+    let (explicit, dopri) = robertson(Solver::DormandPrince, 40.0);
+    for (a, b) in y.iter().zip(explicit) {
+        assert!((a - b).abs() <= 1e-6 * b.abs(), "{y:?} against {explicit:?}");
+    }
+    assert!(dopri.accepted_steps > 50 * stats.accepted_steps, "BDF {stats:?}, Dormand-Prince {dopri:?}");
 }
 
 fn coupled(interface: [Interface; 2], step: f64, tolerance: f64) -> Results {
@@ -155,4 +202,13 @@ fn the_command_line_runs_model_exchange_and_names_what_is_wrong() {
     );
     assert_eq!(code, 1);
     assert!(stderr.contains("component MassSpring: a model-exchange component takes no step of its own"), "{stderr}");
+    let (code, _, stderr) = cablesim(&["run", fmu, "--model-exchange", "MassSpring", "--solver", "bfd"], &w.0);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("invalid value 'bfd' for '--solver <SOLVER>'") && stderr.contains("bdf"), "{stderr}");
+    let robertson = example_fmu("Robertson");
+    let args = ["run", robertson.to_str().unwrap(), "--model-exchange", "*", "--solver", "bdf", "--csv", "r.csv"];
+    let (code, stdout, stderr) = cablesim(&args, &w.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let last = std::fs::read_to_string(w.0.join("r.csv")).unwrap().lines().last().unwrap().to_owned();
+    assert!(last.starts_with("40.0,0.71582"), "{last}");
 }

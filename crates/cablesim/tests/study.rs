@@ -256,6 +256,10 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
         ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is Real: cannot use \"soft\""),
         ("model_exchange = [\"a\", \"bb\"]\n".into(), "model_exchange[1]: no component is named bb (did you mean b?)"),
         ("model_exchange = [\"*\"]\ntolerance = 0.0\n".into(), "tolerance: must be in (0, 1), got 0"),
+        (
+            "model_exchange = [\"*\"]\nsolver = \"bfd\"\n".into(),
+            "unknown variant `bfd`, expected `dormand-prince` or `bdf`",
+        ),
     ] {
         let spec = write_study(&w.0, &format!("{base}{extra}"));
         let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out"], &w.0);
@@ -430,11 +434,16 @@ fn the_plots_say_what_they_show_with_units_round_ticks_a_colour_bar_and_the_boun
 fn a_study_runs_its_components_as_model_exchange_when_its_spec_says_so() {
     // The same study, its two oscillators integrated by cablesim as one ODE: each run's b_final (b.x where the
     // run ended: at 6 s, or where |b.x| first passed 0.3) is the
-    // co-simulated run's to within the sampled loop's first-order error (a.x is held over 10 ms steps there).
+    // co-simulated run's to within the sampled loop's first-order error (a.x is held over 10 ms steps there);
+    // with the spec's `solver = "bdf"` the same as with the explicit solver, to the tolerance's order.
     let w = scratch("study-me");
     let text = |extra: &str| format!("{extra}{STUDY}");
     let mut finals = vec![];
-    for (extra, out) in [("", "cs"), ("model_exchange = [\"a\", \"b\"]\ntolerance = 1e-10\n", "me")] {
+    for (extra, out) in [
+        ("", "cs"),
+        ("model_exchange = [\"a\", \"b\"]\ntolerance = 1e-10\n", "me"),
+        ("model_exchange = [\"a\", \"b\"]\ntolerance = 1e-10\nsolver = \"bdf\"\n", "bdf"),
+    ] {
         let spec = write_study(&w.0, &text(extra));
         let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", out, "--no-plots"], &w.0);
         assert_eq!(code, 0, "{stderr}");
@@ -445,9 +454,15 @@ fn a_study_runs_its_components_as_model_exchange_when_its_spec_says_so() {
     for (cs, me) in finals[0].iter().zip(&finals[1]) {
         assert!(cs != me && (cs - me).abs() < 0.02 * cs.abs().max(0.01), "CS {cs} vs ME {me}");
     }
+    assert_eq!(finals[1].len(), finals[2].len());
+    for (me, bdf) in finals[1].iter().zip(&finals[2]) {
+        assert!((me - bdf).abs() < 1e-7 * me.abs().max(0.01), "Dormand-Prince {me} vs BDF {bdf}");
+    }
     let resolved = cablesim(&["sweep", path(&w.0.join("study.toml")), "--resolved"], &w.0).1;
     assert!(
-        resolved.contains("model_exchange = [\"a\", \"b\"]") && resolved.contains("tolerance = 0.0000000001"),
+        resolved.contains("model_exchange = [\"a\", \"b\"]")
+            && resolved.contains("tolerance = 0.0000000001")
+            && resolved.contains("solver = \"bdf\""),
         "{resolved}"
     );
 }

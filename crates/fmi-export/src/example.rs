@@ -389,3 +389,161 @@ impl Model for Stair {
         }
     }
 }
+
+/// Robertson's chemical kinetics (Hairer and Wanner, Solving Ordinary Differential Equations II, sec. IV.1),
+/// the classic stiff test problem, as the Reference FMUs' Roberts is:
+///
+///   y1' = -k1 y1 + k3 y2 y3,  y2' = k1 y1 - k3 y2 y3 - k2 y2^2,  y3' = k2 y2^2,
+///
+/// with k1 = 0.04, k2 = 3e7, k3 = 1e4 and y(0) = (1, 0, 0): the fast mode's eigenvalue reaches -1e4 while the
+/// solution changes over seconds, so an explicit solver must take steps below 3e-4 s throughout. The template for
+/// a stiff model. Model exchange hands the derivatives to the importer's (stiff) solver; co-simulation steps
+/// with backward Euler and Newton's method on the exact Jacobian at sub-steps of at most 1 ms (first order: an
+/// example, not a reference solution). `examples/robertson.rs` exports it.
+#[derive(Debug, Clone)]
+pub struct Robertson {
+    rates: [f64; 3],
+    y: [f64; 3],
+}
+
+/// Value references of [`Robertson`]'s variables.
+#[derive(Debug, Clone)]
+pub struct RobertsonVars {
+    y: [usize; 3],
+    rates: [usize; 3],
+}
+
+impl Robertson {
+    fn derivative(&self, y: &[f64; 3]) -> [f64; 3] {
+        let [k1, k2, k3] = self.rates;
+        let slow = k1 * y[0] - k3 * y[1] * y[2];
+        let fast = k2 * y[1] * y[1];
+        [-slow, slow - fast, fast]
+    }
+
+    /// One backward Euler step of `h`: y_new = y + h f(y_new), by Newton's method on I - h J.
+    fn backward_euler(&mut self, h: f64) -> Result<(), String> {
+        let [k1, k2, k3] = self.rates;
+        let mut y = self.y;
+        for _ in 0..20 {
+            let f = self.derivative(&y);
+            let residual: [f64; 3] = std::array::from_fn(|i| y[i] - self.y[i] - h * f[i]);
+            let jacobian = [
+                [-k1, k3 * y[2], k3 * y[1]],
+                [k1, -k3 * y[2] - 2.0 * k2 * y[1], -k3 * y[1]],
+                [0.0, 2.0 * k2 * y[1], 0.0],
+            ];
+            let matrix: [[f64; 3]; 3] =
+                std::array::from_fn(|i| std::array::from_fn(|j| (i == j) as u8 as f64 - h * jacobian[i][j]));
+            let delta = solve3(&matrix, &residual).ok_or("the backward Euler matrix is singular")?;
+            for i in 0..3 {
+                y[i] -= delta[i];
+            }
+            if delta.iter().zip(&y).all(|(d, v)| d.abs() <= 1e-12 * (1.0 + v.abs())) {
+                self.y = y;
+                return Ok(());
+            }
+        }
+        Err(format!("Newton's method did not converge in a backward Euler step of {h} s"))
+    }
+}
+
+/// x with m x = b by Cramer's rule, or None where m is singular.
+fn solve3(m: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(m);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    Some(std::array::from_fn(|k| {
+        let mut column = *m;
+        for (row, value) in column.iter_mut().zip(b) {
+            row[k] = *value;
+        }
+        det(&column) / d
+    }))
+}
+
+impl Model for Robertson {
+    type Vars = RobertsonVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Robertson",
+        model_identifier: "Robertson",
+        description: "Robertson's stiff chemical kinetics: three species, rate constants 0.04, 3e7 and 1e4",
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
+        start_time: 0.0,
+        stop_time: 40.0,
+        step_size: 0.4,
+    };
+
+    fn declare(t: &mut TableBuilder) -> RobertsonVars {
+        let y = ["y1", "y2", "y3"].map(|name| t.output(name, None, "concentration", &[]));
+        let rates = [
+            ("k1", 0.04, "rate of y1 -> y2"),
+            ("k2", 3e7, "rate of 2 y2 -> y2 + y3"),
+            ("k3", 1e4, "rate of y2 + y3 -> y1 + y3"),
+        ]
+        .map(|(name, value, description)| t.parameter(name, value, None, description));
+        for (k, v) in y.iter().enumerate() {
+            let description = ["dy1/dt", "dy2/dt", "dy3/dt"][k];
+            t.state_derivative(*v, None, description, &y);
+        }
+        RobertsonVars { y, rates }
+    }
+
+    fn build(values: &Values, v: &RobertsonVars) -> Result<Self, String> {
+        let rates = v.rates.map(|r| values.real(r));
+        if let Some(k) = rates.iter().position(|r| !(*r >= 0.0 && r.is_finite())) {
+            return Err(format!("parameter k{} must be finite and >= 0, got {}", k + 1, rates[k]));
+        }
+        Ok(Robertson { rates, y: [1.0, 0.0, 0.0] })
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &RobertsonVars, _time: f64) -> Result<(), String> {
+        for (r, y) in v.y.iter().zip(self.y) {
+            values.set_real(*r, y);
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, _: &Values, _: &RobertsonVars, _time: f64, h: f64) -> Result<(), StepError> {
+        let substeps = (h / MAX_STEP).ceil().max(1.0);
+        for _ in 0..substeps as u64 {
+            self.backward_euler(h / substeps).map_err(StepError::Error)?;
+        }
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend(self.y);
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        let y: [f64; 3] =
+            state.try_into().map_err(|_| format!("Robertson's state has 3 numbers, got {}", state.len()))?;
+        self.y = y;
+        Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.y);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.y.copy_from_slice(x);
+    }
+
+    fn derivatives(&self, _: &Values, _: &RobertsonVars, _: f64, dx: &mut [f64]) -> Result<(), String> {
+        dx.copy_from_slice(&self.derivative(&self.y));
+        Ok(())
+    }
+
+    /// y2 stays below 4e-5: its absolute tolerance must be that much finer than the others'.
+    fn nominals(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[1.0, 1e-4, 1.0]);
+    }
+}

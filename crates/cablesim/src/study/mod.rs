@@ -653,6 +653,7 @@ impl Plan {
             schedule: self.schedule,
             outputs: Some(Outputs { names: self.recorded.clone(), origin: format!("{}: record", self.file.display()) }),
             tolerance: self.spec.tolerance,
+            solver: self.spec.solver.unwrap_or_default(),
             ..SystemSpec::default()
         })
     }

@@ -40,6 +40,9 @@ pub struct StudySpec {
     /// DefaultExperiment tolerance).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// The model-exchange solver: `"dormand-prince"` (default) or `"bdf"` (for stiff models).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<crate::continuous::Solver>,
     /// `"component.variable" = value` set in every run.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub fixed: BTreeMap<String, toml::Value>,
@@ -280,6 +283,7 @@ impl StudySpec {
             self.model_exchange = own.model_exchange;
         }
         self.tolerance = own.tolerance.or(self.tolerance);
+        self.solver = own.solver.or(self.solver);
         self
     }
 

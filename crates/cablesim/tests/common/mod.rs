@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Stair};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair};
 use fmi_export::{Definition, Model};
 
 /// The target folder: `CARGO_TARGET_DIR` when set (a relative one is the workspace's), else the workspace's.
@@ -36,6 +36,7 @@ fn examples() -> &'static PathBuf {
         write_fmu::<Passthrough>(&dir, "passthrough");
         write_fmu::<BouncingBall>(&dir, "bouncing_ball");
         write_fmu::<Stair>(&dir, "stair");
+        write_fmu::<Robertson>(&dir, "robertson");
         dir
     })
 }
@@ -56,7 +57,7 @@ fn write_fmu<M: Model>(dir: &Path, example: &str) {
     }
 }
 
-/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough`, `BouncingBall` or `Stair`.
+/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough`, `BouncingBall`, `Stair` or `Robertson`.
 pub fn example_fmu(id: &str) -> PathBuf {
     examples().join(id)
 }
