@@ -2,6 +2,9 @@
 //! layout, which `fmpy.cross_check` validates) under `target/cross-check/`:
 //! `fmus/<FMI version>/<cs|me>/<platform>/cablerobot/<version>/<Model>/` with `<Model>.fmu`, `<Model>_in.csv`,
 //! `<Model>_ref.csv`, `<Model>_ref.opt` and `ReadMe.txt`, for FMI 2.0 (`linux64`) and FMI 3.0 (`x86_64-linux`).
+//! The FMI 3.0 files name FMI 3.0 variables: an array is one column whose cells hold its elements separated by
+//! spaces (`"u"` holding `u[1] u[2] u[3] u[4]`), as the Reference FMUs' files and fmpy's `read_csv` have them; the
+//! numbers are the FMI 2.0 files' own.
 //!
 //! Each FMU's input file is the history of its inputs in the start of the paper's composite run (the plant's
 //! torques and the controller's measurements from `CableRobot.ssp`, the drives' torque commands and motor speeds
@@ -127,19 +130,73 @@ fn input_file(binary: &Path, fmu_dir: &Path, model: &Model, scratch: &Path) -> R
     Ok(text)
 }
 
+/// Each run of names `b[1]`, `b[2]`, ..., `b[n]` (n >= 2, in order) as one name `b` of width n, the others as
+/// they are (width 1): FMI 3.0's arrays among FMI 2.0's scalars.
+fn array_runs(names: &[&str]) -> Vec<(String, usize)> {
+    let mut runs = vec![];
+    let mut k = 0;
+    while k < names.len() {
+        let base = names[k].strip_suffix("[1]");
+        let len = base
+            .map_or(1, |b| (1..).take_while(|&i| names.get(k + i - 1) == Some(&format!("{b}[{i}]").as_str())).count());
+        runs.push(match base {
+            Some(b) if len >= 2 => (b.to_owned(), len),
+            _ => (names[k].to_owned(), 1),
+        });
+        k += runs.last().map_or(1, |r| r.1);
+    }
+    runs
+}
+
+/// The text of an input file with its arrays' columns written as one column each, whose cells hold the values
+/// separated by spaces ([`array_runs`]).
+fn with_array_columns(text: &str) -> String {
+    let mut lines = text.lines();
+    let names: Vec<&str> = lines.next().unwrap_or_default().split(',').map(|c| c.trim_matches('"')).collect();
+    let runs = array_runs(&names);
+    let header: Vec<String> = runs.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+    // The separator before each column: a comma where a column of the file starts, a space inside an array.
+    let separators: Vec<char> =
+        runs.iter().flat_map(|(_, w)| std::iter::once(',').chain(std::iter::repeat_n(' ', w - 1))).collect();
+    let mut out = header.join(",") + "\n";
+    for line in lines {
+        for (k, cell) in line.split(',').enumerate() {
+            if k > 0 {
+                out.push(separators[k]);
+            }
+            out += cell;
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The recorded outputs as the FMI `version`'s variables name them (FMI 3.0: the arrays whole).
+fn outputs(model: &Model, version: &str) -> String {
+    if version == "3.0" {
+        let names: Vec<&str> = model.reference.iter().map(String::as_str).collect();
+        array_runs(&names).into_iter().map(|(n, _)| n).collect::<Vec<_>>().join(",")
+    } else {
+        model.reference.join(",")
+    }
+}
+
 fn readme(model: &Model, interface: &str, version: &str) -> String {
     let how = if interface == "me" {
         "as model exchange, integrated by cablesim's Dormand-Prince 5(4) at relative tolerance 1e-10 (its inputs set at every communication point)"
     } else {
         "as co-simulation at its default step"
     };
-    let me =
+    let mut me =
         if interface == "me" { format!(" --model-exchange {} --tolerance 1e-10", model.id) } else { String::new() };
+    if version == "3.0" {
+        me += " --array-columns";
+    }
     format!(
         "{id} (FMI {version}, {interface}) of the cablerobot project: an elastic cable-driven parallel robot after Khosravi & Taghirad,\n\
          \"Robust PID Control of Cable-Driven Robots with Elastic Cables\".\n\n\
          {id}_in.csv: the history of its inputs in the first {stop} s of the paper's composite run (the system {system}, run by\n\
-         cablesim at {step} s), a row at every step. Reals are meant to be interpolated linearly between rows.\n\
+         cablesim at {step} s), a row at every step. Reals are meant to be interpolated linearly between rows.{arrays}\n\
          {id}_ref.csv: cablesim's run of this FMU alone, fed {id}_in.csv, {how}, step {step} s:\n\
          \n    cablesim run {id}.fmu --input {id}_in.csv --stop {stop} --step {step}{me} --outputs \"{outputs}\" --csv {id}_ref.csv\n\n\
          {id}_ref.opt: the start and stop time and the step of that run, and the relative tolerance asked of an importer's solver.\n",
@@ -147,7 +204,12 @@ fn readme(model: &Model, interface: &str, version: &str) -> String {
         system = model.system,
         step = model.step,
         stop = model.stop(),
-        outputs = model.reference.join(","),
+        outputs = outputs(model, version),
+        arrays = if version == "3.0" {
+            "\nAn FMI 3.0 array is one column whose cells hold its elements separated by spaces (row-major)."
+        } else {
+            ""
+        },
     )
 }
 
@@ -172,7 +234,7 @@ pub fn vendor_tree(binary: &Path, fmu_dir: &Path, target: &Path) -> Result<PathB
                 let fmu_copy = dir.join(format!("{}.fmu", model.id));
                 std::fs::copy(&fmu, &fmu_copy).map_err(|e| format!("{}: {e}", fmu.display()))?;
                 let input_path = dir.join(format!("{}_in.csv", model.id));
-                write(&input_path, &input)?;
+                write(&input_path, &if fmi == "3.0" { with_array_columns(&input) } else { input.clone() })?;
                 let mut args = vec![
                     fmu_copy.display().to_string(),
                     "--input".into(),
@@ -182,12 +244,15 @@ pub fn vendor_tree(binary: &Path, fmu_dir: &Path, target: &Path) -> Result<PathB
                     "--step".into(),
                     model.step.to_string(),
                     "--outputs".into(),
-                    model.reference.join(","),
+                    outputs(&model, fmi),
                     "--csv".into(),
                     dir.join(format!("{}_ref.csv", model.id)).display().to_string(),
                 ];
                 if interface == "me" {
                     args.extend(["--model-exchange".into(), model.id.into(), "--tolerance".into(), "1e-10".into()]);
+                }
+                if fmi == "3.0" {
+                    args.push("--array-columns".into());
                 }
                 cablesim(binary, &args)?;
                 // The tolerance an importer's solver is asked for (the reference's own is tighter).

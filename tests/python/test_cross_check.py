@@ -8,11 +8,13 @@ import pathlib
 import shlex
 import subprocess
 
+import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.cross_check import validate_result
-from fmpy.cross_check.validate_vendor_repo import read_csv, validate_repo
-from fmpy.util import read_ref_opt_file
+from fmpy.cross_check.validate_vendor_repo import validate_repo
+# The cross-check harness's reader (fmpy.cross_check.cross_check imports it), which reads FMI 3.0 array cells.
+from fmpy.util import read_csv, read_ref_opt_file
 
 from conftest import TARGET
 from apart import simulate_apart
@@ -47,29 +49,61 @@ def test_fmpys_validator_finds_no_problem_in_the_vendor_tree(tree):
                     assert (model_dir(fmi, interface, model) / f).stat().st_size < limit, f
 
 
-@pytest.mark.parametrize("interface", ["cs", "me"])
-@pytest.mark.parametrize("model", MODELS)
-def test_fmpy_run_as_the_cross_check_runs_it_passes_against_our_reference(tree, model, interface):
-    d = model_dir("2.0", interface, model)
+def flattened(table):
+    """A structured array with each array field (FMI 3.0's, as fmpy's read_csv and simulate_fmu give them) split
+    into scalar fields `name[1]`, `name[2]`, ...: fmpy's validate_result interpolates each field with np.interp,
+    which takes no array field ("object too deep for desired array")."""
+    fields = []
+    for name in table.dtype.names:
+        shape = table.dtype[name].shape
+        if shape:
+            fields += [(f"{name}[{k + 1}]", table[name][:, k]) for k in range(shape[0])]
+        else:
+            fields.append((name, table[name]))
+    out = np.empty(len(table), dtype=[(n, np.float64) for n, _ in fields])
+    for n, column in fields:
+        out[n] = column
+    return out
+
+
+# fmpy 0.3.32's Input stacks every continuous Float64 input's column into one table (np.stack), which fails where
+# scalar and array inputs are mixed, as the FMI 3.0 controller's are (x, y, ... beside the arrays L1dot, L2dot):
+# "all input arrays must have the same shape". Strict: should fmpy learn it, this test says so.
+FMPY_MIXED_INPUTS = pytest.mark.xfail(strict=True, raises=ValueError,
+                                      reason="fmpy cannot take scalar and array Float64 inputs in one table")
+FMPY_CASES = [pytest.param(model, interface, fmi,
+                           marks=FMPY_MIXED_INPUTS if (fmi, model) == ("3.0", "CableRobotController") else ())
+              for fmi in ("2.0", "3.0") for interface in ("cs", "me") for model in MODELS]
+
+
+@pytest.mark.parametrize("model, interface, fmi", FMPY_CASES)
+def test_fmpy_run_as_the_cross_check_runs_it_passes_against_our_reference(tree, model, interface, fmi):
+    d = model_dir(fmi, interface, model)
     options = read_ref_opt_file(str(d / f"{model}_ref.opt"))
     reference = read_csv(str(d / f"{model}_ref.csv"))
     kwargs = {}
     if interface == "me":
         # fmpy's harness takes co-simulation where an FMU has both; here the FMU's model exchange, with CVODE.
         kwargs = {"fmi_type": "ModelExchange", "solver": "CVode", "relative_tolerance": options["RelTol"]}
+    # The FMI 3.0 tree names FMI 3.0 variables (its arrays whole), so fmpy finds them as it finds FMI 2.0's.
     result = simulate_fmu(str(d / f"{model}.fmu"), validate=False, step_size=options["StepSize"],
                           stop_time=options["StopTime"], input=read_csv(str(d / f"{model}_in.csv")),
                           output=list(reference.dtype.names[1:]), **kwargs)
-    assert validate_result(result, reference, options["StartTime"], options["StopTime"]) is None
+    assert validate_result(flattened(result), flattened(reference), options["StartTime"], options["StopTime"]) is None
 
 
 @pytest.mark.parametrize("interface", ["cs", "me"])
 @pytest.mark.parametrize("model", MODELS)
-def test_the_fmi3_references_equal_the_fmi2_ones_and_the_readme_command_remakes_them(tree, cablesim, tmp_path, model,
-                                                                                    interface):
+def test_the_fmi3_files_hold_the_fmi2_numbers_with_arrays_whole_and_the_readme_command_remakes_them(
+        tree, cablesim, tmp_path, model, interface):
     two, three = model_dir("2.0", interface, model), model_dir("3.0", interface, model)
-    for suffix in ("_in.csv", "_ref.csv", "_ref.opt"):
-        assert (two / f"{model}{suffix}").read_bytes() == (three / f"{model}{suffix}").read_bytes(), suffix
+    assert (two / f"{model}_ref.opt").read_bytes() == (three / f"{model}_ref.opt").read_bytes()
+    for suffix in ("_in.csv", "_ref.csv"):
+        scalars, arrays = read_csv(str(two / f"{model}{suffix}")), read_csv(str(three / f"{model}{suffix}"))
+        assert any(arrays.dtype[n].shape for n in arrays.dtype.names), f"{suffix} has an array column"
+        assert flattened(arrays).dtype.names == scalars.dtype.names, suffix
+        for name in scalars.dtype.names:
+            assert np.array_equal(flattened(arrays)[name], scalars[name]), (suffix, name)
     readme = (three / "ReadMe.txt").read_text()
     command = next(line.strip() for line in readme.splitlines() if line.strip().startswith("cablesim run "))
     args = shlex.split(command)[2:]
@@ -123,3 +157,16 @@ def test_cablesim_imports_a_vendor_tree_of_another_tools_fmu_and_fmpys_validator
     ours = read_csv(str(results / "Shifted/Shifted_out.csv"))
     assert validate_result(ours, off, 0.0, 5.0) is not None, "fmpy's rule does not pass it either"
     assert validate_result(read_csv(str(results / "Oscillator/Oscillator_out.csv")), reference, 0.0, 5.0) is None
+
+
+def test_cablesim_imports_our_own_tree_both_standards_and_writes_fmi3_arrays_whole(tree, cablesim, tmp_path):
+    """Our tree read back by `cablesim cross-check`: the FMI 3.0 inputs and references with their arrays as one
+    column each are fed and judged, every result passes, and an FMI 3.0 result is written as its reference is."""
+    result = subprocess.run([cablesim, "cross-check", str(tree), "--out", str(tmp_path)], capture_output=True,
+                            text=True)
+    assert result.returncode == 0, result.stderr
+    assert "12 of 12 passed" in result.stdout, result.stdout
+    results = tmp_path / "results/3.0/cs/x86_64-linux/cablesim" / VERSION / "cablerobot" / VERSION / "CableRobotPlant"
+    ours = read_csv(str(results / "CableRobotPlant_out.csv"))
+    reference = read_csv(str(model_dir("3.0", "cs", "CableRobotPlant") / "CableRobotPlant_ref.csv"))
+    assert ours.dtype == reference.dtype and ours.dtype["tension"].shape == (4,)

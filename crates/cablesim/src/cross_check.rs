@@ -240,7 +240,12 @@ fn run_and_judge(
     };
     let out = results.join(format!("{model}_out.csv"));
     let mut csv = CsvWriter::create(&out).map_err(|e| e.to_string())?;
-    let report = System::new(spec).and_then(|mut s| s.run(&mut csv, &mut |_| {})).map_err(|e| e.to_string())?;
+    let mut system = System::new(spec).map_err(|e| e.to_string())?;
+    // A reference that writes FMI 3.0 arrays as one column each gets a result written the same way.
+    if reference.elements.iter().any(Option::is_some) {
+        csv.join_arrays(system.recorded_arrays().map_err(|e| e.to_string())?);
+    }
+    let report = system.run(&mut csv, &mut |_| {}).map_err(|e| e.to_string())?;
     if let Some(d) = report.discarded.first() {
         return Err(d.to_string());
     }

@@ -162,6 +162,11 @@ struct RunArgs {
     /// The result CSV, written as the run goes (via <csv>.partial, renamed once the run has succeeded).
     #[arg(long, default_value = "results.csv")]
     csv: PathBuf,
+    /// Write each whole FMI 3.0 array recorded as one column whose cells hold its elements separated by spaces
+    /// (row-major), as the Reference FMUs' CSV files and --input have them (default: a column per element, u[1],
+    /// u[2], ...).
+    #[arg(long)]
+    array_columns: bool,
     /// Record every k-th communication point (the first and the last are always recorded).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     output_interval: u64,
@@ -406,10 +411,15 @@ fn run(args: RunArgs) -> Result<()> {
     preload(&args.preload)?;
     let (spec, _system) = run_spec(&args)?;
     let mut system = System::new(spec)?;
-    let columns = system.recorded_names()?.len() + 1;
+    let mut columns = system.recorded_names()?.len() + 1;
     // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded. A run that an FMU
     // ends with an error or a discard keeps its rows as <stem>.incomplete.csv; an interrupted one keeps nothing.
     let mut csv = CsvWriter::create(&args.csv)?;
+    if args.array_columns {
+        let arrays = system.recorded_arrays()?;
+        columns -= arrays.iter().map(|a| a.len - 1).sum::<usize>();
+        csv.join_arrays(arrays);
+    }
     let mut reporter = Reporter::new();
     let outcome = system.run(&mut csv, &mut |e| reporter.event(e));
     reporter.finish();

@@ -99,6 +99,8 @@ impl Sink for Results {
 /// `<path>.partial` and renamed to `path` only by [`CsvWriter::finish`]; dropped unfinished, it removes the
 /// partial file, so a failed run leaves nothing half-written under either name.
 pub struct CsvWriter {
+    /// Recorded columns written as one column each (FMI 3.0 arrays, with [`CsvWriter::join_arrays`]).
+    arrays: Vec<ArrayColumns>,
     path: PathBuf,
     partial: PathBuf,
     out: Option<std::fs::File>,
@@ -110,11 +112,22 @@ pub struct CsvWriter {
 
 const CSV_CHUNK: usize = 1 << 16;
 
+/// Recorded columns `first..first + len` that are the elements of one array, written as one column `name` whose
+/// cells hold the elements separated by spaces (row-major), as the Reference FMUs write FMI 3.0 arrays and
+/// as `--input` and fmpy's `read_csv` read them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArrayColumns {
+    pub name: String,
+    pub first: usize,
+    pub len: usize,
+}
+
 impl CsvWriter {
     pub fn create(path: &Path) -> Result<CsvWriter> {
         let partial = path.with_extension("csv.partial");
         let file = std::fs::File::create(&partial).at(&partial)?;
         Ok(CsvWriter {
+            arrays: vec![],
             path: path.to_path_buf(),
             partial,
             out: Some(file),
@@ -122,6 +135,20 @@ impl CsvWriter {
             rows: 0,
             digits: zmij::Buffer::new(),
         })
+    }
+
+    /// Writes each of `arrays` (in column order, not overlapping) as one column; call before the first row.
+    pub fn join_arrays(&mut self, arrays: Vec<ArrayColumns>) {
+        self.arrays = arrays;
+    }
+
+    /// The separator before recorded column `k`: a space inside an array column, a comma elsewhere.
+    fn separator(&self, k: usize) -> u8 {
+        if self.arrays.iter().any(|a| k > a.first && k < a.first + a.len) {
+            b' '
+        } else {
+            b','
+        }
     }
 
     /// Writes the buffered rows to the file.
@@ -176,10 +203,15 @@ impl Drop for CsvWriter {
 
 impl Sink for CsvWriter {
     fn begin(&mut self, names: &[String]) -> Result<()> {
-        let header: Vec<String> = std::iter::once("time")
-            .chain(names.iter().map(String::as_str))
-            .map(|n| format!("\"{}\"", n.replace('"', "\"\"")))
-            .collect();
+        let shown = names.iter().enumerate().filter_map(|(k, n)| {
+            match self.arrays.iter().find(|a| k >= a.first && k < a.first + a.len) {
+                Some(a) if k == a.first => Some(a.name.as_str()),
+                Some(_) => None,
+                None => Some(n.as_str()),
+            }
+        });
+        let header: Vec<String> =
+            std::iter::once("time").chain(shown).map(|n| format!("\"{}\"", n.replace('"', "\"\""))).collect();
         self.buffer.extend_from_slice(header.join(",").as_bytes());
         self.buffer.push(b'\n');
         Ok(())
@@ -189,9 +221,17 @@ impl Sink for CsvWriter {
         // zmij's shortest round-trip formatting (five times std's speed here), straight into the buffer: a row
         // costs no allocation and one copy.
         self.buffer.extend_from_slice(self.digits.format(time).as_bytes());
-        for &v in values {
-            self.buffer.push(b',');
-            self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
+        if self.arrays.is_empty() {
+            for &v in values {
+                self.buffer.push(b',');
+                self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
+            }
+        } else {
+            for (k, &v) in values.iter().enumerate() {
+                let separator = self.separator(k);
+                self.buffer.push(separator);
+                self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
+            }
         }
         self.buffer.push(b'\n');
         self.rows += 1;

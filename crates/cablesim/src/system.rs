@@ -806,6 +806,37 @@ impl System {
         Ok(self.recorder()?.names)
     }
 
+    /// The whole FMI 3.0 arrays among the recorded columns: each run of columns that holds every element of one
+    /// array in order, with the array's name as a column would carry it (for [`super::sinks::CsvWriter::join_arrays`]).
+    pub fn recorded_arrays(&self) -> Result<Vec<super::sinks::ArrayColumns>> {
+        let wanted = self.recorded()?;
+        let names = self.recorder()?.names;
+        let mut arrays = vec![];
+        let mut k = 0;
+        while k < wanted.len() {
+            let (slave, v) = &wanted[k];
+            let whole = v.fmi3.as_ref().filter(|a| a.element == 0 && a.len > 1).and_then(|a| {
+                let run = wanted.get(k..k + a.len)?;
+                run.iter()
+                    .enumerate()
+                    .all(|(e, (s, w))| {
+                        s == slave
+                            && w.fmi3.as_ref().is_some_and(|b| b.value_reference == a.value_reference && b.element == e)
+                    })
+                    .then_some(a.len)
+            });
+            match whole {
+                Some(len) => {
+                    let name = names[k].rsplit_once('[').map_or(names[k].as_str(), |(base, _)| base).to_owned();
+                    arrays.push(super::sinks::ArrayColumns { name, first: k, len });
+                    k += len;
+                }
+                None => k += 1,
+            }
+        }
+        Ok(arrays)
+    }
+
     /// Sets every component's start values, initializes it, and settles the connections at the start time; a
     /// model-exchange component may ask to end the simulation right there.
     fn initialize(&mut self) -> Result<Option<EndRequest>> {
