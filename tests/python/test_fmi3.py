@@ -322,3 +322,14 @@ def test_cablesim_agrees_with_fmpy_on_the_fmi3_examples(cablesim, tmp_path, name
     tolerance = 1e-9 if interface == "CS" else 1e-6
     for k, column in enumerate(header[1:], start=1):
         assert np.max(np.abs(ours[:, k] - reference[column])) <= tolerance, column
+
+
+def test_cablesim_moves_an_fmi3_fmus_float64_variables_in_one_call_per_point(cablesim, plant_fmu3, tmp_path):
+    """Scalars and whole arrays recorded together are one fmi3GetFloat64 per communication point (as FMI 2.0's
+    fmi2GetReal moves any list), not one call per variable: counted in the FMU's own logAll trace."""
+    result = subprocess.run([cablesim, "run", plant_fmu3, "--stop", "0.003", "--step", "0.001",
+                             "--outputs", "x,y,tension,L1", "--log", "--csv", "r.csv"],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    calls = [line.rsplit(": ", 1)[1] for line in result.stderr.splitlines() if "(logAll)" in line]
+    assert calls.count("fmi3GetFloat64") == 4 and calls.count("fmi3DoStep") == 3, calls

@@ -170,6 +170,8 @@ pub struct Slave {
     pub(crate) experiment: std::cell::Cell<Experiment>,
     /// FMI 3.0: room for a whole array when only some of its elements are read or written.
     pub(crate) scratch: std::cell::RefCell<Vec<f64>>,
+    /// FMI 3.0: the value references of a batch of variables moved in one call (kept to allocate once).
+    pub(crate) batch: std::cell::RefCell<Vec<u32>>,
     // Kept alive for the instance's lifetime: some FMUs keep the pointer although they should copy it.
     _callbacks: Box<s::fmi2CallbackFunctions>,
     _name_c: CString,
@@ -254,6 +256,7 @@ impl Slave {
             log,
             experiment: std::cell::Cell::new(Experiment::default()),
             scratch: std::cell::RefCell::default(),
+            batch: std::cell::RefCell::default(),
             _callbacks: callbacks,
             _name_c: name_c,
         })

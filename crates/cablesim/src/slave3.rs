@@ -156,16 +156,26 @@ impl Slave {
 
     /// Reads all `out.len()` values of variable `vr` of numeric type `T`.
     fn read<T>(&self, name: &str, get: Option<Getter<T>>, vr: u32, out: &mut [T]) -> Result<()> {
+        self.read_many(name, get, &[vr], out)
+    }
+
+    /// The values of the variables `vrs`, in order, into `out` (which holds exactly their values): one call.
+    fn read_many<T>(&self, name: &str, get: Option<Getter<T>>, vrs: &[u32], out: &mut [T]) -> Result<()> {
         let get = get.ok_or_else(|| fail!("{} ({}): the FMU does not export {name}", self.name, self.fmu.shown))?;
-        // SAFETY: `out` has room for the variable's values.
-        let st = unsafe { get(self.component, &vr, 1, out.as_mut_ptr(), out.len()) };
+        // SAFETY: `out` has room for the variables' values.
+        let st = unsafe { get(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
         self.check(name, st)
     }
 
     fn write<T>(&self, name: &str, set: Option<Setter<T>>, vr: u32, values: &[T]) -> Result<()> {
+        self.write_many(name, set, &[vr], values)
+    }
+
+    /// Sets the variables `vrs` to `values` (exactly their values, in order): one call.
+    fn write_many<T>(&self, name: &str, set: Option<Setter<T>>, vrs: &[u32], values: &[T]) -> Result<()> {
         let set = set.ok_or_else(|| fail!("{} ({}): the FMU does not export {name}", self.name, self.fmu.shown))?;
-        // SAFETY: `values` holds the variable's values.
-        let st = unsafe { set(self.component, &vr, 1, values.as_ptr(), values.len()) };
+        // SAFETY: `values` holds the variables' values.
+        let st = unsafe { set(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) };
         self.check(name, st)
     }
 
@@ -232,10 +242,42 @@ impl Slave {
         Ok(())
     }
 
-    pub(crate) fn get_real3(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+    /// Walks `refs` as [`Slave::in_runs`] does, but hands consecutive whole Float64 variables over together, as
+    /// `Float64s(their value references, their part of the values)`, so that they move in one call (as FMI 2.0
+    /// moves any list of Reals in one fmi2GetReal).
+    fn in_float64_batches(&self, refs: &[u32], mut each: impl FnMut(Batch) -> Result<()>) -> Result<()> {
+        let mut vrs = self.batch.borrow_mut();
+        vrs.clear();
+        let mut start = 0;
         self.in_runs(refs, |e, k, run| match run {
-            Some(n) => self.read_floats(e, &mut out[k..k + n]),
-            None => {
+            Some(n) if e.ty == Fmi3Type::Float64 => {
+                if vrs.is_empty() {
+                    start = k;
+                }
+                vrs.push(e.value_reference);
+                if k + n == refs.len() {
+                    each(Batch::Float64s(&vrs, start..k + n))?;
+                    vrs.clear();
+                }
+                Ok(())
+            }
+            _ => {
+                if !vrs.is_empty() {
+                    each(Batch::Float64s(&vrs, start..k))?;
+                    vrs.clear();
+                }
+                each(Batch::One(e, k, run))
+            }
+        })
+    }
+
+    pub(crate) fn get_real3(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+        self.in_float64_batches(refs, |batch| match batch {
+            Batch::Float64s(vrs, range) => {
+                self.read_many("fmi3GetFloat64", self.f3().fmi3GetFloat64, vrs, &mut out[range])
+            }
+            Batch::One(e, k, Some(n)) => self.read_floats(e, &mut out[k..k + n]),
+            Batch::One(e, k, None) => {
                 let mut all = self.scratch.borrow_mut();
                 all.resize(e.len, 0.0);
                 self.read_floats(e, &mut all)?;
@@ -246,9 +288,12 @@ impl Slave {
     }
 
     pub(crate) fn set_real3(&self, refs: &[u32], values: &[f64]) -> Result<()> {
-        self.in_runs(refs, |e, k, run| match run {
-            Some(n) => self.write_floats(e, &values[k..k + n]),
-            None => {
+        self.in_float64_batches(refs, |batch| match batch {
+            Batch::Float64s(vrs, range) => {
+                self.write_many("fmi3SetFloat64", self.f3().fmi3SetFloat64, vrs, &values[range])
+            }
+            Batch::One(e, k, Some(n)) => self.write_floats(e, &values[k..k + n]),
+            Batch::One(e, k, None) => {
                 // One element: the others keep their values.
                 let mut all = self.scratch.borrow_mut();
                 all.resize(e.len, 0.0);
@@ -450,4 +495,12 @@ impl Slave {
         let get = self.function(name, pick)?;
         self.get_array(name, get, out)
     }
+}
+
+/// A piece of a reference list, as [`Slave::in_float64_batches`] walks it.
+enum Batch<'a> {
+    /// Whole Float64 variables in a row: their value references and the range of values they hold.
+    Float64s(&'a [u32], std::ops::Range<usize>),
+    /// One variable (`Some(its values)`, from index k) or one element of an array (`None`).
+    One(Fmi3Scalar, usize, Option<usize>),
 }

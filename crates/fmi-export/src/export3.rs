@@ -187,6 +187,48 @@ pub unsafe fn get<M: Model, T>(
     ty: VarType,
     write: impl Fn(&Value, &mut T, &mut Vec<CString>),
 ) -> fmi3Status {
+    unsafe { get_with::<M, T>(c, function, vr, nvr, out, n_values, ty, write, None) }
+}
+
+/// fmi3GetFloat64: [`get`] with each variable's values read straight into the caller's array, as fmi2GetReal
+/// reads them ([`Instance::get_reals`]).
+///
+/// # Safety
+/// The arguments of fmi3GetFloat64.
+pub unsafe fn get_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    out: *mut f64,
+    n_values: usize,
+) -> fmi3Status {
+    let write = |v: &Value, o: &mut f64, _: &mut Vec<CString>| {
+        if let Value::Real(x) = v {
+            *o = *x
+        }
+    };
+    let fast: FastGet<M, f64> = Instance::get_reals;
+    unsafe { get_with::<M, f64>(c, "fmi3GetFloat64", vr, nvr, out, n_values, VarType::Real, write, Some(fast)) }
+}
+
+/// An instance's own Get of a list of scalars of one type into a slice as long (for Float64: fmi2GetReal's).
+type FastGet<M, T> = fn(&mut Instance<M>, &str, &[u32], &mut [T]) -> Status;
+/// An instance's own Set of a list of scalars of one type from a slice as long (for Float64: fmi2SetReal's).
+type FastSet<M, T> = fn(&mut Instance<M>, &str, &[u32], &[T]) -> Status;
+
+/// [`get`], with `fast` reading the scalars of each variable where given.
+#[allow(clippy::too_many_arguments)]
+unsafe fn get_with<M: Model, T>(
+    c: fmi3Instance,
+    function: &str,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    out: *mut T,
+    n_values: usize,
+    ty: VarType,
+    write: impl Fn(&Value, &mut T, &mut Vec<CString>),
+    fast: Option<FastGet<M, T>>,
+) -> fmi3Status {
     status3(unsafe {
         guard::<M>(c, function, GET, |inst| {
             let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, n_values)) else {
@@ -217,9 +259,12 @@ pub unsafe fn get<M: Model, T>(
                         }
                         got
                     }
-                    Holds::Scalars { .. } => inst.get_each(function, layout.scalar_refs(v), ty, |k, value| {
-                        write(value, &mut slots[k], &mut cache)
-                    }),
+                    Holds::Scalars { .. } => match fast {
+                        Some(fast) => fast(inst, function, layout.scalar_refs(v), slots),
+                        None => inst.get_each(function, layout.scalar_refs(v), ty, |k, value| {
+                            write(value, &mut slots[k], &mut cache)
+                        }),
+                    },
                 };
                 if status != Status::Ok {
                     break;
@@ -249,6 +294,53 @@ pub unsafe fn set<M: Model, T: Copy>(
     ty: VarType,
     read: impl Fn(T) -> Result<Value, String>,
 ) -> fmi3Status {
+    unsafe { set_with::<M, T>(c, function, mask, vr, nvr, values, n_values, ty, read, None) }
+}
+
+/// fmi3SetFloat64: [`set`] with each variable's values taken straight from the caller's array, as fmi2SetReal
+/// takes them ([`Instance::set_reals`], which checks each value as the general path does).
+///
+/// # Safety
+/// The arguments of fmi3SetFloat64.
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    mask: State,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const f64,
+    n_values: usize,
+) -> fmi3Status {
+    let fast: FastSet<M, f64> = Instance::set_reals;
+    unsafe {
+        set_with::<M, f64>(
+            c,
+            "fmi3SetFloat64",
+            mask,
+            vr,
+            nvr,
+            values,
+            n_values,
+            VarType::Real,
+            |x| Ok(Value::Real(x)),
+            Some(fast),
+        )
+    }
+}
+
+/// [`set`], with `fast` setting the scalars of each variable where given.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_with<M: Model, T: Copy>(
+    c: fmi3Instance,
+    function: &str,
+    mask: State,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+    ty: VarType,
+    read: impl Fn(T) -> Result<Value, String>,
+    fast: Option<FastSet<M, T>>,
+) -> fmi3Status {
     status3(unsafe {
         guard::<M>(c, function, mask, |inst| {
             let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, n_values)) else {
@@ -274,11 +366,14 @@ pub unsafe fn set<M: Model, T: Copy>(
                     Holds::EventIndicators(_) => {
                         inst.fail(function, "eventIndicators are calculated by the model and cannot be set")
                     }
-                    Holds::Scalars { .. } => inst.set_each(
-                        function,
-                        layout.scalar_refs(v),
-                        mine.iter().map(|&x| read(x).expect("converted above")),
-                    ),
+                    Holds::Scalars { .. } => match fast {
+                        Some(fast) => fast(inst, function, layout.scalar_refs(v), mine),
+                        None => inst.set_each(
+                            function,
+                            layout.scalar_refs(v),
+                            mine.iter().map(|&x| read(x).expect("converted above")),
+                        ),
+                    },
                 };
                 if status != Status::Ok {
                     return status;
@@ -805,22 +900,7 @@ macro_rules! export_fmu3 {
                 values: *mut s::fmi3Float64,
                 nValues: usize,
             ) -> s::fmi3Status {
-                unsafe {
-                    x::get::<M, _>(
-                        instance,
-                        "fmi3GetFloat64",
-                        valueReferences,
-                        nValueReferences,
-                        values,
-                        nValues,
-                        T::Real,
-                        |v, o, _| {
-                            if let V::Real(x) = v {
-                                *o = *x
-                            }
-                        },
-                    )
-                }
+                unsafe { x::get_float64::<M>(instance, valueReferences, nValueReferences, values, nValues) }
             }
             $crate::__fmi3_no_such_type!(M, fmi3GetInt8, *mut s::fmi3Int8, $crate::export3::GET, "Int8");
             $crate::__fmi3_no_such_type!(M, fmi3GetUInt8, *mut s::fmi3UInt8, $crate::export3::GET, "UInt8");
@@ -946,19 +1026,7 @@ macro_rules! export_fmu3 {
                 values: *const s::fmi3Float64,
                 nValues: usize,
             ) -> s::fmi3Status {
-                unsafe {
-                    x::set::<M, _>(
-                        instance,
-                        "fmi3SetFloat64",
-                        m::SET,
-                        valueReferences,
-                        nValueReferences,
-                        values,
-                        nValues,
-                        T::Real,
-                        |x| Ok(V::Real(x)),
-                    )
-                }
+                unsafe { x::set_float64::<M>(instance, m::SET, valueReferences, nValueReferences, values, nValues) }
             }
             $crate::__fmi3_no_such_type!(
                 M,
