@@ -7,7 +7,7 @@
 //! of equal size. Between steps the difference table is the interpolating polynomial of the last points, which
 //! [`Bdf::interpolate`] evaluates to locate events.
 //!
-//! The solver only sees the state vector and a right-hand side `f(t, x, dx)`; [`super::continuous`] drives it,
+//! The solver only sees the state vector and a right-hand side `f(t, x, dx)`; [`super::continuous`] runs it,
 //! landing on communication points and time events and restarting it at order 1 after every event.
 
 // The loops index rows and states of the difference table as the formulas do.
@@ -185,6 +185,11 @@ impl Bdf {
     /// One accepted step from the table's time towards `bound` (never past it), retried with smaller steps
     /// until the Newton iteration converges and the error is within the tolerance.
     pub fn step(&mut self, f: &mut Derivatives, bound: f64) -> Result<Step> {
+        if self.n == 0 {
+            // No state to solve for (a model of time events or indicators of time alone): straight to the bound.
+            self.t = bound;
+            return Ok(Step::Accepted { t: bound, rejected: 0 });
+        }
         let t = self.t;
         let resolution = 1e-12 * t.abs().max(1.0);
         let mut rejected = 0;

@@ -85,6 +85,8 @@ pub struct Statistics {
     pub rejected_steps: u64,
     pub state_events: u64,
     pub time_events: u64,
+    /// Events for a discrete input that changed at a communication point.
+    pub input_events: u64,
     /// Jacobians the BDF solver computed (by finite differences, one evaluation per state).
     pub jacobians: u64,
 }
@@ -164,6 +166,21 @@ impl Continuous {
         self.next_time_event = outcome.next_time_event;
         self.refresh_indicators(rhs, t)?;
         Ok(outcome.terminate)
+    }
+
+    /// An event at `t` for inputs that changed (a discrete input set by a connection or an input file, which the
+    /// members take only in event mode): the event iteration, then the solver restarts. The slave index of a
+    /// member that asks to end the simulation there.
+    pub fn input_event(&mut self, rhs: &mut impl Rhs, t: f64) -> Result<Option<usize>> {
+        self.statistics.input_events += 1;
+        let outcome = rhs.event_iteration(&self.members, t, true, &mut self.x)?;
+        self.next_time_event = outcome.next_time_event;
+        if outcome.terminate.is_some() {
+            return Ok(outcome.terminate);
+        }
+        self.refresh_indicators(rhs, t)?;
+        self.restart = true;
+        Ok(None)
     }
 
     fn refresh_indicators(&mut self, rhs: &mut impl Rhs, t: f64) -> Result<()> {

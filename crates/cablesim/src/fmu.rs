@@ -241,12 +241,12 @@ impl Fmu {
         let me_id = description.model_exchange.as_ref().map(|m| m.model_identifier.clone());
         if cs_id.is_none() && me_id.is_none() {
             let only = if description.scheduled_execution {
-                " (only <ScheduledExecution>, which it does not run)"
+                " (only <ScheduledExecution>, which cablesim does not run)"
             } else {
                 ""
             };
             return Err(fail!(
-                "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}; cablesim runs those"
+                "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}: cablesim runs co-simulation and model exchange only"
             ));
         }
         let entry = |id: &str| binary_entry(platform, id);

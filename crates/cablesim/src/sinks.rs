@@ -214,7 +214,8 @@ impl Sink for CsvWriter {
             std::iter::once("time").chain(shown).map(|n| format!("\"{}\"", n.replace('"', "\"\""))).collect();
         self.buffer.extend_from_slice(header.join(",").as_bytes());
         self.buffer.push(b'\n');
-        Ok(())
+        // The header goes to the partial file at once: a long run shows what it records from the start.
+        self.flush()
     }
 
     fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {

@@ -294,6 +294,38 @@ struct Link {
     period: u64,
     /// The source's value read by the sampled exchange, until it is set into the target.
     sample: Option<Value>,
+    /// The value last set into a model-exchange target (see [`System::set_discrete`]).
+    last_set: Option<Value>,
+}
+
+/// How a discrete input (a link's target or an input file's column) is set: at once into a co-simulation
+/// component; into a model-exchange member only where it changed since it was last set, and only while the
+/// members may take discrete inputs (initialization, event mode), else the change is an input event that sets it
+/// in event mode before the members go on ([`System::input_event`]). Strict FMUs (the Reference FMUs among them)
+/// refuse fmi2SetInteger and the like in continuous-time mode.
+struct DiscreteGate<'a> {
+    slaves: &'a [Slave],
+    settable: bool,
+}
+
+impl DiscreteGate<'_> {
+    /// Sets `var` of `slave` to `value` (`last`: the value it last got) or defers it; whether it was deferred.
+    fn set(&self, slave: usize, var: &ScalarVariable, value: &Value, last: &mut Option<Value>) -> Result<bool> {
+        let s = &self.slaves[slave];
+        if s.interface != Interface::ModelExchange {
+            s.set(var, value)?;
+            return Ok(false);
+        }
+        if last.as_ref() == Some(value) {
+            return Ok(false);
+        }
+        if !self.settable {
+            return Ok(true);
+        }
+        s.set(var, value)?;
+        *last = Some(value.clone());
+        Ok(false)
+    }
 }
 
 /// The Real inputs of one component that the input table feeds, set with one fmi2SetReal.
@@ -309,7 +341,8 @@ struct RealFeed {
 #[derive(Default)]
 struct Feeds {
     reals: Vec<RealFeed>,
-    discrete: Vec<(usize, ScalarVariable, usize)>,
+    /// (component, input, column, the value last set into it where the component is model exchange).
+    discrete: Vec<(usize, ScalarVariable, usize, Option<Value>)>,
 }
 
 /// Real links between one pair of components, moved with one fmi2GetReal and one fmi2SetReal.
@@ -357,6 +390,11 @@ pub struct System {
     inputs: Vec<(Vec<usize>, Vec<usize>)>,
     /// The model-exchange components and their solver, if there are any.
     continuous: Option<Continuous>,
+    /// Whether the model-exchange members may take discrete inputs now (initialization and event mode: the
+    /// standard allows Integer, Boolean and discrete Real inputs of model exchange only there), and whether one
+    /// changed while they could not, so that an event is due before they go on.
+    discrete_settable: bool,
+    input_event: bool,
     feeds: Feeds,
     spec: SystemSpec,
 }
@@ -436,7 +474,18 @@ impl System {
             Some(table) => Self::feeds(&slaves, table, &connected)?,
             None => Feeds::default(),
         };
-        let system = System { slaves, decimation, links, groups, inputs, continuous, feeds, spec };
+        let system = System {
+            slaves,
+            decimation,
+            links,
+            groups,
+            inputs,
+            continuous,
+            discrete_settable: true,
+            input_event: false,
+            feeds,
+            spec,
+        };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
             for s in &c.values {
                 slave.variable(&s.variable).and_then(|v| parse_value(v, &s.value)).context(|| s.origin.clone())?;
@@ -495,7 +544,7 @@ impl System {
                 VarType::String => return Err(fail!("{}: {name} is a String, which an input file cannot give", at())),
                 _ => {
                     Self::check_discrete_column(table, column, &var)?;
-                    feeds.discrete.push((slave, var, column));
+                    feeds.discrete.push((slave, var, column, None));
                 }
             }
         }
@@ -524,16 +573,27 @@ impl System {
     /// nothing.
     fn feed(&mut self, t: f64) -> Result<()> {
         self.feed_reals(t, false)?;
+        self.feed_discrete(t, false)
+    }
+
+    /// Sets the discrete inputs the table feeds to their values held at `t`: all of them, or (`members_only`)
+    /// those of the model-exchange members, in an event iteration.
+    fn feed_discrete(&mut self, t: f64, members_only: bool) -> Result<()> {
         let Some(table) = self.spec.input.as_ref().filter(|_| !self.feeds.discrete.is_empty()) else { return Ok(()) };
         let row = table.row_at(t);
-        for (slave, var, column) in &self.feeds.discrete {
+        let gate = DiscreteGate { slaves: &self.slaves, settable: self.discrete_settable };
+        for (slave, var, column, last) in &mut self.feeds.discrete {
+            if members_only && self.slaves[*slave].interface != Interface::ModelExchange {
+                continue;
+            }
             let held = table.value_from(row, *column, t, true);
             let value = match var.var_type {
                 VarType::Boolean => Value::Boolean(held != 0.0),
                 VarType::Real => Value::Real(held),
                 _ => Value::Integer(held as i32),
             };
-            self.slaves[*slave].set(var, &value).context(|| format!("{} at t = {t}", table.origin))?;
+            self.input_event |=
+                gate.set(*slave, var, &value, last).context(|| format!("{} at t = {t}", table.origin))?;
         }
         Ok(())
     }
@@ -635,7 +695,15 @@ impl System {
                     dst_var.causality.word()
                 ));
             }
-            links.push(Link { src, src_var: src_var.clone(), dst, dst_var: dst_var.clone(), period, sample: None });
+            links.push(Link {
+                src,
+                src_var: src_var.clone(),
+                dst,
+                dst_var: dst_var.clone(),
+                period,
+                sample: None,
+                last_set: None,
+            });
         }
         Ok(links)
     }
@@ -756,11 +824,12 @@ impl System {
                 self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
             }
         }
+        let gate = DiscreteGate { slaves: &self.slaves, settable: self.discrete_settable };
         for &k in links {
-            let l = &self.links[k];
+            let l = &mut self.links[k];
             if tick.is_multiple_of(l.period) {
                 let v = self.slaves[l.src].get(&l.src_var)?;
-                self.slaves[l.dst].set(&l.dst_var, &v)?;
+                self.input_event |= gate.set(l.dst, &l.dst_var, &v, &mut l.last_set)?;
             }
         }
         Ok(())
@@ -788,9 +857,10 @@ impl System {
         for g in self.groups.iter().filter(|g| tick.is_multiple_of(g.period)) {
             self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
         }
-        for l in self.links.iter().filter(|l| tick.is_multiple_of(l.period)) {
+        let gate = DiscreteGate { slaves: &self.slaves, settable: self.discrete_settable };
+        for l in self.links.iter_mut().filter(|l| tick.is_multiple_of(l.period)) {
             if let Some(v) = &l.sample {
-                self.slaves[l.dst].set(&l.dst_var, v)?;
+                self.input_event |= gate.set(l.dst, &l.dst_var, v, &mut l.last_set)?;
             }
         }
         Ok(())
@@ -903,6 +973,14 @@ impl System {
     /// held). A member that asks to end the simulation ends the run there; a solver that cannot go on is a
     /// discard (as a co-simulation FMU that cannot take its step), and every member is held from then on.
     fn advance_continuous(&mut self, t: f64, h: f64, held: &mut [bool], report: &mut RunReport) -> Result<()> {
+        if std::mem::take(&mut self.input_event) {
+            // A discrete input of a member changed at this communication point: it is set in event mode.
+            let ended = self.with_continuous(|c, system| c.input_event(system, t)).transpose()?.flatten();
+            if let Some(slave) = ended {
+                report.ended_by = Some(self.end_request(slave, t));
+                return Ok(());
+            }
+        }
         let Some(advanced) = self.with_continuous(|c, system| c.advance(system, t, t + h)) else { return Ok(()) };
         let Some(stop) = advanced? else { return Ok(()) };
         match stop {
@@ -1097,6 +1175,9 @@ impl Rhs for System {
                 self.slaves[m.slave].enter_event_mode()?;
             }
         }
+        // Discrete inputs are set in event mode: those that changed while the members were in continuous time.
+        self.discrete_settable = true;
+        self.feed_discrete(t, true)?;
         let mut outcome = EventOutcome::default();
         for iteration in 0.. {
             if iteration == ITERATIONS {
@@ -1122,6 +1203,7 @@ impl Rhs for System {
                 break;
             }
         }
+        self.discrete_settable = false;
         for m in members {
             self.slaves[m.slave].enter_continuous_time_mode()?;
         }

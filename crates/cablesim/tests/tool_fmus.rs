@@ -19,15 +19,19 @@ fn rows(csv: &Path) -> Vec<Vec<String>> {
 fn a_model_that_asks_to_end_ends_the_run_normally_with_the_row_at_that_time() {
     let work = scratch("stair");
     for (standard, fmu) in [("FMI 2.0", example_fmu("Stair")), ("FMI 3.0", example_fmu3("Stair"))] {
-        for me in [false, true] {
-            let csv = work.0.join(format!("{}{}.csv", standard.replace(' ', ""), if me { "me" } else { "cs" }));
+        // Co-simulation, and model exchange with either solver (BDF with no state to solve for steps between
+        // the time events).
+        for (interface, extra) in [
+            ("CS", vec![]),
+            ("ME", vec!["--model-exchange", "Stair"]),
+            ("ME-BDF", vec!["--model-exchange", "Stair", "--solver", "bdf"]),
+        ] {
+            let csv = work.0.join(format!("{}{interface}.csv", standard.replace(' ', "")));
             let mut args = vec!["run", fmu.to_str().unwrap(), "--stop", "10", "--step", "0.2"];
             args.extend(["--csv", csv.to_str().unwrap()]);
-            if me {
-                args.extend(["--model-exchange", "Stair"]);
-            }
+            args.extend(extra);
             let (code, stdout, stderr) = cablesim(&args, &work.0);
-            let what = format!("{standard}, {}: {stdout}{stderr}", if me { "ME" } else { "CS" });
+            let what = format!("{standard}, {interface}: {stdout}{stderr}");
             assert_eq!(code, 0, "{what}");
             assert_eq!(stderr.matches("Stair ended the simulation at t = 9").count(), 1, "one line says who: {what}");
             assert!(!csv.with_extension("incomplete.csv").exists(), "{what}");
@@ -205,4 +209,35 @@ fn every_variable_of_an_fmi3_fmu_records_time_once() {
     let header = rows(&csv).remove(0);
     assert_eq!(header.iter().filter(|c| *c == "time").count(), 1, "{header:?}");
     assert_eq!(header.len(), 11, "time and the 10 other variables: {header:?}");
+}
+
+/// A discrete input of a model-exchange FMU is set in event mode: an input file's Integer column that changes at
+/// 2.5 s is an event there, where the strict FMU takes it (the export crate refuses fmi2SetInteger in
+/// continuous-time mode, as the Reference FMUs do), and an unchanged value is not set again. Co-simulation and
+/// model exchange agree, FMI 2.0 and 3.0.
+#[test]
+fn a_discrete_input_of_model_exchange_is_set_in_event_mode_where_it_changes() {
+    let work = scratch("discrete-input");
+    std::fs::write(work.0.join("offset.csv"), "time,offset\n0,0\n2.5,100\n").unwrap();
+    for fmu in [example_fmu("Stair"), example_fmu3("Stair")] {
+        for extra in [vec![], vec!["--model-exchange", "Stair"], vec!["--model-exchange", "Stair", "--solver", "bdf"]] {
+            let csv = work.0.join("r.csv");
+            let mut args = vec!["run", fmu.to_str().unwrap(), "--input", "offset.csv", "--stop", "4", "--step", "0.5"];
+            args.extend(["--log", "--csv", csv.to_str().unwrap()]);
+            args.extend(&extra);
+            let (code, stdout, stderr) = cablesim(&args, &work.0);
+            let what = format!("{} {extra:?}: {stdout}{stderr}", fmu.display());
+            assert_eq!(code, 0, "{what}");
+            let counters: Vec<String> = rows(&csv)[1..].iter().map(|r| r[1].clone()).collect();
+            // The row at 2.5 s is recorded before the inputs at 2.5 s are set (as fmpy does).
+            assert_eq!(counters, ["1.0", "1.0", "2.0", "2.0", "3.0", "3.0", "104.0", "104.0", "105.0"], "{what}");
+            if !extra.is_empty() {
+                let sets = stderr.lines().filter(|l| l.contains("(logAll)") && l.contains("SetInt")).count();
+                assert_eq!(
+                    sets, 2,
+                    "model exchange: set at the start and where it changed, not at every point; {what}"
+                );
+            }
+        }
+    }
 }

@@ -297,8 +297,9 @@ impl Model for BouncingBall {
 }
 
 /// A counter that starts at 1 and steps up by one at every whole second, and asks the master to end the
-/// simulation at `end` (9 s, where it reads 10), as the Reference FMUs' Stair does: the template for a model
-/// without continuous states, with time events, and that ends the simulation. Model exchange announces each
+/// simulation at `end` (9 s, where it reads 10), as the Reference FMUs' Stair does, plus its Integer input
+/// `offset` (0 unless set): the template for a model without continuous states, with time events, a discrete
+/// input (which model exchange takes in event mode), and that ends the simulation. Model exchange announces each
 /// second as a time event and says terminateSimulation at `end`; co-simulation ends the step that reaches `end`
 /// there ([`StepError::Terminate`]). `examples/stair.rs` exports it.
 #[derive(Debug, Clone)]
@@ -307,11 +308,19 @@ pub struct Stair {
     end: f64,
 }
 
+impl Stair {
+    /// The count at `time` with the input `offset` added.
+    fn count_with(values: &Values, v: &StairVars, time: f64) -> i32 {
+        Self::count_at(time).saturating_add(values.integer(v.offset))
+    }
+}
+
 /// Value references of [`Stair`]'s variables.
 #[derive(Debug, Clone)]
 pub struct StairVars {
     counter: usize,
     end: usize,
+    offset: usize,
 }
 
 /// A time within this of a whole second is that second (masters accumulate t += h in floating point).
@@ -340,7 +349,8 @@ impl Model for Stair {
     fn declare(t: &mut TableBuilder) -> StairVars {
         let counter = t.output_of("counter", Value::Integer(1), "1 plus the whole seconds since 0", &[]);
         let end = t.parameter("end", 9.0, Some("s"), "the time at which the model ends the simulation");
-        StairVars { counter, end }
+        let offset = t.input_of("offset", Value::Integer(0), "added to the count (taken at the next step or event)");
+        StairVars { counter, end, offset }
     }
 
     fn build(values: &Values, v: &StairVars) -> Result<Self, String> {
@@ -356,17 +366,17 @@ impl Model for Stair {
         Ok(())
     }
 
-    fn do_step(&mut self, _: &Values, _: &StairVars, time: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(&mut self, values: &Values, v: &StairVars, time: f64, h: f64) -> Result<(), StepError> {
         if time + h >= self.end - STAIR_EPSILON {
-            self.counter = Self::count_at(self.end);
+            self.counter = Self::count_with(values, v, self.end);
             return Err(StepError::Terminate(self.end));
         }
-        self.counter = Self::count_at(time + h);
+        self.counter = Self::count_with(values, v, time + h);
         Ok(())
     }
 
-    fn event(&mut self, _: &Values, _: &StairVars, time: f64) -> Result<EventUpdate, String> {
-        self.counter = Self::count_at(time);
+    fn event(&mut self, values: &Values, v: &StairVars, time: f64) -> Result<EventUpdate, String> {
+        self.counter = Self::count_with(values, v, time);
         let next = (time + STAIR_EPSILON).floor() + 1.0;
         Ok(EventUpdate {
             next_event_time: Some(next.min(self.end)),

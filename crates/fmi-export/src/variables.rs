@@ -101,6 +101,11 @@ impl TableBuilder {
         self.declare(name, Causality::Input, Variability::Continuous, Value::Real(start), unit, description)
     }
 
+    /// A discrete input of any type (Integer, Boolean, or a discrete Real): model exchange takes it in event mode.
+    pub fn input_of(&mut self, name: &str, start: Value, description: &str) -> usize {
+        self.declare(name, Causality::Input, Variability::Discrete, start, None, description)
+    }
+
     /// A calculated output that depends directly on the inputs `dependencies`.
     pub fn output(
         &mut self,
