@@ -39,11 +39,16 @@ pub fn listings(path: &Path) -> Result<Vec<Listing>> {
 }
 
 fn cells(v: &ScalarVariable, prefix: &str) -> [String; 7] {
+    let ty = if v.enumeration { "Enumeration" } else { v.fmi3.map_or(v.var_type.name(), |e| e.ty.name()) };
+    let ty = match &v.declared_type {
+        Some(declared) if ty == "Enumeration" => format!("{ty} ({declared})"),
+        _ => ty.to_owned(),
+    };
     [
         format!("{prefix}{}", v.name),
-        v.causality.word().to_owned(),
+        if v.structural { "structuralParameter" } else { v.causality.word() }.to_owned(),
         v.variability.word().to_owned(),
-        v.fmi3.map_or(v.var_type.name(), |e| e.ty.name()).to_owned(),
+        ty,
         v.unit.clone().unwrap_or_default(),
         v.start.clone().unwrap_or_default(),
         v.description.clone().unwrap_or_default(),
@@ -90,4 +95,40 @@ pub fn table(listings: &[Listing]) -> String {
         text.push('\n');
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enumerations_and_structural_parameters_are_shown_as_what_they_are() {
+        let listing = |xml: &str| {
+            let description = crate::model_description::parse(xml).unwrap();
+            table(&[Listing { component: None, shown: "m.fmu".into(), description }])
+        };
+        let fmi2 = listing(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{1}"><CoSimulation modelIdentifier="m"/>
+  <TypeDefinitions><SimpleType name="Mode"><Enumeration><Item name="a" value="1"/></Enumeration></SimpleType></TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="mode" valueReference="1" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="2" causality="parameter" variability="fixed"><Integer start="3"/></ScalarVariable>
+  </ModelVariables><ModelStructure/></fmiModelDescription>"#,
+        );
+        let line = |text: &str, name: &str| text.lines().find(|l| l.starts_with(name)).unwrap().to_owned();
+        assert!(line(&fmi2, "mode ").contains("Enumeration (Mode)"), "{fmi2}");
+        assert!(line(&fmi2, "n ").contains("Integer") && !line(&fmi2, "n ").contains("Enumeration"), "{fmi2}");
+        let fmi3 = listing(
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="{t}"><CoSimulation modelIdentifier="m"/>
+  <ModelVariables>
+    <UInt64 name="size" valueReference="1" causality="structuralParameter" variability="fixed" start="2"/>
+    <Float64 name="u" valueReference="2" causality="input"><Dimension valueReference="1"/></Float64>
+  </ModelVariables><ModelStructure/></fmiModelDescription>"#,
+        );
+        assert!(
+            line(&fmi3, "size ").contains("structuralParameter") && line(&fmi3, "size ").contains("UInt64"),
+            "{fmi3}"
+        );
+        assert!(line(&fmi3, "u[1] ").contains("input"), "{fmi3}");
+    }
 }

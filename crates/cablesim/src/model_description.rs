@@ -25,6 +25,12 @@ pub struct ScalarVariable {
     pub description: Option<String>,
     /// An FMI 3.0 scalar: the FMU's variable it is (an element of); None in FMI 2.0.
     pub fmi3: Option<Fmi3Scalar>,
+    /// An FMI 2.0 Enumeration (an Integer on the C interface; FMI 3.0's say so in their type).
+    pub enumeration: bool,
+    /// Its declared type (the `declaredType` attribute), if any.
+    pub declared_type: Option<String>,
+    /// An FMI 3.0 structural parameter (a parameter to cablesim, which never enters configuration mode).
+    pub structural: bool,
 }
 
 /// The types of FMI 3.0 variables.
@@ -542,6 +548,7 @@ fn variable(raw: RawScalarVariable, type_units: &[(String, String)]) -> Result<S
     let value_reference =
         vr.trim().parse().map_err(|_| fail!("variable {name}: valueReference=\"{vr}\" is not an unsigned integer"))?;
     // Enumerations are Integers on the C interface.
+    let enumeration = raw.enumeration.is_some();
     let (var_type, element) = [
         (VarType::Real, raw.real),
         (VarType::Integer, raw.integer),
@@ -571,6 +578,9 @@ fn variable(raw: RawScalarVariable, type_units: &[(String, String)]) -> Result<S
         derivative_of: None,
         description: raw.description,
         fmi3: None,
+        enumeration,
+        declared_type: element.declared_type.clone(),
+        structural: false,
     })
 }
 
@@ -603,6 +613,8 @@ mod tests {
         assert_eq!(md.variables[0].start, None);
         assert_eq!(md.variables[1].var_type, VarType::Integer);
         assert_eq!(md.variables[1].start.as_deref(), Some("1"));
+        assert!(md.variables[1].enumeration && !md.variables[0].enumeration);
+        assert_eq!(md.variables[1].declared_type.as_deref(), Some("E"));
         assert!(md.co_simulation.unwrap().can_handle_variable_communication_step_size);
         assert!(md.arrays.is_empty());
     }

@@ -452,6 +452,9 @@ fn scalar(
         derivative_of: None,
         description: d.raw.description.clone(),
         fmi3: Some(Fmi3Scalar { value_reference: d.value_reference, element, len: count, ty: d.ty }),
+        enumeration: false,
+        declared_type: d.raw.declared_type.clone(),
+        structural: d.raw.causality.as_deref().map(str::trim) == Some("structuralParameter"),
     })
 }
 
