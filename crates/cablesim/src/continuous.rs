@@ -228,7 +228,7 @@ impl Continuous {
                 self.h = h * (0.9 * error.powf(-0.2)).clamp(0.2, 1.0);
                 if !(self.h > resolution(t)) {
                     let reason = format!(
-                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e} times the tolerance; a stiff model needs --solver bdf)",
+                        "the model-exchange solver's step fell below {:.1e} s at t = {t} (error estimate {error:.3e} times the tolerance)",
                         resolution(t)
                     );
                     return Ok(Some(Stop::Stuck { at: t, reason }));
