@@ -14,6 +14,7 @@ from fmpy import simulate_fmu
 
 import closed_loop
 import containers
+from apart import simulate_apart
 
 HERE = pathlib.Path(__file__).parent
 
@@ -49,16 +50,18 @@ def test_master_matches_the_fmpy_composed_loop(cablesim, cable_robot_ssp, plant_
     assert difference < 1e-9, difference
 
 
-def compare_with_fmpy(cablesim, fmu, tmp_path, stop, step, start_values=None, env=None):
-    """cablesim and fmpy.simulate_fmu on the same FMU, same steps: every output column agrees."""
+def compare_with_fmpy(cablesim, fmu, tmp_path, stop, step, start_values=None, env=None, apart=False):
+    """cablesim and fmpy.simulate_fmu on the same FMU, same steps: every output column agrees. apart runs fmpy
+    in a child process (apart.py), for binaries that may break the process that ran them when it exits."""
     out = tmp_path / "cablesim.csv"
     args = [fmu, "--stop", str(stop), "--step", str(step), "--csv", str(out)]
     for k, v in (start_values or {}).items():
         args += ["--set", f"{k}={v}"]
     run_cablesim(cablesim, args, tmp_path, env=env)
     header, master = read_csv(out)
-    reference = simulate_fmu(fmu, stop_time=stop, step_size=step, output_interval=step,
-                             start_values=start_values or {}, output=header[1:])
+    simulate = simulate_apart if apart else simulate_fmu
+    reference = simulate(fmu, stop_time=stop, step_size=step, output_interval=step,
+                         start_values=start_values or {}, output=header[1:])
     assert len(reference) == len(master)
     assert np.max(np.abs(master[:, 0] - reference["time"])) < 1e-12
     for k, name in enumerate(header[1:], start=1):
@@ -97,7 +100,8 @@ def test_pythonfmu_fmu(cablesim, tmp_path):
         pytest.fail(f"this Python has no shared libpython ({lib}); pythonfmu FMUs need one")
     import os
     env = dict(os.environ, LD_PRELOAD=str(lib))
-    header, rows = compare_with_fmpy(cablesim, fmu, tmp_path, stop=5.0, step=0.01, start_values={"F": 0.5, "k": 2.0}, env=env)
+    header, rows = compare_with_fmpy(cablesim, fmu, tmp_path, stop=5.0, step=0.01, start_values={"F": 0.5, "k": 2.0}, env=env,
+                                    apart=True)
     x = rows[:, header.index("x")]
     assert abs(x[-1] - 0.25) < 0.2, "settles towards F / k"
     # --preload works as well as LD_PRELOAD.
