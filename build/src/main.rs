@@ -22,10 +22,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use cablesim::model_description::{parse, ModelDescription};
 use fmi_export::documentation::{escape, html};
 use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair};
 use fmi_export::{Definition, Model};
+use fmi_import::description::{parse, ModelDescription};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
 const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];

@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use super::error::{fail, IoContext, Result};
 use super::input::InputTable;
 use super::sinks::CsvWriter;
-use super::slave::Interface;
 use super::system::{ComponentSpec, Outputs, System, SystemSpec};
+use fmi_import::instance::Interface;
 
 /// `<Model>_ref.opt`: lines `Key, value`.
 #[derive(Debug, Clone, Copy, PartialEq)]

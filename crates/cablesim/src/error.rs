@@ -1,71 +1,19 @@
 //! The master's errors, as values that keep the facts: the instance, function, status and log of a failed FMI
-//! call, the file, the spec field or the command-line option at fault. Callers decide by matching on them
+//! call (the import's [`fmi_import::Error`], kept whole), the file, the spec field or the command-line option at
+//! fault. Callers decide by matching on them
 //! ([`Error::root`], [`Error::is_interrupted`], [`Error::fmi_failure`]); the text is only for people.
 
-use std::fmt;
 use std::path::PathBuf;
 
-/// An FMI status, as the master reports it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-    Pending,
-    /// A number outside the standard's enumeration.
-    Unknown(u32),
-}
-
-impl Status {
-    pub fn from_raw(status: u32) -> Status {
-        match status {
-            0 => Status::Ok,
-            1 => Status::Warning,
-            2 => Status::Discard,
-            3 => Status::Error,
-            4 => Status::Fatal,
-            5 => Status::Pending,
-            n => Status::Unknown(n),
-        }
-    }
-}
-
-impl fmt::Display for Status {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Status::Ok => f.write_str("OK"),
-            Status::Warning => f.write_str("Warning"),
-            Status::Discard => f.write_str("Discard"),
-            Status::Error => f.write_str("Error"),
-            Status::Fatal => f.write_str("Fatal"),
-            Status::Pending => f.write_str("Pending"),
-            Status::Unknown(n) => write!(f, "status {n}"),
-        }
-    }
-}
-
-/// The last lines of an FMU's log, as shown under a failed call.
-pub const LOG_LINES_SHOWN: usize = 10;
-
-fn log_suffix(log: &[String]) -> String {
-    if log.is_empty() {
-        String::new()
-    } else {
-        format!("\nthe FMU's log:\n{}", log[log.len().saturating_sub(LOG_LINES_SHOWN)..].join("\n"))
-    }
-}
+pub use fmi_import::error::{Status, LOG_LINES_SHOWN};
 
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// An FMI function returned a status worse than Warning (or NULL from fmi2Instantiate).
-    #[error("{instance}: {function} returned {status}{}", log_suffix(.log))]
-    Fmi { instance: String, function: String, status: Status, log: Vec<String> },
-    /// fmi2Instantiate returned NULL.
-    #[error("{instance}: fmi2Instantiate of {} returned NULL{}", .fmu.display(), log_suffix(.log))]
-    NotInstantiated { instance: String, fmu: PathBuf, log: Vec<String> },
+    /// Opening, reading or calling an FMU failed: a failed FMI call, a NULL instance, a bad archive or
+    /// description.
+    #[error(transparent)]
+    Fmu(fmi_import::Error),
     /// Ctrl-C or SIGTERM came during the work.
     #[error("interrupted")]
     Interrupted,
@@ -96,13 +44,17 @@ impl Error {
     }
 
     pub fn is_interrupted(&self) -> bool {
-        matches!(self.root(), Error::Interrupted)
+        match self.root() {
+            Error::Interrupted => true,
+            Error::Fmu(e) => e.is_interrupted(),
+            _ => false,
+        }
     }
 
     /// The failed FMI call underneath, if that is what this is: (instance, function, status, log lines).
     pub fn fmi_failure(&self) -> Option<(&str, &str, Status, &[String])> {
         match self.root() {
-            Error::Fmi { instance, function, status, log } => Some((instance, function, *status, log)),
+            Error::Fmu(e) => e.fmi_failure(),
             _ => None,
         }
     }
@@ -110,10 +62,7 @@ impl Error {
     /// The message in one line: the context and what failed, without the FMU's log.
     pub fn headline(&self) -> String {
         match self {
-            Error::Fmi { instance, function, status, .. } => format!("{instance}: {function} returned {status}"),
-            Error::NotInstantiated { instance, fmu, .. } => {
-                format!("{instance}: fmi2Instantiate of {} returned NULL", fmu.display())
-            }
+            Error::Fmu(e) => e.headline(),
             Error::Context { context, source } => format!("{context}: {}", source.headline()),
             other => other.to_string().lines().next().unwrap_or_default().to_owned(),
         }
@@ -144,6 +93,15 @@ impl Error {
 
 pub type Result<T> = std::result::Result<T, Error>;
 
+impl From<fmi_import::Error> for Error {
+    fn from(e: fmi_import::Error) -> Error {
+        match e {
+            fmi_import::Error::Interrupted => Error::Interrupted,
+            other => Error::Fmu(other),
+        }
+    }
+}
+
 /// Builds an [`Error::Invalid`] from a format string.
 macro_rules! fail {
     ($($arg:tt)*) => { $crate::error::Error::Invalid(format!($($arg)*)) };
@@ -163,9 +121,9 @@ pub trait Context<T> {
     fn context(self, what: impl FnOnce() -> String) -> Result<T>;
 }
 
-impl<T> Context<T> for Result<T> {
+impl<T, E: Into<Error>> Context<T> for std::result::Result<T, E> {
     fn context(self, what: impl FnOnce() -> String) -> Result<T> {
-        self.map_err(|e| e.within(what()))
+        self.map_err(|e| e.into().within(what()))
     }
 }
 
@@ -219,12 +177,12 @@ mod tests {
 
     #[test]
     fn the_root_and_the_facts_are_found_under_any_context() {
-        let e = Error::Fmi {
+        let e = Error::from(fmi_import::Error::Fmi {
             instance: "a".into(),
             function: "fmi2DoStep".into(),
             status: Status::Error,
             log: vec!["why".into()],
-        };
+        });
         let wrapped = e.within("component a").within("run 3");
         assert_eq!(
             wrapped.fmi_failure().map(|f| (f.0, f.1, f.2, f.3.len())),

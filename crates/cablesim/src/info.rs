@@ -4,9 +4,9 @@
 use std::path::Path;
 
 use crate::error::Result;
-use crate::fmu::{read_description, read_description_as};
-use crate::model_description::{ModelDescription, ScalarVariable};
 use crate::ssp::SspSystem;
+use fmi_import::description::{ModelDescription, ScalarVariable};
+use fmi_import::fmu::{read_description, read_description_as};
 
 /// One component's description, as listed.
 pub struct Listing {
@@ -104,7 +104,7 @@ mod tests {
     #[test]
     fn enumerations_and_structural_parameters_are_shown_as_what_they_are() {
         let listing = |xml: &str| {
-            let description = crate::model_description::parse(xml).unwrap();
+            let description = fmi_import::description::parse(xml).unwrap();
             table(&[Listing { component: None, shown: "m.fmu".into(), description }])
         };
         let fmi2 = listing(

@@ -2,46 +2,36 @@
 //! `cablesim` binary. It knows no model: what it runs, records and measures is said by the user, on the command
 //! line or in a study spec.
 //!
-//! [`fmu`] opens an `.fmu` (or an extracted folder), reads its description ([`model_description`] for FMI 2.0,
-//! [`model_description3`] for FMI 3.0) and loads the binary of each interface it declares (co-simulation, model
-//! exchange; one library when they share a modelIdentifier) through `libloading`, [`fmi2_sys`] and [`fmi3_sys`];
-//! [`slave`] (and [`slave3`]) wrap one instance in safe calls whose errors ([`error`]) keep the instance, the
-//! function, the status and the FMU's log; [`ssp`] reads SSP 1.0 systems; [`system`] connects components and
-//! steps them (Gauss-Seidel, Jacobi or sampled, each component at its own rate; the model-exchange components
-//! integrated together by [`continuous`], explicitly or with the stiff [`bdf`] solver) into [`sinks`] (memory, streamed CSV), feeding [`input`] files; a
-//! component's request to end the simulation is the run's normal end; [`study`] runs a system many times from a
-//! spec (grids, random draws, variants) and measures, judges and plots each run; [`cross_check`] runs an FMI
-//! cross-check vendor tree; [`archive`] unpacks archives within limits into the unpack [`cache`], and
-//! [`interrupt`] turns Ctrl-C into an error that cleans up.
+//! It is built on [`fmi_import`], which opens FMUs (archive, unpack cache, FMI 2.0 and 3.0 descriptions,
+//! binaries) and calls their instances. On top of it: [`ssp`] reads SSP 1.0 systems; [`system`] connects
+//! components and steps them (Gauss-Seidel, Jacobi or sampled, each component at its own rate; the
+//! model-exchange components integrated together by [`continuous`], explicitly or with the stiff [`bdf`]
+//! solver) into [`sinks`] (memory, streamed CSV), feeding [`input`] files; a component's request to end the
+//! simulation is the run's normal end; [`study`] runs a system many times from a spec (grids, random draws,
+//! variants) and measures, judges and plots each run; [`cross_check`] runs an FMI cross-check vendor tree;
+//! [`names`] resolves the names and patterns users write; [`error`] keeps the facts of what failed, the
+//! import's errors whole; [`interrupt`] turns Ctrl-C into an error that cleans up.
 //!
 //! What it is not: no FMI 1.0, no scheduled execution, no Jacobians from the FMUs' directional derivatives in the
-//! stiff solver (finite differences), integers kept in 32 bits, Binary and Clock variables neither read nor written; no
-//! physics, no plots of any particular model.
+//! stiff solver (finite differences), integers kept in 32 bits, Binary and Clock variables neither read nor
+//! written; no physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod archive;
 pub mod bdf;
-pub mod cache;
 pub mod cli;
 pub mod continuous;
 pub mod cross_check;
 pub mod error;
-pub mod fmu;
 pub mod info;
 pub mod input;
 pub mod interrupt;
-pub mod model_description;
-pub mod model_description3;
 pub mod names;
 pub mod plot;
 pub mod sinks;
-pub mod slave;
-pub mod slave3;
 pub mod ssp;
 pub mod study;
 pub mod system;
-pub mod xml;
 
 pub use error::{Error, Result};

@@ -8,7 +8,6 @@ use std::time::Instant;
 
 use cablesim::cli::{check_component_name, finite_time, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
-use cablesim::fmu::{read_description, read_description_as};
 use cablesim::info::{is_system, listings, table};
 use cablesim::sinks::CsvWriter;
 use cablesim::ssp::SspSystem;
@@ -17,6 +16,7 @@ use cablesim::study::plots::write_plots;
 use cablesim::study::{parse_range, Plan, RunStatus};
 use cablesim::system::{ComponentSpec, ConnectionSpec, Event, OnDiscard, Outputs, Schedule, System, SystemSpec};
 use clap::{Args, Parser, Subcommand};
+use fmi_import::fmu::{read_description, read_description_as};
 
 #[derive(Parser)]
 #[command(
@@ -33,7 +33,7 @@ struct Cli {
     #[arg(long, global = true, value_name = "SIZE", default_value = "1G", value_parser = parse_size)]
     max_unpacked: u64,
     /// Most entries one .fmu or .ssp may hold.
-    #[arg(long, global = true, value_name = "N", default_value_t = cablesim::archive::DEFAULT_LIMITS.max_entries)]
+    #[arg(long, global = true, value_name = "N", default_value_t = fmi_import::archive::DEFAULT_LIMITS.max_entries)]
     max_entries: u64,
     /// Where .fmu and .ssp archives are unpacked once and reused (by content), or `off` for a temporary folder
     /// per open. Default: $CABLESIM_CACHE, else $XDG_CACHE_HOME/cablesim, else ~/.cache/cablesim.
@@ -46,7 +46,7 @@ struct Cli {
 }
 
 fn parse_size(text: &str) -> std::result::Result<u64, String> {
-    cablesim::archive::parse_size(text)
+    fmi_import::archive::parse_size(text)
 }
 
 #[derive(Subcommand)]
@@ -317,7 +317,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         let pattern = pattern.trim();
         let mut found = false;
         for c in components.iter_mut().filter(|c| cablesim::names::matches(pattern, &c.name)) {
-            c.interface = cablesim::slave::Interface::ModelExchange;
+            c.interface = fmi_import::instance::Interface::ModelExchange;
             found = true;
         }
         if !found {
@@ -559,11 +559,11 @@ fn cross_check(args: CrossCheckArgs) -> Result<()> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    cablesim::archive::set_limits(cablesim::archive::Limits {
+    fmi_import::archive::set_limits(fmi_import::archive::Limits {
         max_unpacked: cli.max_unpacked,
         max_entries: cli.max_entries,
     });
-    cablesim::cache::configure(cablesim::cache::from_settings(
+    fmi_import::cache::configure(fmi_import::cache::from_settings(
         cli.cache.as_deref().map(Path::as_os_str),
         cli.cache_size,
     ));

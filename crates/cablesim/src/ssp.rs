@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use super::archive::Checked;
 use super::error::{fail, Context, Result};
-use super::fmu::{unpack, Unpacked};
 use super::system::{ComponentSpec, ConnectionSpec};
-use super::xml::from_xml;
+use fmi_import::archive::Checked;
+use fmi_import::fmu::{unpack, Unpacked};
+use fmi_import::xml::from_xml;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SspComponent {
@@ -423,7 +423,7 @@ mod tests {
     use super::*;
 
     fn system(ssd: &str, files: &[(&str, &str)]) -> Result<SspSystem> {
-        let dir = crate::fmu::TempDir::new("ssp-test").unwrap();
+        let dir = fmi_import::fmu::TempDir::new("ssp-test").unwrap();
         std::fs::write(dir.0.join("SystemStructure.ssd"), ssd).unwrap();
         for (name, text) in files {
             std::fs::create_dir_all(dir.0.join(name).parent().unwrap()).unwrap();

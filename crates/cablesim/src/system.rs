@@ -23,12 +23,12 @@ use std::rc::Rc;
 use super::cli::qualified;
 use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
 use super::error::{fail, Context, Error, Result};
-use super::fmu::Fmu;
 use super::input::InputTable;
-use super::model_description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
 use super::names::{did_you_mean, select};
 use super::sinks::Sink;
-use super::slave::{parse_value, Experiment, Interface, Slave, StepOutcome, Value};
+use fmi_import::description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
+use fmi_import::fmu::Fmu;
+use fmi_import::instance::{parse_value, Experiment, Interface, Slave, StepOutcome, Value};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Schedule {

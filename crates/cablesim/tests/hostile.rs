@@ -10,7 +10,7 @@ use std::process::Command;
 
 mod common;
 
-use cablesim::fmu::TempDir;
+use fmi_import::fmu::TempDir;
 
 fn base_entries() -> Vec<(String, Vec<u8>)> {
     let root = common::example_fmu("Passthrough");

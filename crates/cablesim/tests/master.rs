@@ -9,10 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use cablesim::error::Error;
-use cablesim::fmu::Fmu;
 use cablesim::sinks::Results;
 use cablesim::system::{ComponentSpec, ConnectionSpec, Event, OnDiscard, Outputs, Schedule, System, SystemSpec};
 use common::{cablesim, coupled_ssp, example_archive, example_fmu, scratch, zip_folder};
+use fmi_import::fmu::Fmu;
 
 fn path(p: &Path) -> &str {
     p.to_str().unwrap()

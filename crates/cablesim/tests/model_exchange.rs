@@ -7,9 +7,9 @@ mod common;
 
 use cablesim::continuous::Solver;
 use cablesim::sinks::Results;
-use cablesim::slave::Interface;
 use cablesim::system::{ComponentSpec, ConnectionSpec, Outputs, System, SystemSpec};
 use common::{cablesim, example_fmu, scratch};
+use fmi_import::instance::Interface;
 
 fn component(name: &str, id: &str, interface: Interface) -> ComponentSpec {
     ComponentSpec { interface, ..ComponentSpec::new(name, &example_fmu(id)) }

@@ -1,5 +1,6 @@
 //! The master knows no model: no name, default or constant of the cable robot (or of its paper) anywhere in
-//! the crate's sources, manifest or build script. What a study records, measures and passes is its spec's.
+//! the crate's sources and manifest, nor in those of the import crate below it (`fmi-import`) and its build
+//! script. What a study records, measures and passes is its spec's.
 
 use std::path::{Path, PathBuf};
 
@@ -40,9 +41,12 @@ fn words(text: &str) -> Vec<String> {
 #[test]
 fn the_master_names_nothing_of_the_robot() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut files = vec![root.join("Cargo.toml"), root.join("build.rs")];
+    let import = root.join("../fmi-import");
+    let mut files = vec![root.join("Cargo.toml"), import.join("Cargo.toml"), import.join("build.rs")];
     sources(&root.join("src"), &mut files);
-    assert!(files.len() > 10, "{files:?}");
+    sources(&import.join("src"), &mut files);
+    sources(&import.join("examples"), &mut files);
+    assert!(files.len() > 20, "{files:?}");
     let mut found = vec![];
     for file in &files {
         let text = std::fs::read_to_string(file).unwrap();

@@ -14,12 +14,12 @@ use cablerobot::plant::{ElasticPlant, Plant, PlantInput};
 use cablerobot::scenario::{paper_controller_params, paper_plant_params};
 use cablerobot_integration_tests::fmu_dir;
 use cablesim::sinks::{CsvWriter, Sink};
-use cablesim::slave::{callbacks, LogSink};
 use cablesim::ssp::SspSystem;
 use cablesim::system::{ComponentSpec, ConnectionSpec, Outputs, Schedule, System, SystemSpec};
 use fmi_export::example::{MassSpring, Passthrough};
 use fmi_export::export::{self, sys, OK};
 use fmi_export::{Definition, Model};
+use fmi_import::instance::{callbacks, LogSink};
 use nalgebra::Vector3;
 
 struct Counting;
@@ -285,7 +285,7 @@ fn the_masters_step_loop_does_not_allocate() {
     for schedule in [Schedule::GaussSeidel, Schedule::Jacobi] {
         let mut me = SystemSpec { schedule, ..spec.clone() };
         for c in &mut me.components {
-            c.interface = cablesim::slave::Interface::ModelExchange;
+            c.interface = fmi_import::instance::Interface::ModelExchange;
         }
         let (allocated, rows) = master_allocations(me, false);
         assert_eq!((allocated, rows), (0, 2001), "{schedule:?}");

@@ -3,9 +3,9 @@
 
 use std::ffi::CString;
 
-use cablesim::slave::{callbacks, LogSink};
 use fmi_export::export::{self, sys, ERROR, OK};
 use fmi_export::{Definition, Model, ModelInfo, StepError, TableBuilder, Values};
+use fmi_import::instance::{callbacks, LogSink};
 
 #[derive(Clone)]
 struct Bomb;

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
-use cablesim::fmu::TempDir;
+use fmi_import::fmu::TempDir;
 use proptest::prelude::*;
 
 // --- a per-thread peak of live heap bytes -------------------------------------------------------------------
@@ -212,7 +212,7 @@ fn ssp_dir() -> &'static Path {
         let dir = TempDir::new("fuzz-ssp").unwrap();
         let ssp = root().join("target/fmu/CableRobot.ssp");
         assert!(ssp.exists(), "{} is missing: run `cargo xtask fmu` first", ssp.display());
-        cablesim::archive::extract(&ssp, &dir.0, &|_| true).unwrap();
+        fmi_import::archive::extract(&ssp, &dir.0, &|_| true).unwrap();
         dir
     })
     .0
@@ -256,12 +256,12 @@ proptest! {
         let input = mutate(&descriptions()[which], seed);
         DIR.with(|dir| {
             std::fs::write(dir.join("modelDescription.xml"), &input).unwrap();
-            if let Err(e) = bounded(input.len(), || cablesim::fmu::read_description(dir)) {
+            if let Err(e) = bounded(input.len(), || fmi_import::fmu::read_description(dir)) {
                 names(&e.to_string(), "modelDescription.xml");
             }
         });
         if let Ok(text) = std::str::from_utf8(&input) {
-            let _ = bounded(input.len(), || cablesim::model_description::parse(text));
+            let _ = bounded(input.len(), || fmi_import::description::parse(text));
         }
     }
 
@@ -348,10 +348,10 @@ proptest! {
                 let _ = qualified(t, &["plant"], "--outputs", t);
                 if let Err(e) = step_of(t) { names(&e.to_string(), "--step-of"); }
                 let _ = check_component_name(t, "x.fmu");
-                let _ = cablesim::archive::parse_size(t);
-                let md = cablesim::model_description::parse(std::str::from_utf8(&descriptions()[0]).unwrap()).unwrap();
+                let _ = fmi_import::archive::parse_size(t);
+                let md = fmi_import::description::parse(std::str::from_utf8(&descriptions()[0]).unwrap()).unwrap();
                 for v in md.variables.iter().take(40) {
-                    if let Err(e) = cablesim::slave::parse_value(v, t) { names(&e.to_string(), &v.name); }
+                    if let Err(e) = fmi_import::instance::parse_value(v, t) { names(&e.to_string(), &v.name); }
                 }
             });
         }

@@ -4,10 +4,10 @@
 //! `cargo xtask fmu` first (the test command runs it).
 
 use cablerobot_integration_tests::{cablesim, fmu_dir, metric, paper_plan, paper_run};
-use cablesim::fmu::TempDir;
 use cablesim::sinks::Results;
 use cablesim::ssp::SspSystem;
 use cablesim::system::{ComponentSpec, ConnectionSpec, Schedule, System, SystemSpec};
+use fmi_import::fmu::TempDir;
 
 #[test]
 fn the_paper_spec_reproduces_the_paper_with_both_schedules() {

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use cablerobot_integration_tests::{cablesim, fmu_dir, workspace};
-use cablesim::fmu::TempDir;
+use fmi_import::fmu::TempDir;
 
 /// Writes a spec that includes the paper's, on the packaged system, followed by `body`; runs `cablesim sweep`.
 fn sweep(dir: &Path, body: &str, args: &[&str]) -> (i32, String, String) {

@@ -21,14 +21,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rand::SeedableRng;
 
 use crate::error::{spec_error, Error, Result};
-use crate::fmu::{read_description_as, Fmu};
-use crate::interrupt::INTERRUPTED;
-use crate::model_description::{ModelDescription, ScalarVariable, VarType};
+use crate::interrupt;
 use crate::names::select;
 use crate::sinks::Sink;
-use crate::slave::parse_value;
 use crate::ssp::SspSystem;
 use crate::system::{open_fmus, ComponentSpec, ConnectionSpec, Outputs, RunReport, Schedule, System, SystemSpec};
+use fmi_import::description::{ModelDescription, ScalarVariable, VarType};
+use fmi_import::fmu::{read_description_as, Fmu};
+use fmi_import::instance::parse_value;
 
 use metrics::{Measure, Measured, Metric};
 use spec::{CriterionSpec, PlotSpec, Reduction, StudySpec, VariantSpec};
@@ -232,7 +232,10 @@ impl Plan {
         Self::model_exchange(&spec, &mut components)?;
         let known = Components {
             names: components.iter().map(|c| c.name.clone()).collect(),
-            descriptions: components.iter().map(|c| read_description_as(&c.fmu, &c.shown)).collect::<Result<_>>()?,
+            descriptions: components
+                .iter()
+                .map(|c| Ok(read_description_as(&c.fmu, &c.shown)?))
+                .collect::<Result<_>>()?,
         };
         let (start, stop, step) = Self::times(&spec, &system, &known)?;
         Self::check_fixed(&known, &spec.fixed, "fixed")?;
@@ -318,7 +321,7 @@ impl Plan {
         for (k, pattern) in spec.model_exchange.iter().enumerate() {
             let mut found = false;
             for c in components.iter_mut().filter(|c| crate::names::matches(pattern, &c.name)) {
-                c.interface = crate::slave::Interface::ModelExchange;
+                c.interface = fmi_import::instance::Interface::ModelExchange;
                 found = true;
             }
             if !found {
@@ -749,7 +752,7 @@ impl Plan {
             let mut rows = vec![];
             loop {
                 let index = next.fetch_add(1, Ordering::Relaxed);
-                if index >= range.end || INTERRUPTED.load(Ordering::Relaxed) {
+                if index >= range.end || interrupt::is_set() {
                     break;
                 }
                 let Some(row) = self.run_one(&mut worker, index) else { break };

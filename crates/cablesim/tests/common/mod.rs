@@ -91,8 +91,8 @@ pub fn cablesim(args: &[&str], cwd: &Path) -> (i32, String, String) {
 }
 
 /// A fresh folder under the system's temporary folder, removed on drop.
-pub fn scratch(label: &str) -> cablesim::fmu::TempDir {
-    cablesim::fmu::TempDir::new(label).unwrap()
+pub fn scratch(label: &str) -> fmi_import::fmu::TempDir {
+    fmi_import::fmu::TempDir::new(label).unwrap()
 }
 
 /// Two mass-spring models as an SSP folder in `dir`: `a` oscillates freely from x0 = 1 m, and its position

@@ -10,15 +10,17 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use fmi2_sys::{Fmi2CsFunctions, Fmi2Functions, Fmi2MeFunctions};
 use fmi3_sys::Fmi3Functions;
 
-use super::error::{fail, Context, IoContext, Result};
-use super::model_description::{parse, ModelDescription};
+use crate::description::{parse, ModelDescription};
+use crate::error::{fail, Context, IoContext, Result};
 
-/// The platform folder of binaries on this machine: FMI 2.0's name for it, and FMI 3.0's.
+/// The platform folder of binaries on this machine, as FMI 2.0 names it.
 pub const PLATFORM: &str = "linux64";
+/// The same folder as FMI 3.0 names it.
 pub const PLATFORM3: &str = "x86_64-linux";
 
 /// The functions of an FMU's binary, by the standard it implements.
 pub enum Api {
+    /// An FMI 2.0 binary.
     Fmi2 {
         /// The 25 common functions, valid while the library is loaded.
         functions: Box<Fmi2Functions>,
@@ -33,6 +35,7 @@ pub enum Api {
 
 /// One loaded binary of an FMU: `binaries/<platform>/<modelIdentifier>.so` and its functions.
 pub struct Binary {
+    /// Its modelIdentifier, the file's name without the extension.
     pub model_identifier: String,
     /// The binary's functions, valid while `_library` is loaded.
     pub api: Api,
@@ -74,6 +77,7 @@ const FMI3_MODEL_EXCHANGE: [&str; 11] = [
 pub struct TempDir(pub PathBuf);
 
 impl TempDir {
+    /// A new empty folder whose name holds `label` (made safe).
     pub fn new(label: &str) -> Result<Self> {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let safe: String = label.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
@@ -96,11 +100,14 @@ impl Drop for TempDir {
 /// Where an archive was unpacked: the unpack cache (shared, kept), or a private temporary folder (removed on drop).
 #[derive(Debug)]
 pub enum Unpacked {
-    Cached(super::cache::Entry),
+    /// In the unpack cache, locked while it is used.
+    Cached(crate::cache::Entry),
+    /// In a private folder, removed on drop.
     Temp(TempDir),
 }
 
 impl Unpacked {
+    /// The folder the archive's files are in.
     pub fn path(&self) -> &Path {
         match self {
             Unpacked::Cached(entry) => &entry.path,
@@ -112,12 +119,12 @@ impl Unpacked {
 /// Unpacks the entries of the checked `archive` that `wanted` selects: into the unpack cache when there is one
 /// and `private` is false, else into a new temporary folder named after `label`.
 pub fn unpack(
-    archive: &mut super::archive::Checked,
+    archive: &mut crate::archive::Checked,
     label: &str,
     private: bool,
     wanted: &dyn Fn(&str) -> bool,
 ) -> Result<Unpacked> {
-    if let Some(cache) = super::cache::current().filter(|_| !private) {
+    if let Some(cache) = crate::cache::current().filter(|_| !private) {
         if let Some(entry) = cache.unpack(archive, wanted)? {
             return Ok(Unpacked::Cached(entry));
         }
@@ -158,7 +165,7 @@ fn description_in(root: &Path, shown: &Path) -> Result<ModelDescription> {
 }
 
 /// The description inside a checked `.fmu` archive, read without unpacking anything.
-fn description_of(archive: &mut super::archive::Checked, shown: &Path) -> Result<ModelDescription> {
+fn description_of(archive: &mut crate::archive::Checked, shown: &Path) -> Result<ModelDescription> {
     let xml = archive
         .read_text("modelDescription.xml")?
         .ok_or_else(|| fail!("{}: no modelDescription.xml in the FMU", shown.display()))?;
@@ -179,7 +186,7 @@ pub fn read_description_as(path: &Path, shown: &str) -> Result<ModelDescription>
     if !path.exists() {
         return Err(fail!("{shown}: no such file"));
     }
-    description_of(&mut super::archive::Checked::open_as(path, shown)?, shown_path)
+    description_of(&mut crate::archive::Checked::open_as(path, shown)?, shown_path)
 }
 
 /// How pythonfmu FMUs are told apart: they ship the name of their Python module here.
@@ -187,10 +194,13 @@ const PYTHONFMU_MARKER: &str = "resources/slavemodule.txt";
 
 /// An FMU ready to instantiate: its files on disk, its description, and its loaded binary.
 pub struct Fmu {
+    /// The path the FMU was opened from (an archive or a folder).
     pub path: PathBuf,
     /// The FMU as messages name it: the user's file, never a temporary folder.
     pub shown: String,
+    /// The folder its files are in (the archive unpacked, or the folder).
     pub root: PathBuf,
+    /// Its modelDescription.xml, read.
     pub description: ModelDescription,
     /// The binary of `<CoSimulation>`, if the FMU declares it and ships it for this platform.
     pub co_simulation: Option<Binary>,
@@ -211,6 +221,7 @@ impl std::fmt::Debug for Fmu {
 }
 
 impl Fmu {
+    /// Opens the FMU at `path` (an `.fmu` archive or an extracted folder) and loads its binaries.
     pub fn open(path: &Path) -> Result<Fmu> {
         Fmu::open_as(path, &path.display().to_string())
     }
@@ -226,7 +237,7 @@ impl Fmu {
         let (description, archive) = if path.is_dir() {
             (description_in(path, shown_path)?, None)
         } else {
-            let mut archive = super::archive::Checked::open_as(path, shown)?;
+            let mut archive = crate::archive::Checked::open_as(path, shown)?;
             (description_of(&mut archive, shown_path)?, Some(archive))
         };
         let fmi3 = description.is_fmi3();
@@ -241,12 +252,12 @@ impl Fmu {
         let me_id = description.model_exchange.as_ref().map(|m| m.model_identifier.clone());
         if cs_id.is_none() && me_id.is_none() {
             let only = if description.scheduled_execution {
-                " (only <ScheduledExecution>, which cablesim does not run)"
+                " (only <ScheduledExecution>, which this import does not run)"
             } else {
                 ""
             };
             return Err(fail!(
-                "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}: cablesim runs co-simulation and model exchange only"
+                "{shown}: declares neither <CoSimulation> nor <ModelExchange>{only}: co-simulation and model exchange are run, nothing else"
             ));
         }
         let entry = |id: &str| binary_entry(platform, id);
@@ -294,10 +305,10 @@ impl Fmu {
     }
 
     /// The binary that serves `interface`, if the FMU has it for this platform.
-    pub fn binary(&self, interface: super::slave::Interface) -> Option<&Binary> {
+    pub fn binary(&self, interface: crate::instance::Interface) -> Option<&Binary> {
         match interface {
-            super::slave::Interface::CoSimulation => self.co_simulation.as_ref(),
-            super::slave::Interface::ModelExchange => self.model_exchange.as_ref(),
+            crate::instance::Interface::CoSimulation => self.co_simulation.as_ref(),
+            crate::instance::Interface::ModelExchange => self.model_exchange.as_ref(),
         }
     }
 
@@ -319,7 +330,7 @@ fn binary_entry(platform: &str, id: &str) -> String {
 }
 
 /// The error for an FMU none of whose interfaces (modelIdentifiers `ids`) has a binary for `platform`.
-fn missing_binaries(shown: &str, platform: &str, ids: &[&Option<String>]) -> super::error::Error {
+fn missing_binaries(shown: &str, platform: &str, ids: &[&Option<String>]) -> crate::error::Error {
     let mut entries: Vec<String> =
         ids.iter().filter_map(|id| id.as_deref()).map(|id| binary_entry(platform, id)).collect();
     entries.dedup();
@@ -404,6 +415,6 @@ pub fn file_uri(path: &Path) -> String {
 mod tests {
     #[test]
     fn file_uris_are_percent_encoded() {
-        assert_eq!(super::file_uri(std::path::Path::new("/tmp/a b/r%s")), "file:///tmp/a%20b/r%25s");
+        assert_eq!(crate::fmu::file_uri(std::path::Path::new("/tmp/a b/r%s")), "file:///tmp/a%20b/r%25s");
     }
 }

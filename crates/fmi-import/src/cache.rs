@@ -21,8 +21,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, SystemTime};
 
-use super::archive::Checked;
-use super::error::{fail, IoContext, Result};
+use crate::archive::Checked;
+use crate::error::{fail, IoContext, Result};
 
 /// The default size limit.
 pub const DEFAULT_SIZE: u64 = 1 << 30;
@@ -32,7 +32,9 @@ const STALE_FILL: Duration = Duration::from_secs(3600);
 /// A cache folder and its size limit.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Cache {
+    /// The folder.
     pub dir: PathBuf,
+    /// How many bytes it may hold before the least recently used entries are removed.
     pub limit: u64,
 }
 
@@ -56,7 +58,7 @@ pub fn current() -> Option<Cache> {
 /// environment (`CABLESIM_CACHE`, `CABLESIM_CACHE_SIZE`) and then on the defaults.
 pub fn from_settings(setting: Option<&std::ffi::OsStr>, limit: Option<u64>) -> Option<Cache> {
     let limit = limit
-        .or_else(|| std::env::var("CABLESIM_CACHE_SIZE").ok().and_then(|s| super::archive::parse_size(&s).ok()))
+        .or_else(|| std::env::var("CABLESIM_CACHE_SIZE").ok().and_then(|s| crate::archive::parse_size(&s).ok()))
         .unwrap_or(DEFAULT_SIZE);
     let from_env = std::env::var_os("CABLESIM_CACHE");
     location(setting.or(from_env.as_deref())).map(|dir| Cache { dir, limit })
@@ -79,6 +81,7 @@ fn location(setting: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
 /// An unpacked archive in the cache, kept from eviction while this is alive.
 #[derive(Debug)]
 pub struct Entry {
+    /// The folder the archive is unpacked in.
     pub path: PathBuf,
     _lock: File,
 }

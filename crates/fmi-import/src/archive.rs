@@ -6,8 +6,8 @@ use std::io::Read;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::error::{fail, Error, IoContext, Result};
-use super::interrupt;
+use crate::error::{fail, Error, IoContext, Result};
+use crate::interrupt;
 
 /// Limits on what one archive may unpack to: large enough for any real FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,6 +18,7 @@ pub struct Limits {
     pub max_entries: u64,
 }
 
+/// The limits unless [`set_limits`] says otherwise: 1 GiB unpacked, 100 000 entries.
 pub const DEFAULT_LIMITS: Limits = Limits { max_unpacked: 1 << 30, max_entries: 100_000 };
 
 static MAX_UNPACKED: AtomicU64 = AtomicU64::new(DEFAULT_LIMITS.max_unpacked);
@@ -28,6 +29,7 @@ pub fn limits() -> Limits {
     Limits { max_unpacked: MAX_UNPACKED.load(Ordering::Relaxed), max_entries: MAX_ENTRIES.load(Ordering::Relaxed) }
 }
 
+/// Sets the limits every archive of this process is opened with from now on.
 pub fn set_limits(limits: Limits) {
     MAX_UNPACKED.store(limits.max_unpacked, Ordering::Relaxed);
     MAX_ENTRIES.store(limits.max_entries, Ordering::Relaxed);
@@ -89,6 +91,7 @@ pub struct Checked {
 }
 
 impl Checked {
+    /// Opens `archive` and checks every entry against the limits and for paths that leave the folder.
     pub fn open(archive: &Path) -> Result<Checked> {
         Checked::open_as(archive, &archive.display().to_string())
     }
@@ -138,7 +141,7 @@ impl Checked {
         self.entries.iter().find(|e| e.name == name).map(|e| e.size)
     }
 
-    fn oversize(&self, name: &str, size: u64) -> super::error::Error {
+    fn oversize(&self, name: &str, size: u64) -> crate::error::Error {
         fail!(
             "{}: entry \"{name}\" holds more than the {} its header declares; the archive is damaged or hostile",
             self.path.display(),
@@ -154,7 +157,7 @@ impl Checked {
         };
         if size > MAX_TEXT {
             return Err(fail!(
-                "{shown}: {name} declares {}, more than the {} cablesim reads",
+                "{shown}: {name} declares {}, more than the {} this import reads",
                 human(size),
                 human(MAX_TEXT)
             ));

@@ -5,7 +5,7 @@ use quick_xml::events::Event;
 use quick_xml::Reader;
 use serde::de::DeserializeOwned;
 
-use super::error::{fail, Result};
+use crate::error::{fail, Result};
 
 /// The 1-based line of byte offset `position` in `xml`.
 fn line_at(xml: &str, position: u64) -> usize {

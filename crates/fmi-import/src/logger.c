@@ -4,36 +4,36 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-extern void cablesim_log_message(void *environment, const char *instance, unsigned int status,
+extern void fmi_import_log_message(void *environment, const char *instance, unsigned int status,
                                  const char *category, const char *message);
 
-void cablesim_logger(void *environment, const char *instance, unsigned int status, const char *category,
+void fmi_import_logger(void *environment, const char *instance, unsigned int status, const char *category,
                      const char *format, ...) {
   char small[1024];
   va_list args;
   if (!format) {
-    cablesim_log_message(environment, instance, status, category, "");
+    fmi_import_log_message(environment, instance, status, category, "");
     return;
   }
   va_start(args, format);
   int n = vsnprintf(small, sizeof small, format, args);
   va_end(args);
   if (n < 0) {
-    cablesim_log_message(environment, instance, status, category, format);
+    fmi_import_log_message(environment, instance, status, category, format);
     return;
   }
   if ((size_t)n < sizeof small) {
-    cablesim_log_message(environment, instance, status, category, small);
+    fmi_import_log_message(environment, instance, status, category, small);
     return;
   }
   char *large = malloc((size_t)n + 1);
   if (!large) {
-    cablesim_log_message(environment, instance, status, category, small);
+    fmi_import_log_message(environment, instance, status, category, small);
     return;
   }
   va_start(args, format);
   vsnprintf(large, (size_t)n + 1, format, args);
   va_end(args);
-  cablesim_log_message(environment, instance, status, category, large);
+  fmi_import_log_message(environment, instance, status, category, large);
   free(large);
 }

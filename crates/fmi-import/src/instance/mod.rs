@@ -1,6 +1,6 @@
 //! One instantiated FMU and its calls, as safe methods that turn every non-OK status into a message that
 //! names the instance and the function, with the FMU's own log attached. FMI 2.0 here; the same methods of an
-//! FMI 3.0 instance are in [`super::slave3`].
+//! FMI 3.0 instance are in [`fmi3`].
 
 use std::ffi::{c_char, c_uint, c_void, CStr, CString};
 use std::rc::Rc;
@@ -8,14 +8,16 @@ use std::sync::Mutex;
 
 use fmi2_sys as s;
 
-use super::error::{fail, Error, Result, Status, LOG_LINES_SHOWN};
-use super::fmu::{Api, Fmu};
-use super::model_description::{ScalarVariable, VarType};
-use super::names::did_you_mean;
+use crate::description::{ScalarVariable, VarType};
+use crate::error::{fail, Error, Result, Status, LOG_LINES_SHOWN};
+use crate::fmu::{Api, Fmu};
+use crate::suggest::did_you_mean;
+
+pub mod fmi3;
 
 unsafe extern "C" {
-    /// logger.c: formats the printf-style message and calls [`cablesim_log_message`].
-    fn cablesim_logger(
+    /// logger.c: formats the printf-style message and calls [`fmi_import_log_message`].
+    fn fmi_import_logger(
         environment: *mut c_void,
         instance: *const c_char,
         status: c_uint,
@@ -31,7 +33,9 @@ unsafe extern "C" {
 /// Where one instance's log goes: kept, and printed as it comes (warnings, or everything with `--log`).
 #[derive(Debug, Default)]
 pub struct LogSink {
+    /// Print every message as it comes, not only warnings and errors.
     pub echo_all: bool,
+    /// Every message so far, as `[status] category: text` lines.
     pub lines: Mutex<Vec<String>>,
     /// The instance's name, for FMI 3.0 (whose logger is not told it).
     pub instance: String,
@@ -49,7 +53,7 @@ impl LogSink {
 
 /// Called by logger.c with the message already formatted; `environment` is the instance's [`LogSink`].
 #[unsafe(no_mangle)]
-pub extern "C" fn cablesim_log_message(
+pub extern "C" fn fmi_import_log_message(
     environment: *mut c_void,
     instance: *const c_char,
     status: c_uint,
@@ -120,14 +124,17 @@ pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
 /// The outcome of a DoStep that did not fail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
+    /// The step was taken to its end.
     Completed,
     /// The FMU could not take the step; it stays at `last_successful_time`.
     Discarded {
+        /// The time the instance reached.
         last_successful_time: f64,
     },
     /// The FMU asked the master to end the simulation (FMI 2.0: a Discard with fmi2Terminated; FMI 3.0:
     /// terminateSimulation), having reached `at`: a normal end, not a failure.
     Terminated {
+        /// The time at which it asked.
         at: f64,
     },
 }
@@ -135,7 +142,9 @@ pub enum StepOutcome {
 /// What a master tells an instance of the run before initializing it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Experiment {
+    /// The start time, s.
     pub start: f64,
+    /// The stop time, s, if the master promises one.
     pub stop: Option<f64>,
     /// The relative tolerance the FMU's own solver (co-simulation) or its algebraic solvers are to keep.
     pub tolerance: Option<f64>,
@@ -144,6 +153,7 @@ pub struct Experiment {
 /// Which interface an instance serves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Interface {
+    /// The FMU integrates itself over each communication step (its DoStep).
     #[default]
     CoSimulation,
     /// The master integrates the instance's continuous states itself.
@@ -153,14 +163,22 @@ pub enum Interface {
 /// What one model-exchange event iteration (fmi2NewDiscreteStates) reported.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventInfo {
+    /// Another event iteration is needed.
     pub new_discrete_states_needed: bool,
+    /// The model asks to end the simulation.
     pub terminate: bool,
+    /// The continuous states changed (the master reads them again).
     pub states_changed: bool,
+    /// The time of the next time event, if the model knows one.
     pub next_event_time: Option<f64>,
 }
 
+/// One instance of an FMU, FMI 2.0 or 3.0, co-simulation or model exchange: each FMI call a safe method whose
+/// error names the instance and the function and carries the FMU's log. Freed (and terminated if need be) on drop.
 pub struct Slave {
+    /// The instance's name, as instantiation was given it.
     pub name: String,
+    /// The interface it was instantiated for.
     pub interface: Interface,
     /// Shared by every instance of this FMU in one thread (a sweep opens each FMU once per worker).
     pub fmu: Rc<Fmu>,
@@ -181,7 +199,7 @@ pub struct Slave {
 /// library's allocator. `sink` must outlive every instance created with them.
 pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
     s::fmi2CallbackFunctions {
-        logger: Some(cablesim_logger),
+        logger: Some(fmi_import_logger),
         allocateMemory: Some(calloc),
         freeMemory: Some(free),
         stepFinished: None,
@@ -190,6 +208,8 @@ pub fn callbacks(sink: &LogSink) -> s::fmi2CallbackFunctions {
 }
 
 impl Slave {
+    /// fmi2Instantiate (or fmi3InstantiateCoSimulation / fmi3InstantiateModelExchange) of `fmu` as `name`;
+    /// `logging_on` turns on the FMU's debug logging and prints every message.
     pub fn instantiate(fmu: Rc<Fmu>, name: &str, logging_on: bool, interface: Interface) -> Result<Slave> {
         let Some(binary) = fmu.binary(interface) else {
             let (declared, word) = match interface {
@@ -237,7 +257,7 @@ impl Slave {
                 )
             },
             Api::Fmi3(functions) => unsafe {
-                super::slave3::instantiate(functions, interface, &name_c, &guid, &resources, logging_on, &log)
+                fmi3::instantiate(functions, interface, &name_c, &guid, &resources, logging_on, &log)
             },
         };
         drop(guard);
@@ -262,6 +282,7 @@ impl Slave {
         })
     }
 
+    /// The scalar named `name`; the error offers the nearest names.
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
         self.fmu.description.variable(name).ok_or_else(|| {
             let names = self.fmu.description.variables.iter().map(|v| v.name.as_str());
@@ -341,12 +362,14 @@ impl Slave {
         self.check("fmi2SetupExperiment", st)
     }
 
+    /// fmi2EnterInitializationMode (FMI 3.0: with the experiment given to [`Slave::setup_experiment`]).
     pub fn enter_initialization_mode(&self) -> Result<()> {
         let Some(f) = self.fmi2() else { return self.enter_initialization_mode3() };
         let st = unsafe { (f.fmi2EnterInitializationMode)(self.component) };
         self.check("fmi2EnterInitializationMode", st)
     }
 
+    /// fmi2ExitInitializationMode: an ME instance is then in event mode, a CS instance in step mode.
     pub fn exit_initialization_mode(&self) -> Result<()> {
         let Some(f) = self.fmi2() else {
             return self.call3("fmi3ExitInitializationMode", |f| f.fmi3ExitInitializationMode);
@@ -355,6 +378,7 @@ impl Slave {
         self.check("fmi2ExitInitializationMode", st)
     }
 
+    /// fmi2Terminate.
     pub fn terminate(&self) -> Result<()> {
         let Some(f) = self.fmi2() else { return self.call3("fmi3Terminate", |f| f.fmi3Terminate) };
         let st = unsafe { (f.fmi2Terminate)(self.component) };
@@ -368,12 +392,14 @@ impl Slave {
         self.check("fmi2GetReal", st)
     }
 
+    /// Sets the Real (Float64) scalars `refs` ([`ScalarVariable::value_reference`]) to `values`.
     pub fn set_real(&self, refs: &[u32], values: &[f64]) -> Result<()> {
         let Some(f) = self.fmi2() else { return self.set_real3(refs, values) };
         let st = unsafe { (f.fmi2SetReal)(self.component, refs.as_ptr(), refs.len(), values.as_ptr()) };
         self.check("fmi2SetReal", st)
     }
 
+    /// The value of one scalar, by its type.
     pub fn get(&self, var: &ScalarVariable) -> Result<Value> {
         let Some(f) = self.fmi2() else { return self.get3(var) };
         let vr = [var.value_reference];
@@ -408,6 +434,7 @@ impl Slave {
         })
     }
 
+    /// Sets one scalar to `value`, which must be of its type.
     pub fn set(&self, var: &ScalarVariable, value: &Value) -> Result<()> {
         if value.var_type() != var.var_type {
             return Err(fail!(
@@ -487,12 +514,14 @@ impl Slave {
         }
     }
 
+    /// fmi2EnterEventMode (model exchange).
     pub fn enter_event_mode(&self) -> Result<()> {
         let Some(me) = self.me() else { return self.call3("fmi3EnterEventMode", |f| f.fmi3EnterEventMode) };
         let st = unsafe { (me.fmi2EnterEventMode)(self.component) };
         self.check("fmi2EnterEventMode", st)
     }
 
+    /// One event iteration, fmi2NewDiscreteStates (FMI 3.0: fmi3UpdateDiscreteStates), and what it reported.
     pub fn new_discrete_states(&self) -> Result<EventInfo> {
         let Some(me) = self.me() else { return self.update_discrete_states3() };
         let mut info = s::fmi2EventInfo {
@@ -513,6 +542,7 @@ impl Slave {
         })
     }
 
+    /// fmi2EnterContinuousTimeMode (model exchange).
     pub fn enter_continuous_time_mode(&self) -> Result<()> {
         let Some(me) = self.me() else {
             return self.call3("fmi3EnterContinuousTimeMode", |f| f.fmi3EnterContinuousTimeMode);
@@ -530,6 +560,7 @@ impl Slave {
         Ok((event != 0, terminate != 0))
     }
 
+    /// fmi2SetTime (model exchange).
     pub fn set_time(&self, t: f64) -> Result<()> {
         let Some(me) = self.me() else { return self.set_time3(t) };
         let st = unsafe { (me.fmi2SetTime)(self.component, t) };
@@ -556,6 +587,7 @@ impl Slave {
         self.check(function, st)
     }
 
+    /// The state derivatives, fmi2GetDerivatives, into `dx` (nothing is called when it is empty).
     pub fn get_derivatives(&self, dx: &mut [f64]) -> Result<()> {
         match self.me() {
             Some(me) => self.get_array("fmi2GetDerivatives", me.fmi2GetDerivatives, dx),
@@ -563,6 +595,7 @@ impl Slave {
         }
     }
 
+    /// The event indicators, fmi2GetEventIndicators, into `z` (nothing is called when it is empty).
     pub fn get_event_indicators(&self, z: &mut [f64]) -> Result<()> {
         match self.me() {
             Some(me) => self.get_array("fmi2GetEventIndicators", me.fmi2GetEventIndicators, z),
@@ -570,6 +603,7 @@ impl Slave {
         }
     }
 
+    /// The continuous states, fmi2GetContinuousStates, into `x` (nothing is called when it is empty).
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Result<()> {
         match self.me() {
             Some(me) => self.get_array("fmi2GetContinuousStates", me.fmi2GetContinuousStates, x),
@@ -577,6 +611,8 @@ impl Slave {
         }
     }
 
+    /// The states' nominal values, fmi2GetNominalsOfContinuousStates, into `x` (nothing is called when it is
+    /// empty).
     pub fn get_nominals(&self, x: &mut [f64]) -> Result<()> {
         match self.me() {
             Some(me) => self.get_array("fmi2GetNominalsOfContinuousStates", me.fmi2GetNominalsOfContinuousStates, x),

@@ -1,5 +1,5 @@
 //! The calls of an FMI 3.0 instance behind [`Slave`]'s methods. The master addresses scalars (an array's
-//! elements one by one, [`super::model_description3`]); FMI 3.0 reads and writes whole variables, so a run of
+//! elements one by one, [`crate::description::fmi3`]); FMI 3.0 reads and writes whole variables, so a run of
 //! scalars that is a whole array, in order, is one call, and a single element is read (or read, changed and
 //! written back) through the whole array.
 
@@ -8,9 +8,9 @@ use std::ffi::{c_char, c_uint, c_void, CStr, CString};
 use fmi3_sys as s3;
 use s3::Fmi3Functions;
 
-use super::error::{fail, Result};
-use super::model_description::{Fmi3Scalar, Fmi3Type, ScalarVariable, VarType};
-use super::slave::{c_text, EventInfo, Interface, LogSink, Slave, StepOutcome, Value};
+use super::{c_text, EventInfo, Interface, LogSink, Slave, StepOutcome, Value};
+use crate::description::{Fmi3Scalar, Fmi3Type, ScalarVariable, VarType};
+use crate::error::{fail, Result};
 
 /// The FMI 3.0 logger: `environment` is the instance's [`LogSink`].
 unsafe extern "C" fn log_message(
@@ -138,7 +138,7 @@ impl Slave {
     }
 
     pub(crate) fn enter_initialization_mode3(&self) -> Result<()> {
-        let super::slave::Experiment { start, stop, tolerance } = self.experiment.get();
+        let super::Experiment { start, stop, tolerance } = self.experiment.get();
         let enter = self.function("fmi3EnterInitializationMode", |f| f.fmi3EnterInitializationMode)?;
         // SAFETY: a live instance.
         let st = unsafe {
@@ -378,7 +378,7 @@ impl Slave {
     }
 
     fn unsupported(&self, var: &ScalarVariable, e: Fmi3Scalar) -> crate::error::Error {
-        fail!("{}.{} is an FMI 3.0 {}, which cablesim does not read or write", self.name, var.name, e.ty.name())
+        fail!("{}.{} is an FMI 3.0 {}, which this import does not read or write", self.name, var.name, e.ty.name())
     }
 
     pub(crate) fn get3(&self, var: &ScalarVariable) -> Result<Value> {

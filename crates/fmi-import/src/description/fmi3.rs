@@ -9,13 +9,13 @@
 
 use serde::Deserialize;
 
-use super::error::{fail, Result};
-use super::model_description::{
-    causality_of, default_experiment, flag, variability_of, Array, CoSimulation, Fmi3Scalar, Fmi3Type,
-    ModelDescription, ModelExchange, ModelStructure, RawDefaultExperiment, ScalarVariable, Unknown,
+use super::{
+    causality_of, default_experiment, flag, variability_of, Array, Causality, CoSimulation, Fmi3Scalar, Fmi3Type,
+    ModelDescription, ModelExchange, ModelStructure, RawDefaultExperiment, ScalarVariable, Unknown, VarType,
+    Variability,
 };
-use super::xml::from_xml;
-use fmi2_sys::scalar::{Causality, VarType, Variability};
+use crate::error::{fail, Result};
+use crate::xml::from_xml;
 
 #[derive(Deserialize)]
 struct Raw {
@@ -309,7 +309,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
                     for d in text.split_whitespace() {
                         all.extend(elements(d, &at)?);
                     }
-                    Ok::<_, super::error::Error>(all)
+                    Ok::<_, crate::error::Error>(all)
                 })
                 .transpose()?;
             for variable in elements(vr, &format!("ModelStructure/{what}: valueReference"))? {
@@ -460,7 +460,7 @@ fn scalar(
 
 #[cfg(test)]
 mod tests {
-    use super::super::model_description::parse;
+    use super::super::parse;
     use super::*;
 
     /// An FMI 3.0 description written for this test: a matrix sized by a structural parameter, a vector state
