@@ -153,6 +153,11 @@ impl Continuous {
         })
     }
 
+    /// The relative tolerance the solver keeps (what the members are given in their setup, too).
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
     /// The members' states and nominals as initialization left them (the system has read them into `x` and
     /// `nominal`), after the first event iteration at `t`.
     pub fn start(&mut self, rhs: &mut impl Rhs, t: f64, x: Vec<f64>, nominal: Vec<f64>) -> Result<Option<usize>> {

@@ -178,7 +178,7 @@ struct RunArgs {
     #[arg(long = "model-exchange", value_name = "COMPONENTS", value_delimiter = ',')]
     model_exchange: Vec<String>,
     /// The relative tolerance: the model-exchange solver's (its absolute tolerance is this times each state's
-    /// nominal; default 1e-8), and the one given to each co-simulation FMU's own solver (default: the FMU's
+    /// nominal; default: the strictest DefaultExperiment tolerance of the model-exchange components, else 1e-8), and the one given to each co-simulation FMU's own solver (default: the FMU's
     /// DefaultExperiment tolerance, as fmpy gives it).
     #[arg(long)]
     tolerance: Option<f64>,

@@ -140,8 +140,9 @@ pub struct SystemSpec {
     /// Record every k-th communication point (0 or 1: all of them); the first and the last are always recorded.
     pub output_interval: u64,
     pub on_discard: OnDiscard,
-    /// The relative tolerance: the model-exchange solver's (absolute: it times each state's nominal; `None`:
-    /// 1e-8), and the one every co-simulation FMU is given (`None`: its DefaultExperiment's, if it has one).
+    /// The relative tolerance: the model-exchange solver's (absolute: it times each state's nominal; `None`: the
+    /// strictest DefaultExperiment tolerance of the model-exchange components, else 1e-8), and the one every
+    /// co-simulation FMU is given (`None`: its DefaultExperiment's, if it has one).
     pub tolerance: Option<f64>,
     /// The model-exchange solver.
     pub solver: super::continuous::Solver,
@@ -151,8 +152,16 @@ pub struct SystemSpec {
     pub allow_nonfinite: bool,
 }
 
-/// The model-exchange solver's tolerance when none is given.
+/// The model-exchange solver's tolerance when neither the run nor any member's DefaultExperiment gives one.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+
+/// The model-exchange solver's relative tolerance: the run's, else the strictest DefaultExperiment tolerance of
+/// the `members` (the one each was made for, as fmpy takes it), else [`DEFAULT_TOLERANCE`].
+fn model_exchange_tolerance<'a>(run: Option<f64>, members: impl Iterator<Item = &'a Slave>) -> f64 {
+    let declared =
+        members.filter_map(|s| s.fmu.description.default_experiment.tolerance).filter(|t| *t > 0.0 && *t < 1.0);
+    run.or_else(|| declared.reduce(f64::min)).unwrap_or(DEFAULT_TOLERANCE)
+}
 
 /// Opens the FMU of every component of `spec` (names checked once, in [`System::with_fmus`]): each on a thread
 /// of its own, as unpacking, reading the description and loading the binary of one FMU need nothing of another;
@@ -637,7 +646,8 @@ impl System {
         if members.is_empty() {
             return Ok(None);
         }
-        Continuous::new(members, spec.tolerance.unwrap_or(DEFAULT_TOLERANCE), spec.solver).map(Some)
+        let tolerance = model_exchange_tolerance(spec.tolerance, members.iter().map(|m| &slaves[m.slave]));
+        Continuous::new(members, tolerance, spec.solver).map(Some)
     }
 
     /// The counters of the model-exchange solver (None without model-exchange components).
@@ -914,9 +924,9 @@ impl System {
         for (slave, c) in self.slaves.iter().zip(&self.spec.components) {
             // The run's tolerance, else the one the FMU was made for (as fmpy passes it); model exchange gets
             // the solver's.
-            let tolerance = match slave.interface {
-                Interface::CoSimulation => self.spec.tolerance.or(slave.fmu.description.default_experiment.tolerance),
-                Interface::ModelExchange => Some(self.spec.tolerance.unwrap_or(DEFAULT_TOLERANCE)),
+            let tolerance = match (slave.interface, &self.continuous) {
+                (Interface::ModelExchange, Some(continuous)) => Some(continuous.tolerance()),
+                _ => self.spec.tolerance.or(slave.fmu.description.default_experiment.tolerance),
             };
             slave.setup_experiment(Experiment { start, stop: Some(stop), tolerance })?;
             for s in &c.values {

@@ -212,3 +212,45 @@ fn the_command_line_runs_model_exchange_and_names_what_is_wrong() {
     let last = std::fs::read_to_string(w.0.join("r.csv")).unwrap().lines().last().unwrap().to_owned();
     assert!(last.starts_with("40.0,0.71582"), "{last}");
 }
+
+/// The example oscillator's FMU folder copied into `dir`, its DefaultExperiment declaring `tolerance`.
+fn oscillator_made_for(dir: &std::path::Path, tolerance: &str) -> std::path::PathBuf {
+    let from = example_fmu("MassSpring");
+    let to = dir.join("MassSpring");
+    let binaries = to.join("binaries/linux64");
+    std::fs::create_dir_all(&binaries).unwrap();
+    std::fs::copy(from.join("binaries/linux64/MassSpring.so"), binaries.join("MassSpring.so")).unwrap();
+    let xml = std::fs::read_to_string(from.join("modelDescription.xml")).unwrap();
+    let declared = xml.replace("<DefaultExperiment ", &format!("<DefaultExperiment tolerance=\"{tolerance}\" "));
+    assert_ne!(declared, xml);
+    std::fs::write(to.join("modelDescription.xml"), declared).unwrap();
+    to
+}
+
+#[test]
+fn without_a_tolerance_the_solver_keeps_the_one_the_fmu_was_made_for() {
+    let dir = scratch("me-tolerance");
+    let made_for = oscillator_made_for(&dir.0, "1e-4");
+    let x = |fmu: &std::path::Path, tolerance: Option<f64>| {
+        let spec = SystemSpec {
+            components: vec![ComponentSpec { interface: Interface::ModelExchange, ..ComponentSpec::new("s", fmu) }],
+            stop: 10.0,
+            // Communication points 1 s apart: the solver's steps are its tolerance's.
+            step: 1.0,
+            tolerance,
+            ..SystemSpec::default()
+        };
+        let (r, system) = run(spec);
+        (r.column("x").unwrap().to_vec(), system.solver_statistics().unwrap().accepted_steps)
+    };
+    let gap = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+    let (declared, declared_steps) = x(&made_for, None);
+    let (given, given_steps) = x(&example_fmu("MassSpring"), Some(1e-4));
+    assert!(gap(&declared, &given) == 0.0 && declared_steps == given_steps, "the declared 1e-4 is --tolerance 1e-4");
+    let (default, default_steps) = x(&example_fmu("MassSpring"), None);
+    assert!(gap(&declared, &default) > 1e-8, "an FMU that declares none gets 1e-8");
+    assert!(declared_steps < default_steps, "{declared_steps} steps at 1e-4, {default_steps} at 1e-8");
+    // The run's tolerance wins over the FMU's.
+    let (over, over_steps) = x(&made_for, Some(1e-8));
+    assert!(gap(&over, &default) == 0.0 && over_steps == default_steps);
+}
