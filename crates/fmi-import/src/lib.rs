@@ -9,12 +9,13 @@
 //! - [`description`] is one model of a modelDescription.xml for both standards, read by [`description::fmi2`] or
 //!   [`description::fmi3`] (FMI 3.0 arrays become their scalars, named as FMI 2.0 names them).
 //! - [`instance`] is one instance type over both standards ([`instance::Slave`]): safe calls for co-simulation
-//!   and model exchange whose errors ([`error`]) keep the instance, the function, the status and the FMU's log.
+//!   and model exchange, and the directional derivatives an FMU provides, whose errors ([`error`]) keep the
+//!   instance, the function, the status and the FMU's log.
 //! - [`interrupt`] is a stop request that long work checks; [`suggest`] finds the names nearest to a wrong one;
 //!   [`xml`] reads XML into serde structs with errors that name the line.
 //!
-//! What it does not: no FMI 1.0, no scheduled execution, no FMU state (get/set/serialize), no directional
-//! derivatives; integers are read and written as 32-bit values (wider FMI 3.0 integers are refused), Binary and
+//! What it does not: no FMI 1.0, no scheduled execution, no FMU state (get/set/serialize); integers are read
+//! and written as 32-bit values (a wider FMI 3.0 integer's value beyond them is refused, named), Binary and
 //! Clock variables neither read nor written.
 //!
 //! ```no_run

@@ -60,6 +60,8 @@ struct RawCoSimulation {
     can_get_and_set_fmu_state: Option<String>,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: Option<String>,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -185,6 +187,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             can_handle_variable_communication_step_size: flag(&c.can_handle_variable_communication_step_size),
             can_get_and_set_fmu_state: flag(&c.can_get_and_set_fmu_state),
             can_be_instantiated_only_once_per_process: flag(&c.once_per_process),
+            provides_directional_derivative: flag(&c.provides_directional_derivative),
         }),
         model_exchange: raw.model_exchange.map(|m| ModelExchange {
             model_identifier: m.model_identifier,

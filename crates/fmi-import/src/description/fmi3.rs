@@ -343,6 +343,7 @@ pub fn parse(xml: &str) -> Result<ModelDescription> {
             can_handle_variable_communication_step_size: flag(&c.variable_step),
             can_get_and_set_fmu_state: flag(&c.fmu_state),
             can_be_instantiated_only_once_per_process: flag(&c.once_per_process),
+            provides_directional_derivative: flag(&c.directional_derivatives),
         }),
         model_exchange: raw.model_exchange.map(|m| ModelExchange {
             model_identifier: m.model_identifier,

@@ -140,6 +140,8 @@ pub struct CoSimulation {
     pub can_get_and_set_fmu_state: bool,
     /// The binary keeps state of its own across instances: each instance needs its own copy of it.
     pub can_be_instantiated_only_once_per_process: bool,
+    /// Whether the FMU gives directional derivatives.
+    pub provides_directional_derivative: bool,
 }
 
 /// The `<ModelExchange>` element: what an importer that integrates the FMU itself needs to know.

@@ -154,6 +154,48 @@ impl Slave {
         self.check("fmi3EnterInitializationMode", st)
     }
 
+    /// [`Slave::directional_derivative`] for FMI 3.0, whose knowns and unknowns are whole variables: each
+    /// scalar's variable is passed once, its elements' seeds in place (zero for the elements not asked for), and
+    /// each unknown scalar picked from its variable's sensitivities.
+    pub(crate) fn directional_derivative3(
+        &self,
+        unknowns: &[&ScalarVariable],
+        knowns: &[&ScalarVariable],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<()> {
+        let call = self.function("fmi3GetDirectionalDerivative", |f| f.fmi3GetDirectionalDerivative)?;
+        let known = Whole::of(knowns);
+        let unknown = Whole::of(unknowns);
+        if let Some(v) = unknowns.iter().chain(knowns).find(|v| v.fmi3.is_some_and(|e| e.ty != Fmi3Type::Float64)) {
+            return Err(fail!("{}.{} is no Float64: directional derivatives are of Float64s", self.name, v.name));
+        }
+        let mut seeds = vec![0.0; known.len];
+        for (k, &at) in known.at.iter().enumerate() {
+            seeds[at] = seed[k];
+        }
+        let mut all = vec![0.0; unknown.len];
+        // SAFETY: every array has the length passed.
+        let st = unsafe {
+            call(
+                self.component,
+                unknown.refs.as_ptr(),
+                unknown.refs.len(),
+                known.refs.as_ptr(),
+                known.refs.len(),
+                seeds.as_ptr(),
+                seeds.len(),
+                all.as_mut_ptr(),
+                all.len(),
+            )
+        };
+        self.check("fmi3GetDirectionalDerivative", st)?;
+        for (k, &at) in unknown.at.iter().enumerate() {
+            sensitivity[k] = all[at];
+        }
+        Ok(())
+    }
+
     /// Reads all `out.len()` values of variable `vr` of numeric type `T`.
     fn read<T>(&self, name: &str, get: Option<Getter<T>>, vr: u32, out: &mut [T]) -> Result<()> {
         self.read_many(name, get, &[vr], out)
@@ -503,4 +545,33 @@ enum Batch<'a> {
     Float64s(&'a [u32], std::ops::Range<usize>),
     /// One variable (`Some(its values)`, from index k) or one element of an array (`None`).
     One(Fmi3Scalar, usize, Option<usize>),
+}
+
+/// The whole FMI 3.0 variables a list of scalars belongs to, each once, in the order of first appearance: their
+/// value references, how many values they hold together, and where each scalar is among those values.
+struct Whole {
+    refs: Vec<u32>,
+    len: usize,
+    at: Vec<usize>,
+}
+
+impl Whole {
+    fn of(scalars: &[&ScalarVariable]) -> Whole {
+        let mut whole = Whole { refs: vec![], len: 0, at: vec![] };
+        let mut offsets: Vec<usize> = vec![];
+        for v in scalars {
+            let e = v.fmi3.expect("an FMI 3.0 description's scalar");
+            let k = match whole.refs.iter().position(|&r| r == e.value_reference) {
+                Some(k) => k,
+                None => {
+                    whole.refs.push(e.value_reference);
+                    offsets.push(whole.len);
+                    whole.len += e.len;
+                    whole.refs.len() - 1
+                }
+            };
+            whole.at.push(offsets[k] + e.element);
+        }
+        whole
+    }
 }

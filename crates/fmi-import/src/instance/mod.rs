@@ -399,6 +399,56 @@ impl Slave {
         self.check("fmi2SetReal", st)
     }
 
+    /// The directional derivative of the Real `unknowns` with respect to the Real `knowns` along `seed` (one
+    /// value per known) into `sensitivity` (one per unknown): sensitivity = (d unknowns / d knowns) seed, at the
+    /// instance's current state (fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative). Errors when the FMU
+    /// does not declare that it provides them, or a variable is not a Real.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[&ScalarVariable],
+        knowns: &[&ScalarVariable],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<()> {
+        let d = &self.fmu.description;
+        let provided = match self.interface {
+            Interface::CoSimulation => d.co_simulation.as_ref().is_some_and(|c| c.provides_directional_derivative),
+            Interface::ModelExchange => d.model_exchange.as_ref().is_some_and(|m| m.provides_directional_derivative),
+        };
+        if !provided {
+            return Err(fail!("{} ({}) does not provide directional derivatives", self.name, self.fmu.shown));
+        }
+        if seed.len() != knowns.len() || sensitivity.len() != unknowns.len() {
+            return Err(fail!(
+                "{}: a directional derivative takes one seed per known ({} for {}) and one sensitivity per unknown ({} for {})",
+                self.name,
+                seed.len(),
+                knowns.len(),
+                sensitivity.len(),
+                unknowns.len()
+            ));
+        }
+        if let Some(v) = unknowns.iter().chain(knowns).find(|v| v.var_type != VarType::Real) {
+            return Err(fail!("{}.{} is no Real: directional derivatives are of Reals", self.name, v.name));
+        }
+        let Some(f) = self.fmi2() else { return self.directional_derivative3(unknowns, knowns, seed, sensitivity) };
+        let refs = |vars: &[&ScalarVariable]| vars.iter().map(|v| v.value_reference).collect::<Vec<u32>>();
+        let (unknown_refs, known_refs) = (refs(unknowns), refs(knowns));
+        // SAFETY: the arrays have the lengths passed.
+        let st = unsafe {
+            (f.fmi2GetDirectionalDerivative)(
+                self.component,
+                unknown_refs.as_ptr(),
+                unknown_refs.len(),
+                known_refs.as_ptr(),
+                known_refs.len(),
+                seed.as_ptr(),
+                sensitivity.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetDirectionalDerivative", st)
+    }
+
     /// The value of one scalar, by its type.
     pub fn get(&self, var: &ScalarVariable) -> Result<Value> {
         let Some(f) = self.fmi2() else { return self.get3(var) };

@@ -1,0 +1,122 @@
+//! The import crate's directional derivatives (`Slave::directional_derivative`) through the plant FMU, FMI 2.0
+//! and FMI 3.0 (whose knowns and unknowns are whole arrays), against central differences of the same FMU away
+//! from the home pose: d(derivatives, outputs) / d(states, inputs), every column.
+
+use std::rc::Rc;
+
+use cablerobot_integration_tests::fmu_dir;
+use fmi_import::description::{Causality, ScalarVariable, VarType};
+use fmi_import::fmu::Fmu;
+use fmi_import::instance::{Experiment, Interface, Slave};
+
+/// The plant as model exchange in continuous-time mode, its states moved off the home pose (nonzero velocities
+/// and angle, so that no column is trivially zero) and its inputs set to holding torques.
+fn plant(fmu: &std::path::Path) -> (Slave, Vec<ScalarVariable>, Vec<ScalarVariable>, Vec<f64>) {
+    let slave = Slave::instantiate(Rc::new(Fmu::open(fmu).unwrap()), "plant", false, Interface::ModelExchange).unwrap();
+    slave.setup_experiment(Experiment { start: 0.0, stop: Some(1.0), tolerance: None }).unwrap();
+    slave.enter_initialization_mode().unwrap();
+    slave.exit_initialization_mode().unwrap();
+    while slave.new_discrete_states().unwrap().new_discrete_states_needed {}
+    slave.enter_continuous_time_mode().unwrap();
+    let d = &slave.fmu.description;
+    let states: Vec<ScalarVariable> = d.continuous_states().into_iter().cloned().collect();
+    let inputs: Vec<ScalarVariable> = d
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
+        .cloned()
+        .collect();
+    let mut x = vec![0.0; states.len()];
+    slave.get_continuous_states(&mut x).unwrap();
+    for (k, xk) in x.iter_mut().enumerate() {
+        *xk += 0.01 * (k as f64 + 1.0) * if k % 2 == 0 { 1.0 } else { -1.0 };
+    }
+    slave.set_continuous_states(&x).unwrap();
+    let refs: Vec<u32> = inputs.iter().map(|v| v.value_reference).collect();
+    slave.set_real(&refs, &vec![-0.05 * 300.0; refs.len()]).unwrap();
+    (slave, states, inputs, x)
+}
+
+/// The derivatives and the Real outputs, in that order.
+fn unknowns_now(slave: &Slave, outputs: &[ScalarVariable]) -> Vec<f64> {
+    let n = slave.fmu.description.model_structure.derivatives.len();
+    let mut dx = vec![0.0; n];
+    slave.get_derivatives(&mut dx).unwrap();
+    let mut y = vec![0.0; outputs.len()];
+    let refs: Vec<u32> = outputs.iter().map(|v| v.value_reference).collect();
+    slave.get_real(&refs, &mut y).unwrap();
+    dx.extend(y);
+    dx
+}
+
+fn check(fmu: &std::path::Path) {
+    let (slave, states, inputs, x) = plant(fmu);
+    let d = &slave.fmu.description;
+    let derivatives: Vec<ScalarVariable> =
+        d.model_structure.derivatives.iter().map(|u| d.variables[u.variable].clone()).collect();
+    let outputs: Vec<ScalarVariable> = d
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
+        .cloned()
+        .collect();
+    let unknowns: Vec<&ScalarVariable> = derivatives.iter().chain(&outputs).collect();
+    let knowns: Vec<&ScalarVariable> = states.iter().chain(&inputs).collect();
+    let mut worst = 0.0f64;
+    for j in 0..knowns.len() {
+        let mut seed = vec![0.0; knowns.len()];
+        seed[j] = 1.0;
+        let mut exact = vec![0.0; unknowns.len()];
+        slave.directional_derivative(&unknowns, &knowns, &seed, &mut exact).unwrap();
+        // Central differences of the same column.
+        let at = |sign: f64| {
+            let h = 1e-6 * (1.0 + if j < states.len() { x[j].abs() } else { 15.0 });
+            if j < states.len() {
+                let mut moved = x.clone();
+                moved[j] += sign * h;
+                slave.set_continuous_states(&moved).unwrap();
+            } else {
+                slave.set_real(&[knowns[j].value_reference], &[-15.0 + sign * h]).unwrap();
+            }
+            let values = unknowns_now(&slave, &outputs);
+            (values, h)
+        };
+        let ((plus, h), (minus, _)) = (at(1.0), at(-1.0));
+        slave.set_continuous_states(&x).unwrap();
+        if j >= states.len() {
+            slave.set_real(&[knowns[j].value_reference], &[-15.0]).unwrap();
+        }
+        for i in 0..unknowns.len() {
+            let numeric = (plus[i] - minus[i]) / (2.0 * h);
+            let scale = 1.0 + numeric.abs().max(exact[i].abs());
+            let error = (exact[i] - numeric).abs() / scale;
+            worst = worst.max(error);
+            assert!(
+                error < 1e-6,
+                "{}: d {} / d {}: exact {} vs central difference {numeric}",
+                fmu.display(),
+                unknowns[i].name,
+                knowns[j].name,
+                exact[i]
+            );
+        }
+    }
+    assert!(worst > 0.0 || knowns.is_empty());
+    // A seed of the wrong length, and an FMU that does not provide them, are refused, named.
+    let mut out = vec![0.0; unknowns.len()];
+    let err = slave.directional_derivative(&unknowns, &knowns, &[1.0], &mut out).unwrap_err().to_string();
+    assert!(err.contains("one seed per known"), "{err}");
+}
+
+#[test]
+fn the_plants_directional_derivatives_are_its_central_differences_in_fmi2_and_fmi3() {
+    check(&fmu_dir().join("CableRobotPlant.fmu"));
+    check(&fmu_dir().join("fmi3/CableRobotPlant.fmu"));
+    let controller = fmu_dir().join("CableRobotController.fmu");
+    let slave =
+        Slave::instantiate(Rc::new(Fmu::open(&controller).unwrap()), "controller", false, Interface::CoSimulation)
+            .unwrap();
+    let v = slave.fmu.description.variables.iter().find(|v| v.var_type == VarType::Real).unwrap().clone();
+    let err = slave.directional_derivative(&[&v], &[&v], &[1.0], &mut [0.0]).unwrap_err().to_string();
+    assert!(err.contains("does not provide directional derivatives"), "{err}");
+}
