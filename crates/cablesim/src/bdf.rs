@@ -34,7 +34,26 @@ fn error_constant(order: usize) -> f64 {
 }
 
 /// The right-hand side the solver integrates: `dx = f(t, x)`.
-pub type Derivatives<'a> = dyn FnMut(f64, &[f64], &mut [f64]) -> Result<()> + 'a;
+pub type Derivatives<'a> = dyn Ode + 'a;
+
+/// What the solver integrates, x' = f(t, x): its derivatives, and its Jacobian where the model gives it
+/// exactly (from the FMU's directional derivatives; finite differences otherwise). A closure of
+/// (t, x, dx) is an `Ode` without a Jacobian.
+pub trait Ode {
+    /// dx = f(t, x).
+    fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()>;
+    /// J = df/dx at (t, x), where [`Ode::derivatives`] was last called, into `j`; false where the model gives
+    /// none (the solver then takes finite differences).
+    fn jacobian(&mut self, _t: f64, _x: &[f64], _j: &mut DMatrix<f64>) -> Result<bool> {
+        Ok(false)
+    }
+}
+
+impl<F: FnMut(f64, &[f64], &mut [f64]) -> Result<()>> Ode for F {
+    fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        self(t, x, dx)
+    }
+}
 
 /// How one [`Bdf::step`] ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,6 +92,8 @@ pub struct Bdf {
     f: Vec<f64>,
     f2: Vec<f64>,
     pub jacobian_evaluations: u64,
+    /// Of those, the Jacobians the model gave exactly ([`Ode::jacobian`]).
+    pub exact_jacobians: u64,
 }
 
 impl Bdf {
@@ -101,6 +122,7 @@ impl Bdf {
             f: vec![0.0; n],
             f2: vec![0.0; n],
             jacobian_evaluations: 0,
+            exact_jacobians: 0,
         }
     }
 
@@ -137,7 +159,7 @@ impl Bdf {
         for i in 0..self.n {
             self.iterate[i] = x[i] + h0 * dx[i];
         }
-        f(t + h0, &self.iterate, &mut self.f2)?;
+        f.derivatives(t + h0, &self.iterate, &mut self.f2)?;
         let d2 = self.norm(|i| self.f2[i] - dx[i], x) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).sqrt() };
         let h = (100.0 * h0).min(h1).min(limit);
@@ -259,7 +281,7 @@ impl Bdf {
         self.correction.fill(0.0);
         let mut previous: Option<f64> = None;
         for k in 0..NEWTON_ITERATIONS {
-            f(t_new, &self.iterate, &mut self.f)?;
+            f.derivatives(t_new, &self.iterate, &mut self.f)?;
             if !self.f.iter().all(|v| v.is_finite()) {
                 return Ok(None);
             }
@@ -286,24 +308,29 @@ impl Bdf {
         Ok(None)
     }
 
-    /// J = df/dx at (`t`, predicted) by forward differences, one evaluation per state.
+    /// J = df/dx at (`t`, predicted): the model's own where it gives it, else by forward differences, one
+    /// evaluation per state.
     fn update_jacobian(&mut self, f: &mut Derivatives, t: f64) -> Result<()> {
-        f(t, &self.predicted, &mut self.f)?;
+        f.derivatives(t, &self.predicted, &mut self.f)?;
+        self.jacobian_evaluations += 1;
+        self.jacobian_current = true;
+        self.lu = None;
+        if f.jacobian(t, &self.predicted, &mut self.jacobian)? {
+            self.exact_jacobians += 1;
+            return Ok(());
+        }
         self.iterate.copy_from_slice(&self.predicted);
         for j in 0..self.n {
             let x = self.predicted[j];
             let stepped = x + f64::EPSILON.sqrt() * x.abs().max(self.nominal[j]);
             let delta = stepped - x;
             self.iterate[j] = stepped;
-            f(t, &self.iterate, &mut self.f2)?;
+            f.derivatives(t, &self.iterate, &mut self.f2)?;
             self.iterate[j] = x;
             for i in 0..self.n {
                 self.jacobian[(i, j)] = (self.f2[i] - self.f[i]) / delta;
             }
         }
-        self.jacobian_evaluations += 1;
-        self.jacobian_current = true;
-        self.lu = None;
         Ok(())
     }
 
@@ -388,7 +415,7 @@ mod tests {
     fn integrate(f: &mut Derivatives, x0: &[f64], end: f64, interval: f64, tolerance: f64) -> (Vec<f64>, u64) {
         let mut bdf = Bdf::new(tolerance, vec![1e-3; x0.len()]);
         let mut dx = vec![0.0; x0.len()];
-        f(0.0, x0, &mut dx).unwrap();
+        f.derivatives(0.0, x0, &mut dx).unwrap();
         bdf.restart(f, 0.0, x0, &dx, interval).unwrap();
         let (mut t, mut steps) = (0.0, 0);
         while t < end {

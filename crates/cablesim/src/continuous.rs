@@ -12,7 +12,9 @@
 
 use std::ops::Range;
 
-use super::bdf::{Bdf, Step};
+use nalgebra::DMatrix;
+
+use super::bdf::{Bdf, Ode, Step};
 use super::error::{fail, Result};
 
 /// The model-exchange solver (`--solver`, a spec's `solver`).
@@ -57,6 +59,27 @@ pub trait Rhs {
     fn event_iteration(&mut self, members: &[Member], t: f64, enter: bool, x: &mut [f64]) -> Result<EventOutcome>;
     /// fmi2CompletedIntegratorStep of every member: whether one asks for an event, and which asks to terminate.
     fn completed_step(&mut self, members: &[Member]) -> Result<(bool, Option<usize>)>;
+    /// The Jacobian d dx / d x at (`t`, `x`), where [`Rhs::derivatives`] last put the members, into `j`, where
+    /// the members give it exactly; false where they do not (the BDF solver takes finite differences then).
+    fn jacobian(&mut self, _members: &[Member], _t: f64, _x: &[f64], _j: &mut DMatrix<f64>) -> Result<bool> {
+        Ok(false)
+    }
+}
+
+/// The members through an [`Rhs`], as the BDF solver sees them.
+struct MembersOde<'a, R: Rhs> {
+    rhs: &'a mut R,
+    members: &'a [Member],
+}
+
+impl<R: Rhs> Ode for MembersOde<'_, R> {
+    fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        self.rhs.derivatives(self.members, t, x, dx)
+    }
+
+    fn jacobian(&mut self, t: f64, x: &[f64], j: &mut DMatrix<f64>) -> Result<bool> {
+        self.rhs.jacobian(self.members, t, x, j)
+    }
 }
 
 /// What an event iteration found.
@@ -87,8 +110,11 @@ pub struct Statistics {
     pub time_events: u64,
     /// Events for a discrete input that changed at a communication point.
     pub input_events: u64,
-    /// Jacobians the BDF solver computed (by finite differences, one evaluation per state).
+    /// Jacobians the BDF solver computed (by finite differences, one evaluation per state, unless exact).
     pub jacobians: u64,
+    /// Of those, the ones from the member's directional derivatives (a single model-exchange member that
+    /// provides them).
+    pub exact_jacobians: u64,
 }
 
 /// The Dormand-Prince 5(4) tableau (the 5th-order solution is the 7th stage's point: first same as last).
@@ -265,12 +291,13 @@ impl Continuous {
             let bound = time_event.unwrap_or(end);
             let Continuous { members, bdf, x, stages, statistics, .. } = self;
             let bdf = bdf.as_mut().expect("the BDF solver is made at the start");
-            let mut f = |t: f64, x: &[f64], dx: &mut [f64]| rhs.derivatives(members, t, x, dx);
+            let mut f = MembersOde { rhs: &mut *rhs, members };
             if std::mem::take(&mut self.restart) {
                 bdf.restart(&mut f, t, x, &stages[0], bound - t)?;
             }
             let step = bdf.step(&mut f, bound)?;
             statistics.jacobians = bdf.jacobian_evaluations;
+            statistics.exact_jacobians = bdf.exact_jacobians;
             let t_new = match step {
                 Step::Accepted { t, rejected } => {
                     statistics.rejected_steps += rejected;

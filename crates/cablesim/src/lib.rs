@@ -12,8 +12,9 @@
 //! [`names`] resolves the names and patterns users write; [`error`] keeps the facts of what failed, the
 //! import's errors whole; [`interrupt`] turns Ctrl-C into an error that cleans up.
 //!
-//! What it is not: no FMI 1.0, no scheduled execution, no Jacobians from the FMUs' directional derivatives in the
-//! stiff solver (finite differences), integers kept in 32 bits, Binary and Clock variables neither read nor
+//! What it is not: no FMI 1.0, no scheduled execution, no exact Jacobian of several coupled model-exchange
+//! members in the stiff solver (finite differences; one member's own comes from its directional derivatives),
+//! integers kept in 32 bits, Binary and Clock variables neither read nor
 //! written; no physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.

@@ -20,6 +20,8 @@
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
+use nalgebra::DMatrix;
+
 use super::cli::qualified;
 use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
 use super::error::{fail, Context, Error, Result};
@@ -1166,6 +1168,35 @@ impl Rhs for System {
             self.slaves[m.slave].get_derivatives(&mut dx[m.states.clone()])?;
         }
         Ok(())
+    }
+
+    /// Exact for a single member that provides directional derivatives and feeds none of its own inputs: its
+    /// inputs then come from co-simulation components and input files, which do not depend on its states, so
+    /// d dx / d x is the FMU's own, a column per state. Otherwise none (a member's outputs feeding another's
+    /// inputs add terms the FMUs' derivatives of states alone do not give).
+    fn jacobian(&mut self, members: &[Member], _t: f64, x: &[f64], j: &mut DMatrix<f64>) -> Result<bool> {
+        let [m] = members else { return Ok(false) };
+        let s = &self.slaves[m.slave];
+        let d = &s.fmu.description;
+        let provides = d.model_exchange.as_ref().is_some_and(|me| me.provides_directional_derivative);
+        if !provides || self.links.iter().any(|l| l.src == m.slave && l.dst == m.slave) {
+            return Ok(false);
+        }
+        debug_assert_eq!(x.len(), m.states.len());
+        let derivatives: Vec<&ScalarVariable> =
+            d.model_structure.derivatives.iter().map(|u| &d.variables[u.variable]).collect();
+        let states = d.continuous_states();
+        let (mut seed, mut column) = (vec![0.0; states.len()], vec![0.0; derivatives.len()]);
+        for k in 0..states.len() {
+            seed.fill(0.0);
+            seed[k] = 1.0;
+            s.directional_derivative(&derivatives, &states, &seed, &mut column)
+                .context(|| format!("the Jacobian of {} for the BDF solver", s.name))?;
+            for (i, c) in column.iter().enumerate() {
+                j[(i, k)] = *c;
+            }
+        }
+        Ok(true)
     }
 
     fn indicators(&mut self, members: &[Member], z: &mut [f64]) -> Result<()> {

@@ -120,3 +120,62 @@ fn the_plants_directional_derivatives_are_its_central_differences_in_fmi2_and_fm
     let err = slave.directional_derivative(&[&v], &[&v], &[1.0], &mut [0.0]).unwrap_err().to_string();
     assert!(err.contains("does not provide directional derivatives"), "{err}");
 }
+
+/// The plant alone as model exchange under the BDF solver, 0.5 s from rest with holding torques from an input
+/// file (unequal, so that it moves): its Jacobians from the FMU's directional derivatives (`exact_jacobians`), and the same run of a copy
+/// that does not declare them (finite differences) agree with each other and with a tight explicit run.
+#[test]
+fn the_bdf_solver_takes_its_jacobian_from_the_fmus_directional_derivatives() {
+    use cablesim::continuous::Solver;
+    use cablesim::input::InputTable;
+    use cablesim::sinks::Results;
+    use cablesim::system::{ComponentSpec, Outputs, System, SystemSpec};
+    let exact_fmu = fmu_dir().join("CableRobotPlant.fmu");
+    let dir = fmi_import::fmu::TempDir::new("no-derivatives").unwrap();
+    let copy = dir.0.join("CableRobotPlant");
+    fmi_import::archive::extract(&exact_fmu, &copy, &|_| true).unwrap();
+    let xml = std::fs::read_to_string(copy.join("modelDescription.xml")).unwrap();
+    let without = xml.replace("providesDirectionalDerivative=\"true\"", "providesDirectionalDerivative=\"false\"");
+    assert_ne!(without, xml);
+    std::fs::write(copy.join("modelDescription.xml"), without).unwrap();
+    let torques = "time,plant.u[1],plant.u[2],plant.u[3],plant.u[4]\n0,-20,-10,-15,-12\n0.5,-20,-10,-15,-12\n";
+    let run = |fmu: &std::path::Path, solver: Solver, tolerance: f64| {
+        let spec = SystemSpec {
+            components: vec![ComponentSpec { interface: Interface::ModelExchange, ..ComponentSpec::new("plant", fmu) }],
+            stop: 0.5,
+            step: 0.01,
+            tolerance: Some(tolerance),
+            solver,
+            input: Some(InputTable::parse(torques, "the test").unwrap()),
+            outputs: Some(Outputs {
+                names: ["x", "y", "phi"].map(|n| format!("plant.{n}")).to_vec(),
+                origin: "t".into(),
+            }),
+            ..SystemSpec::default()
+        };
+        let mut results = Results::default();
+        let mut system = System::new(spec).unwrap();
+        system.run(&mut results, &mut |_| {}).unwrap();
+        (results, system.solver_statistics().unwrap())
+    };
+    let (exact, exact_stats) = run(&exact_fmu, Solver::Bdf, 1e-8);
+    let (differences, fd_stats) = run(&copy, Solver::Bdf, 1e-8);
+    let (reference, _) = run(&exact_fmu, Solver::DormandPrince, 1e-12);
+    assert!(exact_stats.jacobians > 0 && exact_stats.exact_jacobians == exact_stats.jacobians, "{exact_stats:?}");
+    assert!(fd_stats.jacobians > 0 && fd_stats.exact_jacobians == 0, "{fd_stats:?}");
+    for name in ["x", "y", "phi"] {
+        let gap = |a: &Results, b: &Results| {
+            let (a, b) = (a.column(name).unwrap(), b.column(name).unwrap());
+            a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
+        };
+        assert!(
+            gap(&exact, &reference) < 1e-6,
+            "{name}: exact-Jacobian BDF vs reference {:.2e}",
+            gap(&exact, &reference)
+        );
+        assert!(gap(&differences, &reference) < 1e-6, "{name}: {:.2e}", gap(&differences, &reference));
+    }
+    let x = reference.column("x").unwrap();
+    let span = x.iter().fold(f64::MIN, |a, &b| a.max(b)) - x.iter().fold(f64::MAX, |a, &b| a.min(b));
+    assert!(span > 1e-4, "the platform moves ({span:.2e} m in x), so that the runs are compared on something");
+}
