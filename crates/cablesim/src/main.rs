@@ -378,6 +378,10 @@ impl Reporter {
         match event {
             Event::Discarded(d) => eprintln!("{}cablesim: {d}", if self.drawn { "\n" } else { "" }),
             Event::Ended(e) => eprintln!("{}cablesim: {e}", if self.drawn { "\n" } else { "" }),
+            Event::Unrecorded(names) => eprintln!(
+                "cablesim: not recorded (String and Binary values have no CSV column yet): {}",
+                names.join(", ")
+            ),
             Event::EndsEarly { at, stop } => {
                 eprintln!("cablesim: stopping at t = {at}: not every FMU can take the shorter last step to {stop}")
             }

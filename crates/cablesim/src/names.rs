@@ -36,6 +36,18 @@ pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Ve
         .map(|v| (i, v.clone()))
         .collect();
     if found.is_empty() {
+        let strings: Vec<&str> = description
+            .variables
+            .iter()
+            .filter(|v| v.var_type == VarType::String && matches(variable, &v.name))
+            .map(|v| v.name.as_str())
+            .collect();
+        if !strings.is_empty() {
+            return Err(fail!(
+                "the pattern {variable} matches only String variables of {component} ({}), which cannot be written to the CSV",
+                strings.join(", ")
+            ));
+        }
         return Err(fail!("the pattern {variable} matches no variable of {component}"));
     }
     Ok(found)

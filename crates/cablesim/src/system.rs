@@ -26,7 +26,7 @@ use super::cli::qualified;
 use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
 use super::error::{fail, Context, Error, Result};
 use super::input::InputTable;
-use super::names::{did_you_mean, select};
+use super::names::{did_you_mean, is_pattern, matches, select, split_qualified};
 use super::sinks::Sink;
 use fmi_import::description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
 use fmi_import::fmu::Fmu;
@@ -196,6 +196,9 @@ pub enum Event<'a> {
     EndsEarly { at: f64, stop: f64 },
     /// Every 4096 steps: the time reached and the fraction of the run done.
     Progress { time: f64, fraction: f64 },
+    /// At the start: the String outputs (FMI 3.0: also Binary and Clock) among those asked for (every output, or
+    /// a pattern's), which the numeric columns cannot hold and the run leaves out, named as the columns would be.
+    Unrecorded(&'a [String]),
 }
 
 /// A component that discarded a step.
@@ -759,6 +762,29 @@ impl System {
         Ok(wanted)
     }
 
+    /// The String (Binary, Clock) variables the outputs asked for would include and the recorder leaves out: every
+    /// such output when none are named, else those a pattern matches (a String named exactly is refused).
+    fn unrecorded(&self) -> Vec<String> {
+        let single = self.slaves.len() == 1;
+        let components: Vec<&str> = self.slaves.iter().map(|s| s.name.as_str()).collect();
+        let mut left_out = vec![];
+        for s in &self.slaves {
+            for v in s.fmu.description.variables.iter().filter(|v| v.var_type == VarType::String) {
+                let asked = match &self.spec.outputs {
+                    None => v.causality == Causality::Output,
+                    Some(outputs) => outputs.names.iter().any(|n| {
+                        split_qualified(n, components.iter().copied())
+                            .is_some_and(|(c, pattern)| c == s.name && is_pattern(pattern) && matches(pattern, &v.name))
+                    }),
+                };
+                if asked {
+                    left_out.push(if single { v.name.clone() } else { format!("{}.{}", s.name, v.name) });
+                }
+            }
+        }
+        left_out
+    }
+
     fn recorder(&self) -> Result<Recorder> {
         let wanted = self.recorded()?;
         let single = self.slaves.len() == 1;
@@ -1086,6 +1112,10 @@ impl System {
     /// components as that round of steps left them). The step loop allocates nothing.
     pub fn run(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
         let mut rec = self.recorder()?;
+        let left_out = self.unrecorded();
+        if !left_out.is_empty() {
+            observer(&Event::Unrecorded(&left_out));
+        }
         sink.begin(&rec.names)?;
         let mut report = RunReport { complete: true, ended_by: self.initialize()?, ..RunReport::default() };
         let (start, stop, step) = (self.spec.start, self.spec.stop, self.spec.step);

@@ -2,7 +2,7 @@
 //! end the simulation is the run's normal end (FMI 2.0 and 3.0, co-simulation and model exchange, as fmpy and
 //! the Reference FMUs' Stair_out.csv have it); model exchange calls nothing a strict FMU refuses (no
 //! fmi2SetTime in event mode after initialization, as Dymola's refuse it; no array call with n = 0, which
-//! OpenModelica's refuse).
+//! OpenModelica's refuse); String outputs, which have no CSV column, are named where they are left out.
 
 mod common;
 
@@ -240,4 +240,32 @@ fn a_discrete_input_of_model_exchange_is_set_in_event_mode_where_it_changes() {
             }
         }
     }
+}
+
+/// A String output (the standard allows them; the Reference FMUs' Feedthrough has one) has no CSV column yet:
+/// the run says which it leaves out instead of dropping it silently, and a pattern that matches only Strings
+/// says so. The example oscillator, its description given a String output the run never reads.
+#[test]
+fn string_outputs_left_out_of_the_csv_are_named() {
+    let work = scratch("strings");
+    let dir = work.0.join("labelled");
+    let with_label = |t: &str| {
+        let label = "<ScalarVariable name=\"label\" valueReference=\"99\" causality=\"output\" variability=\"discrete\" initial=\"exact\"><String start=\"spring\"/></ScalarVariable>\n  </ModelVariables>";
+        t.replace("</ModelVariables>", label)
+    };
+    let fmu = variant(&example_fmu("MassSpring"), &dir, "linux64", with_label, &["MassSpring"]);
+    let csv = work.0.join("r.csv");
+    let base = ["run", fmu.to_str().unwrap(), "--stop", "0.1", "--csv", csv.to_str().unwrap()];
+    let (code, _, stderr) = cablesim(&base, &work.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("not recorded (String and Binary values have no CSV column yet): label"), "{stderr}");
+    assert_eq!(rows(&csv)[0], ["time", "x", "v"]);
+    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "*"]].concat(), &work.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("not recorded (String and Binary values have no CSV column yet): label"), "{stderr}");
+    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "x"]].concat(), &work.0);
+    assert!(code == 0 && !stderr.contains("not recorded"), "asked for x alone: {stderr}");
+    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "lab*"]].concat(), &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("the pattern lab* matches only String variables of labelled (label)"), "{stderr}");
 }
