@@ -179,6 +179,11 @@ impl Continuous {
         })
     }
 
+    /// The members, in the order of the state vector.
+    pub fn members(&self) -> &[Member] {
+        &self.members
+    }
+
     /// The relative tolerance the solver keeps (what the members are given in their setup, too).
     pub fn tolerance(&self) -> f64 {
         self.tolerance

@@ -157,6 +157,32 @@ pub struct SystemSpec {
 /// The model-exchange solver's tolerance when neither the run nor any member's DefaultExperiment gives one.
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 
+/// Whether an output of `d` may depend directly on an input: its `<Outputs>` dependencies name an input, or say
+/// nothing (which the standard reads as every known), or the output is not listed there.
+fn feeds_through(d: &ModelDescription) -> bool {
+    let outputs = d.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output);
+    outputs.into_iter().any(|(k, _)| match d.model_structure.outputs.iter().find(|u| u.variable == k) {
+        Some(u) => u
+            .dependencies
+            .as_ref()
+            .is_none_or(|deps| deps.iter().any(|&j| d.variables[j].causality == Causality::Input)),
+        None => true,
+    })
+}
+
+/// An order of the model-exchange `members` in which one pass of feeding each its inputs settles them all,
+/// where at most one feeds through: that one first (its sources' outputs depend on their states alone, which
+/// are set), then the others (whose sources are now all current). None where two or more feed through.
+fn one_pass_order(slaves: &[Slave], members: &[Member]) -> Option<Vec<usize>> {
+    let through: Vec<usize> =
+        (0..members.len()).filter(|&k| feeds_through(&slaves[members[k].slave].fmu.description)).collect();
+    match through[..] {
+        [] => Some((0..members.len()).collect()),
+        [first] => Some(std::iter::once(first).chain((0..members.len()).filter(|&k| k != first)).collect()),
+        _ => None,
+    }
+}
+
 /// The model-exchange solver's relative tolerance: the run's, else the strictest DefaultExperiment tolerance of
 /// the `members` (the one each was made for, as fmpy takes it), else [`DEFAULT_TOLERANCE`].
 fn model_exchange_tolerance<'a>(run: Option<f64>, members: impl Iterator<Item = &'a Slave>) -> f64 {
@@ -404,6 +430,9 @@ pub struct System {
     inputs: Vec<(Vec<usize>, Vec<usize>)>,
     /// The model-exchange components and their solver, if there are any.
     continuous: Option<Continuous>,
+    /// The order in which one pass of [`System::pass_to_members`] settles every input of the model-exchange
+    /// members (at most one of them feeds through), or None: as many passes as members.
+    member_order: Option<Vec<usize>>,
     /// Whether the model-exchange members may take discrete inputs now (initialization and event mode: the
     /// standard allows Integer, Boolean and discrete Real inputs of model exchange only there), and whether one
     /// changed while they could not, so that an event is due before they go on.
@@ -479,6 +508,7 @@ impl System {
             })
             .collect();
         let continuous = Self::continuous(&slaves, &spec, &decimation)?;
+        let member_order = continuous.as_ref().and_then(|c| one_pass_order(&slaves, c.members()));
         let connected: Vec<(usize, u32)> = groups
             .iter()
             .flat_map(|g| g.dst_refs.iter().map(move |&r| (g.dst, r)))
@@ -495,6 +525,7 @@ impl System {
             groups,
             inputs,
             continuous,
+            member_order,
             discrete_settable: true,
             input_event: false,
             feeds,
@@ -660,9 +691,15 @@ impl System {
         self.continuous.as_ref().map(|c| c.statistics)
     }
 
-    /// Passes every connection into the model-exchange members, as many times as there are members, so that
-    /// chains of direct feedthrough between them settle.
+    /// Passes every connection into the model-exchange members: once, in [`one_pass_order`], where at most one
+    /// member feeds through; else as many times as there are members, so that chains of direct feedthrough
+    /// between them settle.
     fn pass_to_members(&mut self, members: &[Member]) -> Result<()> {
+        if let Some(order) = self.member_order.take() {
+            let passed = order.iter().try_for_each(|&k| self.propagate(members[k].slave, 0));
+            self.member_order = Some(order);
+            return passed;
+        }
         for _ in 0..members.len() {
             for m in members {
                 self.propagate(m.slave, 0)?;

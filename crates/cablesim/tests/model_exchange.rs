@@ -254,3 +254,57 @@ fn without_a_tolerance_the_solver_keeps_the_one_the_fmu_was_made_for() {
     let (over, over_steps) = x(&made_for, Some(1e-8));
     assert!(gap(&over, &default) == 0.0 && over_steps == default_steps);
 }
+
+/// A loop of two model-exchange members, one feeding through (Passthrough: y = u) and one not (the oscillator:
+/// outputs of its states): one pass of the connections per evaluation settles it (the feedthrough member fed
+/// first), where two were made before; the spring pushed by its own position (F = x, so k = 4 - 1) is the
+/// closed form of a k = 3 oscillator, which a stale input would miss.
+#[test]
+fn one_pass_of_the_connections_settles_members_of_which_one_feeds_through() {
+    let work = scratch("one-pass");
+    let (spring, pass) = (example_fmu("MassSpring"), example_fmu("Passthrough"));
+    let csv = work.0.join("loop.csv");
+    let args = [
+        "run",
+        spring.to_str().unwrap(),
+        pass.to_str().unwrap(),
+        "--name",
+        "spring",
+        "--name",
+        "pass",
+        "--connect",
+        "spring.x=pass.u",
+        "--connect",
+        "pass.y=spring.F",
+        "--model-exchange",
+        "spring,pass",
+        "--tolerance",
+        "1e-10",
+        "--stop",
+        "5",
+        "--step",
+        "0.01",
+        "--outputs",
+        "spring.x",
+        "--log",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    let (code, _, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{}", stderr.lines().rev().take(5).collect::<Vec<_>>().join("\n"));
+    let count = |what: &str| stderr.lines().filter(|l| l.starts_with("[spring]") && l.ends_with(what)).count();
+    let (sets, evaluations) = (count("fmi2SetReal"), count("fmi2GetDerivatives"));
+    // One SetReal of F per evaluation, and one per communication point (501).
+    assert!(evaluations > 1000 && sets <= evaluations + 600, "{sets} SetReal for {evaluations} evaluations");
+    let (w, zeta): (f64, f64) = (3f64.sqrt(), 0.5 / (2.0 * 3f64.sqrt()));
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    for line in text.lines().skip(1) {
+        let (t, x): (f64, f64) = match line.split(',').map(|c| c.parse().unwrap()).collect::<Vec<f64>>()[..] {
+            [t, x] => (t, x),
+            _ => panic!("{line}"),
+        };
+        let exact = (-zeta * w * t).exp() * ((wd * t).cos() + zeta * w / wd * (wd * t).sin());
+        assert!((x - exact).abs() < 1e-8, "t = {t}: x = {x}, closed form {exact}");
+    }
+}
