@@ -802,10 +802,9 @@ impl System {
     /// The String (Binary, Clock) variables the outputs asked for would include and the recorder leaves out: every
     /// such output when none are named, else those a pattern matches (a String named exactly is refused).
     fn unrecorded(&self) -> Vec<String> {
-        let single = self.slaves.len() == 1;
         let components: Vec<&str> = self.slaves.iter().map(|s| s.name.as_str()).collect();
         let mut left_out = vec![];
-        for s in &self.slaves {
+        for (i, s) in self.slaves.iter().enumerate() {
             for v in s.fmu.description.variables.iter().filter(|v| v.var_type == VarType::String) {
                 let asked = match &self.spec.outputs {
                     None => v.causality == Causality::Output,
@@ -815,20 +814,25 @@ impl System {
                     }),
                 };
                 if asked {
-                    left_out.push(if single { v.name.clone() } else { format!("{}.{}", s.name, v.name) });
+                    left_out.push(self.column_name(i, v));
                 }
             }
         }
         left_out
     }
 
+    /// A recorded variable's column: its name alone with one component, else `component.variable`.
+    fn column_name(&self, slave: usize, v: &ScalarVariable) -> String {
+        if self.slaves.len() == 1 {
+            v.name.clone()
+        } else {
+            format!("{}.{}", self.slaves[slave].name, v.name)
+        }
+    }
+
     fn recorder(&self) -> Result<Recorder> {
         let wanted = self.recorded()?;
-        let single = self.slaves.len() == 1;
-        let names: Vec<String> = wanted
-            .iter()
-            .map(|(i, v)| if single { v.name.clone() } else { format!("{}.{}", self.slaves[*i].name, v.name) })
-            .collect();
+        let names: Vec<String> = wanted.iter().map(|(i, v)| self.column_name(*i, v)).collect();
         let mut rec = Recorder { reals: vec![], others: vec![], width: wanted.len(), names };
         for (col, (i, v)) in wanted.into_iter().enumerate() {
             if v.var_type == VarType::Real {
@@ -955,7 +959,6 @@ impl System {
     /// array in order, with the array's name as a column would carry it (for [`super::sinks::CsvWriter::join_arrays`]).
     pub fn recorded_arrays(&self) -> Result<Vec<super::sinks::ArrayColumns>> {
         let wanted = self.recorded()?;
-        let names = self.recorder()?.names;
         let mut arrays = vec![];
         let mut k = 0;
         while k < wanted.len() {
@@ -972,7 +975,8 @@ impl System {
             });
             match whole {
                 Some(len) => {
-                    let name = names[k].rsplit_once('[').map_or(names[k].as_str(), |(base, _)| base).to_owned();
+                    let column = self.column_name(*slave, v);
+                    let name = column.rsplit_once('[').map_or(column.as_str(), |(base, _)| base).to_owned();
                     arrays.push(super::sinks::ArrayColumns { name, first: k, len });
                     k += len;
                 }
