@@ -10,7 +10,8 @@
    The cost over the physics: examples/physics_loop.rs runs the same loop in Rust with no FMI (the plant's
    Dormand-Prince step, its outputs, the composite law); cablesim's per-step cost through both FMUs is a 200 s
    run's time less a one-step run's, over its 200 000 steps, against the physics over the same 200 s; the ratio
-   is what the FMI layer and the master add.
+   is what the FMI layer and the master add. The same per-step cost through the FMI 3.0 FMUs (the SSP's
+   structure and parameters with target/fmu/fmi3's FMUs, put together here): FMI 3.0 against FMI 2.0.
    Start-up: a one-step run of CableRobot.ssp against `cablesim --version`, with the unpack cache warm (as every
    run after the first) and off (every archive unpacked to a temporary folder, as before the cache).
 3. cablesim's peak RSS (its VmHWM) for 2 000 s against 20 s of the paper system, recording the same columns.
@@ -141,6 +142,17 @@ def fmpy_pair_loop(steps):
 def paper_run(ssp, stop, csv):
     """The arguments of a cablesim run of the paper system `ssp` for `stop` seconds, recording plant.y into `csv`."""
     return ["run", str(ssp), "--outputs", "plant.y", "--stop", str(stop), "--csv", csv]
+
+
+def fmi3_paper_system(work):
+    """CableRobot.ssp with its FMI 3.0 FMUs (the same binaries, FMI 3.0 descriptions): an SSP folder in `work`."""
+    import zipfile
+    root = work / "CableRobot3"
+    with zipfile.ZipFile(SSP) as ssp:
+        ssp.extractall(root)
+    for fmu in (root / "resources").glob("*.fmu"):
+        shutil.copy(FMU_DIR / "fmi3" / fmu.name, fmu)
+    return root
 
 
 def physics_loop(runs, stop):
@@ -314,6 +326,10 @@ def main():
         long_paper = paper_run(SSP, 200, "long.csv")
         physics_step = physics_loop(runs, 200) / 200000
         through_step = (best(runs, lambda: process(long_paper, work)[0]) - one_step_warm) / 200000
+        ssp3 = fmi3_paper_system(work)
+        process(paper_run(ssp3, 0.001, "one3.csv"), work)  # fills the unpack cache
+        one_step3 = best(startup_runs, lambda: process(paper_run(ssp3, 0.001, "one3.csv"), work)[0])
+        through_step3 = (best(runs, lambda: process(paper_run(ssp3, 200, "long3.csv"), work)[0]) - one_step3) / 200000
         fmpy_paper = best(runs, fmpy_paper_loop)
         cosim_paper = best(runs, libcosim_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
@@ -349,6 +365,8 @@ def main():
     print(f"| the paper loop's physics alone, per step (no FMI: plant step, outputs, law) | {physics_step * 1e6:.3f} us | |")
     print(f"| the same through both FMUs in cablesim, per step | {through_step * 1e6:.3f} us | "
           f"FMI and master add {(through_step / physics_step - 1) * 100:.0f} % of the physics |")
+    print(f"| the same through the FMI 3.0 FMUs, per step | {through_step3 * 1e6:.3f} us | "
+          f"{(through_step3 / through_step - 1) * 100:+.0f} % against FMI 2.0 |")
     print(f"| `cablesim --version` (an empty process) | {version * 1e3:.2f} ms | |")
     print(f"| one-step run of CableRobot.ssp, unpack cache warm | {one_step_warm * 1e3:.2f} ms | "
           f"{(one_step_warm - version) * 1e3:.2f} ms more than an empty process |")

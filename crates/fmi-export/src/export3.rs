@@ -171,6 +171,81 @@ fn check<M: Model>(
     Ok(())
 }
 
+/// A list of value references of one type found valid for the fast path, and the table's scalars it stands for
+/// (`None`: the list itself, as for scalar variables, whose value references are their scalars').
+#[derive(Debug, Clone)]
+pub struct Validated {
+    refs: Vec<u32>,
+    ty: VarType,
+    values: usize,
+    scalars: Option<Vec<u32>>,
+}
+
+/// How many lists an instance remembers (a master's connections and recorded columns of one FMU are a few).
+const REMEMBERED: usize = 8;
+
+/// The list `refs` as the fast path takes it: every reference a variable of the table of type `ty` (not time,
+/// not the event indicators), their values counted, an array's scalars listed; `None` where it is not.
+fn validate(layout: &Layout, refs: &[u32], ty: VarType) -> Option<Validated> {
+    let (mut values, mut arrays) = (0, false);
+    for &r in refs {
+        let (own, elements) = layout.scalars(r)?;
+        if *own != ty {
+            return None;
+        }
+        values += elements.len();
+        arrays |= elements.len() != 1;
+    }
+    let scalars = arrays.then(|| refs.iter().flat_map(|&r| layout.scalars(r).expect("checked").1.clone()).collect());
+    Some(Validated { refs: refs.to_vec(), ty, values, scalars })
+}
+
+/// The fast path of a Get or Set whose value references are all variables of the table of type `ty` holding
+/// `n_values` values in all (the step loop's case): their scalars moved by `call` at once, as fmi2GetReal and
+/// fmi2SetReal move any list (one check of the state and the references, one refresh of the outputs). A list
+/// is checked once and remembered (the last [`REMEMBERED`] lists), so that a master's repeated calls cost a
+/// comparison. `None` where any
+/// reference is not such a variable (time, the event indicators, another type) or the count is wrong: the
+/// general path then handles and reports it.
+fn in_one_call<M: Model>(
+    inst: &mut Instance<M>,
+    refs: &[u32],
+    ty: VarType,
+    n_values: usize,
+    call: impl FnOnce(&mut Instance<M>, &[u32]) -> Status,
+) -> Option<Status> {
+    let layout = inst.layout.as_deref().expect("an FMI 3.0 instance has a layout");
+    if let [one] = refs {
+        // One scalar (a recorded column, a value by name): checked at once, cheaper than remembered.
+        if let Some((own, elements)) = layout.scalars(*one) {
+            if *own == ty && elements.len() == 1 {
+                return (n_values == 1).then(|| call(inst, refs));
+            }
+        }
+    }
+    match inst.validated.iter().position(|v| v.ty == ty && v.refs == refs) {
+        // Found lists move to the front: a step loop's few lists are found first.
+        Some(k) => inst.validated.swap(0, k),
+        None => {
+            let v = validate(layout, refs, ty)?;
+            // The least recently used list makes room: a master's step loop keeps its own lists.
+            inst.validated.truncate(REMEMBERED - 1);
+            inst.validated.insert(0, v);
+        }
+    }
+    if inst.validated[0].values != n_values {
+        return None;
+    }
+    match inst.validated[0].scalars.take() {
+        None => Some(call(inst, refs)),
+        Some(scalars) => {
+            let status = call(inst, &scalars);
+            inst.validated[0].scalars = Some(scalars);
+            Some(status)
+        }
+    }
+}
+
 /// Shared body of fmi3GetFloat64, GetInt32, GetBoolean and GetString: each variable's values, in order, to
 /// `write` (value, slot, the string cache). Allocates nothing for numbers.
 ///
@@ -234,6 +309,13 @@ unsafe fn get_with<M: Model, T>(
             let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(out, n_values)) else {
                 return null_arrays(inst, function, nvr);
             };
+            if let Some(fast) = fast {
+                if let Some(status) =
+                    in_one_call(inst, refs, ty, n_values, |inst, scalars| fast(inst, function, scalars, out))
+                {
+                    return status;
+                }
+            }
             let layout = layout_of(inst);
             if let Err(message) = check(inst, &layout, refs, Some(ty), type_name(ty), n_values) {
                 return inst.fail(function, &message);
@@ -346,6 +428,13 @@ unsafe fn set_with<M: Model, T: Copy>(
             let (Some(refs), Some(vals)) = (slice(vr, nvr), slice(values, n_values)) else {
                 return null_arrays(inst, function, nvr);
             };
+            if let Some(fast) = fast {
+                if let Some(status) =
+                    in_one_call(inst, refs, ty, n_values, |inst, scalars| fast(inst, function, scalars, vals))
+                {
+                    return status;
+                }
+            }
             let layout = layout_of(inst);
             if let Err(message) = check(inst, &layout, refs, Some(ty), type_name(ty), n_values) {
                 return inst.fail(function, &message);

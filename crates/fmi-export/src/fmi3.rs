@@ -74,6 +74,9 @@ pub struct Layout {
     owner: Vec<(usize, usize)>,
     /// 0, 1, 2, … : the table's value references, so that a variable's scalars are a slice of it.
     identity: Vec<u32>,
+    /// By value reference: the scalars of a variable of the table and their type (None for time, the event
+    /// indicators and an array's later elements), for the step loop's Gets and Sets.
+    scalars: Vec<Option<(VarType, Range<u32>)>>,
     pub time: u32,
 }
 
@@ -122,7 +125,22 @@ impl Layout {
                 owner[scalar] = (k, e);
             }
         }
-        Layout { variables, index, owner, identity: (0..n as u32).collect(), time: n as u32 }
+        let scalars = index
+            .iter()
+            .map(|k| match &variables[(*k)?].holds {
+                Holds::Scalars { elements, .. } => {
+                    Some((table[elements.start].var_type(), elements.start as u32..elements.end as u32))
+                }
+                _ => None,
+            })
+            .collect();
+        Layout { variables, index, owner, identity: (0..n as u32).collect(), scalars, time: n as u32 }
+    }
+
+    /// The scalars (value references of the table) of the variable `vr` and their type, where it is a variable
+    /// of the table.
+    pub fn scalars(&self, vr: u32) -> Option<&(VarType, Range<u32>)> {
+        self.scalars.get(vr as usize)?.as_ref()
     }
 
     /// The variable with value reference `vr`.

@@ -138,6 +138,9 @@ pub struct Instance<M: Model> {
     categories: [bool; 4],
     /// Strings handed out by fmi2GetString stay valid until the next call.
     pub(crate) string_cache: Vec<CString>,
+    /// FMI 3.0: the lists of value references a master gets or sets again and again, found valid (see
+    /// [`crate::export3`]'s fast path), most recently used first.
+    pub(crate) validated: Vec<crate::export3::Validated>,
     /// Room for the state derivatives (allocated once, so that a Get of them allocates nothing).
     derivatives: Vec<f64>,
     /// The seed and the result of a directional derivative, by value reference (allocated once, if provided).
@@ -192,6 +195,7 @@ impl<M: Model> Instance<M> {
             // Status messages are always worth showing; events and call traces only when asked for.
             categories: [logging_on, true, true, logging_on],
             string_cache: vec![],
+            validated: vec![],
             derivatives: vec![0.0; definition_states],
             seed: vec![0.0; if M::PROVIDES_DIRECTIONAL_DERIVATIVE { definition_variables } else { 0 }],
             sensitivity: vec![0.0; if M::PROVIDES_DIRECTIONAL_DERIVATIVE { definition_variables } else { 0 }],
