@@ -123,10 +123,10 @@ def test_integer_and_boolean_inputs_from_a_file_are_held_as_fmpy_holds_them(cabl
 
 
 @pytest.mark.parametrize("column, cell, says", [
-    ("n", "2.5e9", "n is an Integer, and 2500000000 is not one (a whole number from -2147483648 to 2147483647)"),
-    ("n", "-1.5", "n is an Integer, and -1.5 is not one"),
-    ("on", "0.3", "on is a Boolean, and 0.3 is not one (0, 1, true or false)"),
-    ("on", "2", "on is a Boolean, and 2 is not one"),
+    ("n", "2.5e9", "n is an Integer (a whole number from -2147483648 to 2147483647), and 2500000000 is not one"),
+    ("n", "-1.5", "n is an Integer (a whole number from -2147483648 to 2147483647), and -1.5 is not one"),
+    ("on", "0.3", "on is a Boolean (0, 1, true or false), and 0.3 is not one"),
+    ("on", "2", "on is a Boolean (0, 1, true or false), and 2 is not one"),
 ])
 def test_a_value_a_discrete_input_cannot_hold_is_refused_naming_line_and_column(cablesim, tmp_path, switch_fmu,
                                                                                column, cell, says):

@@ -432,11 +432,13 @@ impl Continuous {
 }
 
 /// The time resolution at `t`: steps shorter than this are no steps.
-fn resolution(t: f64) -> f64 {
+pub(crate) fn resolution(t: f64) -> f64 {
     1e-12 * t.abs().max(1.0)
 }
 
-/// Whether any indicator is on another side of zero (zero counts as negative, where a crossing from above lands).
+/// Whether any indicator is on another side of zero: from positive to zero or below (where a crossing from above
+/// lands), or from negative to positive. An indicator that is exactly zero before (a model that put it there at
+/// an event, as the bouncing ball its height) crosses nothing by leaving zero, as CVODE's root finding sees it.
 fn crossed(before: &[f64], after: &[f64]) -> bool {
-    before.iter().zip(after).any(|(a, b)| (*a > 0.0) != (*b > 0.0))
+    before.iter().zip(after).any(|(&a, &b)| (a > 0.0 && b <= 0.0) || (a < 0.0 && b > 0.0))
 }

@@ -4,11 +4,15 @@
 //! are interpolated linearly between rows; discrete Reals, Integers and Booleans are held from their row on; both
 //! ends are held. An FMI 3.0 array is one column whose cells hold its elements separated by spaces, flattened in
 //! row-major order (the Reference FMUs' convention: `u` holding `1 2`); the table keeps one column per element,
-//! named `u[1]`, `u[2]`, … and remembering the array and the element's place in it.
+//! named `u[1]`, `u[2]`, … and remembering the array and the element's place in it. An integer is exact at any
+//! width: one that an f64 cannot hold (beyond 2^53, a UInt64's or an Int64's) is kept as written beside it.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::error::{fail, IoContext, Result};
+use fmi_import::instance::Value;
+use fmi_import::value::Kind;
 
 /// An input file as read: its column names (without `time`) and its rows, every value a number.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +30,8 @@ pub struct InputTable {
     pub elements: Vec<Option<(String, usize)>>,
     /// For each column, its column in the file (from 1; `time` is 1), for errors.
     pub file_columns: Vec<usize>,
+    /// The integers an f64 cannot hold exactly, by (row, column): their values as written.
+    pub wide: BTreeMap<(usize, usize), i128>,
 }
 
 /// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column.
@@ -66,6 +72,7 @@ impl InputTable {
             }
         }
         let (mut times, mut values, mut line_numbers) = (vec![], vec![], vec![]);
+        let mut wide = BTreeMap::new();
         // The number of elements in each column of the file, set by its first row.
         let mut widths: Vec<usize> = vec![];
         for (index, line) in lines {
@@ -105,6 +112,11 @@ impl InputTable {
                             cell.trim()
                         )
                     })?;
+                    if let Ok(i) = part.trim().parse::<i128>() {
+                        if v as i128 != i && k > 0 {
+                            wide.insert((values.len(), numbers.len() - 1), i);
+                        }
+                    }
                     numbers.push(v);
                 }
             }
@@ -133,7 +145,24 @@ impl InputTable {
             file_columns.extend(std::iter::repeat_n(k + 2, width));
         }
         let lines = line_numbers;
-        Ok(InputTable { origin: origin.to_owned(), columns: flat, times, values, lines, elements, file_columns })
+        Ok(InputTable { origin: origin.to_owned(), columns: flat, times, values, lines, elements, file_columns, wide })
+    }
+
+    /// Row `row`'s cell in `column` as a value of `kind`, exactly (see [`Kind::from_number`]); `None` where the
+    /// cell is not one (a fraction for an integer, 0.3 for a Boolean, a number beyond an integer's range).
+    pub fn exact(&self, row: usize, column: usize, kind: Kind) -> Option<Value> {
+        match (self.wide.get(&(row, column)), kind) {
+            (Some(&i), Kind::Integer { .. }) => Some(Value::Integer(i)).filter(|v| kind.holds(v)),
+            _ => kind.from_number(self.values[row][column]),
+        }
+    }
+
+    /// Row `row`'s cell in `column` as the file wrote it (for a message).
+    pub fn shown(&self, row: usize, column: usize) -> String {
+        match self.wide.get(&(row, column)) {
+            Some(i) => i.to_string(),
+            None => self.values[row][column].to_string(),
+        }
     }
 
     /// The row that holds at `t`: the last row at or before `t` (the later of rows at the same time), or the
@@ -185,6 +214,18 @@ mod tests {
         assert_eq!(t.elements[1], Some(("u".to_owned(), 1)));
         assert_eq!(t.elements[3], None);
         assert_eq!((t.value(1, 0.5, false), t.value(3, 1.0, false)), (3.0, 8.0));
+    }
+
+    #[test]
+    fn integers_beyond_an_f64_are_kept_as_written() {
+        let t = InputTable::parse("time,u,i\n0,18446744073709551615,-9223372036854775807\n1,3,4\n", "in.csv").unwrap();
+        let int = |min: i128, max: i128| Kind::Integer { name: "Int", min, max };
+        let uint64 = int(0, u64::MAX.into());
+        assert_eq!(t.exact(0, 0, uint64), Some(Value::Integer(18446744073709551615)));
+        assert_eq!(t.exact(0, 1, int(i64::MIN.into(), i64::MAX.into())), Some(Value::Integer(-9223372036854775807)));
+        assert_eq!(t.exact(0, 0, int(0, u32::MAX.into())), None, "beyond a UInt32");
+        assert_eq!(t.exact(1, 0, uint64), Some(Value::Integer(3)));
+        assert_eq!(t.shown(0, 0), "18446744073709551615");
     }
 
     #[test]

@@ -14,8 +14,7 @@
 //!
 //! What it is not: no FMI 1.0, no scheduled execution, no exact Jacobian of several coupled model-exchange
 //! members in the stiff solver (finite differences; one member's own comes from its directional derivatives),
-//! integers kept in 32 bits, Binary and Clock variables neither read nor
-//! written; no physics, no plots of any particular model.
+//! Clock variables neither read nor written; no physics, no plots of any particular model.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

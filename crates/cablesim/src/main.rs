@@ -202,6 +202,10 @@ struct RunArgs {
     /// error naming the variable and the time, its earlier rows kept as <stem>.incomplete.csv, exit status 1).
     #[arg(long)]
     allow_nonfinite: bool,
+    /// Also record a row just before and just after each event of the model-exchange components, at the event's
+    /// time (as fmpy's record_events); the communication points are recorded as always.
+    #[arg(long)]
+    event_rows: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
@@ -356,6 +360,7 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         solver: args.solver,
         input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
         allow_nonfinite: args.allow_nonfinite,
+        event_rows: args.event_rows,
     };
     Ok((spec, system))
 }
@@ -378,10 +383,9 @@ impl Reporter {
         match event {
             Event::Discarded(d) => eprintln!("{}cablesim: {d}", if self.drawn { "\n" } else { "" }),
             Event::Ended(e) => eprintln!("{}cablesim: {e}", if self.drawn { "\n" } else { "" }),
-            Event::Unrecorded(names) => eprintln!(
-                "cablesim: not recorded (String and Binary values have no CSV column yet): {}",
-                names.join(", ")
-            ),
+            Event::Unrecorded(names) => {
+                eprintln!("cablesim: not recorded (Clocks have no value between their ticks): {}", names.join(", "))
+            }
             Event::EndsEarly { at, stop } => {
                 eprintln!("cablesim: stopping at t = {at}: not every FMU can take the shorter last step to {stop}")
             }

@@ -2,12 +2,13 @@
 //! ("did you mean"), for every place that takes a name (`--set`, `--outputs`, connections, specs).
 
 use crate::error::{fail, Result};
-use fmi_import::description::{ModelDescription, ScalarVariable, VarType};
+use fmi_import::description::{ModelDescription, ScalarVariable};
 pub use fmi_import::suggest::{did_you_mean, nearest};
+use fmi_import::value::Kind;
 
 /// The variables `text` names among `components` (name, description): `component.variable`, the variable part
-/// possibly a pattern (`body.force[*]`, which skips String variables); a String variable only when named
-/// exactly and `strings` allows it. Errors offer the nearest names.
+/// possibly a pattern (`body.force[*]`, which skips FMI 3.0 Clocks: they have no value between ticks); a Clock
+/// named exactly is refused. Errors offer the nearest names.
 pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Vec<(usize, ScalarVariable)>> {
     let names = || components.iter().map(|c| c.0);
     let (component, variable) = split_qualified(text, names()).ok_or_else(|| {
@@ -24,33 +25,34 @@ pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Ve
                 did_you_mean(variable, description.variables.iter().map(|v| v.name.as_str()))
             )
         })?;
-        if vars.iter().any(|v| v.var_type == VarType::String) {
-            return Err(fail!("{text} is a String variable, which cannot be written to the CSV"));
+        if vars.iter().any(is_clock) {
+            return Err(fail!("{text} is a Clock, which has no value between its ticks to record"));
         }
         return Ok(vars.iter().map(|v| (i, v.clone())).collect());
     }
     let found: Vec<(usize, ScalarVariable)> = description
         .variables
         .iter()
-        .filter(|v| v.var_type != VarType::String && matches(variable, &v.name))
+        .filter(|v| !is_clock(v) && matches(variable, &v.name))
         .map(|v| (i, v.clone()))
         .collect();
     if found.is_empty() {
-        let strings: Vec<&str> = description
-            .variables
-            .iter()
-            .filter(|v| v.var_type == VarType::String && matches(variable, &v.name))
-            .map(|v| v.name.as_str())
-            .collect();
-        if !strings.is_empty() {
+        let clocks: Vec<&str> =
+            description.variables.iter().filter(|v| matches(variable, &v.name)).map(|v| v.name.as_str()).collect();
+        if !clocks.is_empty() {
             return Err(fail!(
-                "the pattern {variable} matches only String variables of {component} ({}), which cannot be written to the CSV",
-                strings.join(", ")
+                "the pattern {variable} matches only Clocks of {component} ({}), which have no value between their ticks to record",
+                clocks.join(", ")
             ));
         }
         return Err(fail!("the pattern {variable} matches no variable of {component}"));
     }
     Ok(found)
+}
+
+/// An FMI 3.0 Clock: no value to read between its ticks, so never recorded.
+pub fn is_clock(v: &ScalarVariable) -> bool {
+    Kind::of(v) == Kind::Clock
 }
 
 /// Whether `name` matches `pattern`, where `*` stands for any run of characters (none included) and `?` for

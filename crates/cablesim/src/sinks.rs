@@ -4,14 +4,16 @@
 use std::path::{Path, PathBuf};
 
 use super::error::{fail, Error, IoContext, Result};
+use fmi_import::instance::Value;
 
 /// Where a run's recorded rows go, as the run goes.
 pub trait Sink {
     /// The recorded columns' names (without `time`), once before the first row.
     fn begin(&mut self, names: &[String]) -> Result<()>;
-    /// One recorded communication point. `Ok(false)` ends the run at this time (normally: the FMUs are
-    /// terminated); an error ends it with that error.
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool>;
+    /// One recorded communication point, each column's value exact (an integer of any width, a String, a
+    /// Binary). `Ok(false)` ends the run at this time (normally: the FMUs are terminated); an error ends it
+    /// with that error.
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool>;
 }
 
 /// A sink that keeps nothing.
@@ -20,7 +22,7 @@ impl Sink for () {
         Ok(())
     }
 
-    fn row(&mut self, _: f64, _: &[f64]) -> Result<bool> {
+    fn row(&mut self, _: f64, _: &[Value]) -> Result<bool> {
         Ok(true)
     }
 }
@@ -30,7 +32,7 @@ impl<S: Sink + ?Sized> Sink for &mut S {
         (**self).begin(names)
     }
 
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool> {
         (**self).row(time, values)
     }
 }
@@ -42,15 +44,16 @@ impl<A: Sink, B: Sink> Sink for (A, B) {
         self.1.begin(names)
     }
 
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool> {
         let a = self.0.row(time, values)?;
         let b = self.1.row(time, values)?;
         Ok(a && b)
     }
 }
 
-/// Recorded rows in memory, one vector per column (so no allocation per row): all columns, or only those
-/// named in [`Results::keeping`].
+/// Recorded rows in memory, one vector of numbers per column (so no allocation per row; a String or a Binary is
+/// NaN, an integer beyond 2^53 the nearest f64: the CSV keeps them exact): all columns, or only those named in
+/// [`Results::keeping`].
 #[derive(Debug, Clone, Default)]
 pub struct Results {
     pub names: Vec<String>,
@@ -86,10 +89,10 @@ impl Sink for Results {
         Ok(())
     }
 
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool> {
         self.times.push(time);
         for (column, &i) in self.columns.iter_mut().zip(&self.indices) {
-            column.push(values[i]);
+            column.push(values[i].as_f64());
         }
         Ok(true)
     }
@@ -108,6 +111,8 @@ pub struct CsvWriter {
     buffer: Vec<u8>,
     rows: u64,
     digits: zmij::Buffer,
+    /// A cell that is not a Real, written here first.
+    cell: String,
 }
 
 const CSV_CHUNK: usize = 1 << 16;
@@ -134,6 +139,7 @@ impl CsvWriter {
             buffer: Vec::with_capacity(2 * CSV_CHUNK),
             rows: 0,
             digits: zmij::Buffer::new(),
+            cell: String::new(),
         })
     }
 
@@ -218,20 +224,20 @@ impl Sink for CsvWriter {
         self.flush()
     }
 
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool> {
         // zmij's shortest round-trip formatting (five times std's speed here), straight into the buffer: a row
         // costs no allocation and one copy.
         self.buffer.extend_from_slice(self.digits.format(time).as_bytes());
-        if self.arrays.is_empty() {
-            for &v in values {
-                self.buffer.push(b',');
-                self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
-            }
-        } else {
-            for (k, &v) in values.iter().enumerate() {
-                let separator = self.separator(k);
-                self.buffer.push(separator);
-                self.buffer.extend_from_slice(self.digits.format(v).as_bytes());
+        for (k, v) in values.iter().enumerate() {
+            let separator = if self.arrays.is_empty() { b',' } else { self.separator(k) };
+            self.buffer.push(separator);
+            match v {
+                Value::Real(x) => self.buffer.extend_from_slice(self.digits.format(*x).as_bytes()),
+                other => {
+                    self.cell.clear();
+                    other.write_cell(&mut self.cell);
+                    self.buffer.extend_from_slice(self.cell.as_bytes());
+                }
             }
         }
         self.buffer.push(b'\n');

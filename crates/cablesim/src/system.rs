@@ -23,14 +23,15 @@ use std::rc::Rc;
 use nalgebra::DMatrix;
 
 use super::cli::qualified;
-use super::continuous::{Continuous, EventOutcome, Member, Rhs, Stop};
+use super::continuous::{resolution, Continuous, EventOutcome, Member, Rhs, Stop};
 use super::error::{fail, Context, Error, Result};
 use super::input::InputTable;
-use super::names::{did_you_mean, is_pattern, matches, select, split_qualified};
+use super::names::{did_you_mean, is_clock, is_pattern, matches, select, split_qualified};
 use super::sinks::Sink;
 use fmi_import::description::{Causality, ModelDescription, ScalarVariable, VarType, Variability};
 use fmi_import::fmu::Fmu;
-use fmi_import::instance::{parse_value, Experiment, Interface, Slave, StepOutcome, Value};
+use fmi_import::instance::{parse_value, Experiment, Interface, Reals, Slave, StepOutcome, Value};
+use fmi_import::value::Kind;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Schedule {
@@ -152,6 +153,10 @@ pub struct SystemSpec {
     pub input: Option<InputTable>,
     /// Record Reals that are NaN or infinite and go on (by default such a value ends the run with an error).
     pub allow_nonfinite: bool,
+    /// Also record a row just before and just after each event of the model-exchange members, at the event's
+    /// time (fmpy's `record_events`): where the event falls on a recorded communication point, that point's
+    /// row is one of the two.
+    pub event_rows: bool,
 }
 
 /// The model-exchange solver's tolerance when neither the run nor any member's DefaultExperiment gives one.
@@ -222,8 +227,8 @@ pub enum Event<'a> {
     EndsEarly { at: f64, stop: f64 },
     /// Every 4096 steps: the time reached and the fraction of the run done.
     Progress { time: f64, fraction: f64 },
-    /// At the start: the String outputs (FMI 3.0: also Binary and Clock) among those asked for (every output, or
-    /// a pattern's), which the numeric columns cannot hold and the run leaves out, named as the columns would be.
+    /// At the start: the FMI 3.0 Clock outputs among those asked for (every output, or a pattern's), which have
+    /// no value between their ticks and the run leaves out, named as the columns would be.
     Unrecorded(&'a [String]),
 }
 
@@ -369,9 +374,10 @@ impl DiscreteGate<'_> {
 }
 
 /// The Real inputs of one component that the input table feeds, set with one fmi2SetReal.
+#[derive(Default)]
 struct RealFeed {
     slave: usize,
-    refs: Vec<u32>,
+    refs: Reals,
     /// The table's column of each.
     columns: Vec<usize>,
     values: Vec<f64>,
@@ -386,21 +392,38 @@ struct Feeds {
 }
 
 /// Real links between one pair of components, moved with one fmi2GetReal and one fmi2SetReal.
+#[derive(Default)]
 struct RealGroup {
     src: usize,
     dst: usize,
     period: u64,
-    src_refs: Vec<u32>,
-    dst_refs: Vec<u32>,
+    src_refs: Reals,
+    dst_refs: Reals,
     buffer: Vec<f64>,
 }
 
 /// One component's recorded Reals: read with one fmi2GetReal into `values`, then put into their columns.
+#[derive(Default)]
 struct RecordedReals {
     slave: usize,
-    refs: Vec<u32>,
+    refs: Reals,
     columns: Vec<usize>,
     values: Vec<f64>,
+}
+
+/// Which side of an event a row shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Before,
+    After,
+}
+
+/// The rows at the model-exchange members' events ([`SystemSpec::event_rows`]), recorded as the solver meets
+/// them and written before the next communication point's row.
+struct EventRows {
+    recorder: Recorder,
+    row: Vec<Value>,
+    rows: Vec<(f64, Side, Vec<Value>)>,
 }
 
 struct Recorder {
@@ -409,15 +432,6 @@ struct Recorder {
     width: usize,
     /// The columns' names (the sink's header, and the error about a value that is not finite).
     names: Vec<String>,
-}
-
-fn as_number(v: &Value) -> f64 {
-    match v {
-        Value::Real(x) => *x,
-        Value::Integer(i) => *i as f64,
-        Value::Boolean(b) => *b as u8 as f64,
-        Value::String(_) => f64::NAN,
-    }
 }
 
 pub struct System {
@@ -439,6 +453,8 @@ pub struct System {
     discrete_settable: bool,
     input_event: bool,
     feeds: Feeds,
+    /// While a run records event rows: the rows so far since the last communication point.
+    events: Option<EventRows>,
     spec: SystemSpec,
 }
 
@@ -489,15 +505,18 @@ impl System {
                     g.dst_refs.push(l.dst_var.value_reference);
                     g.buffer.push(0.0);
                 }
-                None => groups.push(RealGroup {
-                    src: l.src,
-                    dst: l.dst,
-                    period: l.period,
-                    src_refs: vec![l.src_var.value_reference],
-                    dst_refs: vec![l.dst_var.value_reference],
-                    buffer: vec![0.0],
-                }),
+                None => {
+                    let mut g = RealGroup { src: l.src, dst: l.dst, period: l.period, ..RealGroup::default() };
+                    g.src_refs.push(l.src_var.value_reference);
+                    g.dst_refs.push(l.dst_var.value_reference);
+                    g.buffer.push(0.0);
+                    groups.push(g);
+                }
             }
+        }
+        for g in &mut groups {
+            slaves[g.src].prepare(&mut g.src_refs);
+            slaves[g.dst].prepare(&mut g.dst_refs);
         }
         links.retain(|l| l.src_var.var_type != VarType::Real);
         let inputs = (0..slaves.len())
@@ -511,7 +530,7 @@ impl System {
         let member_order = continuous.as_ref().and_then(|c| one_pass_order(&slaves, c.members()));
         let connected: Vec<(usize, u32)> = groups
             .iter()
-            .flat_map(|g| g.dst_refs.iter().map(move |&r| (g.dst, r)))
+            .flat_map(|g| g.dst_refs.refs().iter().map(move |&r| (g.dst, r)))
             .chain(links.iter().map(|l| (l.dst, l.dst_var.value_reference)))
             .collect();
         let feeds = match &spec.input {
@@ -529,6 +548,7 @@ impl System {
             discrete_settable: true,
             input_event: false,
             feeds,
+            events: None,
             spec,
         };
         for (slave, c) in system.slaves.iter().zip(&system.spec.components) {
@@ -579,39 +599,42 @@ impl System {
                         f.columns.push(column);
                         f.values.push(0.0);
                     }
-                    None => feeds.reals.push(RealFeed {
-                        slave,
-                        refs: vec![var.value_reference],
-                        columns: vec![column],
-                        values: vec![0.0],
-                    }),
+                    None => {
+                        let mut f = RealFeed { slave, columns: vec![column], values: vec![0.0], ..Default::default() };
+                        f.refs.push(var.value_reference);
+                        feeds.reals.push(f);
+                    }
                 },
-                VarType::String => return Err(fail!("{}: {name} is a String, which an input file cannot give", at())),
+                VarType::String => {
+                    let what = Kind::of(&var).described();
+                    return Err(fail!("{}: {name} is {what}, which an input file cannot give", at()));
+                }
                 _ => {
                     Self::check_discrete_column(table, column, &var)?;
                     feeds.discrete.push((slave, var, column, None));
                 }
             }
         }
+        for f in &mut feeds.reals {
+            slaves[f.slave].prepare(&mut f.refs);
+        }
         Ok(feeds)
     }
 
-    /// Refuses a value in column `column` that `var` (an Integer or a Boolean) cannot hold, naming the line: a
-    /// Boolean is 0 or 1 (`true`, `false`), an Integer a whole number within 32 bits (the master's Integer).
+    /// Refuses a value in column `column` that `var` (an integer, a Boolean or a discrete Real) cannot hold,
+    /// naming the line, with the check every way into an FMU makes ([`Kind`]): a Boolean is 0 or 1 (`true`,
+    /// `false`), an integer a whole number within its exact type's range.
     fn check_discrete_column(table: &InputTable, column: usize, var: &ScalarVariable) -> Result<()> {
-        let allowed = |v: f64| match var.var_type {
-            VarType::Boolean => v == 0.0 || v == 1.0,
-            VarType::Integer => v.fract() == 0.0 && v >= i32::MIN as f64 && v <= i32::MAX as f64,
-            _ => true,
-        };
-        let Some(k) = table.values.iter().position(|row| !allowed(row[column])) else { return Ok(()) };
-        let v = table.values[k][column];
-        let what = match var.var_type {
-            VarType::Boolean => format!("a Boolean, and {v} is not one (0, 1, true or false)"),
-            _ => format!("an Integer, and {v} is not one (a whole number from {} to {})", i32::MIN, i32::MAX),
-        };
+        let kind = Kind::of(var);
+        let Some(k) = (0..table.times.len()).find(|&k| table.exact(k, column, kind).is_none()) else { return Ok(()) };
         let (line, file_column, name) = (table.lines[k], table.file_columns[column], &table.columns[column]);
-        Err(fail!("{}: line {line}, column {file_column} ({name}): {} is {what}", table.origin, var.name))
+        Err(fail!(
+            "{}: line {line}, column {file_column} ({name}): {} is {}, and {} is not one",
+            table.origin,
+            var.name,
+            kind.described(),
+            table.shown(k, column)
+        ))
     }
 
     /// Sets every input the table feeds to its value at `t` (Reals interpolated, the others held). Allocates
@@ -631,11 +654,9 @@ impl System {
             if members_only && self.slaves[*slave].interface != Interface::ModelExchange {
                 continue;
             }
-            let held = table.value_from(row, *column, t, true);
-            let value = match var.var_type {
-                VarType::Boolean => Value::Boolean(held != 0.0),
-                VarType::Real => Value::Real(held),
-                _ => Value::Integer(held as i32),
+            // Checked when the table was read (check_discrete_column).
+            let Some(value) = table.exact(row, *column, Kind::of(var)) else {
+                return Err(fail!("{}: {} at t = {t}: not a value of its type", table.origin, var.name));
             };
             self.input_event |=
                 gate.set(*slave, var, &value, last).context(|| format!("{} at t = {t}", table.origin))?;
@@ -657,7 +678,7 @@ impl System {
             for (v, &column) in f.values.iter_mut().zip(&f.columns) {
                 *v = table.value_from(row, column, t, false);
             }
-            slave.set_real(&f.refs, &f.values)?;
+            slave.set_reals(&f.refs, &f.values)?;
         }
         Ok(())
     }
@@ -779,9 +800,7 @@ impl System {
                 .slaves
                 .iter()
                 .enumerate()
-                .flat_map(|(i, s)| {
-                    s.fmu.description.outputs().filter(|v| v.var_type != VarType::String).map(move |v| (i, v.clone()))
-                })
+                .flat_map(|(i, s)| s.fmu.description.outputs().filter(|v| !is_clock(v)).map(move |v| (i, v.clone())))
                 .collect());
         };
         let mut wanted: Vec<(usize, ScalarVariable)> = vec![];
@@ -799,13 +818,14 @@ impl System {
         Ok(wanted)
     }
 
-    /// The String (Binary, Clock) variables the outputs asked for would include and the recorder leaves out: every
-    /// such output when none are named, else those a pattern matches (a String named exactly is refused).
+    /// The FMI 3.0 Clocks the outputs asked for would include and the recorder leaves out (they have no value
+    /// between ticks): every such output when none are named, else those a pattern matches (a Clock named
+    /// exactly is refused).
     fn unrecorded(&self) -> Vec<String> {
         let components: Vec<&str> = self.slaves.iter().map(|s| s.name.as_str()).collect();
         let mut left_out = vec![];
         for (i, s) in self.slaves.iter().enumerate() {
-            for v in s.fmu.description.variables.iter().filter(|v| v.var_type == VarType::String) {
+            for v in s.fmu.description.variables.iter().filter(|v| is_clock(v)) {
                 let asked = match &self.spec.outputs {
                     None => v.causality == Causality::Output,
                     Some(outputs) => outputs.names.iter().any(|n| {
@@ -842,25 +862,68 @@ impl System {
                         r.columns.push(col);
                         r.values.push(0.0);
                     }
-                    None => rec.reals.push(RecordedReals {
-                        slave: i,
-                        refs: vec![v.value_reference],
-                        columns: vec![col],
-                        values: vec![0.0],
-                    }),
+                    None => {
+                        let mut r =
+                            RecordedReals { slave: i, columns: vec![col], values: vec![0.0], ..Default::default() };
+                        r.refs.push(v.value_reference);
+                        rec.reals.push(r);
+                    }
                 }
             } else {
                 rec.others.push((i, v, col));
             }
         }
+        for r in &mut rec.reals {
+            self.slaves[r.slave].prepare(&mut r.refs);
+        }
         Ok(rec)
+    }
+
+    /// Records the row at event time `t` on its `side`, where the run records event rows.
+    fn record_event_row(&mut self, t: f64, side: Side) -> Result<()> {
+        let Some(mut events) = self.events.take() else { return Ok(()) };
+        let recorded = self.record(&mut events.recorder, &mut events.row, t);
+        if recorded.is_ok() {
+            events.rows.push((t, side, events.row.clone()));
+        }
+        self.events = Some(events);
+        recorded
+    }
+
+    /// Writes the event rows met between the communication points `from` and `to` to `sink`, each counted in
+    /// `report`, leaving out the ones a communication point's row shows: the row before an event at `from` where
+    /// that point was recorded (its row was taken before the inputs at `from` were set), and the row after an
+    /// event at `to` where that point will be (its row is taken after the event). Whether the sink wants more.
+    fn write_event_rows(
+        &mut self,
+        (from, from_recorded): (f64, bool),
+        (to, to_recorded): (f64, bool),
+        report: &mut RunReport,
+        sink: &mut impl Sink,
+    ) -> Result<bool> {
+        let Some(events) = self.events.as_mut() else { return Ok(true) };
+        let at = |a: f64, b: f64| (a - b).abs() <= resolution(b);
+        for (time, side, values) in events.rows.drain(..) {
+            let shown = match side {
+                Side::Before => from_recorded && at(time, from),
+                Side::After => to_recorded && at(time, to),
+            };
+            if shown {
+                continue;
+            }
+            report.rows += 1;
+            if !sink.row(time, &values)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// Reads the recorded variables at time `t` into `row`: one fmi2GetReal per component, nothing allocated. A
     /// Real that is not finite is an error naming it, unless the spec allows them.
-    fn record(&self, rec: &mut Recorder, row: &mut [f64], t: f64) -> Result<()> {
+    fn record(&self, rec: &mut Recorder, row: &mut [Value], t: f64) -> Result<()> {
         for r in &mut rec.reals {
-            self.slaves[r.slave].get_real(&r.refs, &mut r.values)?;
+            self.slaves[r.slave].get_reals(&r.refs, &mut r.values)?;
             for (&c, &v) in r.columns.iter().zip(&r.values) {
                 if !v.is_finite() && !self.spec.allow_nonfinite {
                     return Err(Error::Invalid(format!(
@@ -868,11 +931,11 @@ impl System {
                         rec.names[c]
                     )));
                 }
-                row[c] = v;
+                row[c] = Value::Real(v);
             }
         }
         for (i, var, col) in &rec.others {
-            row[*col] = as_number(&self.slaves[*i].get(var)?);
+            row[*col] = self.slaves[*i].get(var)?;
         }
         Ok(())
     }
@@ -881,7 +944,7 @@ impl System {
     fn emit(
         &self,
         rec: &mut Recorder,
-        row: &mut [f64],
+        row: &mut [Value],
         t: f64,
         report: &mut RunReport,
         sink: &mut impl Sink,
@@ -899,8 +962,8 @@ impl System {
         for &k in groups {
             let g = &mut self.groups[k];
             if tick.is_multiple_of(g.period) {
-                self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
-                self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
+                self.slaves[g.src].get_reals(&g.src_refs, &mut g.buffer)?;
+                self.slaves[g.dst].set_reals(&g.dst_refs, &g.buffer)?;
             }
         }
         let gate = DiscreteGate { slaves: &self.slaves, settable: self.discrete_settable };
@@ -928,13 +991,13 @@ impl System {
     /// The sampled exchange at `tick`: every due connection's source is read first, then every target is set.
     fn exchange_sampled(&mut self, tick: u64) -> Result<()> {
         for g in self.groups.iter_mut().filter(|g| tick.is_multiple_of(g.period)) {
-            self.slaves[g.src].get_real(&g.src_refs, &mut g.buffer)?;
+            self.slaves[g.src].get_reals(&g.src_refs, &mut g.buffer)?;
         }
         for l in self.links.iter_mut().filter(|l| tick.is_multiple_of(l.period)) {
             l.sample = Some(self.slaves[l.src].get(&l.src_var)?);
         }
         for g in self.groups.iter().filter(|g| tick.is_multiple_of(g.period)) {
-            self.slaves[g.dst].set_real(&g.dst_refs, &g.buffer)?;
+            self.slaves[g.dst].set_reals(&g.dst_refs, &g.buffer)?;
         }
         let gate = DiscreteGate { slaves: &self.slaves, settable: self.discrete_settable };
         for l in self.links.iter_mut().filter(|l| tick.is_multiple_of(l.period)) {
@@ -1165,7 +1228,11 @@ impl System {
             observer(&Event::EndsEarly { at: start + total as f64 * step, stop });
         }
         let interval = self.spec.output_interval.max(1);
-        let mut row = vec![0.0; rec.width];
+        let mut row = vec![Value::Real(0.0); rec.width];
+        if self.spec.event_rows && self.continuous.is_some() {
+            let recorder = self.recorder()?;
+            self.events = Some(EventRows { row: row.clone(), recorder, rows: vec![] });
+        }
         let mut held = vec![false; self.slaves.len()];
         for k in 0..=total {
             // Ctrl-C or SIGTERM (once `interrupt::install` has run): the error unwinds through every owner, which
@@ -1194,7 +1261,15 @@ impl System {
             }
             let h = if k + 1 == total && last_short { stop - t } else { step };
             let known = report.discarded.len();
-            if self.step_components(k, t, h, &mut held, &mut report)? {
+            let discarded = self.step_components(k, t, h, &mut held, &mut report)?;
+            let to = report.ended_by.as_ref().map_or(t + h, |e| e.at);
+            let to_recorded = report.ended_by.is_some() || (k + 1) % interval == 0 || k + 1 == total;
+            let from = (t, k % interval == 0);
+            if !self.write_event_rows(from, (to, to_recorded), &mut report, sink)? {
+                report.complete = false;
+                break;
+            }
+            if discarded {
                 for d in &report.discarded[known..] {
                     observer(&Event::Discarded(d));
                 }
@@ -1284,6 +1359,9 @@ impl Rhs for System {
             // members are in event mode at the start time already, and Dymola's FMUs refuse fmi2SetTime there.
             for m in members {
                 self.slaves[m.slave].set_time(t)?;
+            }
+            self.record_event_row(t, Side::Before)?;
+            for m in members {
                 self.slaves[m.slave].enter_event_mode()?;
             }
         }
@@ -1318,6 +1396,9 @@ impl Rhs for System {
         self.discrete_settable = false;
         for m in members {
             self.slaves[m.slave].enter_continuous_time_mode()?;
+        }
+        if enter {
+            self.record_event_row(t, Side::After)?;
         }
         Ok(outcome)
     }

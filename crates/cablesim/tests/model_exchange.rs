@@ -308,3 +308,60 @@ fn one_pass_of_the_connections_settles_members_of_which_one_feeds_through() {
         assert!((x - exact).abs() < 1e-8, "t = {t}: x = {x}, closed form {exact}");
     }
 }
+
+/// `event_rows` records a row just before and just after each event, at the event's time, as fmpy's
+/// record_events does: the bouncing ball's bounces (the closed-form times; the speed reversed and scaled by
+/// e = 0.7 between the two), the communication points' rows unchanged.
+#[test]
+fn event_rows_show_each_bounce_from_both_sides_and_leave_the_grid_as_it_was() {
+    let spec = |event_rows| SystemSpec {
+        components: vec![component("ball", "BouncingBall", Interface::ModelExchange)],
+        stop: 2.0,
+        step: 0.1,
+        tolerance: Some(1e-10),
+        event_rows,
+        ..SystemSpec::default()
+    };
+    let (plain, _) = run(spec(false));
+    let (with_events, system) = run(spec(true));
+    let bounces = system.solver_statistics().unwrap().state_events as usize;
+    let (t, h, v) = (&with_events.times, with_events.column("h").unwrap(), with_events.column("v").unwrap());
+    assert_eq!(t.len(), plain.times.len() + 2 * bounces, "two rows per bounce");
+    let pairs: Vec<usize> = (1..t.len()).filter(|&k| t[k] == t[k - 1]).collect();
+    assert_eq!(pairs.len(), bounces);
+    let g: f64 = 9.81;
+    let mut expected = (2.0 / g).sqrt();
+    let mut speed = g * expected;
+    for &k in &pairs {
+        assert!((t[k] - expected).abs() < 1e-7, "a bounce at {} where the closed form has {expected}", t[k]);
+        assert!(h[k - 1].abs() < 1e-8 && h[k].abs() < 1e-8, "on the ground: {} {}", h[k - 1], h[k]);
+        assert!((v[k - 1] + speed).abs() < 1e-6, "falling at {speed}: {}", v[k - 1]);
+        assert!((v[k] + 0.7 * v[k - 1]).abs() < 1e-12, "reversed and scaled by e: {} then {}", v[k - 1], v[k]);
+        speed *= 0.7;
+        expected += 2.0 * speed / g;
+    }
+    let grid: Vec<usize> = (0..t.len()).filter(|&k| !pairs.contains(&k) && !pairs.contains(&(k + 1))).collect();
+    assert_eq!(grid.iter().map(|&k| t[k]).collect::<Vec<_>>(), plain.times);
+    assert_eq!(grid.iter().map(|&k| h[k]).collect::<Vec<_>>(), plain.column("h").unwrap());
+}
+
+/// An event on a communication point: its row is the one after the event, and the event adds the one before
+/// (Stair's time events every second); an input event likewise (a discrete input that changes at 2.5 s). The
+/// rows are fmpy's (simulate_fmu as model exchange with its record_events, checked by hand on this FMU).
+#[test]
+fn event_rows_on_communication_points_are_fmpys() {
+    let work = scratch("event-rows");
+    std::fs::write(work.0.join("offset.csv"), "time,offset\n0,0\n2.5,100\n").unwrap();
+    let fmu = example_fmu("Stair");
+    let args = ["run", fmu.to_str().unwrap(), "--model-exchange", "Stair", "--stop", "4", "--step", "0.5"];
+    let extra = ["--event-rows", "--input", "offset.csv", "--csv", "r.csv"];
+    let (code, _, stderr) = cablesim(&[&args[..], &extra].concat(), &work.0);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(work.0.join("r.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    let fmpy = [
+        "0.0,1", "0.5,1", "1.0,1", "1.0,2", "1.5,2", "2.0,2", "2.0,3", "2.5,3", "2.5,103", "3.0,103", "3.0,104",
+        "3.5,104", "4.0,104", "4.0,105",
+    ];
+    assert_eq!(rows, fmpy);
+}

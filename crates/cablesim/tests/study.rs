@@ -253,7 +253,7 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
             "samples: is 3, but no parameter is drawn at random",
         ),
         ("sampels = 3\n".into(), "unknown field `sampels`"),
-        ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is Real: cannot use \"soft\""),
+        ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is a Real (a number): cannot use \"soft\""),
         ("model_exchange = [\"a\", \"bb\"]\n".into(), "model_exchange[1]: no component is named bb (did you mean b?)"),
         ("model_exchange = [\"*\"]\ntolerance = 0.0\n".into(), "tolerance: must be in (0, 1), got 0"),
         (

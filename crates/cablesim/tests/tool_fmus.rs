@@ -230,7 +230,7 @@ fn a_discrete_input_of_model_exchange_is_set_in_event_mode_where_it_changes() {
             assert_eq!(code, 0, "{what}");
             let counters: Vec<String> = rows(&csv)[1..].iter().map(|r| r[1].clone()).collect();
             // The row at 2.5 s is recorded before the inputs at 2.5 s are set (as fmpy does).
-            assert_eq!(counters, ["1.0", "1.0", "2.0", "2.0", "3.0", "3.0", "104.0", "104.0", "105.0"], "{what}");
+            assert_eq!(counters, ["1", "1", "2", "2", "3", "3", "104", "104", "105"], "{what}");
             if !extra.is_empty() {
                 let sets = stderr.lines().filter(|l| l.contains("(logAll)") && l.contains("SetInt")).count();
                 assert_eq!(
@@ -242,30 +242,33 @@ fn a_discrete_input_of_model_exchange_is_set_in_event_mode_where_it_changes() {
     }
 }
 
-/// A String output (the standard allows them; the Reference FMUs' Feedthrough has one) has no CSV column yet:
-/// the run says which it leaves out instead of dropping it silently, and a pattern that matches only Strings
-/// says so. The example oscillator, its description given a String output the run never reads.
+/// An FMI 3.0 Clock output (scheduled-execution FMUs have them) has no value between its ticks to record: the
+/// run says which it leaves out instead of dropping it silently, and a pattern that matches only Clocks says so.
+/// The example oscillator, its FMI 3.0 description given a Clock output the run never reads.
 #[test]
-fn string_outputs_left_out_of_the_csv_are_named() {
-    let work = scratch("strings");
-    let dir = work.0.join("labelled");
-    let with_label = |t: &str| {
-        let label = "<ScalarVariable name=\"label\" valueReference=\"99\" causality=\"output\" variability=\"discrete\" initial=\"exact\"><String start=\"spring\"/></ScalarVariable>\n  </ModelVariables>";
-        t.replace("</ModelVariables>", label)
+fn clock_outputs_left_out_of_the_csv_are_named() {
+    let work = scratch("clocks");
+    let dir = work.0.join("ticking");
+    let with_clock = |t: &str| {
+        let clock = "<Clock name=\"tick\" valueReference=\"99\" causality=\"output\" variability=\"discrete\" intervalVariability=\"triggered\"/>\n  </ModelVariables>";
+        t.replace("</ModelVariables>", clock)
     };
-    let fmu = variant(&example_fmu("MassSpring"), &dir, "linux64", with_label, &["MassSpring"]);
+    let fmu = variant(&example_fmu3("MassSpring"), &dir, "x86_64-linux", with_clock, &["MassSpring"]);
     let csv = work.0.join("r.csv");
     let base = ["run", fmu.to_str().unwrap(), "--stop", "0.1", "--csv", csv.to_str().unwrap()];
     let (code, _, stderr) = cablesim(&base, &work.0);
     assert_eq!(code, 0, "{stderr}");
-    assert!(stderr.contains("not recorded (String and Binary values have no CSV column yet): label"), "{stderr}");
+    assert!(stderr.contains("not recorded (Clocks have no value between their ticks): tick"), "{stderr}");
     assert_eq!(rows(&csv)[0], ["time", "x", "v"]);
     let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "*"]].concat(), &work.0);
     assert_eq!(code, 0, "{stderr}");
-    assert!(stderr.contains("not recorded (String and Binary values have no CSV column yet): label"), "{stderr}");
+    assert!(stderr.contains("not recorded (Clocks have no value between their ticks): tick"), "{stderr}");
     let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "x"]].concat(), &work.0);
     assert!(code == 0 && !stderr.contains("not recorded"), "asked for x alone: {stderr}");
-    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "lab*"]].concat(), &work.0);
+    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "tic*"]].concat(), &work.0);
     assert_eq!(code, 1);
-    assert!(stderr.contains("the pattern lab* matches only String variables of labelled (label)"), "{stderr}");
+    assert!(stderr.contains("the pattern tic* matches only Clocks of ticking (tick)"), "{stderr}");
+    let (code, _, stderr) = cablesim(&[&base[..], &["--outputs", "tick"]].concat(), &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("tick is a Clock, which has no value between its ticks to record"), "{stderr}");
 }

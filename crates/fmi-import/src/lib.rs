@@ -14,9 +14,11 @@
 //! - [`interrupt`] is a stop request that long work checks; [`suggest`] finds the names nearest to a wrong one;
 //!   [`xml`] reads XML into serde structs with errors that name the line.
 //!
-//! What it does not: no FMI 1.0, no scheduled execution, no FMU state (get/set/serialize); integers are read
-//! and written as 32-bit values (a wider FMI 3.0 integer's value beyond them is refused, named), Binary and
-//! Clock variables neither read nor written.
+//! - [`value`] is a value of any variable, exact (every integer width, Binary, String), and the one check of what
+//!   a variable can hold ([`value::Kind`]).
+//!
+//! What it does not: no FMI 1.0, no scheduled execution, no FMU state (get/set/serialize); Clock variables are
+//! neither read nor written.
 //!
 //! ```no_run
 //! use fmi_import::fmu::Fmu;
@@ -46,6 +48,7 @@ pub mod fmu;
 pub mod instance;
 pub mod interrupt;
 pub mod suggest;
+pub mod value;
 pub mod xml;
 
 pub use error::{Error, Result};

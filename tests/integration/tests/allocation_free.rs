@@ -207,7 +207,7 @@ impl Sink for CountRows {
         Ok(())
     }
 
-    fn row(&mut self, _: f64, _: &[f64]) -> cablesim::Result<bool> {
+    fn row(&mut self, _: f64, _: &[fmi_import::instance::Value]) -> cablesim::Result<bool> {
         if self.waste {
             std::hint::black_box(Vec::<u8>::with_capacity(8));
         }

@@ -236,3 +236,38 @@ fn the_continuous_time_loop_converges_and_the_sampled_loop_approaches_it_as_the_
     }
     assert!(gaps[0] < 1e-4, "the 1 ms loop is within 1e-4 m or rad of the continuous-time one: {gaps:?}");
 }
+
+/// Every column as exact as its type: a String parameter as it is, an Integer's digits, a Boolean as 0
+/// or 1, in FMI 2.0 and FMI 3.0 alike (the controller's `distribution`, `reference`, `tensions_feasible`).
+#[test]
+fn string_integer_and_boolean_columns_are_written_as_what_they_are() {
+    for controller in [fmu_dir().join("CableRobotController.fmu"), fmu_dir().join("fmi3/CableRobotController.fmu")] {
+        let w = TempDir::new("cells").unwrap();
+        let args = [
+            "run",
+            controller.to_str().unwrap(),
+            "--set",
+            "distribution=centre",
+            "--outputs",
+            "distribution,reference,tensions_feasible",
+            "--stop",
+            "0.002",
+            "--step",
+            "0.001",
+            "--csv",
+            "r.csv",
+        ];
+        let (code, _, stderr) = cablesim(&args, &w.0);
+        assert_eq!(code, 0, "{}: {stderr}", controller.display());
+        let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "\"time\",\"distribution\",\"reference\",\"tensions_feasible\"");
+        assert_eq!(lines.len(), 4, "{text}");
+        for (line, time) in lines[1..].iter().zip(["0.0", "0.001", "0.002"]) {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells[..2], [time, "centre"], "{}: {text}", controller.display());
+            assert!(cells[2].parse::<i32>().is_ok(), "an Integer's digits: {line}");
+            assert!(["0", "1"].contains(&cells[3]), "a Boolean as 0 or 1: {line}");
+        }
+    }
+}

@@ -4,6 +4,7 @@
 
 use crate::error::{fail, Result};
 use crate::sinks::Sink;
+use fmi_import::instance::Value;
 
 use super::spec::Reduction;
 
@@ -116,12 +117,12 @@ impl Sink for Measure<'_> {
         Ok(())
     }
 
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<bool> {
+    fn row(&mut self, time: f64, values: &[Value]) -> Result<bool> {
         for ((m, columns), r) in self.metrics.iter().zip(self.columns).zip(&mut self.running) {
             if !m.contains(time) {
                 continue;
             }
-            let samples = columns.iter().map(|&c| values[c]);
+            let samples = columns.iter().map(|&c| values[c].as_f64());
             match m.reduce {
                 Reduction::MaxAbs => r.value = Some(samples.fold(r.value.unwrap_or(0.0), |a, v| a.max(v.abs()))),
                 Reduction::Min => r.value = Some(samples.fold(r.value.unwrap_or(f64::INFINITY), f64::min)),
@@ -133,10 +134,10 @@ impl Sink for Measure<'_> {
                     }
                     r.value = Some(0.0);
                 }
-                Reduction::Final => r.value = columns.last().map(|&c| values[c]),
+                Reduction::Final => r.value = columns.last().map(|&c| values[c].as_f64()),
                 Reduction::FirstTimePast => {
                     let bound = m.bound.unwrap_or(f64::INFINITY);
-                    if r.value.is_none() && columns.iter().any(|&c| values[c].abs() > bound) {
+                    if r.value.is_none() && columns.iter().any(|&c| values[c].as_f64().abs() > bound) {
                         r.value = Some(time);
                     }
                 }
@@ -175,7 +176,7 @@ mod tests {
         let mut m = Measure::new(metrics, &columns, stop);
         m.begin(&["a".into(), "b".into()]).unwrap();
         for (t, v) in rows {
-            if !m.row(*t, v).unwrap() {
+            if !m.row(*t, &v.map(Value::Real)).unwrap() {
                 break;
             }
         }

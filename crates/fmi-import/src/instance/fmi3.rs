@@ -313,7 +313,42 @@ impl Slave {
         })
     }
 
+    /// The value references of the whole Float64 variables that `refs` is, in order, if it is such a list.
+    pub(crate) fn whole_float64s(&self, refs: &[u32]) -> Option<Vec<u32>> {
+        let (mut whole, mut batches) = (None, 0);
+        let _ = self.in_float64_batches(refs, |batch| {
+            batches += 1;
+            if let Batch::Float64s(vrs, range) = batch {
+                if range == (0..refs.len()) {
+                    whole = Some(vrs.to_vec());
+                }
+            }
+            Ok(())
+        });
+        whole.filter(|_| batches == 1)
+    }
+
+    /// Whole Float64 variables `vrs` in one fmi3GetFloat64.
+    pub(crate) fn read_float64s(&self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        self.read_many("fmi3GetFloat64", self.f3().fmi3GetFloat64, vrs, out)
+    }
+
+    /// Whole Float64 variables `vrs` set in one fmi3SetFloat64.
+    pub(crate) fn write_float64s(&self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        self.write_many("fmi3SetFloat64", self.f3().fmi3SetFloat64, vrs, values)
+    }
+
+    /// A single scalar Float64 variable (a value read or set by name): its own value reference is the call's.
+    fn single_float64(&self, refs: &[u32]) -> Option<u32> {
+        let [one] = refs else { return None };
+        let e = self.scalar(*one);
+        (e.ty == Fmi3Type::Float64 && e.len == 1).then_some(e.value_reference)
+    }
+
     pub(crate) fn get_real3(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
+        if let Some(vr) = self.single_float64(refs) {
+            return self.read_float64s(&[vr], out);
+        }
         self.in_float64_batches(refs, |batch| match batch {
             Batch::Float64s(vrs, range) => {
                 self.read_many("fmi3GetFloat64", self.f3().fmi3GetFloat64, vrs, &mut out[range])
@@ -330,6 +365,9 @@ impl Slave {
     }
 
     pub(crate) fn set_real3(&self, refs: &[u32], values: &[f64]) -> Result<()> {
+        if let Some(vr) = self.single_float64(refs) {
+            return self.write_float64s(&[vr], values);
+        }
         self.in_float64_batches(refs, |batch| match batch {
             Batch::Float64s(vrs, range) => {
                 self.write_many("fmi3SetFloat64", self.f3().fmi3SetFloat64, vrs, &values[range])
@@ -346,31 +384,31 @@ impl Slave {
         })
     }
 
-    /// Element `e.element` of an integer variable, as i64, by its exact type.
-    fn read_integer(&self, e: Fmi3Scalar) -> Result<i64> {
-        fn widen<T: Copy + Default + TryInto<i64>>(
+    /// Element `e.element` of an integer variable, exactly, by its exact type.
+    fn read_integer(&self, e: Fmi3Scalar) -> Result<i128> {
+        fn widen<T: Copy + Default + Into<i128>>(
             slave: &Slave,
             (name, _): (&str, &str),
             (get, _): (Option<Getter<T>>, Option<Setter<T>>),
             e: Fmi3Scalar,
-        ) -> Result<i64> {
+        ) -> Result<i128> {
             with_buffer(e.len, |all: &mut [T]| {
                 slave.read(name, get, e.value_reference, all)?;
-                Ok(all[e.element].try_into().unwrap_or(i64::MAX))
+                Ok(all[e.element].into())
             })
         }
         by_integer_type!(self, e.ty, widen(e))
     }
 
     /// Sets element `e.element` of an integer variable (the others keep their values).
-    fn write_integer(&self, e: Fmi3Scalar, name: &str, value: i64) -> Result<()> {
-        fn narrow<T: Copy + Default + TryFrom<i64>>(
+    fn write_integer(&self, e: Fmi3Scalar, name: &str, value: i128) -> Result<()> {
+        fn narrow<T: Copy + Default + TryFrom<i128>>(
             slave: &Slave,
             functions: (&str, &str),
             (get, set): (Option<Getter<T>>, Option<Setter<T>>),
             e: Fmi3Scalar,
             name: &str,
-            value: i64,
+            value: i128,
         ) -> Result<()> {
             let v = T::try_from(value).map_err(|_| fail!("{name} = {value} is outside the range of its type"))?;
             with_buffer(e.len, |all: &mut [T]| {
@@ -419,6 +457,43 @@ impl Slave {
             .collect())
     }
 
+    /// Every element of a Binary variable (fmi3GetBinary gives each element's size and bytes).
+    fn read_binaries(&self, e: Fmi3Scalar) -> Result<Vec<Vec<u8>>> {
+        let get = self.function("fmi3GetBinary", |f| f.fmi3GetBinary)?;
+        let mut sizes = vec![0usize; e.len];
+        let mut pointers: Vec<s3::fmi3Binary> = vec![std::ptr::null(); e.len];
+        // SAFETY: a live instance; the buffers hold the variable's elements.
+        let status =
+            unsafe { get(self.component, &e.value_reference, 1, sizes.as_mut_ptr(), pointers.as_mut_ptr(), e.len) };
+        self.check("fmi3GetBinary", status)?;
+        // SAFETY: the FMU's bytes are valid until its next call.
+        Ok(sizes
+            .iter()
+            .zip(&pointers)
+            .map(
+                |(&n, &p)| {
+                    if p.is_null() || n == 0 {
+                        vec![]
+                    } else {
+                        unsafe { std::slice::from_raw_parts(p, n) }.to_vec()
+                    }
+                },
+            )
+            .collect())
+    }
+
+    /// Sets element `e.element` of a Binary variable to `bytes` (the others keep their values).
+    fn write_binary(&self, e: Fmi3Scalar, bytes: &[u8]) -> Result<()> {
+        let set = self.function("fmi3SetBinary", |f| f.fmi3SetBinary)?;
+        let mut all = if e.len > 1 { self.read_binaries(e)? } else { vec![vec![]] };
+        all[e.element] = bytes.to_vec();
+        let sizes: Vec<usize> = all.iter().map(Vec::len).collect();
+        let pointers: Vec<s3::fmi3Binary> = all.iter().map(|b| b.as_ptr()).collect();
+        // SAFETY: a live instance; the buffers hold the variable's elements and outlive the call.
+        let status = unsafe { set(self.component, &e.value_reference, 1, sizes.as_ptr(), pointers.as_ptr(), e.len) };
+        self.check("fmi3SetBinary", status)
+    }
+
     fn unsupported(&self, var: &ScalarVariable, e: Fmi3Scalar) -> crate::error::Error {
         fail!("{}.{} is an FMI 3.0 {}, which this import does not read or write", self.name, var.name, e.ty.name())
     }
@@ -426,19 +501,15 @@ impl Slave {
     pub(crate) fn get3(&self, var: &ScalarVariable) -> Result<Value> {
         let e = var.fmi3.expect("an FMI 3.0 description's scalar");
         Ok(match e.ty {
-            Fmi3Type::Binary | Fmi3Type::Clock => return Err(self.unsupported(var, e)),
+            Fmi3Type::Clock => return Err(self.unsupported(var, e)),
+            Fmi3Type::Binary => Value::Binary(self.read_binaries(e)?.swap_remove(e.element)),
             _ => match var.var_type {
                 VarType::Real => {
                     let mut v = [0.0];
                     self.get_real3(&[var.value_reference], &mut v)?;
                     Value::Real(v[0])
                 }
-                VarType::Integer => {
-                    let v = self.read_integer(e)?;
-                    Value::Integer(i32::try_from(v).map_err(|_| {
-                        fail!("{}.{} = {v} does not fit the 32-bit Integer this master keeps", self.name, var.name)
-                    })?)
-                }
+                VarType::Integer => Value::Integer(self.read_integer(e)?),
                 VarType::Boolean => Value::Boolean(self.read_boolean(e)?),
                 VarType::String => Value::String(self.read_strings(e)?.swap_remove(e.element)),
             },
@@ -449,9 +520,10 @@ impl Slave {
         let e = var.fmi3.expect("an FMI 3.0 description's scalar");
         let read_all = e.len > 1;
         match (e.ty, value) {
-            (Fmi3Type::Binary | Fmi3Type::Clock, _) => Err(self.unsupported(var, e)),
+            (Fmi3Type::Clock, _) => Err(self.unsupported(var, e)),
+            (_, Value::Binary(bytes)) => self.write_binary(e, bytes),
             (_, Value::Real(x)) => self.set_real3(&[var.value_reference], &[*x]),
-            (_, Value::Integer(i)) => self.write_integer(e, &var.name, *i as i64),
+            (_, Value::Integer(i)) => self.write_integer(e, &var.name, *i),
             (_, Value::Boolean(b)) => self.write_boolean(e, *b),
             (_, Value::String(text)) => {
                 let mut all = if read_all { self.read_strings(e)? } else { vec![String::new()] };

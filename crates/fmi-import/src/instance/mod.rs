@@ -103,22 +103,36 @@ impl LogSink {
     }
 }
 
-pub use fmi2_sys::scalar::Value;
+use crate::value::Kind;
+pub use crate::value::Value;
 
-/// Parses `text` as a value of `var`'s type (command-line and SSP values).
+/// Parses `text` as a value of `var`'s exact type (command-line and SSP values): an integer within its type's
+/// range, a Boolean `0`/`1`/`true`/`false`/`True`/`False`, a Binary's hex digits; refused naming the variable.
 pub fn parse_value(var: &ScalarVariable, text: &str) -> Result<Value> {
-    let t = text.trim();
-    let bad = || fail!("{} is {}: cannot use \"{text}\"", var.name, var.var_type.name());
-    Ok(match var.var_type {
-        VarType::Real => Value::Real(t.parse().map_err(|_| bad())?),
-        VarType::Integer => Value::Integer(t.parse().map_err(|_| bad())?),
-        VarType::Boolean => Value::Boolean(match t {
-            "true" | "True" | "1" => true,
-            "false" | "False" | "0" => false,
-            _ => return Err(bad()),
-        }),
-        VarType::String => Value::String(text.to_owned()),
-    })
+    let kind = Kind::of(var);
+    kind.parse(text).ok_or_else(|| fail!("{} is {}: cannot use \"{text}\"", var.name, kind.described()))
+}
+
+/// A list of Real scalars that a step loop gets or sets again and again (a connection's sources or targets, the
+/// recorded columns of one component): built with [`Reals::push`], then [`Slave::prepare`]d once.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Reals {
+    refs: Vec<u32>,
+    /// FMI 3.0, where the list is whole Float64 variables in order: those variables' value references.
+    whole: Option<Vec<u32>>,
+}
+
+impl Reals {
+    /// Adds the scalar `value_reference` ([`ScalarVariable::value_reference`]); the list must be prepared again.
+    pub fn push(&mut self, value_reference: u32) {
+        self.refs.push(value_reference);
+        self.whole = None;
+    }
+
+    /// The scalars, in order.
+    pub fn refs(&self) -> &[u32] {
+        &self.refs
+    }
 }
 
 /// The outcome of a DoStep that did not fail.
@@ -385,6 +399,29 @@ impl Slave {
         self.check("fmi2Terminate", st)
     }
 
+    /// Prepares `reals` for [`Slave::get_reals`] and [`Slave::set_reals`] on this instance (or another of its
+    /// FMU): FMI 3.0 moves a list that is whole Float64 variables, in order, in one call on their own value
+    /// references, found here once instead of at every call.
+    pub fn prepare(&self, reals: &mut Reals) {
+        reals.whole = if self.fmi2().is_some() { None } else { self.whole_float64s(&reals.refs) };
+    }
+
+    /// The Reals of a prepared list, as [`Slave::get_real`] reads them.
+    pub fn get_reals(&self, reals: &Reals, out: &mut [f64]) -> Result<()> {
+        match &reals.whole {
+            Some(vrs) => self.read_float64s(vrs, out),
+            None => self.get_real(&reals.refs, out),
+        }
+    }
+
+    /// Sets the Reals of a prepared list, as [`Slave::set_real`] sets them.
+    pub fn set_reals(&self, reals: &Reals, values: &[f64]) -> Result<()> {
+        match &reals.whole {
+            Some(vrs) => self.write_float64s(vrs, values),
+            None => self.set_real(&reals.refs, values),
+        }
+    }
+
     /// The Reals `refs` (value references; for FMI 3.0 the scalars' positions in the description).
     pub fn get_real(&self, refs: &[u32], out: &mut [f64]) -> Result<()> {
         let Some(f) = self.fmi2() else { return self.get_real3(refs, out) };
@@ -463,7 +500,7 @@ impl Slave {
                 let mut v = [0];
                 let st = unsafe { (f.fmi2GetInteger)(self.component, vr.as_ptr(), 1, v.as_mut_ptr()) };
                 self.check("fmi2GetInteger", st)?;
-                Value::Integer(v[0])
+                Value::Integer(v[0].into())
             }
             VarType::Boolean => {
                 let mut v = [0];
@@ -486,27 +523,26 @@ impl Slave {
 
     /// Sets one scalar to `value`, which must be of its type.
     pub fn set(&self, var: &ScalarVariable, value: &Value) -> Result<()> {
-        if value.var_type() != var.var_type {
-            return Err(fail!(
-                "{}.{} is {}, cannot set a {}",
-                self.name,
-                var.name,
-                var.var_type.name(),
-                value.var_type().name()
-            ));
+        let kind = Kind::of(var);
+        if !kind.holds(value) {
+            let mut shown = String::new();
+            value.write_cell(&mut shown);
+            return Err(fail!("{}.{} is {}: cannot set it to {shown}", self.name, var.name, kind.described()));
         }
         let Some(b) = self.fmi2() else { return self.set3(var, value) };
         let vr = [var.value_reference];
         let st = unsafe {
             match value {
                 Value::Real(x) => (b.fmi2SetReal)(self.component, vr.as_ptr(), 1, x),
-                Value::Integer(i) => (b.fmi2SetInteger)(self.component, vr.as_ptr(), 1, i),
+                // In range: Kind::holds checked it against the Integer's 32 bits.
+                Value::Integer(i) => (b.fmi2SetInteger)(self.component, vr.as_ptr(), 1, &(*i as i32)),
                 Value::Boolean(v) => (b.fmi2SetBoolean)(self.component, vr.as_ptr(), 1, &(*v as s::fmi2Boolean)),
                 Value::String(text) => {
                     let c =
                         CString::new(text.as_str()).map_err(|_| fail!("{}: string contains a NUL byte", var.name))?;
                     (b.fmi2SetString)(self.component, vr.as_ptr(), 1, &c.as_ptr())
                 }
+                Value::Binary(_) => unreachable!("Kind::holds refuses a Binary for an FMI 2.0 variable"),
             }
         };
         self.check(&format!("fmi2Set{} of {}", value.var_type().name(), var.name), st)
