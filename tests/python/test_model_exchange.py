@@ -247,3 +247,37 @@ def test_the_plants_directional_derivatives_are_its_jacobian_by_finite_differenc
     out = (real * 1)()
     status = raw.GetDirectionalDerivative(c, (uint * 1)(derivative_vrs[3]), 1, (uint * 1)(raw.vr["K"]), 1, (real * 1)(1.0), out)
     assert status == ERROR and "(K) is neither a continuous state nor a Real input" in raw.text()
+
+
+def test_cablesims_event_rows_are_fmpys_record_events(cablesim, tmp_path):
+    """`--event-rows` against fmpy's record_events (its default), on the example FMUs as model exchange: the
+    bouncing ball's rows before and after each bounce at fmpy's bounce times (to CVODE's tolerance), and the
+    staircase with an input that changes at 2.5 s row for row (time events on communication points, an input
+    event)."""
+    import subprocess
+    ball = path("examples/BouncingBall")
+    subprocess.run([cablesim, "run", ball, "--model-exchange", "*", "--stop", "2", "--step", "0.1", "--tolerance",
+                    "1e-10", "--event-rows", "--csv", "ball.csv"], cwd=tmp_path, check=True, capture_output=True)
+    ours = np.genfromtxt(tmp_path / "ball.csv", delimiter=",", names=True)
+    theirs = simulate_fmu(ball, fmi_type="ModelExchange", relative_tolerance=1e-10, stop_time=2.0,
+                          output_interval=0.1)
+
+    def events(t):
+        return [t[k] for k in range(1, len(t)) if t[k] == t[k - 1]]
+
+    ours_at, theirs_at = events(ours["time"]), events(theirs["time"])
+    assert len(ours_at) == len(theirs_at) == 4, (ours_at, theirs_at)
+    assert np.allclose(ours_at, theirs_at, rtol=0, atol=1e-6), (ours_at, theirs_at)
+    assert len(ours) == len(theirs) == 21 + 2 * 4
+
+    with open(tmp_path / "offset.csv", "w") as f:
+        f.write("time,offset\n0,0\n2.5,100\n")
+    stair = path("examples/Stair")
+    subprocess.run([cablesim, "run", stair, "--model-exchange", "*", "--stop", "4", "--step", "0.5", "--event-rows",
+                    "--input", "offset.csv", "--csv", "stair.csv"], cwd=tmp_path, check=True, capture_output=True)
+    ours = np.genfromtxt(tmp_path / "stair.csv", delimiter=",", names=True)
+    from fmpy import read_csv
+    theirs = simulate_fmu(stair, fmi_type="ModelExchange", stop_time=4.0, output_interval=0.5,
+                          input=read_csv(str(tmp_path / "offset.csv")))
+    assert ours["time"].tolist() == theirs["time"].tolist()
+    assert ours["counter"].tolist() == theirs["counter"].tolist()

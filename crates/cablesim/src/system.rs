@@ -494,8 +494,40 @@ impl System {
         let decimation =
             spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
         let mut links = vec![];
+        // Which connection feeds each input so far: a second source on one input is refused, naming both.
+        let mut fed_by: Vec<((usize, u32), &ConnectionSpec)> = vec![];
         for c in &spec.connections {
-            links.extend(Self::links(&slaves, c, &decimation).context(|| format!("{}: connection {c}", c.origin))?);
+            let made = Self::links(&slaves, c, &decimation).context(|| format!("{}: connection {c}", c.origin))?;
+            for l in &made {
+                let input = (l.dst, l.dst_var.value_reference);
+                if let Some((_, first)) = fed_by.iter().find(|(i, _)| *i == input) {
+                    return Err(fail!(
+                        "{}: connection {c}: {}.{} is fed already by {first} ({}); an input takes one source",
+                        c.origin,
+                        c.to.0,
+                        l.dst_var.name,
+                        first.origin
+                    ));
+                }
+                fed_by.push((input, c));
+            }
+            links.extend(made);
+        }
+        // A value given for an input a connection feeds would be overwritten at the first exchange.
+        for (slave, component) in slaves.iter().zip(&spec.components) {
+            for setting in &component.values {
+                let Ok(var) = slave.variable(&setting.variable) else { continue };
+                let input = (component_index(&slaves, &component.name)?, var.value_reference);
+                if let Some((_, c)) = fed_by.iter().find(|(i, _)| *i == input) {
+                    return Err(fail!(
+                        "{}: {}.{} is fed by the connection {c} ({}): a value set for it would be overwritten at the first exchange",
+                        setting.origin,
+                        component.name,
+                        var.name,
+                        c.origin
+                    ));
+                }
+            }
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {

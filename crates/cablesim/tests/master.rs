@@ -130,6 +130,42 @@ fn bad_connections_are_named_with_the_nearest_names() {
     assert!(err.contains("sampler.y is not an input (causality output)"), "{err}");
 }
 
+/// One input, two sources: refused before any run naming both connections and where each was declared (the
+/// last one used to win silently), from the command line and from an SSP alike; and a value set for an input a
+/// connection feeds (it would be overwritten at the first exchange).
+#[test]
+fn an_input_fed_twice_is_refused_naming_both_sources() {
+    let twice =
+        vec![connect("spring.x", "sampler.u"), ConnectionSpec::new(("spring", "v"), ("sampler", "u"), "in.ssd")];
+    let err = system_error(pair(twice)).to_string();
+    assert!(
+        err.contains(
+            "in.ssd: connection spring.v -> sampler.u: sampler.u is fed already by spring.x -> sampler.u (the test)"
+        ),
+        "{err}"
+    );
+    let mut set = pair(vec![connect("spring.x", "sampler.u")]);
+    set.components[1].set("u", "2", "--set sampler.u=2");
+    let err = system_error(set).to_string();
+    assert!(
+        err.contains("--set sampler.u=2: sampler.u is fed by the connection spring.x -> sampler.u (the test)"),
+        "{err}"
+    );
+    let work = scratch("fed-twice");
+    let folder = coupled_ssp(&work.0);
+    let ssd = folder.join("SystemStructure.ssd");
+    let text = std::fs::read_to_string(&ssd).unwrap();
+    let doubled = text.replace(
+        "</ssd:Connections>",
+        "  <ssd:Connection startElement=\"a\" startConnector=\"v\" endElement=\"b\" endConnector=\"F\"/>\n    </ssd:Connections>",
+    );
+    std::fs::write(&ssd, doubled).unwrap();
+    let (code, _, stderr) = cablesim(&["run", path(&folder), "--stop", "0.1", "--csv", "r.csv"], &work.0);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("b.F is fed already by a.x -> b.F"), "{stderr}");
+    assert!(!work.0.join("r.csv").exists());
+}
+
 #[test]
 fn non_finite_and_reversed_times_are_refused() {
     for (start, stop, step, expected) in [
