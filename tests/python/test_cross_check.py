@@ -147,8 +147,12 @@ def test_cablesim_imports_a_vendor_tree_of_another_tools_fmu_and_fmpys_validator
     vendor_tree_of(fmu, "Shifted", "pythonfmu", inputs, off, options, vendor)
     result = subprocess.run([cablesim, "cross-check", str(vendor), "--out", str(vendor), "--preload", str(libpython())],
                             capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
+    assert result.returncode == 1, result.stderr
     assert "1 of 2 passed" in result.stdout, result.stdout
+    assert "cablesim: 1 of 2 did not pass (their ReadMe.txt says why" in result.stderr, result.stderr
+    again = subprocess.run([cablesim, "cross-check", str(vendor), "--out", str(tmp_path / "again"), "--preload",
+                            str(libpython()), "--allow-failures"], capture_output=True, text=True)
+    assert again.returncode == 0 and "1 of 2 passed" in again.stdout, again.stderr
     results = vendor / "results/2.0/cs/linux64/cablesim/0.1.0/pythonfmu/1.0"
     assert (results / "Oscillator/passed").exists() and not (results / "Shifted/passed").exists()
     assert "More than 10% of the samples outside epsilon band for variable \"x\"" in (results / "Shifted/ReadMe.txt").read_text()

@@ -72,6 +72,10 @@ struct CrossCheckArgs {
     /// Where the results tree goes (it holds `results/`).
     #[arg(long, default_value = ".")]
     out: PathBuf,
+    /// Exit 0 even when a model did not pass (by default any model that failed to run or did not pass makes the
+    /// exit status 1, after the whole tree is written).
+    #[arg(long)]
+    allow_failures: bool,
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long)]
     preload: Vec<PathBuf>,
@@ -562,6 +566,13 @@ fn cross_check(args: CrossCheckArgs) -> Result<()> {
         }
     }
     println!("{passed} of {} passed", imported.len());
+    if passed < imported.len() && !args.allow_failures {
+        return Err(Error::Invalid(format!(
+            "{} of {} did not pass (their ReadMe.txt says why; --allow-failures exits 0 all the same)",
+            imported.len() - passed,
+            imported.len()
+        )));
+    }
     Ok(())
 }
 
