@@ -253,6 +253,28 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
             "samples: is 3, but no parameter is drawn at random",
         ),
         ("sampels = 3\n".into(), "unknown field `sampels`"),
+        // Nothing lost: one label for two variants' runs, one variable given two values, relative to nothing.
+        (
+            "[[variant]]\nname = \"soft\"\n[[variant]]\nname = \"soft\"\n".into(),
+            "variant[1] (soft): the name is variant[0]'s already",
+        ),
+        (
+            "[[parameter]]\nname = \"b.k\"\nvalues = [1.0]\n[[parameter]]\nname = \"b.k\"\nvalues = [2.0]\n".into(),
+            "parameter[1] (b.k): b.k is varied by parameter[0] (b.k) already",
+        ),
+        (
+            "[fixed]\n\"b.k\" = 3.0\n[[parameter]]\nname = \"b.k\"\nvalues = [1.0]\n".into(),
+            "parameter[0] (b.k): b.k is also fixed in fixed.\"b.k\": vary it or fix it, not both",
+        ),
+        (
+            "[[variant]]\nname = \"stiff\"\nfixed = { \"b.k\" = 9.0 }\n[[parameter]]\nname = \"b.k\"\nvalues = [1.0]\n"
+                .into(),
+            "b.k is also fixed in variant[0] (stiff).fixed.\"b.k\"",
+        ),
+        (
+            "[[parameter]]\nname = \"b.v0\"\nrelative = true\nvalues = [0.5, 2.0]\n".into(),
+            "parameter[0] (b.v0): b.v0's start value is 0: relative values would all be 0",
+        ),
         ("[fixed]\n\"a.c\" = \"soft\"\n".into(), "fixed.\"a.c\": c is a Real (a number): cannot use \"soft\""),
         ("model_exchange = [\"a\", \"bb\"]\n".into(), "model_exchange[1]: no component is named bb (did you mean b?)"),
         ("model_exchange = [\"*\"]\ntolerance = 0.0\n".into(), "tolerance: must be in (0, 1), got 0"),

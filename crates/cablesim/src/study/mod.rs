@@ -245,9 +245,16 @@ impl Plan {
             spec.variants.clone()
         };
         for (k, v) in variants.iter().enumerate() {
+            if let Some(j) = variants[..k].iter().position(|w| w.name == v.name) {
+                return Err(spec_error!(
+                    format!("variant[{k}] ({})", v.name),
+                    "the name is variant[{j}]'s already: the runs of both would carry one label"
+                ));
+            }
             Self::check_fixed(&known, &v.fixed, &format!("variant[{k}] ({}).fixed", v.name))?;
         }
         let parameters = Self::parameters(&spec, &known)?;
+        Self::check_varied_once(&spec, &variants, &known, &parameters)?;
         let (metrics, mut recorded) = Self::metrics(&spec, &known, start, stop)?;
         for (k, r) in spec.record.iter().enumerate() {
             for (name, _) in known.expand(r, &format!("record[{k}]"))? {
@@ -371,6 +378,40 @@ impl Plan {
         Ok(())
     }
 
+    /// Refuses a variable that two parameters vary, or that a parameter varies and a `fixed` table (the spec's or
+    /// a variant's) also sets: only one value would be applied, while runs.csv would show both.
+    fn check_varied_once(
+        spec: &StudySpec,
+        variants: &[VariantSpec],
+        known: &Components,
+        parameters: &[Parameter],
+    ) -> Result<()> {
+        let at = |k: usize| format!("parameter[{k}] ({})", spec.parameters[k].name);
+        for (k, p) in parameters.iter().enumerate() {
+            for target in &p.targets {
+                let shown = format!("{}.{}", target.0, target.1);
+                if let Some(j) = parameters[..k].iter().position(|q| q.targets.contains(target)) {
+                    return Err(spec_error!(at(k), "{shown} is varied by {} already", at(j)));
+                }
+                let tables = std::iter::once(("fixed".to_owned(), &spec.fixed)).chain(
+                    variants.iter().enumerate().map(|(j, v)| (format!("variant[{j}] ({}).fixed", v.name), &v.fixed)),
+                );
+                for (table, fixed) in tables {
+                    for name in fixed.keys() {
+                        let (i, var) = known.variable(name, &format!("{table}.\"{name}\""))?;
+                        if (known.names[i].as_str(), var.name.as_str()) == (target.0.as_str(), target.1.as_str()) {
+                            return Err(spec_error!(
+                                at(k),
+                                "{shown} is also fixed in {table}.\"{name}\": vary it or fix it, not both"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn parameters(spec: &StudySpec, known: &Components) -> Result<Vec<Parameter>> {
         let mut parameters = vec![];
         for (k, p) in spec.parameters.iter().enumerate() {
@@ -413,6 +454,12 @@ impl Plan {
                         .as_deref()
                         .and_then(|s| s.trim().parse().ok())
                         .ok_or_else(|| spec_error!(at, "{target} has no nominal start value to be relative to"))?;
+                    if scale == 0.0 {
+                        return Err(spec_error!(
+                            at,
+                            "{target}'s start value is 0: relative values would all be 0; give absolute values"
+                        ));
+                    }
                 } else {
                     unit = unit.or(var.unit.clone());
                 }
@@ -782,8 +829,33 @@ pub fn parse_range(text: &str, runs: u64) -> Result<std::ops::Range<u64>> {
     let (a, b) = text.split_once("..").ok_or_else(|| bad("write A..B".into()))?;
     let index = |s: &str| s.trim().parse::<u64>().map_err(|_| bad(format!("{s} is not a run index")));
     let (a, b) = (index(a)?, index(b)?);
-    if a > b || b > runs {
+    if a > b {
+        return Err(bad(format!("{a} is after {b}: write the first run, then the end (the study has runs 0..{runs})")));
+    }
+    if a == b {
+        return Err(bad(format!("{a}..{b} holds no run (the end is not included; the study has runs 0..{runs})")));
+    }
+    if b > runs {
         return Err(bad(format!("the study has runs 0..{runs}")));
     }
     Ok(a..b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_range;
+
+    #[test]
+    fn a_range_of_runs_that_is_reversed_empty_or_beyond_the_study_is_refused_saying_which() {
+        assert_eq!(parse_range("3..6", 26).unwrap(), 3..6);
+        for (text, says) in [
+            ("6..3", "--runs 6..3: 6 is after 3: write the first run, then the end (the study has runs 0..26)"),
+            ("4..4", "--runs 4..4: 4..4 holds no run (the end is not included; the study has runs 0..26)"),
+            ("20..30", "--runs 20..30: the study has runs 0..26"),
+            ("3", "--runs 3: write A..B"),
+        ] {
+            let err = parse_range(text, 26).unwrap_err().to_string();
+            assert!(err.contains(says), "{text}: {err}");
+        }
+    }
 }
