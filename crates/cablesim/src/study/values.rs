@@ -78,7 +78,13 @@ impl Values {
                 (0..n)
                     .map(|k| {
                         let f = if n == 1 { 0.0 } else { k as f64 / (n - 1) as f64 };
-                        if spec.log {
+                        // The end points are the values given, exactly (exp(ln a) is not a: 0.001 became
+                        // 0.0010000000000000002).
+                        if k == 0 {
+                            a
+                        } else if k + 1 == n {
+                            b
+                        } else if spec.log {
                             (a.ln() + f * (b.ln() - a.ln())).exp()
                         } else {
                             a + f * (b - a)
@@ -176,4 +182,30 @@ fn check_truncation(at: &str, d: impl Distribution<f64>, low: f64, high: f64) ->
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_ends_exactly_at_the_values_given_linear_or_log() {
+        for log in [false, true] {
+            let spec = ParameterSpec {
+                name: "a.k".into(),
+                start: Some(0.001),
+                stop: Some(10.0),
+                count: Some(5),
+                log,
+                ..ParameterSpec::default()
+            };
+            let Values::Grid(v) = Values::of(&spec, "parameter[0]").unwrap() else { panic!("a grid") };
+            assert_eq!((v[0], v[4]), (0.001, 10.0), "log = {log}: {v:?}");
+            if log {
+                for (x, decade) in v.iter().zip([0.001, 0.01, 0.1, 1.0, 10.0]) {
+                    assert!((x / decade - 1.0).abs() < 1e-14, "{v:?}");
+                }
+            }
+        }
+    }
 }
