@@ -159,4 +159,4 @@ def test_an_fmi3_array_column_feeds_the_array_as_its_scalars_do(cablesim, tmp_pa
     # Three elements for a four-element array: refused, naming the column.
     (tmp_path / "short.csv").write_text("time,u\n0,1 2 3\n")
     result = run_failing(cablesim, [fmu, "--input", "short.csv", *common, "--csv", "c.csv"], tmp_path)
-    assert "short.csv: column 2 (u[1]): u has 4 elements, the file gives 3" in result.stderr, result.stderr
+    assert "short.csv: column 2 (u): u has 4 elements, the file gives 3" in result.stderr, result.stderr

@@ -152,12 +152,56 @@ pub fn partial_path(path: &std::path::Path) -> PathBuf {
     }
 }
 
+/// Where output `path` is written: the file itself, or a symlink's target (followed, so that the link stays a
+/// link); refused, named, where it is not a file cablesim may replace through a rename (a directory, a device
+/// such as /dev/full, a FIFO, a socket) or its folder does not exist.
+pub fn output_target(path: &std::path::Path) -> Result<PathBuf> {
+    use std::os::unix::fs::FileTypeExt;
+    let refuse = |why: String| Error::Invalid(format!("{}: {why}", path.display()));
+    let mut target = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&target) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&target).map_err(|e| Error::io(&target, e))?;
+                target = target.parent().map_or(link.clone(), |p| p.join(&link));
+            }
+            _ => break,
+        }
+    }
+    if let Ok(m) = std::fs::metadata(&target) {
+        let t = m.file_type();
+        let what = if t.is_dir() {
+            "a directory"
+        } else if t.is_char_device() || t.is_block_device() {
+            "a device"
+        } else if t.is_fifo() {
+            "a FIFO"
+        } else if t.is_socket() {
+            "a socket"
+        } else {
+            ""
+        };
+        if !what.is_empty() {
+            return Err(refuse(format!(
+                "is {what}, not a file cablesim may replace (it writes a new file and renames it into place)"
+            )));
+        }
+    }
+    let folder = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(refuse(format!("the folder {} does not exist", folder.display())));
+    }
+    Ok(target)
+}
+
 /// Writes `path` through its [`partial_path`] with `write`, renamed into place once whole: a reader never sees a
-/// half-written file, and a failure leaves neither.
+/// half-written file, and a failure leaves neither. A symlink is followed; what is no file is refused
+/// ([`output_target`]).
 pub fn write_via_partial(
     path: &std::path::Path,
     write: impl FnOnce(&std::path::Path) -> Result<()>,
 ) -> Result<PathBuf> {
+    let path = &output_target(path)?;
     let partial = partial_path(path);
     let done = write(&partial).and_then(|_| std::fs::rename(&partial, path).map_err(|e| Error::io(path, e)));
     if done.is_err() {
@@ -201,9 +245,39 @@ mod tests {
         write_atomically(&target, b"1").unwrap();
         assert_eq!(std::fs::read(&target).unwrap(), b"1");
         let missing = dir.join("no/such/folder.json");
-        assert!(matches!(write_atomically(&missing, b"1"), Err(Error::Io { .. })));
+        let err = write_atomically(&missing, b"1").unwrap_err().to_string();
+        assert!(err.contains(&format!("the folder {} does not exist", dir.join("no/such").display())), "{err}");
         assert_eq!(partial_path(std::path::Path::new("o/a.png")), std::path::Path::new("o/a.partial.png"));
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// What cablesim writes goes through a rename: a device, a FIFO or a directory in its place is refused by
+    /// name (as root, /dev/full used to be replaced by a regular file), and a symlink is followed, so that the
+    /// link stays and its target gets the bytes.
+    #[test]
+    fn outputs_that_are_no_file_are_refused_and_a_symlink_is_followed() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = std::env::temp_dir().join(format!("cablesim-targets-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        for (path, says) in [
+            (std::path::PathBuf::from("/dev/full"), "/dev/full: is a device, not a file cablesim may replace"),
+            (dir.join("sub"), "sub: is a directory, not a file cablesim may replace"),
+        ] {
+            let err = write_atomically(&path, b"1").unwrap_err().to_string();
+            assert!(err.contains(says), "{err}");
+        }
+        assert!(std::path::Path::new("/dev/full").metadata().unwrap().file_type().is_char_device());
+        let fifo = dir.join("fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+        assert!(made.success());
+        let err = write_atomically(&fifo, b"1").unwrap_err().to_string();
+        assert!(err.contains("fifo: is a FIFO"), "{err}");
+        let (target, link) = (dir.join("sub/target.csv"), dir.join("link.csv"));
+        std::os::unix::fs::symlink("sub/target.csv", &link).unwrap();
+        write_atomically(&link, b"2").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link stays a link");
+        assert_eq!(std::fs::read(&target).unwrap(), b"2");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

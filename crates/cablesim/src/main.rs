@@ -11,7 +11,7 @@ use cablesim::error::{Error, Result};
 use cablesim::info::{is_system, listings, table};
 use cablesim::sinks::CsvWriter;
 use cablesim::ssp::SspSystem;
-use cablesim::study::output::{status_counts, write_runs, write_summary};
+use cablesim::study::output::{prepare_out, status_counts, write_runs, write_summary};
 use cablesim::study::plots::write_plots;
 use cablesim::study::{parse_range, Plan, RunStatus};
 use cablesim::system::{ComponentSpec, ConnectionSpec, Event, OnDiscard, Outputs, Schedule, System, SystemSpec};
@@ -92,9 +92,13 @@ struct InfoArgs {
 struct SweepArgs {
     /// The study: system, run, fixed values, variants, varied parameters, metrics, pass criteria, plots (TOML).
     spec: PathBuf,
-    /// Folder for runs.csv, summary.json and the plots.
+    /// Folder for runs.csv, summary.json and the plots. A folder that holds this spec's earlier results gets them
+    /// replaced; another study's are refused unless --force.
     #[arg(long, required_unless_present_any = ["dry_run", "resolved"])]
     out: Option<PathBuf>,
+    /// Replace another study's results in --out (runs.csv, summary.json and the plots it lists; nothing else).
+    #[arg(long)]
+    force: bool,
     /// The SSP system, instead of the spec's.
     #[arg(long)]
     system: Option<PathBuf>,
@@ -163,7 +167,8 @@ struct RunArgs {
     /// default: every output).
     #[arg(long, value_delimiter = ',')]
     outputs: Option<Vec<String>>,
-    /// The result CSV, written as the run goes (via <csv>.partial, renamed once the run has succeeded).
+    /// The result CSV, written as the run goes (via <csv>.partial, renamed once the run has succeeded; a symlink
+    /// is followed; `-`: standard output).
     #[arg(long, default_value = "results.csv")]
     csv: PathBuf,
     /// Write each whole FMI 3.0 array recorded as one column whose cells hold its elements separated by spaces
@@ -457,8 +462,14 @@ fn run(args: RunArgs) -> Result<()> {
             )),
         ));
     }
+    let to_stdout = csv.is_stdout();
     let rows = csv.finish()?;
-    println!("wrote {} ({rows} rows, {columns} columns)", args.csv.display());
+    if to_stdout {
+        // The rows are standard output: the summary goes beside them.
+        eprintln!("cablesim: wrote {rows} rows, {columns} columns to standard output");
+    } else {
+        println!("wrote {} ({rows} rows, {columns} columns)", args.csv.display());
+    }
     Ok(())
 }
 
@@ -522,14 +533,16 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         Some(text) => parse_range(text, plan.runs())?,
         None => 0..plan.runs(),
     };
-    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    prepare_out(&out, &args.spec, args.force)?;
     // Ctrl-C or SIGTERM (caught since main): no new runs start; the finished ones are written as usual.
     let (total, began) = (range.end - range.start, Instant::now());
     let rows = plan.execute(range, args.threads, &runs_progress(total))?;
     let interrupted = cablesim::interrupt::is_set();
     write_runs(&out.join("runs.csv"), &plan, &rows)?;
-    write_summary(&out.join("summary.json"), &plan, &rows, interrupted)?;
     let plots = if args.no_plots { vec![] } else { write_plots(&out, &plan, &rows)? };
+    // The summary last: it lists the plots, and its presence says the folder is whole.
+    let written: Vec<PathBuf> = plots.iter().map(|p| p.path.clone()).collect();
+    write_summary(&out.join("summary.json"), &plan, &rows, interrupted, &written)?;
     let seconds = began.elapsed().as_secs_f64();
     let (runs, rate, passing) =
         (rows.len(), rows.len() as f64 / seconds.max(1e-9), rows.iter().filter(|r| r.passes).count());

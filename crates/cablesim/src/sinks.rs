@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::error::{fail, Error, IoContext, Result};
+use super::error::{fail, output_target, Error, IoContext, Result};
 use fmi_import::instance::Value;
 
 /// Where a run's recorded rows go, as the run goes.
@@ -100,7 +100,8 @@ impl Sink for Results {
 
 /// The FMI cross-check CSV (first column `time`, quoted names), streamed through a buffer into
 /// `<path>.partial` and renamed to `path` only by [`CsvWriter::finish`]; dropped unfinished, it removes the
-/// partial file, so a failed run leaves nothing half-written under either name.
+/// partial file, so a failed run leaves nothing half-written under either name. A symlink is followed, and what
+/// is no file is refused ([`output_target`]); `-` is standard output, streamed as the run goes.
 pub struct CsvWriter {
     /// Recorded columns written as one column each (FMI 3.0 arrays, with [`CsvWriter::join_arrays`]).
     arrays: Vec<ArrayColumns>,
@@ -129,13 +130,20 @@ pub struct ArrayColumns {
 
 impl CsvWriter {
     pub fn create(path: &Path) -> Result<CsvWriter> {
-        let partial = path.with_extension("csv.partial");
-        let file = std::fs::File::create(&partial).at(&partial)?;
+        let (path, partial, out) = if path == Path::new("-") {
+            (path.to_path_buf(), PathBuf::new(), None)
+        } else {
+            let path = output_target(path)?;
+            let partial = path.with_extension("csv.partial");
+            let file = std::fs::File::create(&partial).at(&partial)?;
+            crate::interrupt::remove_on_forced_exit(&partial);
+            (path, partial, Some(file))
+        };
         Ok(CsvWriter {
             arrays: vec![],
-            path: path.to_path_buf(),
+            path,
             partial,
-            out: Some(file),
+            out,
             buffer: Vec::with_capacity(2 * CSV_CHUNK),
             rows: 0,
             digits: zmij::Buffer::new(),
@@ -157,18 +165,33 @@ impl CsvWriter {
         }
     }
 
-    /// Writes the buffered rows to the file.
+    /// Whether the rows go to standard output.
+    pub fn is_stdout(&self) -> bool {
+        self.path == Path::new("-")
+    }
+
+    /// Writes the buffered rows to the file (or standard output).
     fn flush(&mut self) -> Result<()> {
         use std::io::Write;
-        let out = self.out.as_mut().expect("open until finish or drop");
-        out.write_all(&self.buffer).at(&self.partial)?;
+        match self.out.as_mut() {
+            Some(out) => out.write_all(&self.buffer).at(&self.partial)?,
+            None => {
+                let mut stdout = std::io::stdout().lock();
+                stdout.write_all(&self.buffer).and_then(|_| stdout.flush()).at(Path::new("standard output"))?
+            }
+        }
         self.buffer.clear();
         Ok(())
     }
 
     /// Keeps the rows written so far as `kept` (when a run fails midway: its last row says where it stopped);
     /// returns their number. Without a row, or if even that cannot be written, nothing is kept.
-    pub fn keep_incomplete(self, kept: &Path) -> Result<u64> {
+    pub fn keep_incomplete(mut self, kept: &Path) -> Result<u64> {
+        if self.is_stdout() {
+            // The rows are out already; the last one says where the run stopped.
+            self.flush()?;
+            return Ok(0);
+        }
         if self.rows == 0 {
             return Ok(0);
         }
@@ -181,7 +204,11 @@ impl CsvWriter {
     }
 
     /// Flushes and renames the file into place; returns the number of rows written.
-    pub fn finish(self) -> Result<u64> {
+    pub fn finish(mut self) -> Result<u64> {
+        if self.is_stdout() {
+            self.flush()?;
+            return Ok(self.rows);
+        }
         let path = self.path.clone();
         self.close_as(&path)
     }
@@ -195,6 +222,7 @@ impl CsvWriter {
         if done.is_err() {
             let _ = std::fs::remove_file(&self.partial);
         }
+        crate::interrupt::forget(&self.partial);
         done.map(|_| self.rows)
     }
 }
@@ -203,6 +231,7 @@ impl Drop for CsvWriter {
     fn drop(&mut self) {
         if self.out.take().is_some() {
             let _ = std::fs::remove_file(&self.partial);
+            crate::interrupt::forget(&self.partial);
         }
     }
 }

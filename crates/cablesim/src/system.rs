@@ -598,7 +598,9 @@ impl System {
         let names: Vec<&str> = slaves.iter().map(|s| s.name.as_str()).collect();
         let mut feeds = Feeds::default();
         for (column, name) in table.columns.iter().enumerate() {
-            let at = || format!("{}: column {} ({name})", table.origin, table.file_columns[column]);
+            // The file's own column: an array's, not the element's.
+            let shown = table.elements[column].as_ref().map_or(name.as_str(), |(array, _)| array.as_str());
+            let at = || format!("{}: column {} ({shown})", table.origin, table.file_columns[column]);
             let (component, variable) = qualified(name, &names, "--input", name).context(at)?;
             let slave = names.iter().position(|&n| n == component).expect("qualified names a component");
             let var = match &table.elements[column] {

@@ -164,3 +164,35 @@ fn ctrl_c_and_sigterm_leave_the_finished_runs_of_a_sweep_in_a_complete_file() {
     interrupted_sweep_keeps_its_rows(2);
     interrupted_sweep_keeps_its_rows(15);
 }
+
+/// An FMU that does not return from its step (Robertson's kinetics asked for one step of 10^7 s at its fixed
+/// internal step of 1 ms) never reaches the run's check: the first SIGTERM leaves it running, the second ends
+/// the process at once with exit status 130 and removes the partial CSV (a SIGKILL was needed, and the partial
+/// file stayed behind).
+#[test]
+fn a_second_signal_stops_a_component_that_does_not_return_from_its_step() {
+    let work = scratch("signal-twice");
+    let fmu = common::example_fmu("Robertson");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cablesim"))
+        .args(["run", fmu.to_str().unwrap(), "--stop", "1e7", "--step", "1e7", "--csv", "r.csv"])
+        .current_dir(&work.0)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let began = Instant::now();
+    while !work.0.join("r.csv.partial").exists() && began.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    unsafe { libc_kill(child.id() as i32, 15) };
+    std::thread::sleep(Duration::from_millis(700));
+    assert!(child.try_wait().unwrap().is_none(), "still inside its step after the first signal");
+    unsafe { libc_kill(child.id() as i32, 15) };
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("a second signal: stopping at once"), "{stderr}");
+    for name in ["r.csv", "r.csv.partial"] {
+        assert!(!work.0.join(name).exists(), "{name}");
+    }
+}

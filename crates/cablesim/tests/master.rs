@@ -166,6 +166,24 @@ fn an_input_fed_twice_is_refused_naming_both_sources() {
     assert!(!work.0.join("r.csv").exists());
 }
 
+/// `--csv -` is standard output (it wrote a file named `-`), the summary line on standard error; a folder that
+/// does not exist is named as such (it was `.../o.csv.partial: No such file or directory`).
+#[test]
+fn the_csv_goes_to_standard_output_with_a_dash_and_a_missing_folder_is_named() {
+    let work = scratch("csv-targets");
+    let fmu = example_fmu("MassSpring");
+    let args = ["run", path(&fmu), "--stop", "0.002", "--step", "0.001", "--csv"];
+    let (code, stdout, stderr) = cablesim(&[&args[..], &["-"]].concat(), &work.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stdout.lines().next(), Some("\"time\",\"x\",\"v\""));
+    assert_eq!(stdout.lines().count(), 4, "{stdout}");
+    assert!(stderr.contains("wrote 3 rows, 3 columns to standard output"), "{stderr}");
+    assert_eq!(std::fs::read_dir(&work.0).unwrap().count(), 0, "no file named -");
+    let (code, _, stderr) = cablesim(&[&args[..], &["no/such/o.csv"]].concat(), &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("no/such/o.csv: the folder no/such does not exist"), "{stderr}");
+}
+
 #[test]
 fn non_finite_and_reversed_times_are_refused() {
     for (start, stop, step, expected) in [

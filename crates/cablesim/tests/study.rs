@@ -329,6 +329,45 @@ fn the_system_is_found_beside_the_spec_and_runs_that_fail_make_the_exit_status_n
     assert!(system.is_absolute() && system.join("SystemStructure.ssd").exists(), "{stdout}");
 }
 
+/// An `--out` folder: the same study run again replaces its own results and plots (a plot the new run does not
+/// draw is gone, not left beside the new runs.csv); another study's are refused, named, unless --force; a file
+/// in the folder's place is refused as such (it was "File exists (os error 17)").
+#[test]
+fn an_out_folder_holds_one_studys_results() {
+    let w = scratch("study-out");
+    let line = "[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 4.0]\n[[plot]]\nkind = \"line\"\nmetric = \"b_max\"\n";
+    let spec = write_study(&w.0, &format!("{PLOTTED}{line}"));
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let listed = |dir: &Path| {
+        let mut names: Vec<String> =
+            std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        names
+    };
+    let first = listed(&w.0.join("out"));
+    assert!(first.iter().any(|n| n.ends_with(".png")), "{first:?}");
+    std::fs::write(w.0.join("out/mine.txt"), "the user's own").unwrap();
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out", "--no-plots"], &w.0);
+    assert_eq!(code, 0, "the same study again: {stderr}");
+    assert_eq!(listed(&w.0.join("out")), ["mine.txt", "runs.csv", "summary.json"], "its plots replaced, nothing else");
+    let other = w.0.join("other.toml");
+    std::fs::copy(&spec, &other).unwrap();
+    let (code, _, stderr) = cablesim(&["sweep", path(&other), "--out", "out"], &w.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("--out out: holds the results of the study ")
+            && stderr.contains("study.toml: give another folder, or --force"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = cablesim(&["sweep", path(&other), "--out", "out", "--force"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    std::fs::write(w.0.join("afile"), "").unwrap();
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "afile"], &w.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--out afile: is a file, not a folder"), "{stderr}");
+}
+
 #[test]
 fn a_seed_gives_the_same_draws_whatever_the_threads_and_the_chunks() {
     let w = scratch("study-seed");

@@ -2,11 +2,11 @@
 //! summary.json (per variant: counts by status, how many pass, and each metric's quantiles).
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::error::{write_atomically, Result};
+use crate::error::{write_atomically, Error, Result};
 
 use super::{Bound, Plan, RunRow, RunStatus};
 
@@ -97,6 +97,8 @@ struct Summary<'a> {
     metrics: Vec<MetricInfo<'a>>,
     pass: Vec<CriterionInfo<'a>>,
     variants: BTreeMap<String, VariantSummary>,
+    /// The plots written beside it (file names in the folder), so that a later run of the study replaces them.
+    plots: Vec<String>,
 }
 
 /// The `q`-quantile of sorted values, linearly interpolated.
@@ -139,7 +141,7 @@ pub fn bound_text(bound: Bound, unit: &str) -> String {
 
 /// Writes summary.json: what was run, the metrics and criteria, and per variant the counts, the passing runs
 /// and each metric's quantiles.
-pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: bool) -> Result<()> {
+pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: bool, plots: &[PathBuf]) -> Result<()> {
     let mut variants = BTreeMap::new();
     for (vi, v) in plan.variants.iter().enumerate() {
         let mine: Vec<&RunRow> = rows.iter().filter(|r| r.variant == vi).collect();
@@ -180,9 +182,52 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
             })
             .collect(),
         variants,
+        plots: plots.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect(),
     };
     let text = serde_json::to_string_pretty(&summary).expect("a summary is plain data") + "\n";
     write_atomically(path, text.as_bytes())
+}
+
+/// Makes `out` ready for the study of `spec`: created where missing; where it holds a study's results already
+/// (runs.csv, summary.json), those and the plots its summary lists are removed first, when they are this
+/// spec's own (run again) or `force` says so; another study's results are refused, named, so that nothing of
+/// one study is left beside another's. A file where the folder should be is refused too.
+pub fn prepare_out(out: &Path, spec: &Path, force: bool) -> Result<()> {
+    let shown = || out.display().to_string();
+    if out.exists() && !out.is_dir() {
+        return Err(Error::option("--out", &shown(), "is a file, not a folder"));
+    }
+    if !out.exists() {
+        return std::fs::create_dir_all(out).map_err(|e| Error::io(out, e));
+    }
+    let (runs, summary) = (out.join("runs.csv"), out.join("summary.json"));
+    if !runs.exists() && !summary.exists() {
+        return Ok(());
+    }
+    let earlier: Option<serde_json::Value> =
+        std::fs::read_to_string(&summary).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let earlier_spec = earlier.as_ref().and_then(|e| e["spec"].as_str()).map(PathBuf::from);
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if !force && !earlier_spec.as_deref().is_some_and(|e| same(e, spec)) {
+        let whose = earlier_spec.map_or("another study".to_owned(), |e| format!("the study {}", e.display()));
+        return Err(Error::option(
+            "--out",
+            &shown(),
+            format!("holds the results of {whose}: give another folder, or --force to replace them"),
+        ));
+    }
+    let plots = earlier.as_ref().and_then(|e| e["plots"].as_array().cloned()).unwrap_or_default();
+    let written = plots.iter().filter_map(|p| p.as_str()).map(|name| out.join(name));
+    for file in [runs, summary].into_iter().chain(written) {
+        match std::fs::remove_file(&file) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(&file, e)),
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// Runs per status, in words: "12 ok, 3 stopped, 1 failed".
