@@ -365,3 +365,40 @@ fn event_rows_on_communication_points_are_fmpys() {
     ];
     assert_eq!(rows, fmpy);
 }
+
+/// Over 10 s the ball never goes through the floor, in co-simulation and as model exchange with either solver:
+/// it rests from the bounce that would leave slower than 0.1 m/s on (the closed form's 11th, at 2.499 s), as the
+/// Reference FMUs' ball does (before, it fell through from 2.55 s: h(3 s) = -0.96 m CS, -1.01 m ME).
+#[test]
+fn the_bouncing_ball_comes_to_rest_on_the_floor_and_stays_there() {
+    let g: f64 = 9.81;
+    let (mut t, mut v) = ((2.0 / g).sqrt(), 0.7 * g * (2.0 / g).sqrt());
+    while v >= 0.1 {
+        t += 2.0 * v / g;
+        v *= 0.7;
+    }
+    let rest = t;
+    assert!((rest - 2.499).abs() < 1e-3, "{rest}");
+    for (interface, solver) in [
+        (Interface::CoSimulation, Solver::DormandPrince),
+        (Interface::ModelExchange, Solver::DormandPrince),
+        (Interface::ModelExchange, Solver::Bdf),
+    ] {
+        let spec = SystemSpec {
+            components: vec![component("ball", "BouncingBall", interface)],
+            stop: 10.0,
+            step: 1e-2,
+            tolerance: Some(1e-10),
+            solver,
+            ..SystemSpec::default()
+        };
+        let (r, _) = run(spec);
+        let (h, v) = (r.column("h").unwrap(), r.column("v").unwrap());
+        let lowest = h.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(lowest >= -1e-9, "{interface:?} {solver:?}: h went down to {lowest}");
+        for (k, &time) in r.times.iter().enumerate().filter(|(_, &time)| time > rest + 1e-3) {
+            assert!(h[k] == 0.0 && v[k] == 0.0, "{interface:?} {solver:?} at {time}: h = {}, v = {}", h[k], v[k]);
+        }
+        assert_eq!(*r.times.last().unwrap(), 10.0);
+    }
+}

@@ -187,14 +187,23 @@ impl Model for Passthrough {
 /// A ball dropped from `h0` onto the floor, bouncing with restitution `e`: the template for a model with events.
 /// One event indicator (the height); at the event the velocity reverses and shrinks. Between bounces the motion is
 /// exact parabolas, so an importer's results can be checked against the closed form (the first bounce at
-/// sqrt(2 h0 / g), each next one 2 e v / g later). Co-simulation steps it with [`integrate::rk4`], which locates
-/// each bounce. `examples/bouncing_ball.rs` exports it.
+/// sqrt(2 h0 / g), each next one 2 e v / g later). A bounce slower than [`BouncingBall::V_MIN`] leaves the ball at
+/// rest on the floor, as the Reference FMUs' ball comes to rest: without it the bounces come ever closer (a Zeno
+/// point) until a solver misses one and the ball falls through the floor. Co-simulation steps it with
+/// [`integrate::rk4`], which locates each bounce. `examples/bouncing_ball.rs` exports it.
 #[derive(Debug, Clone)]
 pub struct BouncingBall {
     gravity: f64,
     restitution: f64,
     height: f64,
     velocity: f64,
+    /// On the floor for good (a discrete state: the height and the velocity stay 0).
+    resting: bool,
+}
+
+impl BouncingBall {
+    /// The slowest bounce, m/s: a ball that would leave the floor slower rests there.
+    pub const V_MIN: f64 = 0.1;
 }
 
 /// Value references of [`BouncingBall`]'s variables.
@@ -212,7 +221,7 @@ impl Model for BouncingBall {
     const INFO: ModelInfo = ModelInfo {
         model_name: "BouncingBall",
         model_identifier: "BouncingBall",
-        description: "A ball bouncing on the floor: h'' = -g, and v := -e v where h reaches 0 falling",
+        description: "A ball bouncing on the floor: h'' = -g, and v := -e v where h reaches 0 falling; at rest once a bounce would be slower than 0.1 m/s",
         version: VERSION,
         generation_tool: GENERATION_TOOL,
         start_time: 0.0,
@@ -241,7 +250,7 @@ impl Model for BouncingBall {
         if !(height > 0.0 && height.is_finite()) {
             return Err(format!("parameter h0 must be finite and > 0 (above the floor), got {height}"));
         }
-        Ok(BouncingBall { gravity, restitution: values.real(v.restitution), height, velocity: 0.0 })
+        Ok(BouncingBall { gravity, restitution: values.real(v.restitution), height, velocity: 0.0, resting: false })
     }
 
     fn update_outputs(&mut self, values: &mut Values, v: &BouncingBallVars, _time: f64) -> Result<(), String> {
@@ -255,16 +264,16 @@ impl Model for BouncingBall {
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
-        out.extend([self.height, self.velocity]);
+        out.extend([self.height, self.velocity, self.resting as u8 as f64]);
     }
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
         match state {
-            [h, v] => {
-                (self.height, self.velocity) = (*h, *v);
+            [h, v, resting] => {
+                (self.height, self.velocity, self.resting) = (*h, *v, *resting != 0.0);
                 Ok(())
             }
-            _ => Err(format!("the bouncing ball's state has {} numbers, expected 2", state.len())),
+            _ => Err(format!("the bouncing ball's state has {} numbers, expected 3", state.len())),
         }
     }
 
@@ -277,19 +286,24 @@ impl Model for BouncingBall {
     }
 
     fn derivatives(&self, _: &Values, _: &BouncingBallVars, _: f64, dx: &mut [f64]) -> Result<(), String> {
-        dx.copy_from_slice(&[self.velocity, -self.gravity]);
+        let falling = if self.resting { [0.0, 0.0] } else { [self.velocity, -self.gravity] };
+        dx.copy_from_slice(&falling);
         Ok(())
     }
 
+    /// The height; at rest a constant 1, which no crossing follows.
     fn event_indicators(&self, _: &Values, _: &BouncingBallVars, _: f64, z: &mut [f64]) -> Result<(), String> {
-        z[0] = self.height;
+        z[0] = if self.resting { 1.0 } else { self.height };
         Ok(())
     }
 
-    /// The bounce: where the ball is at or below the floor and falling, it leaves the floor upwards.
+    /// The bounce: where the ball is at or below the floor and falling, it leaves the floor upwards, or rests
+    /// there if it would leave slower than [`BouncingBall::V_MIN`].
     fn event(&mut self, _: &Values, _: &BouncingBallVars, _: f64) -> Result<EventUpdate, String> {
-        if self.height <= 0.0 && self.velocity < 0.0 {
-            (self.height, self.velocity) = (0.0, -self.restitution * self.velocity);
+        if !self.resting && self.height <= 0.0 && self.velocity < 0.0 {
+            let up = -self.restitution * self.velocity;
+            self.resting = up < Self::V_MIN;
+            (self.height, self.velocity) = (0.0, if self.resting { 0.0 } else { up });
             return Ok(EventUpdate { states_changed: true, ..EventUpdate::default() });
         }
         Ok(EventUpdate::default())
