@@ -1359,7 +1359,9 @@ impl Rhs for System {
         let s = &self.slaves[m.slave];
         let d = &s.fmu.description;
         let provides = d.model_exchange.as_ref().is_some_and(|me| me.provides_directional_derivative);
-        if !provides || self.links.iter().any(|l| l.src == m.slave && l.dst == m.slave) {
+        // A connection from the member to itself (a Real one is in a group, any other a link) adds d inputs / d x.
+        let feeds_itself = self.groups.iter().map(|g| (g.src, g.dst)).chain(self.links.iter().map(|l| (l.src, l.dst)));
+        if !provides || feeds_itself.into_iter().any(|(src, dst)| src == m.slave && dst == m.slave) {
             return Ok(false);
         }
         debug_assert_eq!(x.len(), m.states.len());

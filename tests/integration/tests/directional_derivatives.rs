@@ -178,4 +178,24 @@ fn the_bdf_solver_takes_its_jacobian_from_the_fmus_directional_derivatives() {
     let x = reference.column("x").unwrap();
     let span = x.iter().fold(f64::MIN, |a, &b| a.max(b)) - x.iter().fold(f64::MAX, |a, &b| a.min(b));
     assert!(span > 1e-4, "the platform moves ({span:.2e} m in x), so that the runs are compared on something");
+    // Fed by itself (x into a torque, a Real connection), its Jacobian has the connection's term the FMU's
+    // derivatives of the states alone do not give: finite differences then.
+    let own = "time,plant.u[2],plant.u[3],plant.u[4]\n0,-10,-15,-12\n0.5,-10,-15,-12\n";
+    let spec = SystemSpec {
+        components: vec![ComponentSpec {
+            interface: Interface::ModelExchange,
+            ..ComponentSpec::new("plant", &exact_fmu)
+        }],
+        connections: vec![cablesim::system::ConnectionSpec::new(("plant", "x"), ("plant", "u[1]"), "the test")],
+        stop: 0.1,
+        step: 0.01,
+        tolerance: Some(1e-8),
+        solver: Solver::Bdf,
+        input: Some(InputTable::parse(own, "the test").unwrap()),
+        ..SystemSpec::default()
+    };
+    let mut system = System::new(spec).unwrap();
+    system.run(&mut Results::default(), &mut |_| {}).unwrap();
+    let stats = system.solver_statistics().unwrap();
+    assert!(stats.jacobians > 0 && stats.exact_jacobians == 0, "{stats:?}");
 }
