@@ -34,6 +34,9 @@ pub struct InputTable {
     pub wide: BTreeMap<(usize, usize), i128>,
 }
 
+/// 2^53: below it every whole number is an f64 exactly.
+const F64_EXACT_INTEGERS: f64 = 9_007_199_254_740_992.0;
+
 /// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column.
 fn number(text: &str) -> Option<f64> {
     match text.trim() {
@@ -112,8 +115,9 @@ impl InputTable {
                             cell.trim()
                         )
                     })?;
-                    if let Ok(i) = part.trim().parse::<i128>() {
-                        if v as i128 != i && k > 0 {
+                    // Beyond 2^53 an f64 is not every whole number: such an integer is kept as written too.
+                    if k > 0 && v.abs() >= F64_EXACT_INTEGERS {
+                        if let Ok(i) = part.trim().parse::<i128>() {
                             wide.insert((values.len(), numbers.len() - 1), i);
                         }
                     }

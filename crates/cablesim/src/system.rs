@@ -514,10 +514,10 @@ impl System {
             links.extend(made);
         }
         // A value given for an input a connection feeds would be overwritten at the first exchange.
-        for (slave, component) in slaves.iter().zip(&spec.components) {
+        for (index, (slave, component)) in slaves.iter().zip(&spec.components).enumerate() {
             for setting in &component.values {
                 let Ok(var) = slave.variable(&setting.variable) else { continue };
-                let input = (component_index(&slaves, &component.name)?, var.value_reference);
+                let input = (index, var.value_reference);
                 if let Some((_, c)) = fed_by.iter().find(|(i, _)| *i == input) {
                     return Err(fail!(
                         "{}: {}.{} is fed by the connection {c} ({}): a value set for it would be overwritten at the first exchange",
@@ -560,11 +560,7 @@ impl System {
             .collect();
         let continuous = Self::continuous(&slaves, &spec, &decimation)?;
         let member_order = continuous.as_ref().and_then(|c| one_pass_order(&slaves, c.members()));
-        let connected: Vec<(usize, u32)> = groups
-            .iter()
-            .flat_map(|g| g.dst_refs.refs().iter().map(move |&r| (g.dst, r)))
-            .chain(links.iter().map(|l| (l.dst, l.dst_var.value_reference)))
-            .collect();
+        let connected: Vec<(usize, u32)> = fed_by.iter().map(|(input, _)| *input).collect();
         let feeds = match &spec.input {
             Some(table) => Self::feeds(&slaves, table, &connected)?,
             None => Feeds::default(),

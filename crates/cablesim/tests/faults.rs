@@ -20,6 +20,16 @@ unsafe extern "C" {
     fn libc_kill(pid: i32, signal: i32) -> i32;
 }
 
+/// Waits until the run in `work` writes `r.csv.partial` (at most 30 s), and a little more, so that a signal
+/// comes mid-run.
+fn wait_for_rows(work: &Path) {
+    let began = Instant::now();
+    while !work.join("r.csv.partial").exists() && began.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+}
+
 #[test]
 fn a_signal_during_a_run_leaves_no_csv_no_partial_and_no_temporary_folder() {
     for signal in [2, 15] {
@@ -47,11 +57,7 @@ fn a_signal_during_a_run_leaves_no_csv_no_partial_and_no_temporary_folder() {
             .spawn()
             .unwrap();
         // Wait until rows are being written, so that the signal comes mid-run.
-        let began = Instant::now();
-        while !work.0.join("r.csv.partial").exists() && began.elapsed() < Duration::from_secs(30) {
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        std::thread::sleep(Duration::from_millis(300));
+        wait_for_rows(&work.0);
         unsafe { libc_kill(child.id() as i32, signal) };
         let out = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -179,11 +185,7 @@ fn a_second_signal_stops_a_component_that_does_not_return_from_its_step() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let began = Instant::now();
-    while !work.0.join("r.csv.partial").exists() && began.elapsed() < Duration::from_secs(30) {
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(300));
+    wait_for_rows(&work.0);
     unsafe { libc_kill(child.id() as i32, 15) };
     std::thread::sleep(Duration::from_millis(700));
     assert!(child.try_wait().unwrap().is_none(), "still inside its step after the first signal");

@@ -387,25 +387,25 @@ impl Plan {
         parameters: &[Parameter],
     ) -> Result<()> {
         let at = |k: usize| format!("parameter[{k}] ({})", spec.parameters[k].name);
+        // Every fixed value's variable, once: (component, variable) and the field that fixes it.
+        let tables = std::iter::once(("fixed".to_owned(), &spec.fixed))
+            .chain(variants.iter().enumerate().map(|(j, v)| (format!("variant[{j}] ({}).fixed", v.name), &v.fixed)));
+        let mut fixed: Vec<((String, String), String)> = vec![];
+        for (table, values) in tables {
+            for name in values.keys() {
+                let field = format!("{table}.\"{name}\"");
+                let (i, var) = known.variable(name, &field)?;
+                fixed.push(((known.names[i].clone(), var.name.clone()), field));
+            }
+        }
         for (k, p) in parameters.iter().enumerate() {
             for target in &p.targets {
                 let shown = format!("{}.{}", target.0, target.1);
                 if let Some(j) = parameters[..k].iter().position(|q| q.targets.contains(target)) {
                     return Err(spec_error!(at(k), "{shown} is varied by {} already", at(j)));
                 }
-                let tables = std::iter::once(("fixed".to_owned(), &spec.fixed)).chain(
-                    variants.iter().enumerate().map(|(j, v)| (format!("variant[{j}] ({}).fixed", v.name), &v.fixed)),
-                );
-                for (table, fixed) in tables {
-                    for name in fixed.keys() {
-                        let (i, var) = known.variable(name, &format!("{table}.\"{name}\""))?;
-                        if (known.names[i].as_str(), var.name.as_str()) == (target.0.as_str(), target.1.as_str()) {
-                            return Err(spec_error!(
-                                at(k),
-                                "{shown} is also fixed in {table}.\"{name}\": vary it or fix it, not both"
-                            ));
-                        }
-                    }
+                if let Some((_, field)) = fixed.iter().find(|(variable, _)| variable == target) {
+                    return Err(spec_error!(at(k), "{shown} is also fixed in {field}: vary it or fix it, not both"));
                 }
             }
         }
