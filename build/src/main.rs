@@ -23,9 +23,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use fmi_export::documentation::{escape, html};
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair, WideIntegers};
 use fmi_export::{Definition, Model};
-use fmi_import::description::{parse, ModelDescription};
+use fmi_import::description::{parse, ModelDescription, VarType};
 
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
 const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];
@@ -49,7 +49,8 @@ fn workspace_root() -> PathBuf {
 struct Packaged {
     id: String,
     binary: PathBuf,
-    description: String,
+    /// The FMI 2.0 description (None: a model of FMI 3.0 types, FMI 3.0 only).
+    description: Option<String>,
     /// The FMI 3.0 description of the same binary.
     description3: String,
     documentation: String,
@@ -69,7 +70,7 @@ impl Packaged {
         Ok(Packaged {
             id: id.into(),
             binary: release_dir.join(platform::library(id)),
-            description: print("model-description")?,
+            description: Some(print("model-description")?),
             description3: print("model-description-fmi3")?,
             documentation: print("documentation")?,
         })
@@ -81,15 +82,20 @@ impl Packaged {
         Packaged {
             id: M::INFO.model_identifier.into(),
             binary: release_dir.join("examples").join(platform::library(example)),
-            description: definition.model_description(),
+            description: definition.model_description().ok(),
             description3: definition.model_description_fmi3(),
             documentation: html(&definition, about_html),
         }
     }
 
-    /// Writes `<out_dir>/<id>.fmu`, the FMI 2.0 archive.
-    fn write(&self, out_dir: &Path) -> Result<PathBuf, String> {
-        self.archive(out_dir, &self.description, platform::FMI2)
+    /// Writes `<out_dir>/<id>.fmu`, the FMI 2.0 archive (None for a model that is FMI 3.0 only).
+    fn write(&self, out_dir: &Path) -> Result<Option<PathBuf>, String> {
+        self.description.as_ref().map(|d| self.archive(out_dir, d, platform::FMI2)).transpose()
+    }
+
+    /// The FMI 2.0 description of a project FMU (which every one has).
+    fn description(&self) -> Result<&str, String> {
+        self.description.as_deref().ok_or_else(|| format!("{} has no FMI 2.0 description", self.id))
     }
 
     /// Writes `<out_dir>/<id>.fmu`, the FMI 3.0 archive of the same binary (which exports both standards).
@@ -113,7 +119,7 @@ impl Packaged {
     }
 
     fn read(&self) -> Result<ModelDescription, String> {
-        parse(&self.description).map_err(|e| format!("{}: {e}", self.id))
+        parse(self.description()?).map_err(|e| format!("{}: {e}", self.id))
     }
 }
 
@@ -134,7 +140,7 @@ fn shared_parameters(plant: &ModelDescription, controller: &ModelDescription) ->
         .iter()
         .filter(|v| {
             v.causality == fmi_export::Causality::Parameter
-                && v.var_type == fmi_export::VarType::Real
+                && v.var_type == VarType::Real
                 && controller.variable(&v.name).is_some()
         })
         .filter_map(|v| Some((v.name.clone(), v.start.clone()?)))
@@ -344,8 +350,8 @@ fn descriptions() -> Result<(), String> {
     for id in FMUS {
         let packaged = Packaged::project(id, &release)?;
         for (path, text) in [
-            (dir.join(format!("{id}.xml")), &packaged.description),
-            (dir.join("fmi3").join(format!("{id}.xml")), &packaged.description3),
+            (dir.join(format!("{id}.xml")), packaged.description()?),
+            (dir.join("fmi3").join(format!("{id}.xml")), packaged.description3.as_str()),
         ] {
             std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
             println!("wrote {}", path.display());
@@ -380,7 +386,7 @@ fn build_fmus() -> Result<PathBuf, String> {
     let examples = out_dir.join("examples");
     std::fs::create_dir_all(&examples).map_err(|e| format!("{}: {e}", examples.display()))?;
     let packaged: Vec<Packaged> = FMUS.iter().map(|id| Packaged::project(id, &release)).collect::<Result<_, _>>()?;
-    let fmus: Vec<PathBuf> = packaged.iter().map(|p| p.write(&out_dir)).collect::<Result<_, _>>()?;
+    let fmus: Vec<PathBuf> = packaged.iter().filter_map(|p| p.write(&out_dir).transpose()).collect::<Result<_, _>>()?;
     let fmi3 = out_dir.join("fmi3");
     let fmus3: Vec<PathBuf> = packaged.iter().map(|p| p.write3(&fmi3)).collect::<Result<_, _>>()?;
     let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
@@ -405,10 +411,15 @@ fn build_fmus() -> Result<PathBuf, String> {
             &release,
             "<p>Robertson's chemical kinetics: the export crate's example of a stiff model (run it as model exchange with a stiff solver, <code>cablesim run Robertson.fmu --model-exchange '*' --solver bdf</code>).</p>",
         ),
+        Packaged::linked::<WideIntegers>(
+            "wide_integers",
+            &release,
+            "<p>FMI 3.0's 64-bit integers carried exactly (u64_out = base + u64_in, i64_out = i64_in): the export crate's example of a model of FMI 3.0 types, an FMI 3.0 FMU only.</p>",
+        ),
     ];
     let mut examples_written = vec![];
     for p in &linked {
-        examples_written.push(p.write(&examples)?);
+        examples_written.extend(p.write(&examples)?);
         examples_written.push(p.write3(&fmi3.join("examples"))?);
     }
     for f in fmus.iter().chain(&fmus3).chain([&ssp, &with_drives]).chain(&examples_written) {

@@ -333,3 +333,27 @@ def test_cablesim_moves_an_fmi3_fmus_float64_variables_in_one_call_per_point(cab
     assert result.returncode == 0, result.stderr
     calls = [line.rsplit(": ", 1)[1] for line in result.stderr.splitlines() if "(logAll)" in line]
     assert calls.count("fmi3GetFloat64") == 4 and calls.count("fmi3DoStep") == 3, calls
+
+
+@pytest.mark.parametrize("interface", ["CoSimulation", "ModelExchange"])
+def test_fmpy_and_cablesim_carry_the_64_bit_integers_of_the_fmi3_only_example_exactly(cablesim, tmp_path, interface):
+    """The export crate's WideIntegers (u64_out = base + u64_in with base = 2^53 + 1, i64_out = i64_in) is an FMI
+    3.0 FMU only: fmpy validates it and reads UInt64's largest and Int64's smallest from it, as cablesim writes
+    them (digits, compared as Python integers, not through floating point)."""
+    fmu = FMU_DIR / "fmi3" / "examples" / "WideIntegers.fmu"
+    assert validate_fmu(str(fmu)) == []
+    assert not (FMU_DIR / "examples" / "WideIntegers.fmu").exists(), "FMI 2.0 has no 64-bit integers"
+    largest = 2**64 - 1 - (2**53 + 1)
+    starts = {"u64_in": largest, "i64_in": -2**63}
+    reference = simulate_fmu(str(fmu), fmi_type=interface, stop_time=0.2, output_interval=0.1,
+                             start_values=starts, output=["u64_out", "i64_out"])
+    assert [int(v) for v in reference["u64_out"]] == [2**64 - 1] * len(reference)
+    assert [int(v) for v in reference["i64_out"]] == [-2**63] * len(reference)
+    args = [str(fmu), "--stop", "0.2", "--step", "0.1", "--outputs", "*_out", "--csv", "r.csv"]
+    args += [f"--set={name}={value}" for name, value in starts.items()]
+    if interface == "ModelExchange":
+        args += ["--model-exchange", "WideIntegers"]
+    cablesim_run(cablesim, args, tmp_path)
+    lines = (tmp_path / "r.csv").read_text().splitlines()
+    assert lines[0] == '"time","u64_out","i64_out"'
+    assert [[int(v) for v in line.split(",")[1:]] for line in lines[1:]] == [[2**64 - 1, -2**63]] * 3

@@ -272,3 +272,118 @@ fn clock_outputs_left_out_of_the_csv_are_named() {
     assert_eq!(code, 1);
     assert!(stderr.contains("tick is a Clock, which has no value between its ticks to record"), "{stderr}");
 }
+
+/// FMI 3.0's 64-bit integers, as the Reference FMUs' Feedthrough has them, go through cablesim exactly: from
+/// `--set`, an input file and a connection to the CSV, at both ends of Int64 and at UInt64's largest (the
+/// example adds `base` = 2^53 + 1, which no f64 holds). A value beyond the type is refused naming the variable;
+/// the FMU's own error (a sum beyond UInt64) ends the run with its reason; FMI 2.0, which has no 64-bit integer,
+/// refuses the model at instantiation with the reason.
+#[test]
+fn sixty_four_bit_integers_go_through_exactly() {
+    let work = scratch("wide");
+    let fmu = example_fmu3("WideIntegers");
+    let fmu = fmu.to_str().unwrap();
+    let largest = (u64::MAX - fmi_export::example::WideIntegers::BASE).to_string();
+    let last_row = |csv: &str| {
+        let mut table = rows(&work.0.join(csv));
+        let (header, last) = (table.remove(0), table.pop().unwrap());
+        move |name: &str| last[header.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}"))].clone()
+    };
+
+    let set = ["--set", &format!("u64_in={largest}"), "--set", "i64_in=-9223372036854775808"];
+    let mut args = vec!["run", fmu, "--outputs", "*", "--stop", "0.3", "--csv", "set.csv"];
+    args.extend(set);
+    let (code, stdout, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let value = last_row("set.csv");
+    assert_eq!(value("base"), "9007199254740993");
+    assert_eq!(value("u64_out"), "18446744073709551615");
+    assert_eq!(value("i64_out"), "-9223372036854775808");
+
+    std::fs::write(
+        work.0.join("in.csv"),
+        format!("time,u64_in,i64_in\n0,1,9223372036854775807\n0.2,{largest},-9223372036854775807\n"),
+    )
+    .unwrap();
+    let args = ["run", fmu, "--input", "in.csv", "--outputs", "*_out", "--stop", "0.3", "--csv", "in_out.csv"];
+    let (code, stdout, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let table = rows(&work.0.join("in_out.csv"));
+    assert_eq!(table[0], ["time", "u64_out", "i64_out"]);
+    assert_eq!(table[1][1..], ["9007199254740994", "9223372036854775807"], "t = 0");
+    assert_eq!(table[4][1..], ["18446744073709551615", "-9223372036854775807"], "t = 0.3");
+
+    // One instance's UInt64 output into another's input, with the second's base set to 0 as a parameter.
+    let (a, b) = (work.0.join("a.fmu"), work.0.join("b.fmu"));
+    common::zip_folder(Path::new(fmu), &a);
+    common::zip_folder(Path::new(fmu), &b);
+    let args = [
+        "run",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--connect",
+        "a.u64_out=b.u64_in",
+        "--connect",
+        "a.i64_out=b.i64_in",
+        "--set",
+        &format!("a.u64_in={largest}"),
+        "--set",
+        "b.base=0",
+        "--set",
+        "a.i64_in=-9223372036854775808",
+        "--outputs",
+        "b.*_out",
+        "--stop",
+        "0.2",
+        "--csv",
+        "connected.csv",
+    ];
+    let (code, stdout, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let value = last_row("connected.csv");
+    assert_eq!(value("b.u64_out"), "18446744073709551615");
+    assert_eq!(value("b.i64_out"), "-9223372036854775808");
+
+    let (code, _, stderr) = cablesim(&["run", fmu, "--set", "u64_in=18446744073709551616"], &work.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains(
+            "u64_in is a UInt64 (a whole number from 0 to 18446744073709551615): cannot use \"18446744073709551616\""
+        ),
+        "{stderr}"
+    );
+    let (code, _, stderr) = cablesim(&["run", fmu, "--set", "i64_in=-9223372036854775809"], &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("i64_in is an Int64 (a whole number from -9223372036854775808"), "{stderr}");
+    let over = (u64::MAX - fmi_export::example::WideIntegers::BASE + 1).to_string();
+    let (code, _, stderr) = cablesim(&["run", fmu, "--set", &format!("u64_in={over}"), "--csv", "over.csv"], &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("exceeds UInt64's 18446744073709551615"), "the FMU's reason: {stderr}");
+
+    // The same binary described as FMI 2.0: its fmi2Instantiate refuses, saying why.
+    let fmi2 = variant(
+        Path::new(fmu),
+        &work.0.join("fmi2"),
+        "x86_64-linux",
+        |_| {
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="WideIntegers" guid="{x}">
+  <CoSimulation modelIdentifier="WideIntegers"/>
+  <ModelVariables>
+    <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="1"/></Outputs></ModelStructure>
+</fmiModelDescription>
+"#
+            .into()
+        },
+        &["WideIntegers"],
+    );
+    std::fs::rename(fmi2.join("binaries/x86_64-linux"), fmi2.join("binaries/linux64")).unwrap();
+    let (code, _, stderr) = cablesim(&["run", fmi2.to_str().unwrap()], &work.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("base is of type UInt64, which FMI 2.0 does not have: WideIntegers is an FMI 3.0 FMU only"),
+        "{stderr}"
+    );
+}

@@ -4,7 +4,7 @@
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
-use super::variables::{Causality, Table, Value, Variable};
+use super::variables::{Causality, Table, Variable};
 use super::{Model, LOG_CATEGORIES};
 
 /// SI base-unit exponents of the units the models use: (name, kg, m, s, A, rad).
@@ -194,17 +194,12 @@ pub fn write<M: Model>(table: &Table, guid: &str) -> String {
         unit_and_range(v, &mut type_attrs);
         // Calculated outputs and locals have no start; parameters and inputs must have one.
         if !matches!(v.causality, Causality::Output | Causality::Local) {
-            type_attrs.push((
-                "start",
-                match &v.start {
-                    Value::Real(r) => format_real(*r),
-                    Value::Integer(i) => i.to_string(),
-                    Value::Boolean(b) => b.to_string(),
-                    Value::String(s) => s.clone(),
-                },
-            ));
+            type_attrs.push(("start", v.start.attribute()));
         }
-        x.empty(v.var_type().name(), &type_attrs);
+        let Some(element) = v.var_type().fmi2_name() else {
+            unreachable!("{} is an FMI 3.0 type: the table has no FMI 2.0 description", v.name)
+        };
+        x.empty(element, &type_attrs);
         x.close("ScalarVariable");
     }
     x.close("ModelVariables");

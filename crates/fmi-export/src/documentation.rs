@@ -1,7 +1,6 @@
 //! `documentation/index.html` of an FMU: what the model is, its default experiment and every variable with its
 //! value reference, causality, type, unit, start and meaning, from the same table as modelDescription.xml.
 
-use crate::description::format_real;
 use crate::variables::{Causality, Value, Variability};
 use crate::{Definition, Model};
 
@@ -17,10 +16,8 @@ pub fn html<M: Model>(definition: &Definition<M>, about_html: &str) -> String {
     for (vr, v) in definition.table.iter().enumerate() {
         let start = match (&v.start, v.causality) {
             (_, Causality::Output) => String::new(),
-            (Value::Real(x), _) => format_real(*x),
-            (Value::Integer(i), _) => i.to_string(),
-            (Value::Boolean(b), _) => b.to_string(),
             (Value::String(s), _) => format!("\"{s}\""),
+            (other, _) => other.attribute(),
         };
         let causality = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Tunable) => "parameter (tunable)".to_owned(),
@@ -63,7 +60,13 @@ pub fn html<M: Model>(definition: &Definition<M>, about_html: &str) -> String {
 pub fn describe_main<M: Model>(about_html: &str) -> std::process::ExitCode {
     let definition = Definition::<M>::new();
     match std::env::args().nth(1).as_deref() {
-        Some("model-description") => print!("{}", definition.model_description()),
+        Some("model-description") => match definition.model_description() {
+            Ok(xml) => print!("{xml}"),
+            Err(why) => {
+                eprintln!("{why}");
+                return std::process::ExitCode::FAILURE;
+            }
+        },
         Some("model-description-fmi3") => print!("{}", definition.model_description_fmi3()),
         Some("documentation") => print!("{}", html(&definition, about_html)),
         _ => {

@@ -571,3 +571,77 @@ impl Model for Robertson {
         x.copy_from_slice(&[1.0, 1e-4, 1.0]);
     }
 }
+
+/// FMI 3.0's 64-bit integers carried exactly: `u64_out = base + u64_in` (UInt64) and `i64_out = i64_in` (Int64),
+/// as the Reference FMUs' Feedthrough carries them. `base` starts at 2^53 + 1, which no f64 holds, so an importer
+/// that passes integers through floating point shows it at once. FMI 2.0 has no 64-bit integers: the model is an
+/// FMI 3.0 FMU only (its FMI 2.0 description is refused, and so is fmi2Instantiate). A sum beyond UInt64's
+/// largest is an error naming both terms, not a wrapped value. `examples/wide_integers.rs` exports it.
+#[derive(Debug, Clone)]
+pub struct WideIntegers;
+
+/// Value references of [`WideIntegers`]'s variables.
+#[derive(Debug, Clone)]
+pub struct WideIntegersVars {
+    base: usize,
+    u64_in: usize,
+    u64_out: usize,
+    i64_in: usize,
+    i64_out: usize,
+}
+
+impl WideIntegers {
+    /// `base` at the start: 2^53 + 1.
+    pub const BASE: u64 = (1 << 53) + 1;
+}
+
+impl Model for WideIntegers {
+    type Vars = WideIntegersVars;
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "WideIntegers",
+        model_identifier: "WideIntegers",
+        description: "64-bit integers through unchanged: u64_out = base + u64_in, i64_out = i64_in (FMI 3.0 only)",
+        version: VERSION,
+        generation_tool: GENERATION_TOOL,
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.1,
+    };
+
+    fn declare(t: &mut TableBuilder) -> WideIntegersVars {
+        let base = t.parameter_of("base", Value::UInt64(Self::BASE), "added to u64_in (2^53 + 1: no f64 holds it)");
+        let u64_in = t.input_of("u64_in", Value::UInt64(0), "a UInt64 input");
+        let u64_out = t.output_of("u64_out", Value::UInt64(0), "base + u64_in", &[u64_in]);
+        let i64_in = t.input_of("i64_in", Value::Int64(0), "an Int64 input");
+        let i64_out = t.output_of("i64_out", Value::Int64(0), "i64_in, unchanged", &[i64_in]);
+        WideIntegersVars { base, u64_in, u64_out, i64_in, i64_out }
+    }
+
+    fn build(_: &Values, _: &WideIntegersVars) -> Result<Self, String> {
+        Ok(WideIntegers)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, v: &WideIntegersVars, _time: f64) -> Result<(), String> {
+        let (base, input) = (values.uint64(v.base), values.uint64(v.u64_in));
+        let sum = base
+            .checked_add(input)
+            .ok_or_else(|| format!("u64_out = base + u64_in = {base} + {input} exceeds UInt64's {}", u64::MAX))?;
+        values.set_uint64(v.u64_out, sum);
+        values.set_int64(v.i64_out, values.int64(v.i64_in));
+        Ok(())
+    }
+
+    fn do_step(&mut self, _: &Values, _: &WideIntegersVars, _: f64, _: f64) -> Result<(), StepError> {
+        Ok(())
+    }
+
+    fn save_state(&self, _: &mut Vec<f64>) {}
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(format!("the wide-integer model has no state, got {} numbers", state.len()))
+        }
+    }
+}

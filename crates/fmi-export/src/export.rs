@@ -177,6 +177,9 @@ pub unsafe fn instantiate<M: Model>(
             return refuse("instanceName is NULL or empty".into());
         }
         let definition = super::Definition::<M>::shared();
+        if let Some(why) = definition.fmi2_refusal() {
+            return refuse(why);
+        }
         match unsafe { c_str(guid) } {
             Some(g) if g == definition.guid() => {}
             Some(g) => {

@@ -818,6 +818,66 @@ macro_rules! __fmi3_no_such_type {
     };
 }
 
+/// Stamps the FMI 3.0 Get or Set of an integer type whose C values are the table's own (`$ty` names both the
+/// [`VarType`] and the [`Value`] variant): Int32, Int64, UInt64 (for [`export_fmu3!`]).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_integers {
+    ($m:ty, get, $name:ident, $values:ty, $ty:ident) => {
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(
+            instance: $crate::export3::sys::fmi3Instance,
+            valueReferences: *const $crate::export3::sys::fmi3ValueReference,
+            nValueReferences: usize,
+            values: $values,
+            nValues: usize,
+        ) -> $crate::export3::sys::fmi3Status {
+            unsafe {
+                $crate::export3::get::<$m, _>(
+                    instance,
+                    stringify!($name),
+                    valueReferences,
+                    nValueReferences,
+                    values,
+                    nValues,
+                    $crate::variables::VarType::$ty,
+                    |v, o, _| {
+                        if let $crate::variables::Value::$ty(x) = v {
+                            *o = *x
+                        }
+                    },
+                )
+            }
+        }
+    };
+    ($m:ty, set, $name:ident, $values:ty, $ty:ident) => {
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name(
+            instance: $crate::export3::sys::fmi3Instance,
+            valueReferences: *const $crate::export3::sys::fmi3ValueReference,
+            nValueReferences: usize,
+            values: $values,
+            nValues: usize,
+        ) -> $crate::export3::sys::fmi3Status {
+            unsafe {
+                $crate::export3::set::<$m, _>(
+                    instance,
+                    stringify!($name),
+                    $crate::instance::states::SET_DISCRETE,
+                    valueReferences,
+                    nValueReferences,
+                    values,
+                    nValues,
+                    $crate::variables::VarType::$ty,
+                    |x| Ok($crate::variables::Value::$ty(x)),
+                )
+            }
+        }
+    };
+}
+
 /// Stamps an FMI 3.0 function of the instance alone, the FMI 2.0 helper `$helper` (for [`export_fmu3!`]).
 #[doc(hidden)]
 #[macro_export]
@@ -995,35 +1055,10 @@ macro_rules! export_fmu3 {
             $crate::__fmi3_no_such_type!(M, fmi3GetUInt8, *mut s::fmi3UInt8, $crate::export3::GET, "UInt8");
             $crate::__fmi3_no_such_type!(M, fmi3GetInt16, *mut s::fmi3Int16, $crate::export3::GET, "Int16");
             $crate::__fmi3_no_such_type!(M, fmi3GetUInt16, *mut s::fmi3UInt16, $crate::export3::GET, "UInt16");
-            #[unsafe(no_mangle)]
-            #[allow(non_snake_case)]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                instance: s::fmi3Instance,
-                valueReferences: *const s::fmi3ValueReference,
-                nValueReferences: usize,
-                values: *mut s::fmi3Int32,
-                nValues: usize,
-            ) -> s::fmi3Status {
-                unsafe {
-                    x::get::<M, _>(
-                        instance,
-                        "fmi3GetInt32",
-                        valueReferences,
-                        nValueReferences,
-                        values,
-                        nValues,
-                        T::Integer,
-                        |v, o, _| {
-                            if let V::Integer(x) = v {
-                                *o = *x
-                            }
-                        },
-                    )
-                }
-            }
+            $crate::__fmi3_integers!(M, get, fmi3GetInt32, *mut s::fmi3Int32, Integer);
             $crate::__fmi3_no_such_type!(M, fmi3GetUInt32, *mut s::fmi3UInt32, $crate::export3::GET, "UInt32");
-            $crate::__fmi3_no_such_type!(M, fmi3GetInt64, *mut s::fmi3Int64, $crate::export3::GET, "Int64");
-            $crate::__fmi3_no_such_type!(M, fmi3GetUInt64, *mut s::fmi3UInt64, $crate::export3::GET, "UInt64");
+            $crate::__fmi3_integers!(M, get, fmi3GetInt64, *mut s::fmi3Int64, Int64);
+            $crate::__fmi3_integers!(M, get, fmi3GetUInt64, *mut s::fmi3UInt64, UInt64);
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi3GetBoolean(
@@ -1145,29 +1180,7 @@ macro_rules! export_fmu3 {
                 $crate::instance::states::SET_DISCRETE,
                 "UInt16"
             );
-            #[unsafe(no_mangle)]
-            #[allow(non_snake_case)]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                instance: s::fmi3Instance,
-                valueReferences: *const s::fmi3ValueReference,
-                nValueReferences: usize,
-                values: *const s::fmi3Int32,
-                nValues: usize,
-            ) -> s::fmi3Status {
-                unsafe {
-                    x::set::<M, _>(
-                        instance,
-                        "fmi3SetInt32",
-                        m::SET_DISCRETE,
-                        valueReferences,
-                        nValueReferences,
-                        values,
-                        nValues,
-                        T::Integer,
-                        |x| Ok(V::Integer(x)),
-                    )
-                }
-            }
+            $crate::__fmi3_integers!(M, set, fmi3SetInt32, *const s::fmi3Int32, Integer);
             $crate::__fmi3_no_such_type!(
                 M,
                 fmi3SetUInt32,
@@ -1175,20 +1188,8 @@ macro_rules! export_fmu3 {
                 $crate::instance::states::SET_DISCRETE,
                 "UInt32"
             );
-            $crate::__fmi3_no_such_type!(
-                M,
-                fmi3SetInt64,
-                *const s::fmi3Int64,
-                $crate::instance::states::SET_DISCRETE,
-                "Int64"
-            );
-            $crate::__fmi3_no_such_type!(
-                M,
-                fmi3SetUInt64,
-                *const s::fmi3UInt64,
-                $crate::instance::states::SET_DISCRETE,
-                "UInt64"
-            );
+            $crate::__fmi3_integers!(M, set, fmi3SetInt64, *const s::fmi3Int64, Int64);
+            $crate::__fmi3_integers!(M, set, fmi3SetUInt64, *const s::fmi3UInt64, UInt64);
             #[unsafe(no_mangle)]
             #[allow(non_snake_case)]
             pub unsafe extern "C" fn fmi3SetBoolean(

@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use super::description::{format_real, unit_and_range, write_units_categories_experiment, Xml};
+use super::description::{unit_and_range, write_units_categories_experiment, Xml};
 use super::variables::{Causality, Table, Value, VarType};
 use super::Model;
 
@@ -170,21 +170,11 @@ impl Layout {
 
 /// The FMI 3.0 name of a type.
 pub fn type_name(ty: VarType) -> &'static str {
-    match ty {
-        VarType::Real => "Float64",
-        VarType::Integer => "Int32",
-        VarType::Boolean => "Boolean",
-        VarType::String => "String",
-    }
+    ty.fmi3_name()
 }
 
 fn value_text(v: &Value) -> String {
-    match v {
-        Value::Real(r) => format_real(*r),
-        Value::Integer(i) => i.to_string(),
-        Value::Boolean(b) => b.to_string(),
-        Value::String(s) => s.clone(),
-    }
+    v.attribute()
 }
 
 /// Writes the FMI 3.0 description of model `M` with the given instantiation token.

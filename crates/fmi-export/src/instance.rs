@@ -519,8 +519,8 @@ impl<M: Model> Instance<M> {
             };
             let valid = match value {
                 Value::Real(x) => x.is_finite() && !a.ranged,
-                Value::Integer(_) => !a.ranged,
-                _ => true,
+                Value::Integer(_) | Value::Int64(_) | Value::UInt64(_) => !a.ranged,
+                Value::Boolean(_) | Value::String(_) => true,
             };
             if !(allowed && valid) {
                 if let Some(message) = self.refusal(vr, &value, initialized, continuous_time) {
@@ -605,8 +605,8 @@ impl<M: Model> Instance<M> {
             Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
                 Some(format!("{} = {x} is outside {}", v.name, range_text(v.min, v.max)))
             }
-            Value::Integer(i) if v.min.is_some_and(|m| (*i as f64) < m) || v.max.is_some_and(|m| (*i as f64) > m) => {
-                Some(format!("{} = {i} is outside {}", v.name, range_text(v.min, v.max)))
+            Value::Integer(_) | Value::Int64(_) | Value::UInt64(_) if value.outside(v.min, v.max) => {
+                Some(format!("{} = {} is outside {}", v.name, value.attribute(), range_text(v.min, v.max)))
             }
             _ => None,
         })

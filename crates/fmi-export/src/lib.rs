@@ -19,6 +19,11 @@
 //! instantiationToken that is its fingerprint; [`export_fmu3!`] stamps the 75 `fmi3*` functions, checked against
 //! [`fmi3_sys`], on the same [`instance::Instance`] (which then logs FMI 3.0 names).
 //!
+//! Types: FMI 2.0's Real, Integer, Boolean and String (FMI 3.0's Float64, Int32, Boolean, String), and FMI 3.0's
+//! Int64 and UInt64 ([`VarType`]); a model that declares one of these two is an FMI 3.0 FMU only
+//! ([`Definition::model_description`] and fmi2Instantiate refuse it, naming the variable). No Float32, 8-, 16- or
+//! unsigned 32-bit integers, Binary or Clocks (their functions exist and refuse any value reference).
+//!
 //! What it is not: no input interpolation (those functions exist and return `fmi2Error`; directional
 //! derivatives are a model's choice, [`Model::directional_derivative`]), no asynchronous steps, no zip packaging (a build tool zips the binary, the description and the
 //! documentation), and nothing about any particular model.
@@ -202,7 +207,12 @@ impl<M: Model> Definition<M> {
         let mut builder = TableBuilder::default();
         let vars = M::declare(&mut builder);
         let table = builder.finish();
-        let guid = description::fingerprint(&description::write::<M>(&table, ""));
+        // A model of FMI 3.0 types only has no FMI 2.0 description: its FMI 3.0 one identifies it then (its
+        // serialized FMU states carry this GUID).
+        let guid = description::fingerprint(&match table.fmi3_only() {
+            None => description::write::<M>(&table, ""),
+            Some(_) => fmi3::write::<M>(&table, &fmi3::Layout::of(&table), ""),
+        });
         let access = variables::Access::of_table(&table);
         Definition { table, vars, guid, access, layout3: Default::default(), token: Default::default() }
     }
@@ -226,9 +236,25 @@ impl<M: Model> Definition<M> {
         &self.guid
     }
 
-    /// The complete modelDescription.xml.
-    pub fn model_description(&self) -> String {
-        description::write::<M>(&self.table, &self.guid)
+    /// The complete FMI 2.0 modelDescription.xml, or why the model has none (a variable of a type only FMI 3.0
+    /// has).
+    pub fn model_description(&self) -> Result<String, String> {
+        match self.fmi2_refusal() {
+            Some(why) => Err(why),
+            None => Ok(description::write::<M>(&self.table, &self.guid)),
+        }
+    }
+
+    /// Why the model cannot be an FMI 2.0 FMU, naming the first variable of a type FMI 2.0 does not have.
+    pub fn fmi2_refusal(&self) -> Option<String> {
+        self.table.fmi3_only().map(|v| {
+            format!(
+                "{} is of type {}, which FMI 2.0 does not have: {} is an FMI 3.0 FMU only",
+                v.name,
+                v.var_type().fmi3_name(),
+                M::INFO.model_name
+            )
+        })
     }
 
     /// The variables as FMI 3.0 addresses them.

@@ -46,6 +46,14 @@ pub fn serialize<M: Model>(definition: &Definition<M>, snapshot: &Snapshot<M>) -
                 out.extend_from_slice(&(s.len() as u32).to_le_bytes());
                 out.extend_from_slice(s.as_bytes());
             }
+            Value::Int64(i) => {
+                out.push(4);
+                out.extend_from_slice(&i.to_le_bytes());
+            }
+            Value::UInt64(u) => {
+                out.push(5);
+                out.extend_from_slice(&u.to_le_bytes());
+            }
         });
     }
     let mut model_state = vec![];
@@ -85,6 +93,9 @@ impl<'a> Reader<'a> {
     }
     fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
     }
     fn f64(&mut self) -> Result<f64, String> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
@@ -136,6 +147,8 @@ pub fn deserialize<M: Model>(definition: &Definition<M>, bytes: &[u8]) -> Result
                         .map_err(|_| "a string in the serialized state is not UTF-8")?,
                 )
             }
+            4 => Value::Int64(r.u64()? as i64),
+            5 => Value::UInt64(r.u64()?),
             tag => return Err(format!("the serialized state has an unknown value tag {tag}")),
         };
         if value.var_type() != v.var_type() {

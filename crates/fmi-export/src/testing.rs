@@ -69,7 +69,12 @@ pub fn real<M: Model>(i: &mut Instance<M>, name: &str) -> f64 {
 pub fn assert_description_checked_in<M: Model>(path: &std::path::Path, regenerate: &str) {
     let definition = Definition::<M>::new();
     let fmi3 = path.parent().expect("a file has a folder").join("fmi3").join(path.file_name().expect("a file name"));
-    for (path, generated) in [(path, definition.model_description()), (&fmi3, definition.model_description_fmi3())] {
+    let fmi2 = definition.model_description();
+    if let Err(why) = &fmi2 {
+        assert!(!path.exists(), "{} is checked in, but {why}", path.display());
+    }
+    for (path, generated) in [(path, fmi2.ok()), (&fmi3, Some(definition.model_description_fmi3()))] {
+        let Some(generated) = generated else { continue };
         let on_disk = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(on_disk == generated, "{} is stale: {regenerate}", path.display());
     }
@@ -83,20 +88,25 @@ pub fn assert_description_checked_in<M: Model>(path: &std::path::Path, regenerat
 /// On the first property that fails.
 pub fn assert_description_is_sound<M: Model, Other: Model>() {
     let ours = Definition::<M>::new();
-    let xml = ours.model_description();
+    // A model of FMI 3.0 types only has no FMI 2.0 description to check: its FMI 3.0 one is checked below.
+    let xml = ours.model_description().unwrap_or_default();
     assert_ne!(ours.guid(), Definition::<Other>::new().guid(), "two models share a GUID");
-    assert!(xml.contains(&format!("guid=\"{}\"", ours.guid())));
-    let mut changed = Definition::<M>::new();
-    changed.table[0].description.push('!');
-    assert_ne!(
-        crate::description::fingerprint(&crate::description::write::<M>(&changed.table, "")),
-        ours.guid(),
-        "the GUID ignores a variable's text"
-    );
-    assert!(!xml.contains("<InitialUnknowns/>"));
+    if !xml.is_empty() {
+        assert!(xml.contains(&format!("guid=\"{}\"", ours.guid())));
+        let mut changed = Definition::<M>::new();
+        changed.table[0].description.push('!');
+        assert_ne!(
+            crate::description::fingerprint(&crate::description::write::<M>(&changed.table, "")),
+            ours.guid(),
+            "the GUID ignores a variable's text"
+        );
+        assert!(!xml.contains("<InitialUnknowns/>"));
+    }
     let token = ours.instantiation_token();
     assert_ne!(token, Definition::<Other>::new().instantiation_token(), "two models share an instantiationToken");
-    assert_ne!(token, ours.guid(), "the FMI 3.0 token is the FMI 2.0 GUID");
+    if !xml.is_empty() {
+        assert_ne!(token, ours.guid(), "the FMI 3.0 token is the FMI 2.0 GUID");
+    }
     let xml3 = ours.model_description_fmi3();
     assert!(xml3.contains(&format!("instantiationToken=\"{token}\"")));
     for unit in xml3.split(" unit=\"").skip(1).map(|s| &s[..s.find('"').expect("a closing quote")]) {
@@ -200,12 +210,7 @@ pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
     assert_eq!(i.do_step(M::INFO.start_time, M::INFO.step_size), Status::Ok);
     read(&mut i);
     for input in (0..table.len()).filter(|&vr| table[vr].causality == Causality::Input) {
-        let changed = match i.get("get", &[input as u32], table[input].var_type()).expect("inputs can be read")[0] {
-            Value::Real(x) => Value::Real(x + 0.25 * (1.0 + x.abs())),
-            Value::Integer(n) => Value::Integer(n + 1),
-            Value::Boolean(b) => Value::Boolean(!b),
-            Value::String(ref s) => Value::String(format!("{s}!")),
-        };
+        let changed = nudged(&i.get("get", &[input as u32], table[input].var_type()).expect("inputs can be read")[0]);
         if i.set("set", &[input as u32], vec![changed]) != Status::Ok {
             continue;
         }
@@ -225,6 +230,18 @@ pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
                 table[input].name
             );
         }
+    }
+}
+
+/// Another value of the same type, near `v` (an integer one more, or one less at its type's largest).
+fn nudged(v: &Value) -> Value {
+    match *v {
+        Value::Real(x) => Value::Real(x + 0.25 * (1.0 + x.abs())),
+        Value::Integer(n) => Value::Integer(n.checked_add(1).unwrap_or_else(|| n - 1)),
+        Value::Int64(n) => Value::Int64(n.checked_add(1).unwrap_or_else(|| n - 1)),
+        Value::UInt64(n) => Value::UInt64(n.checked_add(1).unwrap_or_else(|| n - 1)),
+        Value::Boolean(b) => Value::Boolean(!b),
+        Value::String(ref s) => Value::String(format!("{s}!")),
     }
 }
 
@@ -257,12 +274,7 @@ pub fn assert_initial_unknowns_depend_only_on_declared_knowns<M: Model>() {
     };
     let baseline = initialized(None);
     for input in (0..table.len()).filter(|&vr| table[vr].causality == Causality::Input) {
-        let changed = match table[input].start {
-            Value::Real(x) => Value::Real(x + 0.25 * (1.0 + x.abs())),
-            Value::Integer(n) => Value::Integer(n + 1),
-            Value::Boolean(b) => Value::Boolean(!b),
-            Value::String(ref s) => Value::String(format!("{s}!")),
-        };
+        let changed = nudged(&table[input].start);
         let after = initialized(Some((input, changed)));
         for ((&u, a), b) in unknowns.iter().zip(&baseline).zip(&after) {
             let same = match (a, b) {

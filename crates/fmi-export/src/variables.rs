@@ -4,7 +4,108 @@
 
 /// The standard's causalities and variabilities, shared with the master; a model declares parameters, inputs and
 /// outputs, plus local variables and the derivatives of continuous states (the [`TableBuilder`] offers no other).
-pub use fmi2_sys::scalar::{Causality, Value, VarType, Variability};
+pub use fmi2_sys::scalar::{Causality, Variability};
+
+/// The type of a variable: FMI 2.0's four, and FMI 3.0's 64-bit integers, which FMI 2.0 has no type for (a
+/// model that declares one is an FMI 3.0 FMU only: [`crate::Definition::model_description`] says so).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// FMI 2.0 Real, FMI 3.0 Float64.
+    Real,
+    /// FMI 2.0 Integer, FMI 3.0 Int32.
+    Integer,
+    Boolean,
+    String,
+    /// FMI 3.0 Int64.
+    Int64,
+    /// FMI 3.0 UInt64.
+    UInt64,
+}
+
+impl VarType {
+    /// The FMI 2.0 element name, where FMI 2.0 has the type.
+    pub fn fmi2_name(self) -> Option<&'static str> {
+        match self {
+            VarType::Real => Some("Real"),
+            VarType::Integer => Some("Integer"),
+            VarType::Boolean => Some("Boolean"),
+            VarType::String => Some("String"),
+            VarType::Int64 | VarType::UInt64 => None,
+        }
+    }
+
+    /// The name messages use: FMI 2.0's where it has the type, FMI 3.0's otherwise.
+    pub fn name(self) -> &'static str {
+        self.fmi2_name().unwrap_or(self.fmi3_name())
+    }
+
+    /// The FMI 3.0 element name.
+    pub fn fmi3_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Float64",
+            VarType::Integer => "Int32",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+            VarType::Int64 => "Int64",
+            VarType::UInt64 => "UInt64",
+        }
+    }
+}
+
+/// A value of one of the types.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+    Int64(i64),
+    UInt64(u64),
+}
+
+impl Value {
+    pub fn var_type(&self) -> VarType {
+        match self {
+            Value::Real(_) => VarType::Real,
+            Value::Integer(_) => VarType::Integer,
+            Value::Boolean(_) => VarType::Boolean,
+            Value::String(_) => VarType::String,
+            Value::Int64(_) => VarType::Int64,
+            Value::UInt64(_) => VarType::UInt64,
+        }
+    }
+
+    /// As modelDescription.xml writes it (a Real with [`crate::description::format_real`]).
+    pub fn attribute(&self) -> String {
+        match self {
+            Value::Real(r) => super::description::format_real(*r),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => b.to_string(),
+            Value::String(s) => s.clone(),
+            Value::Int64(i) => i.to_string(),
+            Value::UInt64(u) => u.to_string(),
+        }
+    }
+
+    /// Whether the value lies outside `min`..`max` (compared exactly: a 64-bit integer is not rounded to an f64).
+    pub fn outside(&self, min: Option<f64>, max: Option<f64>) -> bool {
+        let below = |m: f64| match self {
+            Value::Real(x) => *x < m,
+            Value::Integer(i) => (*i as f64) < m,
+            Value::Int64(i) => (*i as i128) < m.ceil() as i128,
+            Value::UInt64(u) => (*u as i128) < m.ceil() as i128,
+            Value::Boolean(_) | Value::String(_) => false,
+        };
+        let above = |m: f64| match self {
+            Value::Real(x) => *x > m,
+            Value::Integer(i) => (*i as f64) > m,
+            Value::Int64(i) => (*i as i128) > m.floor() as i128,
+            Value::UInt64(u) => (*u as i128) > m.floor() as i128,
+            Value::Boolean(_) | Value::String(_) => false,
+        };
+        min.is_some_and(below) || max.is_some_and(above)
+    }
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
@@ -285,6 +386,13 @@ impl Table {
     }
 }
 
+impl Table {
+    /// The first variable of a type FMI 2.0 does not have (the table then has no FMI 2.0 description).
+    pub fn fmi3_only(&self) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.var_type().fmi2_name().is_none())
+    }
+}
+
 impl std::ops::Deref for Table {
     type Target = [Variable];
     fn deref(&self) -> &[Variable] {
@@ -369,6 +477,24 @@ impl Values {
         }
     }
 
+    /// The FMI 3.0 Int64 at `vr`.
+    #[inline]
+    pub fn int64(&self, vr: usize) -> i64 {
+        match self.others[vr] {
+            Value::Int64(v) => v,
+            ref other => panic!("value reference {vr} is {other:?}, not Int64"),
+        }
+    }
+
+    /// The FMI 3.0 UInt64 at `vr`.
+    #[inline]
+    pub fn uint64(&self, vr: usize) -> u64 {
+        match self.others[vr] {
+            Value::UInt64(v) => v,
+            ref other => panic!("value reference {vr} is {other:?}, not UInt64"),
+        }
+    }
+
     #[inline]
     pub fn boolean(&self, vr: usize) -> bool {
         match self.others[vr] {
@@ -400,6 +526,22 @@ impl Values {
         match &mut self.others[vr] {
             Value::Integer(x) => *x = v,
             other => panic!("value reference {vr} is {other:?}, not Integer"),
+        }
+    }
+
+    #[inline]
+    pub fn set_int64(&mut self, vr: usize, v: i64) {
+        match &mut self.others[vr] {
+            Value::Int64(x) => *x = v,
+            other => panic!("value reference {vr} is {other:?}, not Int64"),
+        }
+    }
+
+    #[inline]
+    pub fn set_uint64(&mut self, vr: usize, v: u64) {
+        match &mut self.others[vr] {
+            Value::UInt64(x) => *x = v,
+            other => panic!("value reference {vr} is {other:?}, not UInt64"),
         }
     }
 

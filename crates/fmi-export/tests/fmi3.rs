@@ -85,3 +85,58 @@ fn an_fmi3_instance_speaks_of_fmi3_functions() {
     assert_eq!(me.get_derivatives(&mut dx), Status::Error);
     assert!(log.borrow().last().unwrap().2.starts_with("fmi3GetContinuousStateDerivatives: "));
 }
+
+#[test]
+fn a_model_of_64_bit_integers_is_fmi3_only_and_carries_them_exactly() {
+    use fmi_export::example::WideIntegers;
+    use fmi_export::state::{deserialize, serialize};
+    use fmi_export::{Value, VarType};
+    let definition = Definition::<WideIntegers>::new();
+    let refused = definition.model_description().unwrap_err();
+    assert_eq!(refused, "base is of type UInt64, which FMI 2.0 does not have: WideIntegers is an FMI 3.0 FMU only");
+    assert_eq!(definition.fmi2_refusal().as_deref(), Some(refused.as_str()));
+    let xml = definition.model_description_fmi3();
+    for needle in [
+        "<UInt64 name=\"base\" valueReference=\"0\"",
+        "start=\"9007199254740993\"",
+        "<Int64 name=\"i64_in\" valueReference=\"3\"",
+        "<Output valueReference=\"2\" dependencies=\"1\"/>",
+    ] {
+        assert!(xml.contains(needle), "{needle} not in\n{xml}");
+    }
+
+    let (mut i, log) = instance_of::<WideIntegers>(Interface::CoSimulation, Version::Fmi3);
+    let get = |i: &mut fmi_export::instance::Instance<WideIntegers>, vr: u32, ty| {
+        i.get("get", &[vr], ty).map(|v| v[0].clone())
+    };
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(get(&mut i, 2, VarType::UInt64), Ok(Value::UInt64(WideIntegers::BASE)), "base + 0, not rounded");
+    let largest = u64::MAX - WideIntegers::BASE;
+    assert_eq!(i.set("set", &[1], vec![Value::UInt64(largest)]), Status::Ok);
+    assert_eq!(i.set("set", &[3], vec![Value::Int64(i64::MIN)]), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.1), Status::Ok);
+    assert_eq!(get(&mut i, 2, VarType::UInt64), Ok(Value::UInt64(u64::MAX)));
+    assert_eq!(get(&mut i, 4, VarType::Int64), Ok(Value::Int64(i64::MIN)));
+
+    // An FMU state keeps them exactly.
+    let saved = serialize(i.definition(), &i.get_fmu_state());
+    assert_eq!(i.set("set", &[3], vec![Value::Int64(7)]), Status::Ok);
+    let restored = deserialize(i.definition(), &saved).unwrap();
+    i.set_fmu_state(&restored).unwrap();
+    assert_eq!(get(&mut i, 4, VarType::Int64), Ok(Value::Int64(i64::MIN)));
+
+    // One more overflows: an error with the reason, not a wrapped sum.
+    assert_eq!(i.set("set", &[1], vec![Value::UInt64(largest + 1)]), Status::Ok);
+    assert_eq!(get(&mut i, 2, VarType::UInt64), Err(Status::Error));
+    let last = log.borrow().last().unwrap().2.clone();
+    assert!(
+        last.contains(
+            "u64_out = base + u64_in = 9007199254740993 + 18437736874454810623 exceeds UInt64's 18446744073709551615"
+        ),
+        "{last}"
+    );
+    let (mut i, _) = instance_of::<WideIntegers>(Interface::CoSimulation, Version::Fmi3);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(get(&mut i, 2, VarType::Integer), Err(Status::Error), "a UInt64 is not read as an Int32");
+}

@@ -170,22 +170,25 @@ fn get_after_set_recomputes_direct_feedthrough() {
 #[test]
 fn the_example_description_is_sound() {
     fmi_export::testing::assert_description_is_sound::<MassSpring, Gain>();
+    fmi_export::testing::assert_description_is_sound::<fmi_export::example::WideIntegers, Gain>();
 }
 
 #[test]
 fn the_examples_outputs_depend_on_no_input_they_do_not_declare() {
-    use fmi_export::example::{BouncingBall, Passthrough, Stair};
+    use fmi_export::example::{BouncingBall, Passthrough, Stair, WideIntegers};
     use fmi_export::testing::assert_outputs_depend_only_on_declared_inputs;
     assert_outputs_depend_only_on_declared_inputs::<MassSpring>();
     assert_outputs_depend_only_on_declared_inputs::<Passthrough>();
     assert_outputs_depend_only_on_declared_inputs::<BouncingBall>();
     assert_outputs_depend_only_on_declared_inputs::<Stair>();
+    assert_outputs_depend_only_on_declared_inputs::<WideIntegers>();
     assert_outputs_depend_only_on_declared_inputs::<Gain>();
     use fmi_export::testing::assert_initial_unknowns_depend_only_on_declared_knowns as initially;
     initially::<MassSpring>();
     initially::<Passthrough>();
     initially::<BouncingBall>();
     initially::<Stair>();
+    initially::<WideIntegers>();
     initially::<Gain>();
 }
 

@@ -91,7 +91,7 @@ fn a_state_of_one_interface_is_refused_by_the_other() {
 
 #[test]
 fn the_description_declares_both_interfaces_the_states_and_their_derivatives() {
-    let xml = Definition::<MassSpring>::new().model_description();
+    let xml = Definition::<MassSpring>::new().model_description().unwrap();
     assert!(xml.contains("<ModelExchange modelIdentifier=\"MassSpring\""), "{xml}");
     assert!(xml.contains("<CoSimulation modelIdentifier=\"MassSpring\""));
     assert!(xml.contains("numberOfEventIndicators=\"0\""));

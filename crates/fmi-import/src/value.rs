@@ -140,7 +140,7 @@ impl Kind {
 
     /// What a value of this kind is, for a message: "a UInt8 (a whole number from 0 to 255)".
     pub fn described(self) -> String {
-        let article = |name: &str| if name.starts_with(['A', 'E', 'I', 'O', 'U']) { "an" } else { "a" };
+        let article = |name: &str| if name.starts_with(['A', 'E', 'I', 'O']) { "an" } else { "a" };
         match self {
             Kind::Real(name) => format!("{} {name} (a number)", article(name)),
             Kind::Integer { name, min, max } => {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair};
+use fmi_export::example::{BouncingBall, MassSpring, Passthrough, Robertson, Stair, WideIntegers};
 use fmi_export::{Definition, Model};
 
 /// The target folder: `CARGO_TARGET_DIR` when set (a relative one is the workspace's), else the workspace's.
@@ -37,19 +37,20 @@ fn examples() -> &'static PathBuf {
         write_fmu::<BouncingBall>(&dir, "bouncing_ball");
         write_fmu::<Stair>(&dir, "stair");
         write_fmu::<Robertson>(&dir, "robertson");
+        write_fmu::<WideIntegers>(&dir, "wide_integers");
         dir
     })
 }
 
-/// The example as an FMI 2.0 FMU folder `dir/<id>`, and as an FMI 3.0 one `dir/fmi3/<id>` (the same binary).
+/// The example as an FMI 2.0 FMU folder `dir/<id>` (where FMI 2.0 can hold its variables), and as an FMI 3.0
+/// one `dir/fmi3/<id>` (the same binary).
 fn write_fmu<M: Model>(dir: &Path, example: &str) {
     let id = M::INFO.model_identifier;
     let definition = Definition::<M>::new();
     let built = target_dir().join("release/examples").join(format!("lib{example}.so"));
-    for (root, platform, description) in [
-        (dir.join(id), "linux64", definition.model_description()),
-        (dir.join("fmi3").join(id), "x86_64-linux", definition.model_description_fmi3()),
-    ] {
+    let fmi2 = definition.model_description().ok().map(|d| (dir.join(id), "linux64", d));
+    let fmi3 = (dir.join("fmi3").join(id), "x86_64-linux", definition.model_description_fmi3());
+    for (root, platform, description) in fmi2.into_iter().chain([fmi3]) {
         let binaries = root.join("binaries").join(platform);
         std::fs::create_dir_all(&binaries).unwrap();
         std::fs::write(root.join("modelDescription.xml"), description).unwrap();
@@ -57,7 +58,8 @@ fn write_fmu<M: Model>(dir: &Path, example: &str) {
     }
 }
 
-/// An example model's FMU (an extracted folder): `MassSpring`, `Passthrough`, `BouncingBall`, `Stair` or `Robertson`.
+/// An example model's FMI 2.0 FMU (an extracted folder): `MassSpring`, `Passthrough`, `BouncingBall`, `Stair` or
+/// `Robertson` (`WideIntegers` is FMI 3.0 only).
 pub fn example_fmu(id: &str) -> PathBuf {
     examples().join(id)
 }
