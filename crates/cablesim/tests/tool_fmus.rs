@@ -387,3 +387,45 @@ fn sixty_four_bit_integers_go_through_exactly() {
         "{stderr}"
     );
 }
+
+/// A hand-written FMU (`tests/lacking/integrator.c`, compiled here with the system's C compiler) that exports only
+/// what it supports, as OMSimulator's test FMUs and other hand-written ones do: no FMU-state functions, no
+/// directional derivatives, no input or output derivatives, no asynchronous steps, no status queries. cablesim
+/// runs it (fmpy refuses it at load: `undefined symbol: fmi2DeSerializeFMUstate`); a description that declares
+/// directional derivatives it does not export is refused, naming the function.
+#[test]
+fn an_fmu_that_exports_only_what_it_supports_runs() {
+    let work = scratch("lacking");
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/lacking");
+    let fmu = work.0.join("Integrator");
+    std::fs::create_dir_all(fmu.join("binaries/linux64")).unwrap();
+    let compiler = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = std::process::Command::new(&compiler)
+        .args(["-shared", "-fPIC", "-O1", "-o"])
+        .arg(fmu.join("binaries/linux64/integrator.so"))
+        .arg(source.join("integrator.c"))
+        .status()
+        .unwrap_or_else(|e| panic!("{compiler}: {e}"));
+    assert!(built.success(), "compiling integrator.c");
+    let description = std::fs::read_to_string(source.join("modelDescription.xml")).unwrap();
+    std::fs::write(fmu.join("modelDescription.xml"), &description).unwrap();
+    let f = fmu.to_str().unwrap();
+    let args = ["run", f, "--set", "u=2", "--set", "k=3", "--stop", "1", "--step", "0.125", "--csv", "r.csv"];
+    let (code, stdout, stderr) = cablesim(&args, &work.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let table = rows(&work.0.join("r.csv"));
+    assert_eq!(table[0], ["time", "y"]);
+    assert_eq!(table.last().unwrap(), &["1.0", "6.0"], "y = k u t, stepped exactly");
+
+    std::fs::write(
+        fmu.join("modelDescription.xml"),
+        description.replace(
+            "canHandleVariableCommunicationStepSize",
+            "providesDirectionalDerivative=\"true\" canHandleVariableCommunicationStepSize",
+        ),
+    )
+    .unwrap();
+    let (code, _, stderr) = cablesim(&["run", f], &work.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("binaries/linux64/integrator.so does not export fmi2GetDirectionalDerivative"), "{stderr}");
+}

@@ -28,6 +28,9 @@ pub enum Api {
         cs: Option<Box<Fmi2CsFunctions>>,
         /// The 10 model-exchange functions, when this binary serves `<ModelExchange>`.
         me: Option<Box<Fmi2MeFunctions>>,
+        /// The functions the binary does not export, which the tables hold stand-ins for that return
+        /// fmi2Error (only those cablesim never calls or can do without: see `may_be_absent2`).
+        absent: Vec<&'static str>,
     },
     /// Every function the binary exports (the master checked those it calls when it opened the FMU).
     Fmi3(Box<Fmi3Functions>),
@@ -290,7 +293,7 @@ impl Fmu {
             return Err(missing_binaries(shown, platform, &[&cs_id, &me_id]));
         }
         let same = cs_present.is_some() && cs_present == me_present;
-        let load = |id: &str, cs: bool, me: bool| load_binary(&root, shown, platform, id, (fmi3, cs, me));
+        let load = |id: &str, cs: bool, me: bool| load_binary(&root, shown, platform, id, (fmi3, cs, me), &description);
         let co_simulation = cs_present.as_deref().map(|id| load(id, true, same)).transpose()?;
         let model_exchange = me_present.as_deref().map(|id| load(id, same, true)).transpose()?;
         Ok(Fmu {
@@ -345,6 +348,7 @@ fn load_binary(
     platform: &str,
     id: &str,
     (fmi3, cs, me): (bool, bool, bool),
+    description: &ModelDescription,
 ) -> Result<Binary> {
     let entry = &binary_entry(platform, id);
     let binary = root.join(entry);
@@ -380,21 +384,58 @@ fn load_binary(
         }
         Api::Fmi3(Box::new(functions))
     } else {
+        let optional = |name: &str| may_be_absent2(description, (cs, me), name);
         // SAFETY: as for `symbol`.
-        let functions = unsafe { Fmi2Functions::load(symbol) }.map_err(|name| missing("", name))?;
+        let (functions, mut absent) =
+            unsafe { Fmi2Functions::load_allowing(symbol, optional) }.map_err(|name| missing("", name))?;
         let cs = cs
             .then(|| {
-                unsafe { Fmi2CsFunctions::load(symbol) }.map_err(|name| missing("declares <CoSimulation> but ", name))
+                unsafe { Fmi2CsFunctions::load_allowing(symbol, optional) }
+                    .map_err(|name| missing("declares <CoSimulation> but ", name))
             })
-            .transpose()?;
+            .transpose()?
+            .map(|(table, lacking)| {
+                absent.extend(lacking);
+                Box::new(table)
+            });
         let me = me
             .then(|| {
                 unsafe { Fmi2MeFunctions::load(symbol) }.map_err(|name| missing("declares <ModelExchange> but ", name))
             })
             .transpose()?;
-        Api::Fmi2 { functions: Box::new(functions), cs: cs.map(Box::new), me: me.map(Box::new) }
+        Api::Fmi2 { functions: Box::new(functions), cs, me: me.map(Box::new), absent }
     };
     Ok(Binary { model_identifier: id.to_owned(), api, _library: library })
+}
+
+/// The FMI 2.0 functions cablesim never calls: an FMU may lack them, as OMSimulator's test FMUs and other
+/// hand-written ones do (fmpy refuses such an FMU at load).
+const NEVER_CALLED2: [&str; 12] = [
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Whether an FMI 2.0 binary serving `(cs, me)` may lack the function `name`: one cablesim never calls; the two
+/// status queries it makes after a Discard (their stand-ins answer fmi2Error, and the step then counts as
+/// discarded at its start, not as the end of the simulation); fmi2GetDirectionalDerivative where no interface
+/// the binary serves declares providesDirectionalDerivative. Every other function must be there.
+fn may_be_absent2(description: &ModelDescription, (cs, me): (bool, bool), name: &str) -> bool {
+    let declares_derivatives = (cs
+        && description.co_simulation.as_ref().is_some_and(|c| c.provides_directional_derivative))
+        || (me && description.model_exchange.as_ref().is_some_and(|m| m.provides_directional_derivative));
+    NEVER_CALLED2.contains(&name)
+        || ["fmi2GetRealStatus", "fmi2GetBooleanStatus"].contains(&name)
+        || (name == "fmi2GetDirectionalDerivative" && !declares_derivatives)
 }
 
 /// A `file:///` URI for an absolute path, percent-encoding everything but unreserved characters and '/'.

@@ -151,10 +151,42 @@ c_struct! {
     }
 }
 
+/// What a stand-in for a function an FMU does not export returns: fmi2Error for a status, NULL for a pointer.
+pub trait Absent {
+    fn absent() -> Self;
+}
+
+impl Absent for c_uint {
+    /// fmi2Error (every function type returning a `c_uint` returns an fmi2Status).
+    fn absent() -> Self {
+        fmi2Error
+    }
+}
+
+impl<T> Absent for *const T {
+    fn absent() -> Self {
+        std::ptr::null()
+    }
+}
+
+impl<T> Absent for *mut T {
+    fn absent() -> Self {
+        std::ptr::null_mut()
+    }
+}
+
 macro_rules! function_types {
-    ($(#[$tm:meta])* $table:ident, $types:ident, $count:literal;
+    ($(#[$tm:meta])* $table:ident, $types:ident, $count:literal, $stubs:ident;
      $( $(#[$m:meta])* $name:ident : $ty:ident ( $($p:ident : $pt:ty),* ) $(-> $ret:ty)? ; )*) => {
         $( $(#[$m])* pub type $ty = unsafe extern "C" fn($($p: $pt),*) $(-> $ret)?; )*
+
+        /// Stand-ins of the functions of one table, for a binary that does not export some: each returns
+        /// fmi2Error (or NULL) and touches nothing.
+        mod $stubs {
+            #![allow(unused_variables)]
+            use super::*;
+            $( pub unsafe extern "C" fn $name($($p: $pt),*) $(-> $ret)? { $( return <$ret as Absent>::absent(); )? } )*
+        }
 
         #[doc = concat!("The function types of [`", stringify!($table), "`], in the standard's order.")]
         pub const $types: [FunctionType; $count] = [$(FunctionType {
@@ -176,17 +208,36 @@ macro_rules! function_types {
             /// # Safety
             /// Each non-NULL address `resolve` returns must be a function with the standard's signature for
             /// that name, and stay valid as long as the returned table is used.
-            pub unsafe fn load(mut resolve: impl FnMut(&CStr) -> Option<*const c_void>) -> Result<Self, &'static str> {
-                Ok($table { $($name: {
+            pub unsafe fn load(resolve: impl FnMut(&CStr) -> Option<*const c_void>) -> Result<Self, &'static str> {
+                // SAFETY: the caller's promise, passed on.
+                unsafe { Self::load_allowing(resolve, |_| false) }.map(|(table, _)| table)
+            }
+
+            /// [`Self::load`], where a function `may_be_absent` names may be missing: a stand-in that returns
+            /// fmi2Error takes its place, and its name is in the list returned beside the table.
+            ///
+            /// # Safety
+            /// As for [`Self::load`].
+            pub unsafe fn load_allowing(
+                mut resolve: impl FnMut(&CStr) -> Option<*const c_void>,
+                may_be_absent: impl Fn(&str) -> bool,
+            ) -> Result<(Self, Vec<&'static str>), &'static str> {
+                let mut absent = vec![];
+                let table = $table { $($name: {
                     let name = CStr::from_bytes_with_nul(concat!(stringify!($name), "\0").as_bytes()).expect("a literal without NUL");
                     match resolve(name) {
                         Some(p) if !p.is_null() => {
                             // SAFETY: a non-NULL function address with this type (the caller's promise).
                             unsafe { std::mem::transmute::<*const c_void, $ty>(p) }
                         }
+                        _ if may_be_absent(stringify!($name)) => {
+                            absent.push(stringify!($name));
+                            $stubs::$name
+                        }
                         _ => return Err(stringify!($name)),
                     }
-                }),*})
+                }),*};
+                Ok((table, absent))
             }
         }
     };
@@ -194,7 +245,7 @@ macro_rules! function_types {
 
 function_types! {
     /// The 25 functions every FMU's shared library exports, whichever interface it serves, resolved by name.
-    Fmi2Functions, FUNCTION_TYPES, 25;
+    Fmi2Functions, FUNCTION_TYPES, 25, absent_common;
     fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE() -> *const c_char;
     fmi2GetVersion: fmi2GetVersionTYPE() -> *const c_char;
     fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status;
@@ -224,7 +275,7 @@ function_types! {
 
 function_types! {
     /// The 9 functions a co-simulation FMU exports beside the common ones, resolved by name.
-    Fmi2CsFunctions, CS_FUNCTION_TYPES, 9;
+    Fmi2CsFunctions, CS_FUNCTION_TYPES, 9, absent_cs;
     fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status;
     fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status;
     fmi2DoStep: fmi2DoStepTYPE(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status;
@@ -238,7 +289,7 @@ function_types! {
 
 function_types! {
     /// The 10 functions a model-exchange FMU exports beside the common ones, resolved by name.
-    Fmi2MeFunctions, ME_FUNCTION_TYPES, 10;
+    Fmi2MeFunctions, ME_FUNCTION_TYPES, 10, absent_me;
     fmi2EnterEventMode: fmi2EnterEventModeTYPE(c: fmi2Component) -> fmi2Status;
     fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status;
     fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE(c: fmi2Component) -> fmi2Status;
@@ -348,5 +399,16 @@ mod tests {
         }
         .unwrap_err();
         assert_eq!(err, "fmi2DoStep");
+    }
+
+    #[test]
+    fn a_function_allowed_to_be_absent_is_a_stand_in_that_returns_error_and_is_listed() {
+        extern "C" fn dummy() {}
+        let present = |name: &CStr| (name.to_bytes() != b"fmi2CancelStep").then_some(dummy as *const c_void);
+        let (table, absent) = unsafe { Fmi2CsFunctions::load_allowing(present, |n| n == "fmi2CancelStep") }.unwrap();
+        assert_eq!(absent, ["fmi2CancelStep"]);
+        assert_eq!(unsafe { (table.fmi2CancelStep)(std::ptr::null_mut()) }, fmi2Error);
+        let refused = unsafe { Fmi2CsFunctions::load_allowing(present, |n| n == "fmi2DoStep") }.unwrap_err();
+        assert_eq!(refused, "fmi2CancelStep", "only the names allowed may be absent");
     }
 }
