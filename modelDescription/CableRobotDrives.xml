@@ -1,10 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{849168b1-007b-a5eb-500f-880bf353d584}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotDrives" guid="{acb441d5-6b8b-37b8-6f97-17448ee0daae}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="CableRobotDrives" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
       <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="A.s">
+      <BaseUnit s="1" A="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
     </Unit>
     <Unit name="H">
       <BaseUnit kg="1" m="2" s="-2" A="-2"/>
@@ -168,36 +174,36 @@
       <Real unit="s" start="1e-6"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="z[1]" valueReference="32" description="integral of the current error i* - i of drive 1 (A.s)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="z[1]" valueReference="32" description="integral of the current error i* - i of drive 1" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A.s"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="z[2]" valueReference="33" description="integral of the current error i* - i of drive 2 (A.s)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="z[2]" valueReference="33" description="integral of the current error i* - i of drive 2" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A.s"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="z[3]" valueReference="34" description="integral of the current error i* - i of drive 3 (A.s)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="z[3]" valueReference="34" description="integral of the current error i* - i of drive 3" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A.s"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="z[4]" valueReference="35" description="integral of the current error i* - i of drive 4 (A.s)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="z[4]" valueReference="35" description="integral of the current error i* - i of drive 4" causality="local" variability="continuous" initial="calculated">
+      <Real unit="A.s"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="der(current[1])" valueReference="36" description="di/dt of drive 1: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="13"/>
+    <ScalarVariable name="der(current[1])" valueReference="36" description="di/dt of drive 1: (V - R i - k_e qdot) / L" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="13" unit="A/s"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="der(current[2])" valueReference="37" description="di/dt of drive 2: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="14"/>
+    <ScalarVariable name="der(current[2])" valueReference="37" description="di/dt of drive 2: (V - R i - k_e qdot) / L" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="14" unit="A/s"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="der(current[3])" valueReference="38" description="di/dt of drive 3: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="15"/>
+    <ScalarVariable name="der(current[3])" valueReference="38" description="di/dt of drive 3: (V - R i - k_e qdot) / L" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="15" unit="A/s"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="der(current[4])" valueReference="39" description="di/dt of drive 4: (V - R i - k_e qdot) / L (A/s)" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="16"/>
+    <ScalarVariable name="der(current[4])" valueReference="39" description="di/dt of drive 4: (V - R i - k_e qdot) / L" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="16" unit="A/s"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="der(z[1])" valueReference="40" description="dz/dt of drive 1: i* - i, 0 at the voltage limit" causality="local" variability="continuous" initial="calculated">

@@ -1,11 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{37ddd938-667c-ce29-0afc-edd95b750f5c}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="4">
+<fmiModelDescription fmiVersion="2.0" modelName="CableRobotPlant" guid="{1fb80268-a089-681c-10c6-2fccddc4ae94}" description="Planar cable-driven parallel robot with four elastic cables (Khosravi &amp; Taghirad, eqs. 10-11)" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="4">
   <ModelExchange modelIdentifier="CableRobotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="CableRobotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
-    <Unit name="1/s2">
-      <BaseUnit s="-2"/>
-    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
@@ -41,6 +38,9 @@
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -267,168 +267,176 @@
       <Real unit="N.m" start="0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="vs" valueReference="53" description="velocity scale of the Coulomb friction smoothing" causality="parameter" variability="fixed">
-      <Real start="0.001"/>
+    <ScalarVariable name="vs[1]" valueReference="53" description="velocity scale of the Coulomb friction smoothing on x" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.001"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="g" valueReference="54" description="gravity along -y" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+    <ScalarVariable name="vs[2]" valueReference="54" description="velocity scale of the Coulomb friction smoothing on y" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.001"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="anchor[1].x" valueReference="55" description="A_1, base anchor of cable 1 in the world frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="-1.12"/>
+    <ScalarVariable name="vs[3]" valueReference="55" description="velocity scale of the Coulomb friction smoothing on phi" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.001"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="anchor[1].y" valueReference="56" description="A_1, base anchor of cable 1 in the world frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="-1.05"/>
+    <ScalarVariable name="g" valueReference="56" description="gravity along -y" causality="parameter" variability="fixed">
+      <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="anchor[2].x" valueReference="57" description="A_2, base anchor of cable 2 in the world frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="anchor[1].x" valueReference="57" description="A_1, base anchor of cable 1 in the world frame" causality="parameter" variability="fixed">
       <Real unit="m" start="-1.12"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="anchor[2].y" valueReference="58" description="A_2, base anchor of cable 2 in the world frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.05"/>
-    </ScalarVariable>
-    <!-- index 60 -->
-    <ScalarVariable name="anchor[3].x" valueReference="59" description="A_3, base anchor of cable 3 in the world frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.12"/>
-    </ScalarVariable>
-    <!-- index 61 -->
-    <ScalarVariable name="anchor[3].y" valueReference="60" description="A_3, base anchor of cable 3 in the world frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="anchor[1].y" valueReference="58" description="A_1, base anchor of cable 1 in the world frame" causality="parameter" variability="fixed">
       <Real unit="m" start="-1.05"/>
     </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="anchor[2].x" valueReference="59" description="A_2, base anchor of cable 2 in the world frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="-1.12"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="anchor[2].y" valueReference="60" description="A_2, base anchor of cable 2 in the world frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.05"/>
+    </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="anchor[4].x" valueReference="61" description="A_4, base anchor of cable 4 in the world frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="anchor[3].x" valueReference="61" description="A_3, base anchor of cable 3 in the world frame" causality="parameter" variability="fixed">
       <Real unit="m" start="1.12"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="anchor[4].y" valueReference="62" description="A_4, base anchor of cable 4 in the world frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.05"/>
+    <ScalarVariable name="anchor[3].y" valueReference="62" description="A_3, base anchor of cable 3 in the world frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="-1.05"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="attachment[1].x" valueReference="63" description="b_1, attachment point of cable 1 in the platform frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.25"/>
+    <ScalarVariable name="anchor[4].x" valueReference="63" description="A_4, base anchor of cable 4 in the world frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.12"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="attachment[1].y" valueReference="64" description="b_1, attachment point of cable 1 in the platform frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="0"/>
+    <ScalarVariable name="anchor[4].y" valueReference="64" description="A_4, base anchor of cable 4 in the world frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.05"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="attachment[2].x" valueReference="65" description="b_2, attachment point of cable 2 in the platform frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[1].x" valueReference="65" description="b_1, attachment point of cable 1 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="-0.25"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="attachment[2].y" valueReference="66" description="b_2, attachment point of cable 2 in the platform frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[1].y" valueReference="66" description="b_1, attachment point of cable 1 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="attachment[3].x" valueReference="67" description="b_3, attachment point of cable 3 in the platform frame" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.25"/>
+    <ScalarVariable name="attachment[2].x" valueReference="67" description="b_2, attachment point of cable 2 in the platform frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="-0.25"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="attachment[3].y" valueReference="68" description="b_3, attachment point of cable 3 in the platform frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[2].y" valueReference="68" description="b_2, attachment point of cable 2 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="attachment[4].x" valueReference="69" description="b_4, attachment point of cable 4 in the platform frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[3].x" valueReference="69" description="b_3, attachment point of cable 3 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0.25"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="attachment[4].y" valueReference="70" description="b_4, attachment point of cable 4 in the platform frame" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[3].y" valueReference="70" description="b_3, attachment point of cable 3 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="x0" valueReference="71" description="initial x (at rest)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0"/>
+    <ScalarVariable name="attachment[4].x" valueReference="71" description="b_4, attachment point of cable 4 in the platform frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.25"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="y0" valueReference="72" description="initial y (at rest)" causality="parameter" variability="fixed">
+    <ScalarVariable name="attachment[4].y" valueReference="72" description="b_4, attachment point of cable 4 in the platform frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="phi0" valueReference="73" description="initial phi (at rest)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0"/>
+    <ScalarVariable name="x0" valueReference="73" description="initial x (at rest)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="pretension" valueReference="74" description="smallest cable tension of the initial static tension distribution" causality="parameter" variability="fixed">
-      <Real unit="N" start="10"/>
+    <ScalarVariable name="y0" valueReference="74" description="initial y (at rest)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="unilateral" valueReference="75" description="true: a cable cannot push (tension &gt;= 0); false: the paper&apos;s bilateral spring" causality="parameter" variability="fixed">
-      <Boolean start="true"/>
+    <ScalarVariable name="phi0" valueReference="75" description="initial phi (at rest)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="solver" valueReference="76" description="internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="2"/>
+    <ScalarVariable name="pretension" valueReference="76" description="smallest cable tension of the initial static tension distribution" causality="parameter" variability="fixed">
+      <Real unit="N" start="10"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="solver_step" valueReference="77" description="largest RK4 step (the communication step is divided into equal steps)" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.0001"/>
+    <ScalarVariable name="unilateral" valueReference="77" description="true: a cable cannot push (tension &gt;= 0); false: the paper&apos;s bilateral spring" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="rtol" valueReference="78" description="Dormand-Prince relative tolerance" causality="parameter" variability="fixed">
-      <Real start="1e-11"/>
+    <ScalarVariable name="solver" valueReference="78" description="internal solver: 1 = RK4 with step solver_step, 2 = Dormand-Prince 5(4) with rtol, atol (the default)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="atol" valueReference="79" description="Dormand-Prince absolute tolerance" causality="parameter" variability="fixed">
-      <Real start="1e-13"/>
+    <ScalarVariable name="solver_step" valueReference="79" description="largest RK4 step (the communication step is divided into equal steps)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="der(x)" valueReference="80" description="dx/dt = vx" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="8" unit="m/s"/>
+    <ScalarVariable name="rtol" valueReference="80" description="Dormand-Prince relative tolerance" causality="parameter" variability="fixed">
+      <Real start="1e-11"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="der(y)" valueReference="81" description="dy/dt = vy" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="9" unit="m/s"/>
+    <ScalarVariable name="atol" valueReference="81" description="Dormand-Prince absolute tolerance" causality="parameter" variability="fixed">
+      <Real start="1e-13"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="der(phi)" valueReference="82" description="dphi/dt = omega" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="10" unit="rad/s"/>
+    <ScalarVariable name="der(x)" valueReference="82" description="dx/dt = vx" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="8" unit="m/s"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="der(vx)" valueReference="83" description="dvx/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="11" unit="m/s2"/>
+    <ScalarVariable name="der(y)" valueReference="83" description="dy/dt = vy" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="9" unit="m/s"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="der(vy)" valueReference="84" description="dvy/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="12" unit="m/s2"/>
+    <ScalarVariable name="der(phi)" valueReference="84" description="dphi/dt = omega" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="10" unit="rad/s"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="der(omega)" valueReference="85" description="domega/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="13" unit="1/s2"/>
+    <ScalarVariable name="der(vx)" valueReference="85" description="dvx/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="11" unit="m/s2"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="der(q[1])" valueReference="86" description="dq_1/dt = qdot_1" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="30" unit="rad/s"/>
+    <ScalarVariable name="der(vy)" valueReference="86" description="dvy/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="12" unit="m/s2"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="der(q[2])" valueReference="87" description="dq_2/dt = qdot_2" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="31" unit="rad/s"/>
+    <ScalarVariable name="der(omega)" valueReference="87" description="domega/dt from eq. 10" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="13" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="der(q[3])" valueReference="88" description="dq_3/dt = qdot_3" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="32" unit="rad/s"/>
+    <ScalarVariable name="der(q[1])" valueReference="88" description="dq_1/dt = qdot_1" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="30" unit="rad/s"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="der(q[4])" valueReference="89" description="dq_4/dt = qdot_4" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="33" unit="rad/s"/>
+    <ScalarVariable name="der(q[2])" valueReference="89" description="dq_2/dt = qdot_2" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="31" unit="rad/s"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="der(qdot[1])" valueReference="90" description="dqdot_1/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="34" unit="1/s2"/>
+    <ScalarVariable name="der(q[3])" valueReference="90" description="dq_3/dt = qdot_3" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="32" unit="rad/s"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="der(qdot[2])" valueReference="91" description="dqdot_2/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="35" unit="1/s2"/>
+    <ScalarVariable name="der(q[4])" valueReference="91" description="dq_4/dt = qdot_4" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="33" unit="rad/s"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="der(qdot[3])" valueReference="92" description="dqdot_3/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="36" unit="1/s2"/>
+    <ScalarVariable name="der(qdot[1])" valueReference="92" description="dqdot_1/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="34" unit="rad/s2"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="der(qdot[4])" valueReference="93" description="dqdot_4/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="37" unit="1/s2"/>
+    <ScalarVariable name="der(qdot[2])" valueReference="93" description="dqdot_2/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="35" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="der(qdot[3])" valueReference="94" description="dqdot_3/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="36" unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="der(qdot[4])" valueReference="95" description="dqdot_4/dt from eq. 11" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="37" unit="rad/s2"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -469,70 +477,70 @@
       <Unknown index="41" dependencies="8 9 10 33"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="81" dependencies="11"/>
-      <Unknown index="82" dependencies="12"/>
-      <Unknown index="83" dependencies="13"/>
-      <Unknown index="84" dependencies="8 9 10 30 31 32 33 11 5"/>
-      <Unknown index="85" dependencies="8 9 10 30 31 32 33 12 6"/>
-      <Unknown index="86" dependencies="8 9 10 30 31 32 33 13 7"/>
-      <Unknown index="87" dependencies="34"/>
-      <Unknown index="88" dependencies="35"/>
-      <Unknown index="89" dependencies="36"/>
-      <Unknown index="90" dependencies="37"/>
-      <Unknown index="91" dependencies="8 9 10 30 34 1"/>
-      <Unknown index="92" dependencies="8 9 10 31 35 2"/>
-      <Unknown index="93" dependencies="8 9 10 32 36 3"/>
-      <Unknown index="94" dependencies="8 9 10 33 37 4"/>
+      <Unknown index="83" dependencies="11"/>
+      <Unknown index="84" dependencies="12"/>
+      <Unknown index="85" dependencies="13"/>
+      <Unknown index="86" dependencies="8 9 10 30 31 32 33 11 5"/>
+      <Unknown index="87" dependencies="8 9 10 30 31 32 33 12 6"/>
+      <Unknown index="88" dependencies="8 9 10 30 31 32 33 13 7"/>
+      <Unknown index="89" dependencies="34"/>
+      <Unknown index="90" dependencies="35"/>
+      <Unknown index="91" dependencies="36"/>
+      <Unknown index="92" dependencies="37"/>
+      <Unknown index="93" dependencies="8 9 10 30 34 1"/>
+      <Unknown index="94" dependencies="8 9 10 31 35 2"/>
+      <Unknown index="95" dependencies="8 9 10 32 36 3"/>
+      <Unknown index="96" dependencies="8 9 10 33 37 4"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="9" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="10" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="11" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="12" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="13" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="14" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="15" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="16" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="17" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="18" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="19" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="20" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="21" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="22" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="23" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="24" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="25" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="26" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="27" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="28" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="29" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="30" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="31" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="32" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="33" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="34" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="35" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="36" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="37" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="38" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="39" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="40" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="41" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="81" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="82" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="83" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="84" dependencies="5 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="85" dependencies="6 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="86" dependencies="7 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="87" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="88" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="89" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="90" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="91" dependencies="1 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="92" dependencies="2 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="93" dependencies="3 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
-      <Unknown index="94" dependencies="4 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80"/>
+      <Unknown index="8" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="9" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="10" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="11" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="12" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="13" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="14" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="15" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="16" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="17" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="18" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="19" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="20" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="21" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="22" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="23" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="24" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="25" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="26" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="27" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="28" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="29" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="30" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="31" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="32" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="33" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="34" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="35" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="36" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="37" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="38" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="39" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="40" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="41" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="83" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="84" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="85" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="86" dependencies="5 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="87" dependencies="6 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="88" dependencies="7 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="89" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="90" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="91" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="92" dependencies="42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="93" dependencies="1 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="94" dependencies="2 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="95" dependencies="3 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
+      <Unknown index="96" dependencies="4 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -53,7 +53,7 @@ pub fn paper_plant_params() -> PlantParams<CABLES> {
         motor_damping: 0.0,
         viscous_friction: Vector3::zeros(),
         coulomb_friction: Vector3::zeros(),
-        coulomb_velocity: 1e-3,
+        coulomb_velocity: Vector3::repeat(1e-3),
         gravity: 9.81,
         cable_model: CableModel::Unilateral,
     }

@@ -1,10 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{cf6fc1e2-0061-652d-48c6-07fcf373f275}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{7290ddb7-406a-2520-c555-2abb54b6fa3c}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="CableRobotDrives" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <UnitDefinitions>
     <Unit name="A">
       <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="A.s">
+      <BaseUnit s="1" A="1"/>
+    </Unit>
+    <Unit name="A/s">
+      <BaseUnit s="-1" A="1"/>
     </Unit>
     <Unit name="H">
       <BaseUnit kg="1" m="2" s="-2" A="-2"/>
@@ -66,10 +72,10 @@
     <Float64 name="Imax" valueReference="29" description="limit of the current command i* (a huge value for none)" causality="parameter" variability="fixed" unit="A" start="5"/>
     <Boolean name="steady_start" valueReference="30" description="true: start holding the torque command and speed set during initialization (in steady state); false: start at zero current" causality="parameter" variability="fixed" start="true"/>
     <Float64 name="solver_step" valueReference="31" description="largest sub-step at which entering the voltage limit is checked (the loop is exact between)" causality="parameter" variability="fixed" unit="s" start="1e-6"/>
-    <Float64 name="z" valueReference="32" description="integrals of the current errors i* - i of the drives (A.s)" causality="local" variability="continuous" initial="calculated">
+    <Float64 name="z" valueReference="32" description="integrals of the current errors i* - i of the drives (A.s)" causality="local" variability="continuous" initial="calculated" unit="A.s">
       <Dimension start="4"/>
     </Float64>
-    <Float64 name="der(current)" valueReference="36" description="dcurrent/dt" causality="local" variability="continuous" initial="calculated" derivative="12">
+    <Float64 name="der(current)" valueReference="36" description="dcurrent/dt" causality="local" variability="continuous" initial="calculated" unit="A/s" derivative="12">
       <Dimension start="4"/>
     </Float64>
     <Float64 name="der(z)" valueReference="40" description="dz/dt" causality="local" variability="continuous" initial="calculated" unit="A" derivative="32">

@@ -180,8 +180,8 @@ impl<const N: usize> ElasticPlant<N> {
             let coulomb = if p.coulomb_friction[k] == 0.0 {
                 0.0
             } else {
-                let th = (state.pose_rate[k] / p.coulomb_velocity).tanh();
-                p.coulomb_friction[k] * (1.0 - th * th) / p.coulomb_velocity
+                let th = (state.pose_rate[k] / p.coulomb_velocity[k]).tanh();
+                p.coulomb_friction[k] * (1.0 - th * th) / p.coulomb_velocity[k]
             };
             (p.viscous_friction[k] + coulomb) * d_state.pose_rate[k] + d_input.disturbance[k]
         });

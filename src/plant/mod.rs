@@ -42,8 +42,8 @@ pub struct PlantParams<const N: usize> {
     pub viscous_friction: Vector3<f64>,
     /// F_s, Coulomb friction magnitude on (x, y, phi), smoothed as F_s tanh(xdot / v_s).
     pub coulomb_friction: Vector3<f64>,
-    /// v_s, the velocity scale of the Coulomb smoothing (m/s or rad/s).
-    pub coulomb_velocity: f64,
+    /// v_s, the velocity scale of the Coulomb smoothing on (x, y, phi) (m/s, m/s, rad/s).
+    pub coulomb_velocity: Vector3<f64>,
     /// g, gravity along -y (m/s^2).
     pub gravity: f64,
     pub cable_model: CableModel,
@@ -60,8 +60,8 @@ impl<const N: usize> PlantParams<N> {
         for k in 0..3 {
             require_non_negative("viscous friction Fd", self.viscous_friction[k])?;
             require_non_negative("Coulomb friction Fs", self.coulomb_friction[k])?;
+            require_positive("Coulomb velocity scale vs", self.coulomb_velocity[k])?;
         }
-        require_positive("Coulomb velocity scale vs", self.coulomb_velocity)?;
         crate::error::require_finite("gravity g", self.gravity)?;
         Ok(())
     }
@@ -75,11 +75,12 @@ impl<const N: usize> PlantParams<N> {
     pub fn generalized_load(&self, pose_rate: &Vector3<f64>, disturbance: &Vector3<f64>) -> Vector3<f64> {
         let gravity = Vector3::new(0.0, self.mass * self.gravity, 0.0);
         // tanh only where there is Coulomb friction: three tanh per evaluation are a fifth of a plant step without it.
-        let coulomb = self.coulomb_friction.zip_map(pose_rate, |fs, v| {
+        let coulomb = Vector3::from_fn(|k, _| {
+            let fs = self.coulomb_friction[k];
             if fs == 0.0 {
                 0.0
             } else {
-                fs * (v / self.coulomb_velocity).tanh()
+                fs * (pose_rate[k] / self.coulomb_velocity[k]).tanh()
             }
         });
         gravity + self.viscous_friction.component_mul(pose_rate) + coulomb + disturbance

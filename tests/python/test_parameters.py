@@ -188,7 +188,7 @@ def test_coulomb_friction_fs_and_its_smoothing_vs(plant, axis):
     # M v' = -Td - Fs tanh(v / vs), integrated here with RK4 at 1e-7 s over 1 ms (cables negligible as above).
     mass = [ref.M, ref.M, 0.03][axis]
     fs, vs, td_value = 0.5, 1e-4 * mass / ref.M, 1.0
-    p = plant({f"Fs[{axis + 1}]": fs, "vs": vs, "solver": 1, "solver_step": 1e-7})
+    p = plant({f"Fs[{axis + 1}]": fs, f"vs[{axis + 1}]": vs, "solver": 1, "solver_step": 1e-7})
     td = [0.0, 0.0, 0.0]
     td[axis] = td_value
     out = p.step(1e-4, p.holding_torques(ref.R), td, n=10)

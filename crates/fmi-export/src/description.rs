@@ -26,6 +26,9 @@ const UNITS: &[(&str, i32, i32, i32, i32, i32)] = &[
     ("s", 0, 0, 1, 0, 0),
     ("1/s", 0, 0, -1, 0, 0),
     ("1/s2", 0, 0, -2, 0, 0),
+    ("rad/s2", 0, 0, -2, 0, 1),
+    ("A.s", 0, 0, 1, 1, 0),
+    ("A/s", 0, 0, -1, 1, 0),
     ("A", 0, 0, 0, 1, 0),
     ("V", 1, 2, -3, -1, 0),
     ("Ohm", 1, 2, -3, -2, 0),
@@ -33,6 +36,12 @@ const UNITS: &[(&str, i32, i32, i32, i32, i32)] = &[
     ("N.m/A", 1, 2, -2, -1, 0),
     ("Hz", 0, 0, -1, 0, 0),
 ];
+
+/// The SI base-unit exponents (kg, m, s, A, rad) of a unit the models use, `None` for one this crate does not
+/// define.
+pub fn unit_exponents(name: &str) -> Option<[i32; 5]> {
+    UNITS.iter().find(|u| u.0 == name).map(|&(_, kg, m, s, a, rad)| [kg, m, s, a, rad])
+}
 
 /// An xs:double the way FMI tools read it back exactly.
 pub fn format_real(v: f64) -> String {

@@ -511,10 +511,10 @@ impl Model for Robertson {
             ("k2", 3e7, "rate of 2 y2 -> y2 + y3"),
             ("k3", 1e4, "rate of y2 + y3 -> y1 + y3"),
         ]
-        .map(|(name, value, description)| t.parameter(name, value, None, description));
+        .map(|(name, value, description)| t.parameter(name, value, Some("1/s"), description));
         for (k, v) in y.iter().enumerate() {
             let description = ["dy1/dt", "dy2/dt", "dy3/dt"][k];
-            t.state_derivative(*v, None, description, &y);
+            t.state_derivative(*v, Some("1/s"), description, &y);
         }
         RobertsonVars { y, rates }
     }

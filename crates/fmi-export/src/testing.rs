@@ -82,11 +82,14 @@ pub fn assert_description_checked_in<M: Model>(path: &std::path::Path, regenerat
 
 /// Checks what every generated description must satisfy: the GUID is a fingerprint of the description (the
 /// description carries it, and changing one variable's text changes it, as does being another model `Other`),
-/// every unit used is defined, there is no empty `<InitialUnknowns/>`, and no output has a start value.
+/// every unit used is defined, every state derivative's unit is its state's per second
+/// ([`assert_derivative_units_are_state_units_per_second`]), there is no empty `<InitialUnknowns/>`, and no
+/// output has a start value.
 ///
 /// # Panics
 /// On the first property that fails.
 pub fn assert_description_is_sound<M: Model, Other: Model>() {
+    assert_derivative_units_are_state_units_per_second::<M>();
     let ours = Definition::<M>::new();
     // A model of FMI 3.0 types only has no FMI 2.0 description to check: its FMI 3.0 one is checked below.
     let xml = ours.model_description().unwrap_or_default();
@@ -122,6 +125,38 @@ pub fn assert_description_is_sound<M: Model, Other: Model>() {
                 "{block}"
             );
         }
+    }
+}
+
+/// Checks that every state derivative's unit is its state's per second, in SI base units (`rad/s2` for the
+/// derivative of a `rad/s` state, `A` for an `A.s` one, `1/s` for a dimensionless state's, which has no unit).
+///
+/// # Panics
+/// On the first derivative whose unit is not its state's over time, naming both.
+pub fn assert_derivative_units_are_state_units_per_second<M: Model>() {
+    let definition = Definition::<M>::new();
+    let table = &definition.table;
+    for (&state, &derivative) in table.states.iter().zip(&table.derivatives) {
+        let (x, dx) = (&table[state], &table[derivative]);
+        // No unit: a dimensionless quantity (whose derivative is then in 1/s).
+        let exponents = |v: &crate::Variable| match v.unit {
+            None => [0; 5],
+            Some(unit) => {
+                crate::description::unit_exponents(unit).unwrap_or_else(|| panic!("unit {unit} is not defined"))
+            }
+        };
+        let mut per_second = exponents(x);
+        per_second[2] -= 1;
+        assert_eq!(
+            exponents(dx),
+            per_second,
+            "{}: {} is in {}, but its state {} is in {}",
+            M::INFO.model_identifier,
+            dx.name,
+            dx.unit.unwrap_or("no unit"),
+            x.name,
+            x.unit.unwrap_or("no unit")
+        );
     }
 }
 

@@ -171,6 +171,9 @@ fn get_after_set_recomputes_direct_feedthrough() {
 fn the_example_description_is_sound() {
     fmi_export::testing::assert_description_is_sound::<MassSpring, Gain>();
     fmi_export::testing::assert_description_is_sound::<fmi_export::example::WideIntegers, Gain>();
+    fmi_export::testing::assert_description_is_sound::<fmi_export::example::BouncingBall, Gain>();
+    fmi_export::testing::assert_description_is_sound::<fmi_export::example::Robertson, Gain>();
+    fmi_export::testing::assert_description_is_sound::<fmi_export::example::Stair, Gain>();
 }
 
 #[test]

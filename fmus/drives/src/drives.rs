@@ -51,7 +51,7 @@ fn declare_states(
 ) -> [usize; CABLES] {
     let integral: [usize; CABLES] =
         t.array("z", "integrals of the current errors i* - i of the drives (A.s)", |t, n, i| {
-            t.local(n, None, &format!("integral of the current error i* - i of drive {} (A.s)", i + 1))
+            t.local(n, Some("A.s"), &format!("integral of the current error i* - i of drive {}", i + 1))
         });
     for i in 0..CABLES {
         let loop_state = [u_cmd[i], current[i], integral[i]];
@@ -63,8 +63,8 @@ fn declare_states(
         let deps = [u_cmd[i], q_dot[i], current[i], integral[i]];
         t.state_derivative(
             current[i],
-            None,
-            &format!("di/dt of drive {}: (V - R i - k_e qdot) / L (A/s)", i + 1),
+            Some("A/s"),
+            &format!("di/dt of drive {}: (V - R i - k_e qdot) / L", i + 1),
             &deps,
         );
     }

@@ -35,7 +35,7 @@ pub struct PlantVars {
     d: usize,
     fd: [usize; 3],
     fs: [usize; 3],
-    vs: usize,
+    vs: [usize; 3],
     g: usize,
     geometry: GeometryVars,
     pose0: [usize; 3],
@@ -73,7 +73,7 @@ fn declare_derivatives(
     }
     for k in 0..3 {
         let deps = [pose.as_slice(), &q, &[pose_rate[k], td[k]]].concat();
-        let unit = ["m/s2", "m/s2", "1/s2"][k];
+        let unit = ["m/s2", "m/s2", "rad/s2"][k];
         derivatives[3 + k] =
             t.state_derivative(pose_rate[k], Some(unit), &format!("d{}/dt from eq. 10", AXES[k].1), &deps);
     }
@@ -84,7 +84,7 @@ fn declare_derivatives(
     for i in 0..CABLES {
         let deps = [pose.as_slice(), &[q[i], q_dot[i], u[i]]].concat();
         derivatives[6 + CABLES + i] =
-            t.state_derivative(q_dot[i], Some("1/s2"), &format!("dqdot_{}/dt from eq. 11", i + 1), &deps);
+            t.state_derivative(q_dot[i], Some("rad/s2"), &format!("dqdot_{}/dt from eq. 11", i + 1), &deps);
     }
     t.event_indicators(CABLES);
     derivatives
@@ -188,7 +188,14 @@ impl Model for PlantFmu {
                 &format!("Coulomb friction on {}, smoothed as Fs tanh(v / vs)", AXES[i].0),
             )
         });
-        let vs = t.parameter("vs", p.coulomb_velocity, None, "velocity scale of the Coulomb friction smoothing");
+        let vs = array(t, "vs", |t, n, i| {
+            t.parameter(
+                n,
+                p.coulomb_velocity[i],
+                Some(["m/s", "m/s", "rad/s"][i]),
+                &format!("velocity scale of the Coulomb friction smoothing on {}", AXES[i].0),
+            )
+        });
         let g = t.parameter("g", p.gravity, Some("m/s2"), "gravity along -y");
         let geometry = declare_geometry(t);
         let pose0 = std::array::from_fn(|i| {
@@ -270,7 +277,7 @@ impl Model for PlantFmu {
             motor_damping: values.real(v.d),
             viscous_friction: Vector3::from(v.fd.map(|vr| values.real(vr))),
             coulomb_friction: Vector3::from(v.fs.map(|vr| values.real(vr))),
-            coulomb_velocity: values.real(v.vs),
+            coulomb_velocity: Vector3::from(v.vs.map(|vr| values.real(vr))),
             gravity: values.real(v.g),
             cable_model: if values.boolean(v.unilateral) { CableModel::Unilateral } else { CableModel::Bilateral },
         };
