@@ -271,3 +271,46 @@ fn string_integer_and_boolean_columns_are_written_as_what_they_are() {
         }
     }
 }
+
+/// The figures behind the README's t_max (100 N) in the paper scenario table, measured on the composite run
+/// (20 s at 1 ms): the cables' tensions stay within 7.19 and 54.65 N, but the rigid law's command t_r + lambda n
+/// reaches 257 N (cable 4 at 0.80 s) in the start-up transient and is above t_max for 10.3 % of the run (until
+/// 3.632 s; 84 N at most after 5 s), which `tensions_feasible` reports; the torque asked at t = 0 is 6.56 N m,
+/// 1.9 r t_max (at most 3.42 N m after 1 s).
+#[test]
+fn the_composite_runs_tensions_and_commands_are_the_readmes_t_max_figures() {
+    let w = TempDir::new("tmax").unwrap();
+    let ssp = fmu_dir().join("CableRobot.ssp");
+    let outputs = "plant.tension[*],controller.tension_cmd[*],controller.tensions_feasible,controller.u[*]";
+    let args = ["run", ssp.to_str().unwrap(), "--stop", "20", "--step", "1e-3", "--outputs", outputs, "--csv", "r.csv"];
+    let (code, _, stderr) = cablesim(&args, &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+    let rows: Vec<Vec<f64>> =
+        text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let largest = |columns: std::ops::Range<usize>, after: f64| {
+        let mut best = (f64::NEG_INFINITY, 0, 0.0);
+        for r in rows.iter().filter(|r| r[0] > after) {
+            for c in columns.clone() {
+                if r[c].abs() > best.0 {
+                    best = (r[c].abs(), c - columns.start + 1, r[0]);
+                }
+            }
+        }
+        best
+    };
+    let smallest_tension = rows.iter().flat_map(|r| r[1..5].to_vec()).fold(f64::INFINITY, f64::min);
+    let (tension, _, _) = largest(1..5, -1.0);
+    assert!((smallest_tension - 7.19).abs() < 0.005 && (tension - 54.65).abs() < 0.005, "{smallest_tension} {tension}");
+    let (command, cable, at) = largest(5..9, -1.0);
+    assert!((command - 257.46).abs() < 0.01 && cable == 4 && (at - 0.801).abs() < 1e-9, "{command} {cable} {at}");
+    assert!((largest(5..9, 5.0).0 - 84.18).abs() < 0.01);
+    let infeasible: Vec<f64> = rows.iter().filter(|r| r[9] == 0.0).map(|r| r[0]).collect();
+    let fraction = infeasible.len() as f64 / rows.len() as f64;
+    assert!((fraction - 0.103).abs() < 5e-4 && infeasible.last() == Some(&3.632), "{fraction} {:?}", infeasible.last());
+    // Infeasible exactly where some command is above t_max (the commands never fall below t_min here).
+    assert!(rows.iter().all(|r| (r[9] == 0.0) == r[5..9].iter().any(|&t| t > 100.0)));
+    let (torque, _, at) = largest(10..14, -1.0);
+    assert!((torque - 6.56).abs() < 0.005 && at == 0.0, "{torque} at {at}");
+    assert!((largest(10..14, 1.0).0 - 3.42).abs() < 0.005);
+}
