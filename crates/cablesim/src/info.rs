@@ -14,6 +14,23 @@ pub struct Listing {
     pub component: Option<String>,
     pub shown: String,
     pub description: ModelDescription,
+    /// The values the system binds to its variables (variable, value as the SSV writes it), which replace their
+    /// start values in a run.
+    pub bound: Vec<(String, String)>,
+    /// Its own communication step in the system (`osp:StepSizeHint`).
+    pub step: Option<f64>,
+}
+
+/// What an SSP system adds to its components: its experiment and its connections.
+pub struct SystemListing {
+    pub name: String,
+    pub shown: String,
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    /// `osp:FixedStepAlgorithm baseStepSize`.
+    pub base_step: Option<f64>,
+    /// (from, to) as `component.connector`.
+    pub connections: Vec<(String, String)>,
 }
 
 /// Whether `path` is an SSP system (an `.ssp`, an `.ssd`, or a folder with `SystemStructure.ssd`).
@@ -21,24 +38,56 @@ pub fn is_system(path: &Path) -> bool {
     path.extension().is_some_and(|e| e == "ssp" || e == "ssd") || path.join("SystemStructure.ssd").exists()
 }
 
-/// The descriptions of the FMU at `path`, or of every component of the system at `path`.
-pub fn listings(path: &Path) -> Result<Vec<Listing>> {
+/// The descriptions of the FMU at `path`, or of every component of the system at `path` with the system's
+/// experiment and connections.
+pub fn listings(path: &Path) -> Result<(Vec<Listing>, Option<SystemListing>)> {
     if !is_system(path) {
         let description = read_description(path)?;
-        return Ok(vec![Listing { component: None, shown: path.display().to_string(), description }]);
+        let shown = path.display().to_string();
+        return Ok((vec![Listing { component: None, shown, description, bound: vec![], step: None }], None));
     }
     let system = SspSystem::open(path)?;
-    system
-        .component_specs()
-        .into_iter()
-        .map(|c| {
-            let description = read_description_as(&c.fmu, &c.shown)?;
-            Ok(Listing { component: Some(c.name), shown: c.shown, description })
+    let components = system
+        .components
+        .iter()
+        .zip(system.component_specs())
+        .map(|(c, spec)| {
+            let description = read_description_as(&spec.fmu, &spec.shown)?;
+            let (bound, step) = (c.parameters.clone(), c.step_size_hint);
+            Ok(Listing { component: Some(spec.name), shown: spec.shown, description, bound, step })
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    let end = |element: &str, connector: &str| format!("{element}.{connector}");
+    let connections = system
+        .connections
+        .iter()
+        .map(|c| (end(&c.start_element, &c.start_connector), end(&c.end_element, &c.end_connector)))
+        .collect();
+    let shown = system.path.display().to_string();
+    let (start, stop, base_step) = (system.start_time, system.stop_time, system.base_step);
+    Ok((components, Some(SystemListing { name: system.name, shown, start, stop, base_step, connections })))
 }
 
-fn cells(v: &ScalarVariable, prefix: &str) -> [String; 7] {
+/// The system's experiment and connections, after its components' tables.
+pub fn system_table(s: &SystemListing) -> String {
+    let said = |v: Option<f64>, unset: &str| v.map_or(unset.to_owned(), |v| format!("{v} s"));
+    let mut text = format!(
+        "system {} ({}): start {}, stop {}, base step {}\n",
+        s.name,
+        s.shown,
+        said(s.start, "not given (the first FMU's, else 0)"),
+        said(s.stop, "not given (the first FMU's)"),
+        said(s.base_step, "not given (the first FMU's stepSize)"),
+    );
+    text += &format!("{} connections:\n", s.connections.len());
+    let width = s.connections.iter().map(|(from, _)| from.chars().count()).max().unwrap_or(0);
+    for (from, to) in &s.connections {
+        text += &format!("  {from:<width$} -> {to}\n");
+    }
+    text
+}
+
+fn cells(v: &ScalarVariable, prefix: &str, bound: Option<&str>) -> [String; 7] {
     let ty = if v.enumeration { "Enumeration" } else { v.fmi3.map_or(v.var_type.name(), |e| e.ty.name()) };
     let ty = match &v.declared_type {
         Some(declared) if ty == "Enumeration" => format!("{ty} ({declared})"),
@@ -50,7 +99,11 @@ fn cells(v: &ScalarVariable, prefix: &str) -> [String; 7] {
         v.variability.word().to_owned(),
         ty,
         v.unit.clone().unwrap_or_default(),
-        v.start.clone().unwrap_or_default(),
+        match (bound, &v.start) {
+            (Some(value), Some(start)) => format!("{value} (bound; FMU: {start})"),
+            (Some(value), None) => format!("{value} (bound)"),
+            (None, start) => start.clone().unwrap_or_default(),
+        },
         v.description.clone().unwrap_or_default(),
     ]
 }
@@ -68,8 +121,9 @@ pub fn table(listings: &[Listing]) -> String {
         ];
         let kinds: Vec<&str> = kinds.into_iter().flatten().collect();
         let name = l.component.as_ref().map(|c| format!("component {c}: ")).unwrap_or_default();
+        let step = l.step.map(|h| format!(", its own step {h} s")).unwrap_or_default();
         text += &format!(
-            "{name}{} (FMI {}, {}; model {}, {} variables)\n",
+            "{name}{} (FMI {}, {}; model {}, {} variables{step})\n",
             l.shown,
             d.fmi_version,
             kinds.join(" and "),
@@ -77,7 +131,9 @@ pub fn table(listings: &[Listing]) -> String {
             d.variables.len()
         );
         let prefix = l.component.as_ref().map(|c| format!("{c}.")).unwrap_or_default();
-        let rows: Vec<[String; 7]> = d.variables.iter().map(|v| cells(v, &prefix)).collect();
+        let bound =
+            |v: &ScalarVariable| l.bound.iter().find(|(name, _)| *name == v.name).map(|(_, value)| value.as_str());
+        let rows: Vec<[String; 7]> = d.variables.iter().map(|v| cells(v, &prefix, bound(v))).collect();
         let mut widths = HEAD.map(str::len);
         for r in &rows {
             for (w, c) in widths.iter_mut().zip(r) {
@@ -105,7 +161,7 @@ mod tests {
     fn enumerations_and_structural_parameters_are_shown_as_what_they_are() {
         let listing = |xml: &str| {
             let description = fmi_import::description::parse(xml).unwrap();
-            table(&[Listing { component: None, shown: "m.fmu".into(), description }])
+            table(&[Listing { component: None, shown: "m.fmu".into(), description, bound: vec![], step: None }])
         };
         let fmi2 = listing(
             r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{1}"><CoSimulation modelIdentifier="m"/>

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use cablesim::cli::{check_component_name, finite_time, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
-use cablesim::info::{is_system, listings, table};
+use cablesim::info::{is_system, listings, system_table, table};
 use cablesim::sinks::CsvWriter;
 use cablesim::ssp::SspSystem;
 use cablesim::study::output::{prepare_out, status_counts, write_runs, write_summary};
@@ -132,14 +132,16 @@ struct RunArgs {
     /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
     #[arg(required = true)]
     inputs: Vec<PathBuf>,
-    /// Stop time (default: the system's or first FMU's default experiment).
+    /// Stop time (default: the system's DefaultExperiment stopTime, else the first FMU's, else start + 1 s, said
+    /// when it applies).
     #[arg(long)]
     stop: Option<f64>,
-    /// Start time.
+    /// Start time (default: the system's DefaultExperiment startTime, else the first FMU's, else 0).
     #[arg(long)]
     start: Option<f64>,
     /// Communication step, the base step of a multi-rate system (default: the system's osp:FixedStepAlgorithm
-    /// baseStepSize, else the first FMU's DefaultExperiment stepSize).
+    /// baseStepSize, else the first FMU's DefaultExperiment stepSize, else (stop - start) / 500, said when it
+    /// applies).
     #[arg(long)]
     step: Option<f64>,
     /// One component's own communication step, a multiple of the base step (overrides its osp:StepSizeHint).
@@ -296,9 +298,27 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
     let de = &description.default_experiment;
     let sys = system.as_ref();
     let start = args.start.or(sys.and_then(|s| s.start_time)).or(de.start_time).unwrap_or(0.0);
-    let stop = args.stop.or(sys.and_then(|s| s.stop_time)).or(de.stop_time).unwrap_or(start + 1.0);
-    let step = args.step.or(sys.and_then(|s| s.base_step)).or(de.step_size).unwrap_or((stop - start) / 500.0);
+    let stop = match args.stop.or(sys.and_then(|s| s.stop_time)).or(de.stop_time) {
+        Some(stop) => stop,
+        None => {
+            eprintln!("cablesim: no stop time given (--stop, the SSP's or the DefaultExperiment's): stopping at start + 1 s = {}", start + 1.0);
+            start + 1.0
+        }
+    };
     let (start, stop) = (finite_time("--start", start)?, finite_time("--stop", stop)?);
+    if stop < start {
+        return Err(Error::Invalid(format!("the stop time {stop} is before the start time {start}")));
+    }
+    let step = match args.step.or(sys.and_then(|s| s.base_step)).or(de.step_size) {
+        Some(step) => step,
+        // A run that starts where it stops records its start alone: no step is taken.
+        None if stop == start => 1.0,
+        None => {
+            let step = (stop - start) / 500.0;
+            eprintln!("cablesim: no step given (--step, the SSP's baseStepSize or the DefaultExperiment's stepSize): (stop - start) / 500 = {step} s");
+            step
+        }
+    };
     if !(step > 0.0 && step.is_finite()) {
         return Err(Error::option("--step", &step.to_string(), "the step must be a number of seconds > 0"));
     }
@@ -560,7 +580,11 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 
 fn info(args: InfoArgs) -> Result<()> {
     for path in &args.inputs {
-        print!("{}", table(&listings(path)?));
+        let (components, system) = listings(path)?;
+        print!("{}", table(&components));
+        if let Some(system) = system {
+            print!("{}", system_table(&system));
+        }
     }
     Ok(())
 }

@@ -211,6 +211,47 @@ fn non_finite_and_reversed_times_are_refused() {
     assert!(!w.0.join("r.csv").exists() && !w.0.join("r.incomplete.csv").exists());
 }
 
+/// With no step anywhere (no --step, no DefaultExperiment stepSize) the step is (stop - start) / 500, and the run
+/// says so; with no stop either, the stop is the start + 1 s, said too; a run that starts where it stops records
+/// its start alone (it was refused as `--step 0`, which the user never gave); a reversed one is refused as such.
+#[test]
+fn the_default_step_and_stop_are_said_where_they_apply() {
+    let w = scratch("defaults");
+    let bare = w.0.join("Bare");
+    let fmu = example_fmu("MassSpring");
+    std::fs::create_dir_all(bare.join("binaries/linux64")).unwrap();
+    std::fs::copy(fmu.join("binaries/linux64/MassSpring.so"), bare.join("binaries/linux64/MassSpring.so")).unwrap();
+    let description = std::fs::read_to_string(fmu.join("modelDescription.xml")).unwrap();
+    let no_step = description.replace(" stepSize=\"0.01\"", "");
+    assert!(no_step.contains("<DefaultExperiment startTime=\"0\" stopTime=\"10\"/>"), "{no_step}");
+    std::fs::write(bare.join("modelDescription.xml"), &no_step).unwrap();
+    let (code, stdout, stderr) = cablesim(&["run", path(&bare), "--stop", "4", "--csv", "a.csv"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("no step given (--step, the SSP's baseStepSize or the DefaultExperiment's stepSize): (stop - start) / 500 = 0.008 s"), "{stderr}");
+    assert!(stdout.contains("(501 rows"), "{stdout}");
+    let (code, _, stderr) = cablesim(&["run", path(&bare), "--stop", "4", "--step", "0.5", "--csv", "b.csv"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!stderr.contains("no step given"), "nothing said where the step is given: {stderr}");
+
+    let no_experiment = no_step.replace("<DefaultExperiment startTime=\"0\" stopTime=\"10\"/>", "");
+    std::fs::write(bare.join("modelDescription.xml"), no_experiment).unwrap();
+    let (code, _, stderr) = cablesim(&["run", path(&bare), "--csv", "c.csv"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr
+            .contains("no stop time given (--stop, the SSP's or the DefaultExperiment's): stopping at start + 1 s = 1"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("(stop - start) / 500 = 0.002 s"), "{stderr}");
+    let (code, stdout, stderr) = cablesim(&["run", path(&bare), "--start", "2", "--stop", "2", "--csv", "d.csv"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("(1 rows"), "{stdout}");
+    assert!(!stderr.contains("--step"), "{stderr}");
+    let (code, _, stderr) = cablesim(&["run", path(&bare), "--start", "2", "--stop", "1"], &w.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("the stop time 1 is before the start time 2"), "{stderr}");
+}
+
 #[test]
 fn last_step_is_shortened_to_hit_the_stop_time() {
     let work = scratch("short");
@@ -479,12 +520,27 @@ fn info_lists_the_variables_and_bare_cablesim_prints_help() {
     let k = stdout.lines().find(|l| l.starts_with("k ")).unwrap();
     let cells: Vec<&str> = k.split("  ").map(str::trim).filter(|c| !c.is_empty()).collect();
     assert_eq!(cells, ["k", "parameter", "fixed", "Real", "N/m", "4", "spring stiffness"]);
-    let (code, stdout, _) = cablesim(&["info", path(&ssp)], &w.0);
-    assert_eq!(code, 0);
+    // b's stiffness bound by the system: info shows the value a run uses beside the FMU's start, then the
+    // system's experiment and its connections.
+    let ssd = ssp.join("SystemStructure.ssd");
+    let bound = std::fs::read_to_string(&ssd).unwrap().replace(
+        r#"<ssd:Component name="b" source="resources/MassSpring.fmu"/>"#,
+        r#"<ssd:Component name="b" source="resources/MassSpring.fmu"><ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p"><ssv:Parameters><ssv:Parameter name="k"><ssv:Real value="9"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>"#,
+    );
+    std::fs::write(&ssd, bound).unwrap();
+    let (code, stdout, stderr) = cablesim(&["info", path(&ssp)], &w.0);
+    assert_eq!(code, 0, "{stderr}");
     assert!(
         stdout.contains("component a: ") && stdout.contains("component b: ") && stdout.contains("b.F "),
         "{stdout}"
     );
+    let row = |name: &str| stdout.lines().find(|l| l.starts_with(name)).unwrap().to_owned();
+    assert!(row("b.k ").contains("9 (bound; FMU: 4)") && row("a.k ").contains(" 4 "), "{stdout}");
+    assert!(
+        stdout.contains("system coupled (") && stdout.contains("start 0 s, stop 10 s, base step not given"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("1 connections:\n  a.x -> b.F\n"), "{stdout}");
     let (code, stdout, stderr) = cablesim(&[], &w.0);
     assert_eq!(code, 2, "clap's usage status");
     assert!(stderr.contains("Usage: cablesim") && stderr.contains("info") && stdout.is_empty(), "{stderr}");
