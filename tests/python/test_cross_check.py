@@ -155,7 +155,21 @@ def test_cablesim_imports_a_vendor_tree_of_another_tools_fmu_and_fmpys_validator
     assert again.returncode == 0 and "1 of 2 passed" in again.stdout, again.stderr
     results = vendor / "results/2.0/cs/linux64/cablesim/0.1.0/pythonfmu/1.0"
     assert (results / "Oscillator/passed").exists() and not (results / "Shifted/passed").exists()
-    assert "More than 10% of the samples outside epsilon band for variable \"x\"" in (results / "Shifted/ReadMe.txt").read_text()
+    shifted = (results / "Shifted/ReadMe.txt").read_text()
+    assert "More than 10% of the samples outside epsilon band for variable \"x\"" in shifted
+    assert "The largest deviation from the reference (interpolated linearly at the result's times): x by 1.000e0 at t = " in shifted
+    # The ReadMe's command, run in the model's folder, writes the result again, byte for byte.
+    readme = (results / "Oscillator/ReadMe.txt").read_text()
+    command = next(line.strip() for line in readme.splitlines() if line.startswith("    cablesim run "))
+    assert command == ("cablesim run Oscillator.fmu --input Oscillator_in.csv --start 0 --stop 5 --step 0.01 "
+                       "--outputs x,v"), readme
+    model_folder = vendor / "fmus/2.0/cs/linux64/pythonfmu/1.0/Oscillator"
+    again_csv = tmp_path / "again.csv"
+    rerun = subprocess.run([cablesim, *command.split()[1:], "--preload", str(libpython()), "--csv", str(again_csv)],
+                           cwd=model_folder, capture_output=True, text=True)
+    assert rerun.returncode == 0, rerun.stderr
+    assert again_csv.read_bytes() == (results / "Oscillator/Oscillator_out.csv").read_bytes()
+    assert "passed  " in result.stdout and "(largest deviation: " in result.stdout, result.stdout
     fmu_count, result_count, problems = validate_repo(str(vendor))
     assert (fmu_count, result_count, problems) == (2, 2, [])
     ours = read_csv(str(results / "Shifted/Shifted_out.csv"))

@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use super::error::{fail, IoContext, Result};
-use super::input::InputTable;
+use super::input::{InputTable, Reading};
 use super::sinks::CsvWriter;
 use super::system::{ComponentSpec, Outputs, System, SystemSpec};
 use fmi_import::instance::Interface;
@@ -78,7 +78,11 @@ fn outliers(t: &[f64], y: &[f64], t_ref: &[f64], y_ref: &[f64], t_start: f64, t_
     }
     let t_band: Vec<f64> = (0..NUM).map(|k| t_start + (t_stop - t_start) * k as f64 / (NUM - 1) as f64).collect();
     let y_band: Vec<f64> = t_band.iter().map(|&x| interp(x, &tr, &yr)).collect();
-    let (lo, hi) = y_band.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    // numpy's min and max: a NaN anywhere is the answer (a reference's `nan` then puts nothing outside the band
+    // where it reaches, as in fmpy).
+    let min = |a: f64, b: f64| if a.is_nan() || b.is_nan() { f64::NAN } else { a.min(b) };
+    let max = |a: f64, b: f64| if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) };
+    let (lo, hi) = y_band.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (min(a, v), max(b, v)));
     let w = if lo == hi {
         if lo == 0.0 {
             0.5
@@ -89,8 +93,8 @@ fn outliers(t: &[f64], y: &[f64], t_ref: &[f64], y_ref: &[f64], t_start: f64, t_
         (hi - lo) * DY
     };
     let window = |k: usize| &y_band[k.saturating_sub(HALF)..(k + HALF + 1).min(NUM)];
-    let y_min: Vec<f64> = (0..NUM).map(|k| window(k).iter().copied().fold(f64::INFINITY, f64::min) - w).collect();
-    let y_max: Vec<f64> = (0..NUM).map(|k| window(k).iter().copied().fold(f64::NEG_INFINITY, f64::max) + w).collect();
+    let y_min: Vec<f64> = (0..NUM).map(|k| window(k).iter().copied().fold(f64::INFINITY, min) - w).collect();
+    let y_max: Vec<f64> = (0..NUM).map(|k| window(k).iter().copied().fold(f64::NEG_INFINITY, max) + w).collect();
     t.iter()
         .zip(y)
         .filter(|(&ti, &yi)| {
@@ -115,6 +119,20 @@ pub fn validate_result(result: &InputTable, reference: &InputTable, t_start: f64
     if let Some(name) = reference.columns.iter().find(|c| !result.columns.contains(c)) {
         return Some(format!("Variable \"{name}\" is missing"));
     }
+    for (name, cells) in &reference.text {
+        let Some((_, ours)) = result.text.iter().find(|(n, _)| n == name) else {
+            return Some(format!("Variable \"{name}\" is missing"));
+        };
+        // Text has no band: it must be the reference's wherever both have a row at the same time.
+        let shared: Vec<(usize, usize)> = (0..reference.times.len())
+            .filter(|&r| (t_start..=t_stop).contains(&reference.times[r]))
+            .filter_map(|r| result.times.iter().position(|&t| t == reference.times[r]).map(|k| (r, k)))
+            .collect();
+        let differ = shared.iter().filter(|&&(r, k)| cells[r] != ours[k]).count();
+        if differ as f64 > 0.1 * shared.len() as f64 {
+            return Some(format!("More than 10% of the samples of variable \"{name}\" differ from the reference"));
+        }
+    }
     for (k, name) in result.columns.iter().enumerate() {
         let Some(r) = reference.columns.iter().position(|c| c == name) else { continue };
         let y: Vec<f64> = result.values.iter().map(|row| row[k]).collect();
@@ -127,6 +145,32 @@ pub fn validate_result(result: &InputTable, reference: &InputTable, t_start: f64
     None
 }
 
+/// The largest difference between a result and its reference: of which variable, how large, and when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Deviation {
+    pub variable: String,
+    /// |result - reference|, the reference interpolated linearly at the result's time.
+    pub size: f64,
+    pub time: f64,
+}
+
+/// The largest deviation of `result` from `reference` over the numbers between `t_start` and `t_stop` (None where
+/// they share no numeric column, or every difference is NaN).
+pub fn worst_deviation(result: &InputTable, reference: &InputTable, t_start: f64, t_stop: f64) -> Option<Deviation> {
+    let mut worst: Option<Deviation> = None;
+    for (k, name) in result.columns.iter().enumerate() {
+        let Some(r) = reference.columns.iter().position(|c| c == name) else { continue };
+        let y_ref: Vec<f64> = reference.values.iter().map(|row| row[r]).collect();
+        for (row, &t) in result.values.iter().zip(&result.times) {
+            let size = (row[k] - interp(t, &reference.times, &y_ref)).abs();
+            if (t_start..=t_stop).contains(&t) && size.is_finite() && worst.as_ref().is_none_or(|w| size > w.size) {
+                worst = Some(Deviation { variable: name.clone(), size, time: t });
+            }
+        }
+    }
+    worst
+}
+
 /// One FMU of a vendor tree and what became of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Imported {
@@ -134,6 +178,8 @@ pub struct Imported {
     pub results: PathBuf,
     /// None: passed; else why not (the run's error, or the judge's problem).
     pub problem: Option<String>,
+    /// The result's largest deviation from the reference, where the run gave a result.
+    pub worst: Option<Deviation>,
 }
 
 /// The platform folders cablesim runs: FMI 2.0's and FMI 3.0's name for this machine.
@@ -166,23 +212,14 @@ pub fn import(vendor: &Path, out: &Path, version: &str) -> Result<Vec<Imported>>
                             .join(name(&tool_version))
                             .join(&model);
                         std::fs::create_dir_all(&results).at(&results)?;
-                        let problem = run_and_judge(&model_dir, &model, interface == "me", &results).err();
-                        let readme = format!(
-                            "Simulated with cablesim {version} (the cablerobot project's FMI master) as the FMU's {kind}, \
-                             its options and its input file as the cross-check says:\n\n    cablesim run {model}.fmu{input} --start <StartTime> --stop <StopTime> --step <StepSize>{me} --outputs <the reference's columns>\n\n{verdict}\n",
-                            kind = if interface == "me" { "model exchange (cablesim's own solver, tolerance RelTol)" } else { "co-simulation" },
-                            input = if model_dir.join(format!("{model}_in.csv")).exists() { format!(" --input {model}_in.csv") } else { String::new() },
-                            me = if interface == "me" { format!(" --model-exchange {model} --tolerance <RelTol>") } else { String::new() },
-                            verdict = match &problem {
-                                None => "The result passes the cross-check's rule against the reference.".to_string(),
-                                Some(p) => format!("Not passed: {p}"),
-                            },
-                        );
-                        std::fs::write(results.join("ReadMe.txt"), readme).at(&results)?;
-                        if problem.is_none() {
+                        let judged = run_and_judge(&model_dir, &model, interface == "me", &results);
+                        std::fs::write(results.join("ReadMe.txt"), readme(version, interface == "me", &judged))
+                            .at(&results)?;
+                        if judged.problem.is_none() {
                             std::fs::write(results.join("passed"), "").at(&results)?;
                         }
-                        done.push(Imported { model, results, problem });
+                        let Judged { problem, worst, .. } = judged;
+                        done.push(Imported { model, results, problem, worst });
                     }
                 }
             }
@@ -205,33 +242,93 @@ fn subfolders(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(found)
 }
 
+/// What became of one model: the command that runs it as cablesim did (where its options could be read), why it
+/// did not pass, and its largest deviation from the reference.
+struct Judged {
+    command: Option<String>,
+    problem: Option<String>,
+    worst: Option<Deviation>,
+}
+
+/// The results folder's ReadMe.txt: what ran the model, the command with the values used, the verdict and the
+/// largest deviation.
+fn readme(version: &str, model_exchange: bool, judged: &Judged) -> String {
+    let kind =
+        if model_exchange { "model exchange (cablesim's own solver, tolerance RelTol)" } else { "co-simulation" };
+    let mut text = format!(
+        "Simulated with cablesim {version} (the cablerobot project's FMI master) as the FMU's {kind}, with its \
+         options and its input file as the cross-check gives them"
+    );
+    match &judged.command {
+        Some(command) => text += &format!(", as this command runs it:\n\n    {command}\n\n"),
+        None => text += ".\n\n",
+    }
+    text += &match &judged.problem {
+        None => "The result passes the cross-check's rule against the reference.\n".to_string(),
+        Some(p) => format!("Not passed: {p}\n"),
+    };
+    if let Some(w) = judged.worst.as_ref().filter(|w| w.size == 0.0) {
+        text += &format!("The result equals the reference at every sample ({} included).\n", w.variable);
+    } else if let Some(w) = &judged.worst {
+        text += &format!(
+            "The largest deviation from the reference (interpolated linearly at the result's times): {} by {:.3e} at t = {} s.\n",
+            w.variable, w.size, w.time
+        );
+    }
+    text
+}
+
 /// Runs `<Model>.fmu` as its options say, the reference's columns recorded into `<Model>_out.csv`, then judges
 /// that file against `<Model>_ref.csv` by the cross-check's rule.
-fn run_and_judge(
+fn run_and_judge(model_dir: &Path, model: &str, model_exchange: bool, results: &Path) -> Judged {
+    let mut judged = Judged { command: None, problem: None, worst: None };
+    if let Err(problem) = run_and_judge_into(model_dir, model, model_exchange, results, &mut judged) {
+        judged.problem = Some(problem);
+    }
+    judged
+}
+
+fn run_and_judge_into(
     model_dir: &Path,
     model: &str,
     model_exchange: bool,
     results: &Path,
+    judged: &mut Judged,
 ) -> std::result::Result<(), String> {
     let opt_path = model_dir.join(format!("{model}_ref.opt"));
     let options = std::fs::read_to_string(&opt_path)
         .map_err(|e| format!("{}: {e}", opt_path.display()))
         .and_then(|t| Options::parse(&t, &opt_path.display().to_string()).map_err(|e| e.to_string()))?;
-    let reference = InputTable::read(&model_dir.join(format!("{model}_ref.csv"))).map_err(|e| e.to_string())?;
+    let reference =
+        InputTable::read_as(&model_dir.join(format!("{model}_ref.csv")), Reading::Result).map_err(|e| e.to_string())?;
     let input_path = model_dir.join(format!("{model}_in.csv"));
     let input = input_path.exists().then(|| InputTable::read(&input_path)).transpose().map_err(|e| e.to_string())?;
     let mut component = ComponentSpec::new(model, &model_dir.join(format!("{model}.fmu")));
     if model_exchange {
         component.interface = Interface::ModelExchange;
     }
+    // StepSize 0 (the tool's choice): cablesim's default rule, as `cablesim run` applies it.
     let step = if options.step > 0.0 { options.step } else { (options.stop - options.start) / 500.0 };
+    let columns: Vec<&String> = reference.columns.iter().chain(reference.text.iter().map(|(n, _)| n)).collect();
+    let names = columns.iter().map(|c| c.as_str()).collect::<Vec<_>>().join(",");
+    judged.command = Some(format!(
+        "cablesim run {model}.fmu{input} --start {} --stop {} --step {step}{me} --outputs {names}",
+        options.start,
+        options.stop,
+        input = if input.is_some() { format!(" --input {model}_in.csv") } else { String::new() },
+        me = if model_exchange {
+            format!(" --model-exchange {model} --tolerance {}", options.rel_tol)
+        } else {
+            String::new()
+        },
+    ));
     let spec = SystemSpec {
         components: vec![component],
         start: options.start,
         stop: options.stop,
         step,
         outputs: Some(Outputs {
-            names: reference.columns.iter().map(|c| format!("{model}.{c}")).collect(),
+            names: columns.iter().map(|c| format!("{model}.{c}")).collect(),
             origin: format!("{model}_ref.csv"),
         }),
         tolerance: model_exchange.then_some(options.rel_tol),
@@ -251,7 +348,8 @@ fn run_and_judge(
     }
     csv.finish().map_err(|e| e.to_string())?;
     // The file as written is what the cross-check judges.
-    let result = InputTable::read(&out).map_err(|e| e.to_string())?;
+    let result = InputTable::read_as(&out, Reading::Result).map_err(|e| e.to_string())?;
+    judged.worst = worst_deviation(&result, &reference, options.start, options.stop);
     match validate_result(&result, &reference, options.start, options.stop) {
         None => Ok(()),
         Some(problem) => Err(problem),
@@ -285,5 +383,53 @@ mod tests {
             Options::parse("StartTime, 0\nStopTime, 1\nStepSize, 0.1\nRelTol, 1e-4\n", "o").unwrap(),
             Options { start: 0.0, stop: 1.0, step: 0.1, rel_tol: 1e-4 }
         );
+    }
+
+    #[test]
+    fn fmpys_conventions_are_read_nan_and_booleans_as_values_and_text_compared_as_text() {
+        // fmpy writes nan where a variable has no number, True/False for Booleans; a String column is text.
+        let reference = "time,y,on,mode\n0,nan,True,\"a, b\"\n0.5,1,False,c\n1,2,True,c\n";
+        let reference = InputTable::parse_as(reference, "ref.csv", Reading::Result).unwrap();
+        assert_eq!(reference.columns, ["y", "on"]);
+        assert!(reference.values[0][0].is_nan() && reference.values[0][1] == 1.0 && reference.values[1][1] == 0.0);
+        assert_eq!(reference.text, [("mode".to_string(), vec!["a, b".to_string(), "c".into(), "c".into()])]);
+        let same = "time,y,on,mode\n0,0,1,\"a, b\"\n0.5,1,0,c\n1,2,1,c\n";
+        let same = InputTable::parse_as(same, "out.csv", Reading::Result).unwrap();
+        assert_eq!(
+            validate_result(&same, &reference, 0.0, 1.0),
+            None,
+            "where the reference is nan, nothing is outside"
+        );
+        let other = InputTable::parse_as("time,y,on,mode\n0,0,1,x\n0.5,1,0,x\n1,2,1,c\n", "o.csv", Reading::Result);
+        assert_eq!(
+            validate_result(&other.unwrap(), &reference, 0.0, 1.0).as_deref(),
+            Some("More than 10% of the samples of variable \"mode\" differ from the reference")
+        );
+        let without = InputTable::parse_as("time,y,on\n0,0,1\n1,2,1\n", "o.csv", Reading::Result).unwrap();
+        assert_eq!(validate_result(&without, &reference, 0.0, 1.0).as_deref(), Some("Variable \"mode\" is missing"));
+        // An FMI 3.0 array's cell of numbers is numbers, not text.
+        let arrays = InputTable::parse_as("time,u,s\n0,1 nan,x y\n", "r.csv", Reading::Result).unwrap();
+        assert_eq!((arrays.columns.len(), arrays.text.len()), (2, 1), "{:?}", arrays.columns);
+        // An input file stays numbers only.
+        let refused = InputTable::parse("time,u\n0,nan\n", "in.csv").unwrap_err().to_string();
+        assert!(refused.contains("\"nan\" is not a finite number"), "{refused}");
+    }
+
+    #[test]
+    fn the_worst_deviation_names_the_variable_its_size_and_time() {
+        let reference = table(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)]);
+        let result = table(&[(0.0, 0.0), (0.5, 0.5), (1.5, 1.75), (2.0, 2.0)]);
+        let worst = worst_deviation(&result, &reference, 0.0, 2.0).unwrap();
+        assert_eq!((worst.variable.as_str(), worst.size, worst.time), ("y", 0.25, 1.5));
+        assert_eq!(worst_deviation(&result, &reference, 0.0, 1.0).unwrap().size, 0.0, "only inside the window");
+        let judged = Judged {
+            command: Some("cablesim run M.fmu --start 0 --stop 2 --step 0.5 --outputs y".into()),
+            problem: None,
+            worst: Some(worst),
+        };
+        let text = readme("0.1.0", false, &judged);
+        assert!(text.contains("\n    cablesim run M.fmu --start 0 --stop 2 --step 0.5 --outputs y\n"), "{text}");
+        assert!(text.contains("The largest deviation from the reference (interpolated linearly at the result's times): y by 2.500e-1 at t = 1.5 s."), "{text}");
+        assert!(!text.contains('<'), "no placeholders: {text}");
     }
 }

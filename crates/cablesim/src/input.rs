@@ -32,36 +32,85 @@ pub struct InputTable {
     pub file_columns: Vec<usize>,
     /// The integers an f64 cannot hold exactly, by (row, column): their values as written.
     pub wide: BTreeMap<(usize, usize), i128>,
+    /// Columns of text (a String variable's, in a result or a reference: [`Reading::Result`]): name and cells.
+    pub text: Vec<(String, Vec<String>)>,
+}
+
+/// What a table is read as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    /// Signals to feed an FMU: every cell a finite number (or `true`/`false`).
+    Input,
+    /// A run's result or a cross-check reference, as fmpy and cablesim write them: `nan` is a value, and a column
+    /// whose first cell is not a number is a column of text.
+    Result,
+}
+
+/// The cells of one CSV line: split at commas outside double quotes (RFC 4180: `""` inside quotes is a quote).
+fn cells(line: &str) -> Vec<String> {
+    let (mut cells, mut cell, mut quoted) = (vec![], String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cell.push('"');
+                chars.next();
+            }
+            '"' => {
+                quoted = !quoted;
+                cell.push('"');
+            }
+            ',' if !quoted => cells.push(std::mem::take(&mut cell)),
+            c => cell.push(c),
+        }
+    }
+    cells.push(cell);
+    cells
 }
 
 /// 2^53: below it every whole number is an f64 exactly.
 const F64_EXACT_INTEGERS: f64 = 9_007_199_254_740_992.0;
 
-/// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column.
-fn number(text: &str) -> Option<f64> {
+/// One cell's text as a number: a decimal number, or `true`/`false` (`True`/`False`: 1/0) for a Boolean column;
+/// `nan` too when reading a result.
+fn number(text: &str, reading: Reading) -> Option<f64> {
     match text.trim() {
         "true" | "True" => Some(1.0),
         "false" | "False" => Some(0.0),
+        "nan" | "NaN" if reading == Reading::Result => Some(f64::NAN),
         t => t.parse::<f64>().ok().filter(|v| v.is_finite()),
     }
 }
 
-fn unquoted(cell: &str) -> &str {
+fn unquoted(cell: &str) -> String {
     let t = cell.trim();
-    t.strip_prefix('"').and_then(|t| t.strip_suffix('"')).unwrap_or(t)
+    match t.strip_prefix('"').and_then(|t| t.strip_suffix('"')) {
+        Some(inner) => inner.replace("\"\"", "\""),
+        None => t.to_owned(),
+    }
 }
 
 impl InputTable {
     pub fn read(path: &Path) -> Result<InputTable> {
+        InputTable::read_as(path, Reading::Input)
+    }
+
+    /// Reads the table at `path` as `reading` says.
+    pub fn read_as(path: &Path, reading: Reading) -> Result<InputTable> {
         let text = std::fs::read_to_string(path).at(path)?;
-        InputTable::parse(&text, &path.display().to_string())
+        InputTable::parse_as(&text, &path.display().to_string(), reading)
     }
 
     /// Parses the text of an input file; errors name `origin`, and the row (the file's line) and the column.
     pub fn parse(text: &str, origin: &str) -> Result<InputTable> {
+        InputTable::parse_as(text, origin, Reading::Input)
+    }
+
+    /// Parses a table as `reading` says; errors name `origin`, and the row (the file's line) and the column.
+    pub fn parse_as(text: &str, origin: &str, reading: Reading) -> Result<InputTable> {
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or_else(|| fail!("{origin}: the input file is empty"))?;
-        let names: Vec<String> = header.split(',').map(|c| unquoted(c).to_owned()).collect();
+        let names: Vec<String> = cells(header).iter().map(|c| unquoted(c)).collect();
         if names.first().map(String::as_str) != Some("time") {
             return Err(fail!("{origin}: line 1: the first column must be \"time\", not \"{}\"", names[0]));
         }
@@ -76,11 +125,12 @@ impl InputTable {
         }
         let (mut times, mut values, mut line_numbers) = (vec![], vec![], vec![]);
         let mut wide = BTreeMap::new();
-        // The number of elements in each column of the file, set by its first row.
+        // The number of elements in each column of the file, set by its first row (0: a column of text).
         let mut widths: Vec<usize> = vec![];
+        let mut text_cells: Vec<Vec<String>> = vec![vec![]; names.len()];
         for (index, line) in lines {
             let row = index + 1;
-            let cells: Vec<&str> = line.split(',').collect();
+            let cells = cells(line);
             if cells.len() != names.len() {
                 return Err(fail!(
                     "{origin}: line {row}: {} values, the header has {} columns",
@@ -91,8 +141,18 @@ impl InputTable {
             let mut numbers = Vec::with_capacity(cells.len());
             for (k, cell) in cells.iter().enumerate() {
                 let text = unquoted(cell);
+                // A cell of numbers, one or an array's separated by spaces, is not text.
+                let numbers_only = || text.split_whitespace().all(|part| number(part, reading).is_some());
+                let is_text = |first: bool| reading == Reading::Result && k > 0 && (!first || !numbers_only());
+                if widths.get(k) == Some(&0) || (widths.len() == k && is_text(true)) {
+                    if widths.len() == k {
+                        widths.push(0);
+                    }
+                    text_cells[k].push(text);
+                    continue;
+                }
                 let parts: Vec<&str> = text.split_whitespace().collect();
-                let parts = if parts.is_empty() { vec![text] } else { parts };
+                let parts = if parts.is_empty() { vec![text.as_str()] } else { parts };
                 let width = *widths.get(k).unwrap_or(&parts.len());
                 if k == 0 && width != 1 || parts.len() != width {
                     return Err(fail!(
@@ -107,7 +167,7 @@ impl InputTable {
                     widths.push(width);
                 }
                 for part in parts {
-                    let v = number(part).ok_or_else(|| {
+                    let v = number(part, reading).ok_or_else(|| {
                         fail!(
                             "{origin}: line {row}, column {} ({}): \"{}\" is not a finite number",
                             k + 1,
@@ -138,8 +198,11 @@ impl InputTable {
             return Err(fail!("{origin}: the input file has a header but no rows"));
         }
         let (mut flat, mut elements, mut file_columns) = (vec![], vec![], vec![]);
+        let mut text = vec![];
         for (k, (name, &width)) in columns.iter().zip(&widths[1..]).enumerate() {
-            if width == 1 {
+            if width == 0 {
+                text.push((name.clone(), std::mem::take(&mut text_cells[k + 1])));
+            } else if width == 1 {
                 flat.push(name.clone());
                 elements.push(None);
             } else {
@@ -149,7 +212,17 @@ impl InputTable {
             file_columns.extend(std::iter::repeat_n(k + 2, width));
         }
         let lines = line_numbers;
-        Ok(InputTable { origin: origin.to_owned(), columns: flat, times, values, lines, elements, file_columns, wide })
+        Ok(InputTable {
+            origin: origin.to_owned(),
+            columns: flat,
+            times,
+            values,
+            lines,
+            elements,
+            file_columns,
+            wide,
+            text,
+        })
     }
 
     /// Row `row`'s cell in `column` as a value of `kind`, exactly (see [`Kind::from_number`]); `None` where the

@@ -597,9 +597,17 @@ fn cross_check(args: CrossCheckArgs) -> Result<()> {
     }
     let passed = imported.iter().filter(|i| i.problem.is_none()).count();
     for i in &imported {
+        let worst = i
+            .worst
+            .as_ref()
+            .map(|w| match w.size {
+                0.0 => " (equal to the reference)".to_owned(),
+                size => format!(" (largest deviation: {} by {size:.3e} at t = {} s)", w.variable, w.time),
+            })
+            .unwrap_or_default();
         match &i.problem {
-            None => println!("passed  {}", i.results.display()),
-            Some(p) => println!("FAILED  {}: {p}", i.results.display()),
+            None => println!("passed  {}{worst}", i.results.display()),
+            Some(p) => println!("FAILED  {}: {p}{worst}", i.results.display()),
         }
     }
     println!("{passed} of {} passed", imported.len());
