@@ -1,11 +1,14 @@
 //! Reads an SSP 1.0 system (`SystemStructure.ssd`, inside an `.ssp` zip or in a folder): components with
-//! their sources, component-to-component connections, inline or `.ssv` parameter values, and the default
-//! experiment. Namespace prefixes are ignored; elements this master does not use are skipped.
+//! their sources and declared connectors, component-to-component connections with their linear transformations,
+//! inline or `.ssv` parameter values through their parameter mappings (`.ssm` or inline: renamed, linearly
+//! transformed), and the default experiment. Namespace prefixes are ignored; elements this master does not use
+//! are skipped, and the parts of SSP it would otherwise ignore (map transformations, a binding's `prefix`) are
+//! refused, named.
 
 use std::path::{Path, PathBuf};
 
 use super::error::{fail, Context, Result};
-use super::system::{ComponentSpec, ConnectionSpec};
+use super::system::{ComponentSpec, ConnectionSpec, Connector, Linear};
 use fmi_import::archive::Checked;
 use fmi_import::fmu::{unpack, Unpacked};
 use fmi_import::xml::from_xml;
@@ -19,6 +22,10 @@ pub struct SspComponent {
     pub entry: String,
     /// (variable name, value as text) from the component's parameter bindings.
     pub parameters: Vec<(String, String)>,
+    /// Its declared `<ssd:Connectors>` (empty where it declares none).
+    pub connectors: Vec<Connector>,
+    /// Whether it has a `<ssd:Connectors>` element: then a connection may use only those connectors.
+    pub declares_connectors: bool,
     /// Its communication step: `osp:StepSizeHint` in a `com.opensimulationplatform` annotation, as libcosim
     /// reads it.
     pub step_size_hint: Option<f64>,
@@ -30,6 +37,8 @@ pub struct SspConnection {
     pub start_connector: String,
     pub end_element: String,
     pub end_connector: String,
+    /// Its `ssc:LinearTransformation`.
+    pub linear: Option<Linear>,
 }
 
 #[derive(Debug)]
@@ -136,10 +145,103 @@ mod raw {
         pub name: Option<String>,
         #[serde(rename = "@source")]
         pub source: Option<String>,
+        #[serde(rename = "Connectors")]
+        pub connectors: Option<Connectors>,
         #[serde(rename = "ParameterBindings")]
         pub bindings: Option<ParameterBindings>,
         #[serde(rename = "Annotations")]
         pub annotations: Option<Annotations>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct Connectors {
+        #[serde(rename = "Connector", default)]
+        pub connectors: Vec<Connector>,
+    }
+
+    /// A connector: its name, kind and type (one child of `ssc:Real`, `ssc:Integer`, … ).
+    #[derive(Deserialize)]
+    pub struct Connector {
+        #[serde(rename = "@name")]
+        pub name: Option<String>,
+        #[serde(rename = "@kind")]
+        pub kind: Option<String>,
+        #[serde(rename = "Real")]
+        pub real: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "Integer")]
+        pub integer: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "Boolean")]
+        pub boolean: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "String")]
+        pub string: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "Enumeration")]
+        pub enumeration: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "Binary")]
+        pub binary: Option<serde::de::IgnoredAny>,
+    }
+
+    impl Connector {
+        /// The type its child declares, if any.
+        pub fn ty(&self) -> Option<&'static str> {
+            [
+                (self.real.is_some(), "Real"),
+                (self.integer.is_some(), "Integer"),
+                (self.boolean.is_some(), "Boolean"),
+                (self.string.is_some(), "String"),
+                (self.enumeration.is_some(), "Enumeration"),
+                (self.binary.is_some(), "Binary"),
+            ]
+            .into_iter()
+            .find_map(|(present, name)| present.then_some(name))
+        }
+    }
+
+    /// `ssc:LinearTransformation`: factor 1 and offset 0 unless given.
+    #[derive(Deserialize)]
+    pub struct LinearTransformation {
+        #[serde(rename = "@factor")]
+        pub factor: Option<String>,
+        #[serde(rename = "@offset")]
+        pub offset: Option<String>,
+    }
+
+    /// The transformations SSP 1.0 offers on a connection or a mapping entry.
+    #[derive(Deserialize, Default)]
+    pub struct Transformations {
+        #[serde(rename = "LinearTransformation")]
+        pub linear: Option<LinearTransformation>,
+        #[serde(rename = "BooleanMappingTransformation")]
+        pub boolean_map: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "IntegerMappingTransformation")]
+        pub integer_map: Option<serde::de::IgnoredAny>,
+        #[serde(rename = "EnumerationMappingTransformation")]
+        pub enumeration_map: Option<serde::de::IgnoredAny>,
+    }
+
+    /// `ssd:ParameterMapping`: an `.ssm` file, or one inline.
+    #[derive(Deserialize)]
+    pub struct ParameterMappingRef {
+        #[serde(rename = "@source")]
+        pub source: Option<String>,
+        #[serde(rename = "ParameterMapping")]
+        pub mapping: Option<ParameterMapping>,
+    }
+
+    /// The root of an `.ssm` file.
+    #[derive(Deserialize)]
+    pub struct ParameterMapping {
+        #[serde(rename = "MappingEntry", default)]
+        pub entries: Vec<MappingEntry>,
+    }
+
+    #[derive(Deserialize)]
+    pub struct MappingEntry {
+        #[serde(rename = "@source")]
+        pub source: Option<String>,
+        #[serde(rename = "@target")]
+        pub target: Option<String>,
+        #[serde(flatten)]
+        pub transformations: Transformations,
     }
 
     #[derive(Deserialize)]
@@ -152,8 +254,12 @@ mod raw {
     pub struct ParameterBinding {
         #[serde(rename = "@source")]
         pub source: Option<String>,
+        #[serde(rename = "@prefix")]
+        pub prefix: Option<String>,
         #[serde(rename = "ParameterValues")]
         pub values: Option<ParameterValues>,
+        #[serde(rename = "ParameterMapping")]
+        pub mapping: Option<ParameterMappingRef>,
     }
 
     #[derive(Deserialize)]
@@ -213,6 +319,8 @@ mod raw {
         pub end_element: Option<String>,
         #[serde(rename = "@endConnector")]
         pub end_connector: Option<String>,
+        #[serde(flatten)]
+        pub transformations: Transformations,
     }
 
     impl Parameter {
@@ -296,15 +404,39 @@ fn component(c: raw::Component, root: &Path, what: &str) -> Result<SspComponent>
     let entry = source.strip_prefix("file:").map(|s| s.trim_start_matches("//")).unwrap_or(&source).to_owned();
     let mut parameters = vec![];
     for binding in c.bindings.map(|b| b.bindings).unwrap_or_default() {
+        if let Some(prefix) = binding.prefix.filter(|p| !p.is_empty()) {
+            return Err(fail!(
+                "{what}: component {name}: a ParameterBinding with prefix=\"{prefix}\", which cablesim does not apply"
+            ));
+        }
+        let mut bound = vec![];
         if let Some(src) = binding.source {
             let text =
                 std::fs::read_to_string(root.join(&src)).map_err(|e| fail!("{what}: parameter file {src}: {e}"))?;
-            parameters.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
+            bound.extend(from_xml::<raw::ParameterSet>(&text).context(|| src.clone())?.pairs());
         }
         if let Some(set) = binding.values.and_then(|v| v.set) {
-            parameters.extend(set.pairs());
+            bound.extend(set.pairs());
         }
+        if let Some(mapping) = binding.mapping {
+            let at = format!("{what}: component {name}: the parameter mapping");
+            bound = mapped(bound, mapping_entries(mapping, root, &at)?, &at)?;
+        }
+        parameters.extend(bound);
     }
+    let declares_connectors = c.connectors.is_some();
+    let connectors = c
+        .connectors
+        .map(|c| c.connectors)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|k| {
+            let connector = k.name.clone().ok_or_else(|| fail!("{what}: component {name}: a Connector has no name"))?;
+            let kind =
+                k.kind.clone().ok_or_else(|| fail!("{what}: component {name}: connector {connector} has no kind"))?;
+            Ok(Connector { name: connector, kind, ty: k.ty(), origin: format!("{what}: component {name}") })
+        })
+        .collect::<Result<Vec<Connector>>>()?;
     let mut step_size_hint = None;
     for a in osp_annotations(c.annotations) {
         if let Some(hint) = a.step_size_hint {
@@ -315,7 +447,78 @@ fn component(c: raw::Component, root: &Path, what: &str) -> Result<SspComponent>
         }
     }
     let source = root.join(&entry);
-    Ok(SspComponent { name, source, entry, parameters, step_size_hint })
+    Ok(SspComponent { name, source, entry, parameters, connectors, declares_connectors, step_size_hint })
+}
+
+/// The transformation SSP gives a connection or a mapping entry: a linear one, read; a map transformation is
+/// refused (`what` names the connection or the entry).
+fn transformation(t: raw::Transformations, what: &str) -> Result<Option<Linear>> {
+    for (present, kind) in [
+        (t.boolean_map.is_some(), "BooleanMappingTransformation"),
+        (t.integer_map.is_some(), "IntegerMappingTransformation"),
+        (t.enumeration_map.is_some(), "EnumerationMappingTransformation"),
+    ] {
+        if present {
+            return Err(fail!("{what}: an ssc:{kind}, which cablesim does not apply (only ssc:LinearTransformation)"));
+        }
+    }
+    let Some(linear) = t.linear else { return Ok(None) };
+    let number = |key: &str, text: Option<String>, default: f64| match text {
+        None => Ok(default),
+        Some(v) => v
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| fail!("{what}: ssc:LinearTransformation {key}=\"{v}\" is not a finite number")),
+    };
+    Ok(Some(Linear { factor: number("factor", linear.factor, 1.0)?, offset: number("offset", linear.offset, 0.0)? }))
+}
+
+/// The entries of a binding's parameter mapping (inline, or its `.ssm` file): (source name, target name,
+/// transformation).
+fn mapping_entries(
+    m: raw::ParameterMappingRef,
+    root: &Path,
+    at: &str,
+) -> Result<Vec<(String, String, Option<Linear>)>> {
+    let mut entries = vec![];
+    if let Some(src) = m.source {
+        let text = std::fs::read_to_string(root.join(&src)).map_err(|e| fail!("{at} {src}: {e}"))?;
+        entries.extend(from_xml::<raw::ParameterMapping>(&text).context(|| src.clone())?.entries);
+    }
+    entries.extend(m.mapping.map(|m| m.entries).unwrap_or_default());
+    entries
+        .into_iter()
+        .map(|e| {
+            let source = e.source.ok_or_else(|| fail!("{at}: a MappingEntry has no source"))?;
+            let target = e.target.ok_or_else(|| fail!("{at}: the MappingEntry of {source} has no target"))?;
+            let linear = transformation(e.transformations, &format!("{at}: the MappingEntry {source} -> {target}"))?;
+            Ok((source, target, linear))
+        })
+        .collect()
+}
+
+/// The bound values through the mapping: a parameter an entry names goes to its target, transformed; the others
+/// keep their names (as SSP says).
+fn mapped(
+    bound: Vec<(String, String)>,
+    entries: Vec<(String, String, Option<Linear>)>,
+    at: &str,
+) -> Result<Vec<(String, String)>> {
+    bound
+        .into_iter()
+        .map(|(name, value)| match entries.iter().find(|(source, _, _)| *source == name) {
+            None => Ok((name, value)),
+            Some((_, target, None)) => Ok((target.clone(), value)),
+            Some((_, target, Some(l))) => {
+                let x = value.trim().parse::<f64>().map_err(|_| {
+                    fail!("{at}: the MappingEntry {name} -> {target} transforms \"{value}\", which is not a number")
+                })?;
+                Ok((target.clone(), (l.factor * x + l.offset).to_string()))
+            }
+        })
+        .collect()
 }
 
 /// A connection between two components' connectors (a connection to the system's own connectors is refused).
@@ -323,11 +526,16 @@ fn connection(c: raw::Connection, what: &str) -> Result<SspConnection> {
     let get = |k: &str, v: Option<String>| {
         v.ok_or_else(|| fail!("{what}: a Connection has no {k} (only connections between components are supported)"))
     };
+    let (start_element, start_connector) =
+        (get("startElement", c.start_element)?, get("startConnector", c.start_connector)?);
+    let (end_element, end_connector) = (get("endElement", c.end_element)?, get("endConnector", c.end_connector)?);
+    let shown = format!("{what}: connection {start_element}.{start_connector} -> {end_element}.{end_connector}");
     Ok(SspConnection {
-        start_element: get("startElement", c.start_element)?,
-        start_connector: get("startConnector", c.start_connector)?,
-        end_element: get("endElement", c.end_element)?,
-        end_connector: get("endConnector", c.end_connector)?,
+        linear: transformation(c.transformations, &shown)?,
+        start_element,
+        start_connector,
+        end_element,
+        end_connector,
     })
 }
 
@@ -342,6 +550,7 @@ impl SspSystem {
                     fmu: c.source.clone(),
                     shown: format!("{}: {}", self.path.display(), c.entry),
                     step: c.step_size_hint,
+                    connectors: c.connectors.clone(),
                     ..ComponentSpec::default()
                 };
                 let origin = format!("{}: the parameter binding of {}", self.path.display(), c.name);
@@ -357,11 +566,13 @@ impl SspSystem {
         self.connections
             .iter()
             .map(|c| {
-                ConnectionSpec::new(
+                let mut spec = ConnectionSpec::new(
                     (&c.start_element, &c.start_connector),
                     (&c.end_element, &c.end_connector),
                     &self.path.display().to_string(),
-                )
+                );
+                spec.linear = c.linear;
+                spec
             })
             .collect()
     }
@@ -409,7 +620,22 @@ impl SspSystem {
             system.components.push(component(c, &root, &what)?);
         }
         for c in connections {
-            system.connections.push(connection(c, &what)?);
+            let c = connection(c, &what)?;
+            for (element, connector) in [(&c.start_element, &c.start_connector), (&c.end_element, &c.end_connector)] {
+                let Some(component) = system.components.iter().find(|k| k.name == *element) else { continue };
+                let declared = component.connectors.iter().map(|k| k.name.as_str());
+                if component.declares_connectors && !declared.clone().any(|k| k == connector) {
+                    return Err(fail!(
+                        "{what}: connection {}.{} -> {}.{}: component {element} declares no connector {connector}{}",
+                        c.start_element,
+                        c.start_connector,
+                        c.end_element,
+                        c.end_connector,
+                        crate::names::did_you_mean(connector, declared)
+                    ));
+                }
+            }
+            system.connections.push(c);
         }
         if system.components.is_empty() {
             return Err(fail!("{what}: the system has no components"));
@@ -442,7 +668,7 @@ mod tests {
     <s:Annotations><s:Annotation type="vendor"><anything deep="1"><Component name="not-a-component"/></anything></s:Annotation></s:Annotations>
     <s:Elements>
       <s:Component name="a" type="application/x-fmu-sharedlibrary" source="resources/a.fmu">
-        <s:Connectors><s:Connector name="y" kind="output"><Real/></s:Connector></s:Connectors>
+        <s:Connectors><s:Connector name="y" kind="output"><Real/></s:Connector><s:Connector name="u" kind="input"><Real/></s:Connector></s:Connectors>
         <s:ParameterBindings>
           <s:ParameterBinding source="resources/p.ssv"/>
           <s:ParameterBinding>

@@ -76,6 +76,20 @@ pub struct ComponentSpec {
     /// Co-simulation (the FMU steps itself), or model exchange (cablesim integrates it, with the system's
     /// other model-exchange components, at the base step's communication points).
     pub interface: Interface,
+    /// The connectors a system declares for it (SSP's `<ssd:Connectors>`), checked against the FMU's variables.
+    pub connectors: Vec<Connector>,
+}
+
+/// A connector a system declares for a component: a variable of its FMU, with the causality `kind` (SSP's words:
+/// input, output, inout, parameter, calculatedParameter) and the type `ty` (Real, Integer, Boolean, String,
+/// Enumeration, Binary) it must have.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Connector {
+    pub name: String,
+    pub kind: String,
+    pub ty: Option<&'static str>,
+    /// Where it was declared.
+    pub origin: String,
 }
 
 impl ComponentSpec {
@@ -96,11 +110,25 @@ pub struct ConnectionSpec {
     pub to: (String, String),
     /// Where it was declared (`--connect a.y=b.u`, `CableRobot.ssp`).
     pub origin: String,
+    /// The target takes `factor * source + offset` (an SSP `ssc:LinearTransformation`; Reals only).
+    pub linear: Option<Linear>,
+}
+
+/// `y = factor x + offset`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linear {
+    pub factor: f64,
+    pub offset: f64,
 }
 
 impl ConnectionSpec {
     pub fn new(from: (&str, &str), to: (&str, &str), origin: &str) -> ConnectionSpec {
-        ConnectionSpec { from: (from.0.into(), from.1.into()), to: (to.0.into(), to.1.into()), origin: origin.into() }
+        ConnectionSpec {
+            from: (from.0.into(), from.1.into()),
+            to: (to.0.into(), to.1.into()),
+            origin: origin.into(),
+            linear: None,
+        }
     }
 }
 
@@ -108,6 +136,64 @@ impl std::fmt::Display for ConnectionSpec {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}.{} -> {}.{}", self.from.0, self.from.1, self.to.0, self.to.1)
     }
+}
+
+/// A system's declared connector against the FMU: its variable exists, with the causality its kind says and the
+/// type it declares.
+fn check_connector(slave: &Slave, connector: &Connector) -> Result<()> {
+    let at = || format!("{}: connector {}.{}", connector.origin, slave.name, connector.name);
+    let variable = &slave.elements(&connector.name).context(at)?[0];
+    let causalities: &[Causality] = match connector.kind.as_str() {
+        "input" => &[Causality::Input],
+        "output" => &[Causality::Output],
+        "inout" => &[Causality::Input, Causality::Output],
+        "parameter" => &[Causality::Parameter],
+        "calculatedParameter" => &[Causality::CalculatedParameter],
+        other => {
+            return Err(fail!(
+                "{}: kind \"{other}\" is none of SSP's (input, output, inout, parameter, calculatedParameter)",
+                at()
+            ))
+        }
+    };
+    if !causalities.contains(&variable.causality) {
+        return Err(fail!(
+            "{}: declared of kind {}, but the FMU's {} is {}",
+            at(),
+            connector.kind,
+            variable.name,
+            if variable.structural { "structuralParameter" } else { variable.causality.word() }
+        ));
+    }
+    let ty = ssp_type(variable);
+    if let Some(declared) = connector.ty.filter(|&declared| Some(declared) != ty) {
+        return Err(fail!(
+            "{}: declared {declared}, but the FMU's {} is {}",
+            at(),
+            variable.name,
+            ty.unwrap_or("a Clock")
+        ));
+    }
+    Ok(())
+}
+
+/// A variable's type in SSP's words: Real (FMI 3.0's Float32 and Float64), Integer (every integer width),
+/// Boolean, String, Enumeration, Binary; none for a Clock.
+fn ssp_type(v: &ScalarVariable) -> Option<&'static str> {
+    use fmi_import::description::Fmi3Type as T;
+    if v.enumeration {
+        return Some("Enumeration");
+    }
+    Some(match v.fmi3.map(|f| f.ty) {
+        Some(T::Float32 | T::Float64) => "Real",
+        Some(T::Int8 | T::UInt8 | T::Int16 | T::UInt16 | T::Int32 | T::UInt32 | T::Int64 | T::UInt64) => "Integer",
+        Some(T::Boolean) => "Boolean",
+        Some(T::String) => "String",
+        Some(T::Binary) => "Binary",
+        Some(T::Enumeration) => "Enumeration",
+        Some(T::Clock) => return None,
+        None => v.var_type.name(),
+    })
 }
 
 /// What a run does when a component discards a step.
@@ -341,6 +427,7 @@ struct Link {
     sample: Option<Value>,
     /// The value last set into a model-exchange target (see [`System::set_discrete`]).
     last_set: Option<Value>,
+    linear: Option<Linear>,
 }
 
 /// How a discrete input (a link's target or an input file's column) is set: at once into a co-simulation
@@ -400,6 +487,21 @@ struct RealGroup {
     src_refs: Reals,
     dst_refs: Reals,
     buffer: Vec<f64>,
+    /// Where some connection of the group transforms its value: (factor, offset) per target, in order.
+    linear: Option<Vec<Linear>>,
+}
+
+impl RealGroup {
+    /// The sources' values, read into the buffer and transformed as the connections say.
+    fn read(&mut self, slaves: &[Slave]) -> Result<()> {
+        slaves[self.src].get_reals(&self.src_refs, &mut self.buffer)?;
+        if let Some(linear) = &self.linear {
+            for (v, l) in self.buffer.iter_mut().zip(linear) {
+                *v = l.factor * *v + l.offset;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// One component's recorded Reals: read with one fmi2GetReal into `values`, then put into their columns.
@@ -489,7 +591,11 @@ impl System {
                 (Interface::CoSimulation, None, Some(_)) => Interface::ModelExchange,
                 (interface, _, _) => interface,
             };
-            slaves.push(Slave::instantiate(fmu.clone(), &c.name, spec.log_all, interface)?);
+            let slave = Slave::instantiate(fmu.clone(), &c.name, spec.log_all, interface)?;
+            for connector in &c.connectors {
+                check_connector(&slave, connector)?;
+            }
+            slaves.push(slave);
         }
         let decimation =
             spec.components.iter().map(|c| decimation_factor(c, spec.step)).collect::<Result<Vec<u64>>>()?;
@@ -531,19 +637,23 @@ impl System {
         }
         let mut groups: Vec<RealGroup> = vec![];
         for l in links.iter().filter(|l| l.src_var.var_type == VarType::Real) {
-            match groups.iter_mut().find(|g| g.src == l.src && g.dst == l.dst) {
-                Some(g) => {
-                    g.src_refs.push(l.src_var.value_reference);
-                    g.dst_refs.push(l.dst_var.value_reference);
-                    g.buffer.push(0.0);
-                }
+            let k = match groups.iter().position(|g| g.src == l.src && g.dst == l.dst) {
+                Some(k) => k,
                 None => {
-                    let mut g = RealGroup { src: l.src, dst: l.dst, period: l.period, ..RealGroup::default() };
-                    g.src_refs.push(l.src_var.value_reference);
-                    g.dst_refs.push(l.dst_var.value_reference);
-                    g.buffer.push(0.0);
-                    groups.push(g);
+                    groups.push(RealGroup { src: l.src, dst: l.dst, period: l.period, ..RealGroup::default() });
+                    groups.len() - 1
                 }
+            };
+            let g = &mut groups[k];
+            g.src_refs.push(l.src_var.value_reference);
+            g.dst_refs.push(l.dst_var.value_reference);
+            g.buffer.push(0.0);
+            if let Some(linear) = l.linear {
+                let identity = Linear { factor: 1.0, offset: 0.0 };
+                let each = g.linear.get_or_insert_with(|| vec![identity; g.buffer.len() - 1]);
+                each.push(linear);
+            } else if let Some(each) = &mut g.linear {
+                each.push(Linear { factor: 1.0, offset: 0.0 });
             }
         }
         for g in &mut groups {
@@ -782,6 +892,14 @@ impl System {
             if src_var.var_type != dst_var.var_type {
                 return Err(fail!("types differ ({} to {})", src_var.var_type.name(), dst_var.var_type.name()));
             }
+            if c.linear.is_some() && src_var.var_type != VarType::Real {
+                return Err(fail!(
+                    "a linear transformation applies to Reals, and {}.{} is {}",
+                    c.from.0,
+                    src_var.name,
+                    src_var.var_type.name()
+                ));
+            }
             if src_var.causality != Causality::Output {
                 return Err(fail!(
                     "{}.{} is not an output (causality {})",
@@ -806,6 +924,7 @@ impl System {
                 period,
                 sample: None,
                 last_set: None,
+                linear: c.linear,
             });
         }
         Ok(links)
@@ -992,7 +1111,7 @@ impl System {
         for &k in groups {
             let g = &mut self.groups[k];
             if tick.is_multiple_of(g.period) {
-                self.slaves[g.src].get_reals(&g.src_refs, &mut g.buffer)?;
+                g.read(&self.slaves)?;
                 self.slaves[g.dst].set_reals(&g.dst_refs, &g.buffer)?;
             }
         }
@@ -1021,7 +1140,7 @@ impl System {
     /// The sampled exchange at `tick`: every due connection's source is read first, then every target is set.
     fn exchange_sampled(&mut self, tick: u64) -> Result<()> {
         for g in self.groups.iter_mut().filter(|g| tick.is_multiple_of(g.period)) {
-            self.slaves[g.src].get_reals(&g.src_refs, &mut g.buffer)?;
+            g.read(&self.slaves)?;
         }
         for l in self.links.iter_mut().filter(|l| tick.is_multiple_of(l.period)) {
             l.sample = Some(self.slaves[l.src].get(&l.src_var)?);

@@ -560,3 +560,150 @@ fn a_run_that_fails_at_initialization_writes_nothing_not_even_a_header() {
     );
     assert_eq!(std::fs::read_dir(&w.0).unwrap().count(), 0, "no r.csv, no partial, no header-only incomplete file");
 }
+
+/// An SSP folder in `dir/name` holding MassSpring as `m` and Passthrough as `p`, with `elements` (their
+/// `<ssd:Component>`s, between `<ssd:Elements>`) and `connections`; `files` are written beside it.
+fn ssp_of(dir: &Path, name: &str, elements: &str, connections: &str, files: &[(&str, &str)]) -> PathBuf {
+    let root = dir.join(name);
+    std::fs::create_dir_all(root.join("resources")).unwrap();
+    example_archive("MassSpring", &root.join("resources"), "MassSpring.fmu");
+    example_archive("Passthrough", &root.join("resources"), "Passthrough.fmu");
+    for (file, text) in files {
+        std::fs::write(root.join(file), text).unwrap();
+    }
+    std::fs::write(
+        root.join("SystemStructure.ssd"),
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" version="1.0" name="{name}">
+  <ssd:System name="{name}">
+    <ssd:Elements>{elements}</ssd:Elements>
+    <ssd:Connections>{connections}</ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"#
+        ),
+    )
+    .unwrap();
+    root
+}
+
+const M: &str = r#"<ssd:Component name="m" source="resources/MassSpring.fmu"/>"#;
+const P: &str = r#"<ssd:Component name="p" source="resources/Passthrough.fmu"/>"#;
+
+/// SSP as written: a connection's `ssc:LinearTransformation` is applied (p.y = 0.5 m.x + 1 at every row, to the
+/// last bit), a map transformation and a linear one on a non-Real are refused naming the connection.
+#[test]
+fn an_ssp_connections_linear_transformation_is_applied_and_a_map_one_refused() {
+    let w = scratch("ssp-linear");
+    let linear = r#"<ssd:Connection startElement="m" startConnector="x" endElement="p" endConnector="u"><ssc:LinearTransformation factor="0.5" offset="1"/></ssd:Connection>"#;
+    let ssp = ssp_of(&w.0, "linear", &format!("{M}{P}"), linear, &[]);
+    let (code, _, stderr) = cablesim(&["run", path(&ssp), "--outputs", "m.x,p.y", "--csv", "r.csv"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(w.0.join("r.csv")).unwrap();
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(v[2], 0.5 * v[1] + 1.0, "{line}");
+    }
+    let map = r#"<ssd:Connection startElement="m" startConnector="x" endElement="p" endConnector="u"><ssc:BooleanMappingTransformation/></ssd:Connection>"#;
+    let ssp = ssp_of(&w.0, "map", &format!("{M}{P}"), map, &[]);
+    let (code, _, stderr) = cablesim(&["run", path(&ssp)], &w.0);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("connection m.x -> p.u: an ssc:BooleanMappingTransformation, which cablesim does not apply"),
+        "{stderr}"
+    );
+    let bad = r#"<ssd:Connection startElement="m" startConnector="x" endElement="p" endConnector="u"><ssc:LinearTransformation factor="x2"/></ssd:Connection>"#;
+    let (code, _, stderr) = cablesim(&["run", path(&ssp_of(&w.0, "bad", &format!("{M}{P}"), bad, &[]))], &w.0);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("ssc:LinearTransformation factor=\"x2\" is not a finite number"), "{stderr}");
+}
+
+/// Declared connectors are checked against the FMU (exists, kind, type), and a connection may use only declared
+/// ones where a component declares any; each refusal names the connector and says what differs.
+#[test]
+fn an_ssps_connectors_are_checked_against_the_fmus_variables() {
+    let w = scratch("ssp-connectors");
+    let connection = r#"<ssd:Connection startElement="m" startConnector="x" endElement="p" endConnector="u"/>"#;
+    let with = |connectors: &str| {
+        format!(
+            r#"<ssd:Component name="m" source="resources/MassSpring.fmu"><ssd:Connectors>{connectors}</ssd:Connectors></ssd:Component>{P}"#
+        )
+    };
+    let run = |name: &str, connectors: &str| {
+        let ssp = ssp_of(&w.0, name, &with(connectors), connection, &[]);
+        cablesim(&["run", path(&ssp), "--stop", "0.01"], &w.0)
+    };
+    let (code, _, stderr) = run("good", r#"<ssd:Connector name="x" kind="output"><ssc:Real/></ssd:Connector>"#);
+    assert_eq!(code, 0, "{stderr}");
+    for (name, connectors, expected) in [
+        (
+            "kind",
+            r#"<ssd:Connector name="x" kind="input"><ssc:Real/></ssd:Connector>"#,
+            "connector m.x: declared of kind input, but the FMU's x is output",
+        ),
+        (
+            "type",
+            r#"<ssd:Connector name="x" kind="output"><ssc:Integer/></ssd:Connector>"#,
+            "connector m.x: declared Integer, but the FMU's x is Real",
+        ),
+        (
+            "name",
+            r#"<ssd:Connector name="x" kind="output"/><ssd:Connector name="xx" kind="output"><ssc:Real/></ssd:Connector>"#,
+            "connector m.xx: m (",
+        ),
+        (
+            "undeclared",
+            r#"<ssd:Connector name="v" kind="output"><ssc:Real/></ssd:Connector>"#,
+            "connection m.x -> p.u: component m declares no connector x",
+        ),
+        ("word", r#"<ssd:Connector name="x" kind="out"><ssc:Real/></ssd:Connector>"#, "kind \"out\" is none of SSP's"),
+    ] {
+        let (code, _, stderr) = run(name, connectors);
+        assert_eq!(code, 1, "{name}: {stderr}");
+        assert!(stderr.contains(expected), "{name}: {stderr}");
+    }
+}
+
+/// A binding's parameter mapping is applied: its entries rename a bound parameter and transform it linearly
+/// (inline and from an `.ssm` file), the others keep their names; a map transformation in an entry and a
+/// binding's prefix are refused, named.
+#[test]
+fn an_ssps_parameter_mapping_renames_and_transforms_the_bound_values() {
+    let w = scratch("ssp-mapping");
+    let set = r#"<ssv:ParameterSet version="1.0" name="s"><ssv:Parameters><ssv:Parameter name="stiffness"><ssv:Real value="3"/></ssv:Parameter><ssv:Parameter name="c"><ssv:Real value="0.25"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>"#;
+    let ssm = r#"<ssm:ParameterMapping xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" version="1.0"><ssm:MappingEntry source="stiffness" target="k"><ssc:LinearTransformation factor="2" offset="0.5"/></ssm:MappingEntry></ssm:ParameterMapping>"#;
+    let component = |mapping: &str, prefix: &str| {
+        format!(
+            r#"<ssd:Component name="m" source="resources/MassSpring.fmu"><ssd:ParameterBindings><ssd:ParameterBinding{prefix}><ssd:ParameterValues>{set}</ssd:ParameterValues>{mapping}</ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>"#
+        )
+    };
+    let values = |ssp: &Path| {
+        let (code, _, stderr) =
+            cablesim(&["run", path(ssp), "--stop", "0.01", "--outputs", "m.k,m.c", "--csv", "v.csv"], &w.0);
+        assert_eq!(code, 0, "{stderr}");
+        std::fs::read_to_string(w.0.join("v.csv")).unwrap().lines().nth(1).unwrap().to_owned()
+    };
+    let from_file = component(r#"<ssd:ParameterMapping source="map.ssm"/>"#, "");
+    assert_eq!(values(&ssp_of(&w.0, "file", &from_file, "", &[("map.ssm", ssm)])), "0.0,6.5,0.25", "k = 2 * 3 + 0.5");
+    let inline = component(&format!("<ssd:ParameterMapping>{}</ssd:ParameterMapping>", ssm), "");
+    assert_eq!(values(&ssp_of(&w.0, "inline", &inline, "", &[])), "0.0,6.5,0.25");
+    let refused = |name: &str, component: String, expected: &str| {
+        let (code, _, stderr) = cablesim(&["run", path(&ssp_of(&w.0, name, &component, "", &[]))], &w.0);
+        assert_eq!(code, 1, "{name}");
+        assert!(stderr.contains(expected), "{name}: {stderr}");
+    };
+    let map =
+        ssm.replace(r#"<ssc:LinearTransformation factor="2" offset="0.5"/>"#, "<ssc:IntegerMappingTransformation/>");
+    refused(
+        "entry-map",
+        component(&format!("<ssd:ParameterMapping>{map}</ssd:ParameterMapping>"), ""),
+        "the MappingEntry stiffness -> k: an ssc:IntegerMappingTransformation, which cablesim does not apply",
+    );
+    refused(
+        "prefix",
+        component("", r#" prefix="m.""#),
+        "a ParameterBinding with prefix=\"m.\", which cablesim does not apply",
+    );
+}
