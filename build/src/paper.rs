@@ -337,7 +337,7 @@ fn write_summary(path: &Path, plan: &Plan, runs: &[RunSummary]) -> Result<()> {
     #[derive(serde::Serialize)]
     struct Summary<'a> {
         spec: &'a Path,
-        ssp: &'a Path,
+        ssp: &'a str,
         schedule: &'a str,
         divergence_threshold: f64,
         runaway_threshold: f64,
@@ -347,7 +347,7 @@ fn write_summary(path: &Path, plan: &Plan, runs: &[RunSummary]) -> Result<()> {
     let first = runs.first().expect("two runs");
     let summary = Summary {
         spec: &plan.file,
-        ssp: &plan.ssp,
+        ssp: &plan.system,
         schedule: plan.schedule.word(),
         divergence_threshold: first.divergence,
         runaway_threshold: first.runaway,

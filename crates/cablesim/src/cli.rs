@@ -18,6 +18,14 @@ pub fn check_component_name(name: &str, shown: &str) -> Result<()> {
     Ok(())
 }
 
+/// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
+pub fn component_name(path: &std::path::Path) -> Result<String> {
+    let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
+    name.map(|n| n.to_string_lossy().into_owned()).filter(|n| !n.is_empty()).ok_or_else(|| {
+        Error::Invalid(format!("{}: cannot name a component after this path; give it one with --name", path.display()))
+    })
+}
+
 /// `LEFT=RIGHT`, both sides trimmed of surrounding space.
 pub fn split_pair(text: &str, option: &str) -> Result<(String, String)> {
     let (a, b) = text.split_once('=').ok_or_else(|| Error::option(option, text, "expected LEFT=RIGHT"))?;

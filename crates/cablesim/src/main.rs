@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cablesim::cli::{check_component_name, finite_time, qualified, split_pair, step_of};
+use cablesim::cli::{check_component_name, component_name, finite_time, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
 use cablesim::info::{is_system, listings, system_table, table};
 use cablesim::sinks::CsvWriter;
@@ -99,7 +99,7 @@ struct SweepArgs {
     /// Replace another study's results in --out (runs.csv, summary.json and the plots it lists; nothing else).
     #[arg(long)]
     force: bool,
-    /// The SSP system, instead of the spec's.
+    /// The system (an SSP, or one FMU), instead of the spec's.
     #[arg(long)]
     system: Option<PathBuf>,
     /// Check the spec and print the number of runs as JSON ({"runs": N}), without running any.
@@ -220,14 +220,6 @@ struct RunArgs {
     /// Load a shared library with RTLD_GLOBAL first (e.g. libpython3.11.so for pythonfmu FMUs).
     #[arg(long, value_name = "LIB")]
     preload: Vec<PathBuf>,
-}
-
-/// A component's default name: its file's stem (`A.fmu` is `A`), or the name of an extracted FMU's folder.
-fn component_name(path: &Path) -> Result<String> {
-    let name = if path.is_dir() { path.file_name() } else { path.file_stem() };
-    name.map(|n| n.to_string_lossy().into_owned()).filter(|n| !n.is_empty()).ok_or_else(|| {
-        Error::Invalid(format!("{}: cannot name a component after this path; give it one with --name", path.display()))
-    })
 }
 
 /// Loads each library globally, for FMUs that expect it in the process (pythonfmu's need libpython).

@@ -527,3 +527,54 @@ fn a_study_runs_its_components_as_model_exchange_when_its_spec_says_so() {
         "{resolved}"
     );
 }
+
+/// A study's system may be one FMU, or components and connections written in the spec: the latter is the SSP's
+/// system (a.x into b.F), and its runs measure what the SSP's do, to the last digit; a spec that gives both forms,
+/// or a connection that names no component, is refused naming the field.
+#[test]
+fn a_study_runs_one_fmu_or_a_system_written_in_its_spec() {
+    let w = scratch("study-any");
+    write_study(&w.0, "");
+    common::example_archive("MassSpring", &w.0, "ms.fmu");
+    let body = "stop = 2.0\nstep = 0.01\n[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 4.0]\n[[metric]]\nname = \"b_final\"\nvariables = [\"b.x\"]\nreduce = \"final\"\n";
+    // A `system = ` key goes first, [[component]] tables after the body's (TOML's keys precede its tables).
+    let spec = |system: &str| match system.starts_with("system") {
+        true => format!("{system}\n{body}"),
+        false => format!("{body}\n{system}"),
+    };
+    let run = |name: &str, system: &str| {
+        std::fs::write(w.0.join(format!("{name}.toml")), spec(system)).unwrap();
+        let (code, stdout, stderr) = cablesim(&["sweep", &format!("{name}.toml"), "--out", name], &w.0);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+        let (header, table) = rows(&w.0.join(name).join("runs.csv"));
+        table.iter().map(|r| cell(&header, r, "b_final").to_owned()).collect::<Vec<_>>()
+    };
+    let ssp = run("ssp", "system = \"coupled\"");
+    let written = run(
+        "written",
+        "[[component]]\nname = \"a\"\nfmu = \"coupled/resources/MassSpring.fmu\"\n[[component]]\nname = \"b\"\nfmu = \"coupled/resources/MassSpring.fmu\"\n[[connection]]\nfrom = \"a.x\"\nto = \"b.F\"\n",
+    );
+    assert_eq!(written, ssp, "the same system, however written");
+    assert_ne!(ssp[0], ssp[1]);
+    // One FMU, named after its file: the run of `cablesim run` with the same values.
+    let one = body.replace("b.k", "ms.k").replace("b.x", "ms.x");
+    std::fs::write(w.0.join("one.toml"), format!("system = \"ms.fmu\"\n{one}")).unwrap();
+    let (code, stdout, stderr) = cablesim(&["sweep", "one.toml", "--out", "one"], &w.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let (header, table) = rows(&w.0.join("one/runs.csv"));
+    let args = ["run", "ms.fmu", "--stop", "2", "--step", "0.01", "--set", "k=4", "--outputs", "x", "--csv", "ms.csv"];
+    assert_eq!(cablesim(&args, &w.0).0, 0);
+    let last = std::fs::read_to_string(w.0.join("ms.csv")).unwrap().lines().last().unwrap().to_owned();
+    assert_eq!(format!("2.0,{}", cell(&header, &table[1], "b_final")), last, "b_final of k = 4");
+    for (name, text, expected) in [
+        ("both", "system = \"coupled\"\n\n[[component]]\nname = \"a\"\nfmu = \"ms.fmu\"\n", "component: and system are both given"),
+        ("nowhere", "[[component]]\nname = \"a\"\nfmu = \"ms.fmu\"\n[[component]]\nname = \"b\"\nfmu = \"ms.fmu\"\n[[connection]]\nfrom = \"a.x\"\nto = \"c.F\"\n", "connection[0].to: \"c.F\" names no component (did you mean a, b?): write component.variable"),
+        ("backwards", "[[component]]\nname = \"a\"\nfmu = \"ms.fmu\"\n[[component]]\nname = \"b\"\nfmu = \"ms.fmu\"\n[[connection]]\nfrom = \"a.F\"\nto = \"b.F\"\n", "connection[0] (a.F -> b.F): a.F is not an output (causality input)"),
+        ("fmu-connection", "system = \"ms.fmu\"\n[[connection]]\nfrom = \"ms.x\"\nto = \"ms.F\"\n", "connection: is given, but the system is one FMU"),
+    ] {
+        std::fs::write(w.0.join(format!("{name}.toml")), format!("stop = 1.0\nstep = 0.1\n{text}")).unwrap();
+        let (code, _, stderr) = cablesim(&["sweep", &format!("{name}.toml"), "--out", name], &w.0);
+        assert_eq!(code, 1, "{name}");
+        assert!(stderr.contains(expected), "{name}: {stderr}");
+    }
+}

@@ -141,7 +141,8 @@ impl RunRow {
 pub struct Plan {
     /// The spec file, as given.
     pub file: PathBuf,
-    pub ssp: PathBuf,
+    /// The system as the summary names it: its path, or that the spec writes it.
+    pub system: String,
     pub spec: StudySpec,
     pub parameters: Vec<Parameter>,
     pub variants: Vec<VariantSpec>,
@@ -164,7 +165,17 @@ pub struct Plan {
     pub stop: f64,
     step: f64,
     /// Kept open: an extracted `.ssp` holds the components' FMUs.
-    _system: SspSystem,
+    _system: Option<SspSystem>,
+}
+
+/// A study's system, from wherever the spec gives it.
+struct SystemSource {
+    shown: String,
+    components: Vec<ComponentSpec>,
+    connections: Vec<ConnectionSpec>,
+    /// The system's own start, stop and base step, where it has them (an SSP's DefaultExperiment).
+    experiment: (Option<f64>, Option<f64>, Option<f64>),
+    ssp: Option<SspSystem>,
 }
 
 /// The value text of a TOML value for `var` (checked against the variable's type).
@@ -219,16 +230,15 @@ impl Plan {
         let mut spec = StudySpec::from_file(path)?;
         if let Some(s) = system {
             spec.system = Some(s.to_path_buf());
+            spec.components.clear();
+            spec.connections.clear();
         }
         Plan::new(spec, path).map_err(|e| e.in_spec(path))
     }
 
     pub fn new(spec: StudySpec, file: &Path) -> Result<Plan> {
-        let ssp = spec.system.clone().ok_or_else(|| {
-            spec_error!("system", "is missing: name the SSP system (relative to the spec), or give --system")
-        })?;
-        let system = SspSystem::open(&ssp).map_err(|e| spec_error!("system", "{e}"))?;
-        let mut components = system.component_specs();
+        let source = Self::system(&spec)?;
+        let mut components = source.components;
         Self::model_exchange(&spec, &mut components)?;
         let known = Components {
             names: components.iter().map(|c| c.name.clone()).collect(),
@@ -237,7 +247,7 @@ impl Plan {
                 .map(|c| Ok(read_description_as(&c.fmu, &c.shown)?))
                 .collect::<Result<_>>()?,
         };
-        let (start, stop, step) = Self::times(&spec, &system, &known)?;
+        let (start, stop, step) = Self::times(&spec, source.experiment, &known)?;
         Self::check_fixed(&known, &spec.fixed, "fixed")?;
         let variants = if spec.variants.is_empty() {
             vec![VariantSpec { name: "nominal".into(), fixed: BTreeMap::new() }]
@@ -293,14 +303,15 @@ impl Plan {
                 variants.len()
             ));
         }
-        let connections = system.connection_specs();
+        let connections = source.connections;
+        Self::check_connections(&known, &connections)?;
         let metric_columns = metrics
             .iter()
             .map(|m| m.variables.iter().map(|v| recorded.iter().position(|r| r == v).expect("recorded")).collect())
             .collect();
         Ok(Plan {
             file: file.to_path_buf(),
-            ssp,
+            system: source.shown,
             spec,
             parameters,
             variants,
@@ -319,8 +330,118 @@ impl Plan {
             start,
             stop,
             step,
-            _system: system,
+            _system: source.ssp,
         })
+    }
+
+    /// Each connection's ends name variables of their components, an output and an input: refused here, before
+    /// any run, rather than in every run.
+    fn check_connections(known: &Components, connections: &[ConnectionSpec]) -> Result<()> {
+        for c in connections {
+            use fmi_import::description::Causality;
+            for ((component, variable), causality) in [(&c.from, Causality::Output), (&c.to, Causality::Input)] {
+                let field = || format!("{} ({c})", c.origin);
+                let k = known.names.iter().position(|n| n == component).ok_or_else(|| {
+                    let hint = crate::names::did_you_mean(component, known.names.iter().map(String::as_str));
+                    spec_error!(field(), "no component is named {component}{hint}")
+                })?;
+                let d = &known.descriptions[k];
+                let v = d.elements(variable).and_then(|e| e.first()).ok_or_else(|| {
+                    let hint = crate::names::did_you_mean(variable, d.variables.iter().map(|v| v.name.as_str()));
+                    spec_error!(field(), "{component} has no variable {variable}{hint}")
+                })?;
+                if v.causality != causality {
+                    return Err(spec_error!(
+                        field(),
+                        "{component}.{variable} is not an {} (causality {})",
+                        causality.word(),
+                        v.causality.word()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The spec's system: an SSP, one FMU, or the components and connections the spec writes; each is checked
+    /// (names, connections' ends) before any run.
+    fn system(spec: &StudySpec) -> Result<SystemSource> {
+        let missing = "is missing: name the system (an SSP or an FMU, relative to the spec), give --system, or write [[component]]s";
+        match (&spec.system, spec.components.is_empty()) {
+            (Some(_), false) => {
+                Err(spec_error!("component", "and system are both given: a study runs one system; give one of them"))
+            }
+            (None, true) if spec.connections.is_empty() => Err(spec_error!("system", "{missing}")),
+            (None, true) => Err(spec_error!("connection", "is given, but no [[component]] to connect")),
+            (Some(path), true) if crate::info::is_system(path) => {
+                let system = SspSystem::open(path).map_err(|e| spec_error!("system", "{e}"))?;
+                if !spec.connections.is_empty() {
+                    return Err(spec_error!("connection", "is given beside an SSP system, which has its own"));
+                }
+                let experiment = (system.start_time, system.stop_time, system.base_step);
+                Ok(SystemSource {
+                    shown: path.display().to_string(),
+                    components: system.component_specs(),
+                    connections: system.connection_specs(),
+                    experiment,
+                    ssp: Some(system),
+                })
+            }
+            (Some(path), true) => {
+                if !spec.connections.is_empty() {
+                    return Err(spec_error!("connection", "is given, but the system is one FMU"));
+                }
+                let name = crate::cli::component_name(path).map_err(|e| spec_error!("system", "{e}"))?;
+                Ok(SystemSource {
+                    shown: path.display().to_string(),
+                    components: vec![ComponentSpec::new(&name, path)],
+                    connections: vec![],
+                    experiment: (None, None, None),
+                    ssp: None,
+                })
+            }
+            (None, false) => {
+                let mut components: Vec<ComponentSpec> = vec![];
+                for (k, c) in spec.components.iter().enumerate() {
+                    let field = format!("component[{k}] ({})", c.name);
+                    crate::cli::check_component_name(&c.name, &c.fmu.display().to_string())
+                        .map_err(|e| spec_error!(field.clone(), "{e}"))?;
+                    if let Some(j) = components.iter().position(|d| d.name == c.name) {
+                        return Err(spec_error!(field, "the name is component[{j}]'s already"));
+                    }
+                    components.push(ComponentSpec::new(&c.name, &c.fmu));
+                }
+                let names: Vec<&str> = components.iter().map(|c| c.name.as_str()).collect();
+                let mut connections = vec![];
+                for (k, c) in spec.connections.iter().enumerate() {
+                    let end = |text: &str, side: &str| match crate::names::split_qualified(text, names.iter().copied())
+                    {
+                        Some((component, variable)) => Ok((component.to_owned(), variable.to_owned())),
+                        None => {
+                            let first = text.split('.').next().unwrap_or(text);
+                            let hint = crate::names::did_you_mean(first, names.iter().copied());
+                            Err(spec_error!(
+                                format!("connection[{k}].{side}"),
+                                "\"{text}\" names no component{hint}: write component.variable"
+                            ))
+                        }
+                    };
+                    let (from, to) = (end(&c.from, "from")?, end(&c.to, "to")?);
+                    connections.push(ConnectionSpec::new(
+                        (&from.0, &from.1),
+                        (&to.0, &to.1),
+                        &format!("connection[{k}]"),
+                    ));
+                }
+                Ok(SystemSource {
+                    shown: "the spec's [[component]]s".into(),
+                    components,
+                    connections,
+                    experiment: (None, None, None),
+                    ssp: None,
+                })
+            }
+        }
     }
 
     /// Marks the components `model_exchange` names (each name or pattern must match one) and checks `tolerance`.
@@ -345,14 +466,18 @@ impl Plan {
     }
 
     /// Start, stop and base step: the spec's, else the system's, else its first FMU's default experiment.
-    fn times(spec: &StudySpec, system: &SspSystem, known: &Components) -> Result<(f64, f64, f64)> {
+    fn times(
+        spec: &StudySpec,
+        (system_start, system_stop, base_step): (Option<f64>, Option<f64>, Option<f64>),
+        known: &Components,
+    ) -> Result<(f64, f64, f64)> {
         let experiment = &known.descriptions[0].default_experiment;
-        let start = spec.start.or(system.start_time).or(experiment.start_time).unwrap_or(0.0);
-        let stop = spec.stop.or(system.stop_time).or(experiment.stop_time).ok_or_else(|| {
+        let start = spec.start.or(system_start).or(experiment.start_time).unwrap_or(0.0);
+        let stop = spec.stop.or(system_stop).or(experiment.stop_time).ok_or_else(|| {
             spec_error!("stop", "is missing, and neither the system nor its first FMU gives a stop time")
         })?;
         let step =
-            spec.step.or(system.base_step).or(experiment.step_size).ok_or_else(|| {
+            spec.step.or(base_step).or(experiment.step_size).ok_or_else(|| {
                 spec_error!("step", "is missing, and neither the system nor its first FMU gives a step")
             })?;
         for (field, v) in [("start", start), ("stop", stop)] {

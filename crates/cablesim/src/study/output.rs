@@ -89,7 +89,7 @@ struct CriterionInfo<'a> {
 #[derive(Serialize)]
 struct Summary<'a> {
     spec: &'a Path,
-    system: &'a Path,
+    system: &'a str,
     runs_planned: u64,
     runs_finished: usize,
     interrupted: bool,
@@ -167,7 +167,7 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
     }
     let summary = Summary {
         spec: &plan.file,
-        system: &plan.ssp,
+        system: &plan.system,
         runs_planned: plan.runs(),
         runs_finished: rows.len(),
         interrupted,

@@ -11,15 +11,39 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{spec_error, Error, IoContext, Result};
 
+/// A component of a system written in a spec.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComponentTable {
+    pub name: String,
+    /// The FMU (`.fmu` or an extracted folder), relative to the spec file.
+    pub fmu: PathBuf,
+}
+
+/// A connection of a system written in a spec: `from` an output to an input, each `component.variable`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConnectionTable {
+    pub from: String,
+    pub to: String,
+}
+
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudySpec {
     /// Another spec (relative to this file) whose fields this one starts from.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub include: Option<PathBuf>,
-    /// The SSP system, relative to the spec file.
+    /// The system, relative to the spec file: an SSP (`.ssp`, `.ssd` or a folder with `SystemStructure.ssd`), or
+    /// one FMU (`.fmu` or an extracted folder). Or give `[[component]]`s instead.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub system: Option<PathBuf>,
+    /// A system written in the spec: its components (a name and an FMU, relative to the spec file)...
+    #[serde(default, rename = "component", skip_serializing_if = "Vec::is_empty")]
+    pub components: Vec<ComponentTable>,
+    /// ... and the connections between them.
+    #[serde(default, rename = "connection", skip_serializing_if = "Vec::is_empty")]
+    pub connections: Vec<ConnectionTable>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub start: Option<f64>,
     /// The stop time (default: the system's).
@@ -231,6 +255,9 @@ impl StudySpec {
         })?;
         let folder = path.parent().unwrap_or(Path::new(""));
         spec.system = spec.system.map(|s| folder.join(s));
+        for c in &mut spec.components {
+            c.fmu = folder.join(&c.fmu);
+        }
         let Some(include) = spec.include.take() else { return Ok(spec) };
         let included = folder.join(&include);
         let canonical =
@@ -259,7 +286,14 @@ impl StudySpec {
                 }
             }
         }
-        self.system = own.system.or(self.system);
+        // A system is the including file's where it gives one (a path, or components), else the included file's.
+        if own.system.is_some() || !own.components.is_empty() {
+            self.system = own.system;
+            self.components = own.components;
+            self.connections = own.connections;
+        } else {
+            self.connections.extend(own.connections);
+        }
         self.start = own.start.or(self.start);
         self.stop = own.stop.or(self.stop);
         self.step = own.step.or(self.step);
@@ -291,6 +325,9 @@ impl StudySpec {
     pub fn to_toml(&self) -> Result<String> {
         let mut resolved = self.clone();
         resolved.system = resolved.system.map(|s| std::path::absolute(&s).unwrap_or(s));
+        for c in &mut resolved.components {
+            c.fmu = std::path::absolute(&c.fmu).unwrap_or_else(|_| c.fmu.clone());
+        }
         toml::to_string(&resolved).map_err(|e| spec_error!("the spec", "cannot be written as TOML: {e}"))
     }
 }
