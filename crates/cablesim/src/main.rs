@@ -551,7 +551,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     let rows = plan.execute(range, args.threads, &runs_progress(total))?;
     let interrupted = cablesim::interrupt::is_set();
     write_runs(&out.join("runs.csv"), &plan, &rows)?;
-    let plots = if args.no_plots { vec![] } else { write_plots(&out, &plan, &rows)? };
+    let plots = if args.no_plots { vec![] } else { write_plots(&out, &plan, &rows, interrupted)? };
     // The summary last: it lists the plots, and its presence says the folder is whole.
     let written: Vec<PathBuf> = plots.iter().map(|p| p.path.clone()).collect();
     write_summary(&out.join("summary.json"), &plan, &rows, interrupted, &written)?;

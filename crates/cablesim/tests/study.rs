@@ -242,7 +242,10 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
             "pass[0].metric: \"mm\" is no metric of the spec (did you mean m?)",
         ),
         (format!("{metric}[[pass]]\nmetric = \"m\"\n"), "pass[0] (m): give a bound"),
-        (format!("{metric}[[plot]]\nkind = \"heatmap\"\nmetric = \"m\"\n"), "a heatmap needs two grid parameters"),
+        (
+            format!("{metric}[[plot]]\nkind = \"heatmap\"\nmetric = \"m\"\n"),
+            "(0 grid parameters, 0 random ones): a heatmap needs exactly two grid parameters",
+        ),
         (
             "[[parameter]]\nname = \"b.kk\"\nvalues = [1.0]\n".into(),
             "parameter[0] (b.kk): b has no variable kk (did you mean k?)",
@@ -410,7 +413,7 @@ fn plotted(dir: &Path, text: &str) -> Vec<cablesim::study::plots::Plotted> {
     let spec = write_study(dir, text);
     let plan = cablesim::study::Plan::from_file(&spec, None).unwrap();
     let rows = plan.execute(0..plan.runs(), 1, &|_| {}).unwrap();
-    let plots = cablesim::study::plots::write_plots(dir, &plan, &rows).unwrap();
+    let plots = cablesim::study::plots::write_plots(dir, &plan, &rows, false).unwrap();
     for p in &plots {
         assert!(std::fs::metadata(&p.path).unwrap().len() > 10_000, "{}", p.path.display());
     }
@@ -577,4 +580,32 @@ fn a_study_runs_one_fmu_or_a_system_written_in_its_spec() {
         assert_eq!(code, 1, "{name}");
         assert!(stderr.contains(expected), "{name}: {stderr}");
     }
+}
+
+/// Over grid points with random draws at each, a heatmap colours each cell by the median of its draws and writes
+/// how many pass, and a line shows the median with a 10-90 % band (both were refused); an interrupted study's
+/// plots say so in their titles, with how many of its runs they show.
+#[test]
+fn plots_over_grids_with_draws_show_medians_and_an_interrupted_studys_say_so() {
+    let w = scratch("plots-draws");
+    let draws = "[[parameter]]\nname = \"b.m\"\ndistribution = \"uniform\"\nlow = 0.5\nhigh = 2.0\n";
+    let two =
+        "[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 4.0]\n[[parameter]]\nname = \"b.c\"\nvalues = [0.1, 1.0]\n";
+    let heatmap =
+        format!("seed = 3\nsamples = 5\n{PLOTTED}{two}{draws}[[plot]]\nkind = \"heatmap\"\nmetric = \"b_max\"\n");
+    let h = &plotted(&w.0, &heatmap)[0].text;
+    assert_eq!(h.colour_bar.as_ref().unwrap().0, "median b_max [m]");
+    assert!(h.legend[0].starts_with("cells: the median of 5 draws, k/5 of them pass"), "{:?}", h.legend);
+    let one = "[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 4.0, 16.0]\n";
+    let line = format!("seed = 3\nsamples = 5\n{PLOTTED}{one}{draws}[[plot]]\nkind = \"line\"\nmetric = \"b_max\"\n");
+    let l = &plotted(&w.0, &line)[0].text;
+    assert_eq!(l.legend, ["nominal: median of 5 draws, 10-90 % band", "pass: <= 0.1 m"]);
+
+    let spec = write_study(&w.0, &line);
+    let plan = cablesim::study::Plan::from_file(&spec, None).unwrap();
+    let rows = plan.execute(0..4, 1, &|_| {}).unwrap();
+    let cut = cablesim::study::plots::write_plots(&w.0, &plan, &rows, true).unwrap();
+    assert!(cut[0].text.title.ends_with(" (interrupted: 4 of 15 runs)"), "{}", cut[0].text.title);
+    let whole = cablesim::study::plots::write_plots(&w.0, &plan, &rows, false).unwrap();
+    assert!(!whole[0].text.title.contains("interrupted"), "{}", whole[0].text.title);
 }

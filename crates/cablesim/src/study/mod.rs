@@ -178,6 +178,15 @@ struct SystemSource {
     ssp: Option<SspSystem>,
 }
 
+/// `n thing` or `n things`.
+fn plural(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
+
 /// The value text of a TOML value for `var` (checked against the variable's type).
 fn value_text(var: &ScalarVariable, value: &toml::Value, field: &str) -> Result<String> {
     let text = toml_text(value, field)?;
@@ -742,15 +751,16 @@ impl Plan {
             let at = format!("plot[{k}] ({:?} of {})", p.kind, p.metric);
             Self::metric_index(metrics, &p.metric, &format!("plot[{k}].metric"))?;
             let fits = match p.kind {
-                spec::PlotKind::Heatmap => !random && grids == 2,
-                spec::PlotKind::Line => !random && grids == 1,
+                spec::PlotKind::Heatmap => grids == 2,
+                spec::PlotKind::Line => grids == 1,
                 spec::PlotKind::Histogram => random,
             };
             if !fits {
+                let random = parameters.len() - grids;
+                let (g, r) = (plural(grids, "grid parameter"), plural(random, "random one"));
                 return Err(spec_error!(
                     at,
-                    "does not fit this study ({grids} grid parameters, {} random): a heatmap needs two grid parameters, a line one, a histogram random draws",
-                    parameters.len() - grids
+                    "does not fit this study ({g}, {r}): a heatmap needs exactly two grid parameters, a line one (either with random draws at each grid point, shown as their median), a histogram random draws"
                 ));
             }
         }

@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::Result;
 use crate::plot::{colour_bar, drawing_error, label, legend, png, viridis, Axis, Ticked, COLORS};
@@ -40,22 +41,38 @@ fn ticks(axis: &Axis) -> Vec<String> {
     axis.ticks.iter().filter(|t| **t >= axis.lo - 1e-9 && **t <= axis.hi + 1e-9).map(|t| axis.tick_label(t)).collect()
 }
 
-/// Draws every plot of the plan into `out`; returns the plots written.
-pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow]) -> Result<Vec<Plotted>> {
+/// Draws every plot of the plan into `out`; returns the plots written. An `interrupted` study's plots say so in
+/// their titles, with how many of its runs they show.
+pub fn write_plots(out: &Path, plan: &Plan, rows: &[RunRow], interrupted: bool) -> Result<Vec<Plotted>> {
     let mut files = vec![];
+    let status =
+        if interrupted { format!(" (interrupted: {} of {} runs)", rows.len(), plan.runs()) } else { String::new() };
     for p in &plan.plots {
         let metric = plan.metrics.iter().position(|m| m.name == p.metric).expect("checked by Plan::new");
         match p.kind {
             PlotKind::Heatmap => {
                 for variant in 0..plan.variants.len() {
-                    files.push(heatmap(out, plan, rows, p, metric, variant)?);
+                    files.push(heatmap(out, plan, rows, p, metric, variant, &status)?);
                 }
             }
-            PlotKind::Line => files.push(line(out, plan, rows, p, metric)?),
-            PlotKind::Histogram => files.extend(histogram(out, plan, rows, p, metric)?),
+            PlotKind::Line => files.push(line(out, plan, rows, p, metric, &status)?),
+            PlotKind::Histogram => files.extend(histogram(out, plan, rows, p, metric, &status)?),
         }
     }
     Ok(files)
+}
+
+/// The median of `values` (sorted here), `None` for none.
+fn median(mut values: Vec<f64>) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    (n > 0).then(|| if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 })
+}
+
+/// The runs of variant `variant` at grid point `point`: one, or a study's draws there.
+fn runs_at<'a>(plan: &Plan, rows: &'a [RunRow], variant: usize, point: u64) -> Vec<&'a RunRow> {
+    let first = (variant as u64 * plan.grid_points + point) * plan.samples;
+    rows.iter().filter(|r| (first..first + plan.samples).contains(&r.index)).collect()
 }
 
 fn file_name(p: &PlotSpec, default: String) -> String {
@@ -108,7 +125,15 @@ fn grid_parameters(plan: &Plan) -> Vec<usize> {
     (0..plan.parameters.len()).filter(|&k| plan.parameters[k].values.grid().is_some()).collect()
 }
 
-fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, variant: usize) -> Result<Plotted> {
+fn heatmap(
+    out: &Path,
+    plan: &Plan,
+    rows: &[RunRow],
+    p: &PlotSpec,
+    metric: usize,
+    variant: usize,
+    status: &str,
+) -> Result<Plotted> {
     let m = &plan.metrics[metric];
     let name = &plan.variants[variant].name;
     let path = out.join(file_name(p, format!("heatmap_{name}_{}.png", m.name)));
@@ -116,56 +141,76 @@ fn heatmap(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize
     let (px, py) = (grids[0], grids[1]);
     let ((x_axis, ex), (y_axis, ey)) = (grid_axis(plan, px), grid_axis(plan, py));
     let (nx, ny) = (ex.len() - 1, ey.len() - 1);
-    let cell = |i: usize, j: usize| {
-        let index = variant as u64 * plan.grid_points + (i * ny + j) as u64;
-        rows.iter().find(|r| r.index == index)
-    };
+    // A cell's runs: one, or the draws at its grid point (then its colour is their median).
+    let cell_runs: Vec<Vec<Vec<&RunRow>>> =
+        (0..nx).map(|i| (0..ny).map(|j| runs_at(plan, rows, variant, (i * ny + j) as u64)).collect()).collect();
     let reached = |r: &RunRow| r.status == RunStatus::Ok;
-    let range =
-        value_range(rows.iter().filter(|r| r.variant == variant && reached(r)).filter_map(|r| r.metric(metric)), p.log);
+    let keep = |v: &f64| v.is_finite() && (!p.log || *v > 0.0);
+    let value = |i: usize, j: usize| {
+        median(cell_runs[i][j].iter().filter(|r| reached(r)).filter_map(|r| r.metric(metric)).filter(keep).collect())
+    };
+    let range = value_range((0..nx).flat_map(|i| (0..ny).filter_map(move |j| value(i, j))), p.log);
     let (lo, hi) = range.unwrap_or((1.0, 10.0));
     let colours = Axis::new(lo, hi, p.log);
+    let sampled = plan.samples > 1;
+    let note = if sampled {
+        format!("cells: the median of {0} draws, k/{0} of them pass; white edge: all pass; grey: none reached the stop time (black edge: all did)", plan.samples)
+    } else {
+        "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)".into()
+    };
+    let bar = if sampled { format!("median {}", label(&m.name, &m.unit)) } else { label(&m.name, &m.unit) };
     let text = PlotText {
-        title: format!("{name}: {}", m.explain()),
+        title: format!("{name}: {}{status}", m.explain()),
         x_axis: parameter_label(plan, px),
         y_axis: parameter_label(plan, py),
         x_ticks: ticks(&x_axis),
         y_ticks: ticks(&y_axis),
-        colour_bar: Some((label(&m.name, &m.unit), ticks(&colours))),
-        legend: vec![
-            "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)"
-                .into(),
-        ],
+        colour_bar: Some((bar, ticks(&colours))),
+        legend: vec![note],
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
     let path = png(&path, (1000, 800), |root| {
         let (top, bottom) = root.split_vertically(770);
         let (plot_area, bar_area) = top.split_horizontally(860);
         let mut chart = axes_chart(&plot_area, &text, (&x_axis, &y_axis), false, &path)?;
+        let colour_of = |i: usize, j: usize| {
+            let any_reached = cell_runs[i][j].iter().any(|r| reached(r));
+            match (any_reached, value(i, j)) {
+                (true, Some(v)) => viridis((colours.to_display(v) - colours.lo) / (colours.hi - colours.lo)),
+                (true, None) => RGBColor(200, 200, 200),
+                (false, _) => RGBColor(120, 120, 120),
+            }
+        };
         for i in 0..nx {
             for j in 0..ny {
-                let colour = match cell(i, j) {
-                    Some(r) if reached(r) => match r.metric(metric).filter(|v| v.is_finite() && (!p.log || *v > 0.0)) {
-                        Some(v) => viridis((colours.to_display(v) - colours.lo) / (colours.hi - colours.lo)),
-                        None => RGBColor(200, 200, 200),
-                    },
-                    _ => RGBColor(120, 120, 120),
-                };
-                let rect = Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled());
+                let rect = Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour_of(i, j).filled());
                 chart.draw_series(std::iter::once(rect)).map_err(|e| err(&e))?;
             }
         }
-        let is_reached = |i: usize, j: usize| cell(i, j).is_some_and(reached);
-        let passes = |i: usize, j: usize| cell(i, j).is_some_and(|r| r.passes);
+        let is_reached = |i: usize, j: usize| !cell_runs[i][j].is_empty() && cell_runs[i][j].iter().all(|r| reached(r));
+        let passes = |i: usize, j: usize| !cell_runs[i][j].is_empty() && cell_runs[i][j].iter().all(|r| r.passes);
         for (inside, colour, width) in [(&is_reached as &dyn Fn(usize, usize) -> bool, BLACK, 3), (&passes, WHITE, 2)] {
             let segments = boundary(&ex, &ey, inside);
             chart
                 .draw_series(segments.into_iter().map(|s| PathElement::new(s, colour.stroke_width(width))))
                 .map_err(|e| err(&e))?;
         }
-        let dots = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).filter(|&(i, j)| passes(i, j));
+        // With draws, each cell's count of passing runs says it (a dot would cover it).
+        let dots = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).filter(|&(i, j)| !sampled && passes(i, j));
         let centre = |i: usize, j: usize| ((ex[i] + ex[i + 1]) / 2.0, (ey[j] + ey[j + 1]) / 2.0);
         chart.draw_series(dots.map(|(i, j)| Circle::new(centre(i, j), 5, WHITE.filled()))).map_err(|e| err(&e))?;
+        if sampled {
+            let counts = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).map(|(i, j)| {
+                let passing = cell_runs[i][j].iter().filter(|r| r.passes).count();
+                let (x, y) = centre(i, j);
+                // Dark words on the light end of the colour map, light ones on the dark end.
+                let RGBColor(r, g, b) = colour_of(i, j);
+                let ink = if 0.299 * r as f64 + 0.587 * g as f64 + 0.114 * b as f64 > 140.0 { BLACK } else { WHITE };
+                let style = ("sans-serif", 14).into_font().color(&ink).pos(Pos::new(HPos::Center, VPos::Center));
+                Text::new(format!("{passing}/{}", cell_runs[i][j].len()), (x, y), style)
+            });
+            chart.draw_series(counts).map_err(|e| err(&e))?;
+        }
         bottom
             .draw(&Text::new(text.legend[0].as_str(), (100, 5), ("sans-serif", 14).into_font()))
             .map_err(|e| err(&e))?;
@@ -234,7 +279,7 @@ fn bounds_of(plan: &Plan, metric: usize) -> Vec<(f64, String)> {
         .collect()
 }
 
-fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Plotted> {
+fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, status: &str) -> Result<Plotted> {
     let m = &plan.metrics[metric];
     let path = out.join(file_name(p, format!("line_{}.png", m.name)));
     let px = grid_parameters(plan)[0];
@@ -246,30 +291,50 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -
     let values = rows.iter().filter_map(|r| r.metric(metric)).chain(bounds.iter().map(|b| b.0));
     let (lo, hi) = value_range(values, p.log).unwrap_or((1.0, 10.0));
     let y_axis = Axis::new(lo, hi, p.log);
+    let sampled = plan.samples > 1;
+    let entry =
+        |v: &str| if sampled { format!("{v}: median of {} draws, 10-90 % band", plan.samples) } else { v.to_owned() };
     let text = PlotText {
-        title: m.explain(),
+        title: format!("{}{status}", m.explain()),
         x_axis: parameter_label(plan, px),
         y_axis: label(&m.name, &m.unit),
         x_ticks: ticks(&x_axis),
         y_ticks: ticks(&y_axis),
         colour_bar: None,
-        legend: plan.variants.iter().map(|v| v.name.clone()).chain(bounds.iter().map(|b| b.1.clone())).collect(),
+        legend: plan.variants.iter().map(|v| entry(&v.name)).chain(bounds.iter().map(|b| b.1.clone())).collect(),
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
     let path = png(&path, (1000, 600), |root| {
         let mut chart = axes_chart(root, &text, (&x_axis, &y_axis), true, &path)?;
-        for (vi, variant) in plan.variants.iter().enumerate() {
+        for (vi, _) in plan.variants.iter().enumerate() {
             let colour = COLORS[vi % COLORS.len()];
-            let points: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|r| r.variant == vi)
-                .filter_map(|r| Some((x_axis.to_display(r.values[px]), y_axis.to_display(r.metric(metric)?))))
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .collect();
+            // Per grid value: the median of its runs (one, or the draws), and the 10 % and 90 % quantiles.
+            let mut points = vec![];
+            let mut band = (vec![], vec![]);
+            for (k, &x) in xs.iter().enumerate() {
+                let mut ys: Vec<f64> = runs_at(plan, rows, vi, k as u64)
+                    .iter()
+                    .filter_map(|r| r.metric(metric))
+                    .filter(|v| v.is_finite() && (!p.log || *v > 0.0))
+                    .collect();
+                ys.sort_by(f64::total_cmp);
+                let Some(mid) = median(ys.clone()) else { continue };
+                let quantile = |q: f64| ys[((ys.len() - 1) as f64 * q).round() as usize];
+                let x = x_axis.to_display(x);
+                points.push((x, y_axis.to_display(mid)));
+                band.0.push((x, y_axis.to_display(quantile(0.1))));
+                band.1.push((x, y_axis.to_display(quantile(0.9))));
+            }
+            if sampled {
+                let outline: Vec<(f64, f64)> = band.0.iter().copied().chain(band.1.iter().rev().copied()).collect();
+                chart
+                    .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.2).filled())))
+                    .map_err(|e| err(&e))?;
+            }
             chart
                 .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
                 .map_err(|e| err(&e))?
-                .label(variant.name.as_str())
+                .label(text.legend[vi].as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
             chart.draw_series(points.into_iter().map(|pt| Circle::new(pt, 4, colour.filled()))).map_err(|e| err(&e))?;
         }
@@ -305,7 +370,14 @@ fn binned(values: &[f64], axis: &Axis, bins: usize) -> Vec<usize> {
     counts
 }
 
-fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize) -> Result<Option<Plotted>> {
+fn histogram(
+    out: &Path,
+    plan: &Plan,
+    rows: &[RunRow],
+    p: &PlotSpec,
+    metric: usize,
+    status: &str,
+) -> Result<Option<Plotted>> {
     let m = &plan.metrics[metric];
     let path = out.join(file_name(p, format!("histogram_{}.png", m.name)));
     let series = per_variant(plan, rows, metric, p.log);
@@ -322,7 +394,7 @@ fn histogram(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usi
     let counts_shown =
         if left_out > 0 { format!(" ({left_out} that did not measure it left out)") } else { String::new() };
     let text = PlotText {
-        title: format!("{}: {shown} runs{counts_shown}", m.explain()),
+        title: format!("{}: {shown} runs{counts_shown}{status}", m.explain()),
         x_axis: label(&m.name, &m.unit),
         y_axis: "runs".into(),
         x_ticks: ticks(&x_axis),
