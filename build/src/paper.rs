@@ -9,7 +9,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use cablesim::error::{write_atomically, Error, Result};
-use cablesim::plot::{drawing_error, png, COLORS};
+use cablesim::plot::{drawing_error, png, Axis, COLORS};
 use cablesim::sinks::{CsvWriter, Results};
 use cablesim::study::metrics::Measured;
 use cablesim::study::spec::StudySpec;
@@ -131,61 +131,109 @@ struct Panel<'a> {
     series: Vec<Series<'a>>,
 }
 
-/// Draws stacked panels against time into a PNG.
-fn draw(path: &Path, title: &str, times: &[f64], panels: &[Panel]) -> Result<PathBuf> {
+/// What an error panel marks beside its curve: the divergence bound (drawn at ±bound) and when the run passed it.
+#[derive(Debug, Clone, Copy, Default)]
+struct Marks {
+    bound: Option<f64>,
+    diverged_at: Option<f64>,
+}
+
+/// A panel's legend, in the order drawn: its series, then the marks.
+fn legend_entries(panel: &Panel, marks: &Marks) -> Vec<String> {
+    let mut entries: Vec<String> = panel.series.iter().map(|s| s.label.clone()).collect();
+    if let Some(b) = marks.bound {
+        let (lo, hi) = panel
+            .series
+            .iter()
+            .flat_map(|s| s.values.iter().copied())
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.0 };
+        let beyond = if hi + pad < b && lo - pad > -b { " (beyond this range)" } else { "" };
+        entries.push(format!("|e| = {}: divergence{beyond}", cablesim::plot::number(b)));
+    }
+    if let Some(t) = marks.diverged_at {
+        entries.push(format!("diverged at {t:.3} s"));
+    }
+    entries
+}
+
+/// Draws stacked panels against time into a PNG: round ticks in one notation (no `-0.0`), each panel's legend
+/// beside it rather than over its curves, and the marks on the panels that carry them.
+fn draw(path: &Path, title: &str, times: &[f64], panels: &[(Panel, Marks)]) -> Result<PathBuf> {
     let err = |e: &dyn fmt::Display| drawing_error(path, e);
     png(path, (1100, 300 * panels.len() as u32 + 60), |root| {
         let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;
         let t0 = times.first().copied().unwrap_or(0.0);
         let t1 = times.last().copied().unwrap_or(1.0).max(t0 + 1e-9);
-        for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        let t_axis = Axis::new(t0, t1, false);
+        for (area, (panel, marks)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+            let (plot_area, legend_area) = area.split_horizontally(860);
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for s in &panel.series {
-                for &v in s.values.iter().filter(|v| v.is_finite()) {
-                    lo = lo.min(v);
-                    hi = hi.max(v);
-                }
+            for v in panel.series.iter().flat_map(|s| s.values.iter().copied()).filter(|v| v.is_finite()) {
+                lo = lo.min(v);
+                hi = hi.max(v);
             }
-            if !(hi > lo) {
-                lo -= 1.0;
-                hi += 1.0;
-            }
-            let pad = 0.08 * (hi - lo);
-            let mut chart = ChartBuilder::on(area)
+            let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.0 };
+            let y_axis = Axis::new(lo - pad, hi + pad, false);
+            let mut chart = ChartBuilder::on(&plot_area)
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(80)
-                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .build_cartesian_2d(Axis { lo: t0, hi: t1, ..t_axis.clone() }.range(), y_axis.range())
                 .map_err(|e| err(&e))?;
             chart
                 .configure_mesh()
                 .x_desc("t [s]")
                 .y_desc(panel.y_label.as_str())
+                .x_label_formatter(&|v| t_axis.tick_label(v))
+                .y_label_formatter(&|v| y_axis.tick_label(v))
                 .label_style(("sans-serif", 15))
                 .axis_desc_style(("sans-serif", 17))
                 .draw()
                 .map_err(|e| err(&e))?;
+            let mut swatches: Vec<(RGBColor, bool)> = vec![];
             for s in &panel.series {
-                let color = s.color;
                 let points = times.iter().copied().zip(s.values.iter().copied()).filter(|(_, v)| v.is_finite());
-                let style = color.stroke_width(2);
-                let drawn = if s.dashed {
-                    chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(|e| err(&e))?
+                let style = s.color.stroke_width(2);
+                if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(points, 8, 5, style)).map_err(|e| err(&e))?;
                 } else {
-                    chart.draw_series(LineSeries::new(points, style)).map_err(|e| err(&e))?
-                };
-                drawn
-                    .label(s.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+                    chart.draw_series(LineSeries::new(points, style)).map_err(|e| err(&e))?;
+                }
+                swatches.push((s.color, s.dashed));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font(("sans-serif", 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(&e))?;
+            let grey = RGBColor(110, 110, 110);
+            if let Some(b) = marks.bound {
+                // Drawn where the curve reaches it; a panel that stays far inside (the composite run's errors,
+                // millimetres) keeps its own scale, and its legend says the bound is beyond it.
+                for y in [b, -b].into_iter().filter(|y| (y_axis.lo..=y_axis.hi).contains(y)) {
+                    let line = DashedLineSeries::new(vec![(t0, y), (t1, y)], 6, 6, grey.stroke_width(1));
+                    chart.draw_series(line).map_err(|e| err(&e))?;
+                }
+                swatches.push((grey, true));
+            }
+            if let Some(t) = marks.diverged_at {
+                let (y0, y1) = (y_axis.lo, y_axis.hi);
+                chart
+                    .draw_series(std::iter::once(PathElement::new(vec![(t, y0), (t, y1)], BLACK.stroke_width(2))))
+                    .map_err(|e| err(&e))?;
+                swatches.push((BLACK, false));
+            }
+            for (k, (entry, (colour, dashed))) in legend_entries(panel, marks).iter().zip(swatches).enumerate() {
+                let y = 30 + 24 * k as i32;
+                let line = if dashed {
+                    vec![vec![(8, y), (14, y)], vec![(20, y), (26, y)]]
+                } else {
+                    vec![vec![(8, y), (32, y)]]
+                };
+                for segment in line {
+                    legend_area.draw(&PathElement::new(segment, colour.stroke_width(2))).map_err(|e| err(&e))?;
+                }
+                legend_area
+                    .draw(&Text::new(entry.as_str(), (40, y - 8), ("sans-serif", 14).into_font()))
+                    .map_err(|e| err(&e))?;
+            }
         }
         Ok(())
     })
@@ -201,48 +249,65 @@ fn plotted() -> Vec<String> {
     v
 }
 
-/// Draws the pose, error and tension plots of one run into `out`; returns their paths.
-pub fn write_plots(out: &Path, stem: &str, title: &str, r: &Results) -> Result<Vec<PathBuf>> {
+/// Draws the pose, error and tension plots of one run into `out` (the errors marked with the divergence bound and,
+/// where the run diverged, when); returns their paths.
+pub fn write_plots(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    r: &Results,
+    marks: (Option<f64>, Option<f64>),
+) -> Result<Vec<PathBuf>> {
+    let marks = Marks { bound: marks.0, diverged_at: marks.1 };
     let col = |n: &str| r.column(n).ok_or_else(|| Error::Invalid(format!("the paper run does not record {n}")));
     let mut pose = vec![];
     let mut errors = vec![];
     for (a, unit) in AXES {
-        pose.push(Panel {
-            y_label: format!("{a} [{unit}]"),
-            series: vec![
-                Series {
-                    label: format!("{a} (plant)"),
-                    values: col(&format!("plant.{a}"))?,
+        pose.push((
+            Panel {
+                y_label: format!("{a} [{unit}]"),
+                series: vec![
+                    Series {
+                        label: format!("{a} (plant)"),
+                        values: col(&format!("plant.{a}"))?,
+                        color: COLORS[0],
+                        dashed: false,
+                    },
+                    Series {
+                        label: format!("{a}_d (reference)"),
+                        values: col(&format!("controller.{a}_ref"))?,
+                        color: COLORS[1],
+                        dashed: true,
+                    },
+                ],
+            },
+            Marks::default(),
+        ));
+        errors.push((
+            Panel {
+                y_label: format!("e_{a} [{unit}]"),
+                series: vec![Series {
+                    label: format!("e_{a} = {a}_d - {a}"),
+                    values: col(&format!("controller.e_{a}"))?,
                     color: COLORS[0],
                     dashed: false,
-                },
-                Series {
-                    label: format!("{a}_d (reference)"),
-                    values: col(&format!("controller.{a}_ref"))?,
-                    color: COLORS[1],
-                    dashed: true,
-                },
-            ],
-        });
-        errors.push(Panel {
-            y_label: format!("e_{a} [{unit}]"),
-            series: vec![Series {
-                label: format!("e_{a} = {a}_d - {a}"),
-                values: col(&format!("controller.e_{a}"))?,
-                color: COLORS[0],
-                dashed: false,
-            }],
-        });
+                }],
+            },
+            marks,
+        ));
     }
-    let tension = [Panel {
-        y_label: "tension [N]".into(),
-        series: (1..=4)
-            .map(|i| {
-                let values = col(&format!("plant.tension[{i}]"))?;
-                Ok(Series { label: format!("cable {i}"), values, color: COLORS[i - 1], dashed: false })
-            })
-            .collect::<Result<_>>()?,
-    }];
+    let tension = [(
+        Panel {
+            y_label: "tension [N]".into(),
+            series: (1..=4)
+                .map(|i| {
+                    let values = col(&format!("plant.tension[{i}]"))?;
+                    Ok(Series { label: format!("cable {i}"), values, color: COLORS[i - 1], dashed: false })
+                })
+                .collect::<Result<_>>()?,
+        },
+        Marks { diverged_at: marks.diverged_at, ..Marks::default() },
+    )];
     let mut files = vec![];
     for (suffix, what, panels) in [
         ("pose", "position and orientation", &pose[..]),
@@ -314,7 +379,8 @@ fn run_one(plan: &Plan, index: usize, out: &Path, stem: &str, label: &str) -> Re
     let corrective = plan.variants[index].fixed.get("controller.corrective").and_then(|v| v.as_bool()).unwrap_or(true);
     let mut s = summarize(plan, label, corrective, &measured)?;
     s.cut_short = report.discarded.first().map(|d| d.to_string());
-    s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept)?).collect();
+    let marks = (s.divergence.is_finite().then_some(s.divergence), s.diverged_at);
+    s.files = std::iter::once(csv_path).chain(write_plots(out, stem, label, &kept, marks)?).collect();
     Ok((s, kept))
 }
 
@@ -356,4 +422,39 @@ fn write_summary(path: &Path, plan: &Plan, runs: &[RunSummary]) -> Result<()> {
     };
     let text = serde_json::to_string_pretty(&summary).expect("plain data") + "\n";
     write_atomically(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(values: &[f64]) -> Panel<'_> {
+        Panel {
+            y_label: "e_x [m]".into(),
+            series: vec![Series { label: "e_x = x_d - x".into(), values, color: COLORS[0], dashed: false }],
+        }
+    }
+
+    #[test]
+    fn an_error_panel_says_where_the_divergence_bound_is_and_when_the_run_passed_it() {
+        let marks = Marks { bound: Some(0.1), diverged_at: Some(1.985) };
+        let diverging = [0.0, 0.05, -0.75, 0.65];
+        assert_eq!(
+            legend_entries(&panel(&diverging), &marks),
+            ["e_x = x_d - x", "|e| = 0.1: divergence", "diverged at 1.985 s"]
+        );
+        let tracking = [0.0, 0.002, -0.001];
+        let calm = Marks { diverged_at: None, ..marks };
+        assert_eq!(
+            legend_entries(&panel(&tracking), &calm),
+            ["e_x = x_d - x", "|e| = 0.1: divergence (beyond this range)"]
+        );
+        // The panels' ticks: one notation, 4 to 9 of them, never "-0".
+        let axis = Axis::new(-0.75, 0.65, false);
+        let labels: Vec<String> = axis.ticks.iter().map(|t| axis.tick_label(t)).collect();
+        assert!(
+            (4..=9).contains(&labels.len()) && !labels.iter().any(|l| l == "-0" || l.ends_with(".0")),
+            "{labels:?}"
+        );
+    }
 }

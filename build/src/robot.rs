@@ -1,10 +1,11 @@
-//! The robot drawn from a run: the frame's anchors, the platform at its pose, and each cable coloured by its
-//! tension (grey and dashed while slack), as an animated GIF over the run and a strip of snapshots.
+//! The robot drawn from a run: the frame's anchors, the platform at its pose (and, dashed, where the reference
+//! puts it), and each cable coloured by its tension (grey and dashed while slack) on a colour bar with ticks, as
+//! an animated GIF over the run and a strip of snapshots.
 
 use std::path::{Path, PathBuf};
 
 use cablesim::error::{write_via_partial, Error, Result};
-use cablesim::plot::{drawing_error, png, register_font, viridis};
+use cablesim::plot::{drawing_error, number, png, register_font, viridis, Axis};
 use cablesim::sinks::Results;
 use cablesim::study::Plan;
 use plotters::coord::Shift;
@@ -32,22 +33,84 @@ impl Geometry {
     }
 }
 
-/// One instant of a run: the pose and the tensions.
+/// One instant of a run: the pose, the reference pose and the tensions.
 struct Frame {
     time: f64,
     pose: (f64, f64, f64),
+    reference: (f64, f64, f64),
     tensions: [f64; 4],
+}
+
+/// The tensions' colour scale, 0 to `largest` N (the run's largest tension over every sample, the summary's); on a
+/// log scale from `lowest` where the range is wide (the rigid run's tensions go from a few newtons to 410 kN, and
+/// on a linear scale every cable looked alike for its first 6 s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale {
+    pub largest: f64,
+    /// The log scale's lower end (the 1st percentile of the taut samples), `None` for a linear scale from 0.
+    pub lowest: Option<f64>,
+}
+
+impl Scale {
+    pub fn of(tensions: &[&[f64]]) -> Scale {
+        let mut taut: Vec<f64> =
+            tensions.iter().flat_map(|t| t.iter().copied()).filter(|t| t.is_finite() && *t > 0.0).collect();
+        taut.sort_by(f64::total_cmp);
+        let largest = taut.last().copied().unwrap_or(1.0);
+        let low = taut.get((taut.len().max(1) - 1) / 100).copied().unwrap_or(largest);
+        Scale { largest, lowest: (largest > 100.0 * low).then_some(low) }
+    }
+
+    /// Where tension `t` falls on the colour bar, 0 to 1.
+    pub fn fraction(&self, t: f64) -> f64 {
+        match self.lowest {
+            None => t / self.largest,
+            Some(lo) => (t.max(lo).log10() - lo.log10()) / (self.largest.log10() - lo.log10()),
+        }
+    }
+
+    fn axis(&self) -> Axis {
+        match self.lowest {
+            None => Axis::new(0.0, self.largest, false),
+            Some(lo) => Axis::new(lo, self.largest, true),
+        }
+    }
+
+    /// The caption over the colour bar.
+    pub fn caption(&self) -> String {
+        let scale = match self.lowest {
+            None => String::new(),
+            Some(lo) => format!(", log scale from {} N", number(lo)),
+        };
+        format!("cable tension [N], largest {} N{scale}; grey dashed: slack", number(self.largest))
+    }
+
+    /// The colour bar's ticks: (place on the bar, 0 to 1; label).
+    pub fn ticks(&self) -> Vec<(f64, String)> {
+        let axis = self.axis();
+        axis.ticks
+            .iter()
+            .filter(|t| (axis.lo - 1e-9..=axis.hi + 1e-9).contains(*t))
+            .map(|t| ((t - axis.lo) / (axis.hi - axis.lo), axis.tick_label(t)))
+            .collect()
+    }
 }
 
 fn frames(r: &Results, every: f64) -> Result<Vec<Frame>> {
     let col = |n: &str| r.column(n).ok_or_else(|| Error::Invalid(format!("the robot drawing needs {n}")));
     let (x, y, phi) = (col("plant.x")?, col("plant.y")?, col("plant.phi")?);
+    let (xd, yd, phid) = (col("controller.x_ref")?, col("controller.y_ref")?, col("controller.phi_ref")?);
     let t: Vec<&[f64]> = (1..=4).map(|i| col(&format!("plant.tension[{i}]"))).collect::<Result<_>>()?;
     let mut out: Vec<Frame> = vec![];
     for (k, &time) in r.times.iter().enumerate() {
         let due = out.last().is_none_or(|f| time >= f.time + every - 1e-9) || k + 1 == r.times.len();
         if due {
-            out.push(Frame { time, pose: (x[k], y[k], phi[k]), tensions: [t[0][k], t[1][k], t[2][k], t[3][k]] });
+            out.push(Frame {
+                time,
+                pose: (x[k], y[k], phi[k]),
+                reference: (xd[k], yd[k], phid[k]),
+                tensions: [t[0][k], t[1][k], t[2][k], t[3][k]],
+            });
         }
     }
     Ok(out)
@@ -60,7 +123,13 @@ fn world(pose: (f64, f64, f64), b: (f64, f64)) -> (f64, f64) {
 }
 
 /// Draws one frame into `area`; tensions are coloured on 0..`top` N.
-fn draw_frame(area: &DrawingArea<BitMapBackend, Shift>, g: &Geometry, f: &Frame, top: f64, path: &Path) -> Result<()> {
+fn draw_frame(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    g: &Geometry,
+    f: &Frame,
+    top: &Scale,
+    path: &Path,
+) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
     let (xs, ys): (Vec<f64>, Vec<f64>) = g.anchors.iter().copied().unzip();
     let pad = 0.15;
@@ -95,7 +164,7 @@ fn draw_frame(area: &DrawingArea<BitMapBackend, Shift>, g: &Geometry, f: &Frame,
         let end = world(f.pose, b);
         let tension = f.tensions[i];
         if tension > 0.0 {
-            let colour = viridis(tension / top);
+            let colour = viridis(top.fraction(tension));
             chart
                 .draw_series(std::iter::once(PathElement::new(vec![a, end], colour.stroke_width(3))))
                 .map_err(|e| err(&e))?;
@@ -112,24 +181,38 @@ fn draw_frame(area: &DrawingArea<BitMapBackend, Shift>, g: &Geometry, f: &Frame,
     }
     // The platform: a bar through its attachment points, 6 cm thick.
     let (lo, hi) = g.attachments.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), b| (l.min(b.0), h.max(b.0)));
-    let corners: Vec<(f64, f64)> =
-        [(lo, -0.03), (hi, -0.03), (hi, 0.03), (lo, 0.03)].iter().map(|&b| world(f.pose, b)).collect();
+    let outline = [(lo, -0.03), (hi, -0.03), (hi, 0.03), (lo, 0.03)];
+    let corners: Vec<(f64, f64)> = outline.iter().map(|&b| world(f.pose, b)).collect();
     chart.draw_series(std::iter::once(Polygon::new(corners, RGBColor(214, 39, 40).filled()))).map_err(|e| err(&e))?;
+    // Where the reference puts the platform: its outline, dashed.
+    let mut wanted: Vec<(f64, f64)> = outline.iter().map(|&b| world(f.reference, b)).collect();
+    wanted.push(wanted[0]);
+    chart.draw_series(DashedLineSeries::new(wanted, 5, 4, BLACK.stroke_width(1))).map_err(|e| err(&e))?;
     Ok(())
 }
 
-/// The tension scale's legend along the bottom of `area`.
-fn legend(area: &DrawingArea<BitMapBackend, Shift>, top: f64, path: &Path) -> Result<()> {
+/// The tension scale along the bottom of `area`: the caption above a colour bar with its ticks under it, all
+/// inside the area (the caption was cut at the right edge, and the bar had no ticks).
+fn legend(area: &DrawingArea<BitMapBackend, Shift>, scale: &Scale, path: &Path) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
     let (w, h) = area.dim_in_pixel();
-    let (x0, y) = (20i32, h as i32 - 22);
-    let width = (w as i32 - 260).max(100);
+    let (x0, width) = (20i32, (w as i32 - 40).max(100));
+    let bar = h as i32 - 34;
+    let caption = format!("{}; dashed outline: the reference pose", scale.caption());
+    area.draw(&Text::new(caption, (x0, bar - 18), ("sans-serif", 13).into_font())).map_err(|e| err(&e))?;
     for k in 0..width {
         let c = viridis(k as f64 / width as f64);
-        area.draw(&Rectangle::new([(x0 + k, y), (x0 + k + 1, y + 12)], c.filled())).map_err(|e| err(&e))?;
+        area.draw(&Rectangle::new([(x0 + k, bar), (x0 + k + 1, bar + 10)], c.filled())).map_err(|e| err(&e))?;
     }
-    let text = format!("cable tension 0 .. {top:.0} N; grey dashed: slack");
-    area.draw(&Text::new(text, (x0 + width + 10, y - 2), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
+    for (at, label) in scale.ticks() {
+        let x = x0 + (at * width as f64).round() as i32;
+        area.draw(&PathElement::new(vec![(x, bar + 10), (x, bar + 14)], BLACK.stroke_width(1))).map_err(|e| err(&e))?;
+        let style = ("sans-serif", 11).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Top,
+        ));
+        area.draw(&Text::new(label, (x, bar + 15), style)).map_err(|e| err(&e))?;
+    }
     Ok(())
 }
 
@@ -138,16 +221,22 @@ fn legend(area: &DrawingArea<BitMapBackend, Shift>, top: f64, path: &Path) -> Re
 pub fn draw(out: &Path, stem: &str, title: &str, g: &Geometry, r: &Results) -> Result<Vec<PathBuf>> {
     register_font();
     let all = frames(r, 0.2)?;
-    let top = all.iter().flat_map(|f| f.tensions).filter(|t| t.is_finite()).fold(1.0f64, f64::max);
+    let tensions: Vec<&[f64]> = (1..=4)
+        .map(|i| {
+            r.column(&format!("plant.tension[{i}]"))
+                .ok_or_else(|| Error::Invalid("the robot drawing needs the tensions".into()))
+        })
+        .collect::<Result<_>>()?;
+    let top = Scale::of(&tensions);
     let gif = write_via_partial(&out.join(format!("{stem}_robot.gif")), |partial| {
         let fail = |e: &dyn std::fmt::Display| drawing_error(partial, e);
         let root = BitMapBackend::gif(partial, (640, 600), 100).map_err(|e| fail(&e))?.into_drawing_area();
         for f in &all {
             root.fill(&WHITE).map_err(|e| fail(&e))?;
-            let (main, bottom) = root.split_vertically(560);
+            let (main, bottom) = root.split_vertically(540);
             let main = main.titled(title, ("sans-serif", 15)).map_err(|e| fail(&e))?;
-            draw_frame(&main, g, f, top, partial)?;
-            legend(&bottom, top, partial)?;
+            draw_frame(&main, g, f, &top, partial)?;
+            legend(&bottom, &top, partial)?;
             root.present().map_err(|e| fail(&e))?;
         }
         Ok(())
@@ -155,13 +244,38 @@ pub fn draw(out: &Path, stem: &str, title: &str, g: &Geometry, r: &Results) -> R
     // Six snapshots spread over the run, the last at its end.
     let picks: Vec<&Frame> = (0..6).map(|k| &all[(k * (all.len() - 1)) / 5]).collect();
     let strip = out.join(format!("{stem}_robot.png"));
-    png(&strip, (1800, 420), |root| {
+    png(&strip, (1800, 440), |root| {
         let root = root.titled(title, ("sans-serif", 18)).map_err(|e| drawing_error(&strip, &e))?;
         let (panels, bottom) = root.split_vertically(350);
         for (area, f) in panels.split_evenly((1, 6)).iter().zip(picks) {
-            draw_frame(area, g, f, top, &strip)?;
+            draw_frame(area, g, f, &top, &strip)?;
         }
-        legend(&bottom, top, &strip)
+        legend(&bottom, &top, &strip)
     })?;
     Ok(vec![gif, strip])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Scale;
+
+    #[test]
+    fn a_wide_range_of_tensions_is_coloured_on_a_log_scale_and_the_caption_says_so() {
+        // The composite run: tensions between 7 and 55 N, on a linear bar from 0 with round ticks.
+        let calm: Vec<f64> = (0..1000).map(|k| 7.0 + 48.0 * (k as f64 / 999.0)).collect();
+        let s = Scale::of(&[&calm]);
+        assert_eq!((s.largest, s.lowest), (55.0, None));
+        assert_eq!(s.caption(), "cable tension [N], largest 55 N; grey dashed: slack");
+        let labels: Vec<String> = s.ticks().into_iter().map(|t| t.1).collect();
+        assert_eq!(labels, ["0", "10", "20", "30", "40", "50"]);
+        // The rigid run: from a few newtons to 410830.99 N, decades on a log bar.
+        let wild: Vec<f64> = (0..1000).map(|k| 5.0 * 10f64.powf(4.9 * k as f64 / 999.0)).chain([410_830.99]).collect();
+        let s = Scale::of(&[&wild]);
+        assert_eq!(s.largest, 410_830.99);
+        assert!(s.lowest.is_some_and(|lo| lo < 10.0), "{s:?}");
+        assert!(s.caption().starts_with("cable tension [N], largest 4.11e5 N, log scale from "), "{}", s.caption());
+        let labels: Vec<String> = s.ticks().into_iter().map(|t| t.1).collect();
+        assert!(labels.contains(&"10".to_string()) && labels.contains(&"1e5".to_string()), "{labels:?}");
+        assert!((s.fraction(410_830.99) - 1.0).abs() < 1e-12 && s.fraction(1000.0) > 0.4 && s.fraction(1000.0) < 0.6);
+    }
 }

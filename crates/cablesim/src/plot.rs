@@ -174,8 +174,10 @@ fn log_ticks(a: f64, b: f64) -> Vec<f64> {
 }
 
 /// Ticks at multiples of a 1-2-5 step, about six over the range.
+/// Round ticks across [a, b]: the smallest 1-2-5 step that makes at most 8 intervals (4 to 8 ticks, not the
+/// 2 or 3 a coarser step leaves).
 fn linear_ticks(a: f64, b: f64) -> Vec<f64> {
-    let raw = (b - a) / 6.0;
+    let raw = (b - a) / 8.0;
     let magnitude = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(10.0 * magnitude);
     let first = (a / step).ceil() as i64;
