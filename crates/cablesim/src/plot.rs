@@ -51,11 +51,16 @@ pub fn number(x: f64) -> String {
             text
         }
     } else {
-        let text = format!("{x:.2e}");
-        let (mantissa, exponent) = text.split_once('e').expect("an exponent");
-        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-        format!("{mantissa}e{exponent}")
+        scientific(x)
     }
+}
+
+/// `x` with an exponent and up to three significant digits (`8e-4`, `1.5e3`, `1e0`).
+pub fn scientific(x: f64) -> String {
+    let text = format!("{x:.2e}");
+    let (mantissa, exponent) = text.split_once('e').expect("an exponent");
+    let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
+    format!("{mantissa}e{exponent}")
 }
 
 /// A quantity's axis label: `name [unit]`, or the name alone without a unit.
@@ -118,9 +123,18 @@ impl Axis {
         Ticked { lo: self.lo, hi: self.hi, ticks }
     }
 
-    /// A tick's label, in data space.
+    /// A tick's label, in data space, in the notation every tick of the axis shares: plain where each is
+    /// between 0.001 and 10 000 (or 0), else each with an exponent (`8e-4` beside `1e-3`, not beside `0.001`).
     pub fn tick_label(&self, x: &f64) -> String {
-        number(self.from_display(*x))
+        let shown = |t: &&f64| **t >= self.lo - 1e-9 && **t <= self.hi + 1e-9;
+        let plain = |v: f64| v == 0.0 || (1e-3..1e4).contains(&v.abs());
+        let rounded = |t: f64| number(self.from_display(t)).parse::<f64>().unwrap_or(f64::NAN);
+        let value = self.from_display(*x);
+        if self.ticks.iter().filter(shown).all(|&t| plain(rounded(t))) || rounded(*x) == 0.0 {
+            number(value)
+        } else {
+            scientific(value)
+        }
     }
 }
 
@@ -180,8 +194,9 @@ fn linear_ticks(a: f64, b: f64) -> Vec<f64> {
     let raw = (b - a) / 8.0;
     let magnitude = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(10.0 * magnitude);
-    let first = (a / step).ceil() as i64;
-    let last = (b / step).floor() as i64;
+    // A rounding residue (0.0012 / 0.0002 = 5.9999…) does not drop an end tick.
+    let first = (a / step - 1e-9).ceil() as i64;
+    let last = (b / step + 1e-9).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
@@ -210,9 +225,18 @@ pub fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     path: &Path,
 ) -> Result<()> {
+    legend_at(chart, SeriesLabelPosition::UpperRight, path)
+}
+
+/// [`legend`] at `position`.
+pub fn legend_at<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    path: &Path,
+) -> Result<()> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .label_font(("sans-serif", 14))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
@@ -264,13 +288,17 @@ mod tests {
     fn ticks_fall_on_round_numbers() {
         let decades = Axis::new(100.0, 100_000.0, true);
         let labels: Vec<String> = decades.ticks.iter().map(|t| decades.tick_label(t)).collect();
-        assert_eq!(labels, ["100", "1000", "1e4", "1e5"]);
+        assert_eq!(labels, ["1e2", "1e3", "1e4", "1e5"], "one notation along an axis");
         let narrow = Axis::new(4.0, 48.0, true);
         let labels: Vec<String> = narrow.ticks.iter().map(|t| narrow.tick_label(t)).collect();
         assert_eq!(labels, ["5", "10", "20"]);
         let linear = Axis::new(0.0, 0.02, false);
         let labels: Vec<String> = linear.ticks.iter().map(|t| linear.tick_label(t)).collect();
         assert_eq!(labels, ["0", "0.005", "0.01", "0.015", "0.02"]);
+        // Where one tick needs an exponent, all have one (not 8e-4 beside 0.001); 0 stays 0.
+        let small = Axis::new(0.0, 0.0012, false);
+        let labels: Vec<String> = small.ticks.iter().map(|t| small.tick_label(t)).collect();
+        assert_eq!(labels, ["0", "2e-4", "4e-4", "6e-4", "8e-4", "1e-3", "1.2e-3"]);
     }
 
     #[test]

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::Result;
-use crate::plot::{colour_bar, drawing_error, label, legend, png, viridis, Axis, Ticked, COLORS};
+use crate::plot::{colour_bar, drawing_error, label, legend, legend_at, png, viridis, Axis, Ticked, COLORS};
 
 use super::output::bound_text;
 use super::spec::{PlotKind, PlotSpec};
@@ -287,6 +287,9 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, s
     let xs = param.values.grid().expect("a grid parameter");
     let (x_lo, x_hi) = value_range(xs.iter().copied(), param.log).unwrap_or((1.0, 10.0));
     let x_axis = Axis::new(x_lo, x_hi, param.log);
+    // The end points a little inside the frame, not on it.
+    let room = 0.03 * (x_axis.hi - x_axis.lo);
+    let x_axis = Axis { lo: x_axis.lo - room, hi: x_axis.hi + room, ..x_axis };
     let bounds = bounds_of(plan, metric);
     let values = rows.iter().filter_map(|r| r.metric(metric)).chain(bounds.iter().map(|b| b.0));
     let (lo, hi) = value_range(values, p.log).unwrap_or((1.0, 10.0));
@@ -387,6 +390,8 @@ fn histogram(
     let x_axis = Axis::new(lo, hi, p.log);
     let bins = 30usize;
     let width = (x_axis.hi - x_axis.lo) / bins as f64;
+    // The frame half a bin beyond the first and the last bin, so that neither is cut by it.
+    let frame = Axis { lo: x_axis.lo - width / 2.0, hi: x_axis.hi + width / 2.0, ..x_axis.clone() };
     let counts: Vec<Vec<usize>> = series.iter().map(|(_, v)| binned(v, &x_axis, bins)).collect();
     let top = counts.iter().flatten().copied().max().unwrap_or(1).max(1);
     let shown: usize = series.iter().map(|(_, v)| v.len()).sum();
@@ -413,13 +418,13 @@ fn histogram(
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(60)
-            .build_cartesian_2d(x_axis.range(), 0..top + top / 10 + 1)
+            .build_cartesian_2d(frame.range(), 0..top + top / 10 + 1)
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
             .x_desc(&text.x_axis)
             .y_desc(&text.y_axis)
-            .x_label_formatter(&|v| x_axis.tick_label(v))
+            .x_label_formatter(&|v| frame.tick_label(v))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 15))
             .draw()
@@ -448,7 +453,14 @@ fn histogram(
                 .label(words.as_str())
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
         }
-        legend(&mut chart, &path)
+        // The legend in the upper corner away from the bounds, so that it does not hide them.
+        let middle = (x_axis.lo + x_axis.hi) / 2.0;
+        let right = bounds.iter().any(|(b, _)| x_axis.to_display(*b) > middle);
+        legend_at(
+            &mut chart,
+            if right { SeriesLabelPosition::UpperLeft } else { SeriesLabelPosition::UpperRight },
+            &path,
+        )
     })?;
     Ok(Some(Plotted { path: drawn, text }))
 }
