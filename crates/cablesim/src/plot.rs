@@ -220,28 +220,36 @@ pub fn png(
     })
 }
 
-/// The chart's legend, in its upper right corner, over a light background.
-pub fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    path: &Path,
-) -> Result<()> {
-    legend_at(chart, SeriesLabelPosition::UpperRight, path)
+/// How a legend entry shows its series.
+#[derive(Debug, Clone, Copy)]
+pub enum Swatch {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Block(RGBColor),
 }
 
-/// [`legend`] at `position`.
-pub fn legend_at<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    position: SeriesLabelPosition,
+/// A legend as one row of entries across `area` (a strip below the chart), so that it covers no data.
+pub fn legend_row(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    entries: &[(Swatch, &str)],
     path: &Path,
 ) -> Result<()> {
-    chart
-        .configure_series_labels()
-        .position(position)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| drawing_error(path, &e))
+    let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
+    let (mut x, y) = (90i32, 12i32);
+    for (swatch, words) in entries {
+        match *swatch {
+            Swatch::Line(c) => area.draw(&PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))),
+            Swatch::Dashed(c) => area
+                .draw(&PathElement::new(vec![(x, y), (x + 9, y)], c.stroke_width(2)))
+                .and_then(|_| area.draw(&PathElement::new(vec![(x + 15, y), (x + 24, y)], c.stroke_width(2)))),
+            Swatch::Block(c) => area.draw(&Rectangle::new([(x + 5, y - 6), (x + 19, y + 6)], c.filled())),
+        }
+        .map_err(|e| err(&e))?;
+        area.draw(&Text::new(*words, (x + 30, y - 8), ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
+        // About 7.5 pixels a character at 14 px, and a gap before the next entry.
+        x += 30 + (words.chars().count() as f64 * 7.5) as i32 + 28;
+    }
+    Ok(())
 }
 
 /// A vertical colour bar for values on `axis` (display space), titled `title`, in `area`.

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::Result;
-use crate::plot::{colour_bar, drawing_error, label, legend, legend_at, png, viridis, Axis, Ticked, COLORS};
+use crate::plot::{colour_bar, drawing_error, label, legend_row, png, viridis, Axis, Swatch, Ticked, COLORS};
 
 use super::output::bound_text;
 use super::spec::{PlotKind, PlotSpec};
@@ -307,8 +307,10 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, s
         legend: plan.variants.iter().map(|v| entry(&v.name)).chain(bounds.iter().map(|b| b.1.clone())).collect(),
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
-    let path = png(&path, (1000, 600), |root| {
-        let mut chart = axes_chart(root, &text, (&x_axis, &y_axis), true, &path)?;
+    let path = png(&path, (1000, 630), |root| {
+        let (chart_area, strip) = root.split_vertically(600);
+        let mut chart = axes_chart(&chart_area, &text, (&x_axis, &y_axis), true, &path)?;
+        let mut swatches = vec![];
         for (vi, _) in plan.variants.iter().enumerate() {
             let colour = COLORS[vi % COLORS.len()];
             // Per grid value: the median of its runs (one, or the draws), and the 10 % and 90 % quantiles.
@@ -334,23 +336,19 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, s
                     .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.2).filled())))
                     .map_err(|e| err(&e))?;
             }
-            chart
-                .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(text.legend[vi].as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+            chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2))).map_err(|e| err(&e))?;
             chart.draw_series(points.into_iter().map(|pt| Circle::new(pt, 4, colour.filled()))).map_err(|e| err(&e))?;
+            swatches.push(Swatch::Line(colour));
         }
         for (b, words) in &bounds {
             let y = y_axis.to_display(*b);
             let series = DashedLineSeries::new(vec![(x_axis.lo, y), (x_axis.hi, y)], 8, 5, BLACK.stroke_width(1));
-            chart
-                .draw_series(series)
-                .map_err(|e| err(&e))?
-                .label(words.as_str())
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(1)));
+            chart.draw_series(series).map_err(|e| err(&e))?;
+            debug_assert!(text.legend.contains(words));
+            swatches.push(Swatch::Dashed(BLACK));
         }
-        legend(&mut chart, &path)
+        let entries: Vec<(Swatch, &str)> = swatches.into_iter().zip(text.legend.iter().map(String::as_str)).collect();
+        legend_row(&strip, &entries, &path)
     })?;
     Ok(Plotted { path, text })
 }
@@ -412,8 +410,10 @@ fn histogram(
             .collect(),
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
-    let drawn = png(&path, (1000, 520), |root| {
-        let mut chart = ChartBuilder::on(root)
+    let drawn = png(&path, (1000, 550), |root| {
+        let (chart_area, strip) = root.split_vertically(520);
+        let mut swatches = vec![];
+        let mut chart = ChartBuilder::on(&chart_area)
             .caption(&text.title, ("sans-serif", 17))
             .margin(15)
             .x_label_area_size(50)
@@ -432,7 +432,7 @@ fn histogram(
         // The variants that measured it share each bin side by side; one that measured nothing takes no room.
         let n = series.iter().filter(|(_, v)| !v.is_empty()).count().max(1) as f64;
         let mut slot = 0.0;
-        for (s, (((_, values), c), entry)) in series.iter().zip(&counts).zip(&text.legend).enumerate() {
+        for (s, ((_, values), c)) in series.iter().zip(&counts).enumerate() {
             let colour = COLORS[s % COLORS.len()];
             let at = slot;
             slot += if values.is_empty() { 0.0 } else { 1.0 };
@@ -441,26 +441,19 @@ fn histogram(
                     let x0 = x_axis.lo + b as f64 * width + at * width / n;
                     Rectangle::new([(x0, 0), (x0 + width / n, count)], colour.filled())
                 }))
-                .map_err(|e| err(&e))?
-                .label(entry.as_str())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+                .map_err(|e| err(&e))?;
+            swatches.push(Swatch::Block(colour));
         }
-        for (b, words) in &bounds {
+        for (b, _) in &bounds {
             let x = x_axis.to_display(*b);
             chart
                 .draw_series(DashedLineSeries::new(vec![(x, 0), (x, top + top / 10 + 1)], 8, 5, BLACK.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(words.as_str())
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+                .map_err(|e| err(&e))?;
+            swatches.push(Swatch::Dashed(BLACK));
         }
-        // The legend in the upper corner away from the bounds, so that it does not hide them.
-        let middle = (x_axis.lo + x_axis.hi) / 2.0;
-        let right = bounds.iter().any(|(b, _)| x_axis.to_display(*b) > middle);
-        legend_at(
-            &mut chart,
-            if right { SeriesLabelPosition::UpperLeft } else { SeriesLabelPosition::UpperRight },
-            &path,
-        )
+        // The legend in a strip under the chart: it hides no bar and no bound.
+        let entries: Vec<(Swatch, &str)> = swatches.into_iter().zip(text.legend.iter().map(String::as_str)).collect();
+        legend_row(&strip, &entries, &path)
     })?;
     Ok(Some(Plotted { path: drawn, text }))
 }
