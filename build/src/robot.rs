@@ -82,7 +82,8 @@ impl Scale {
             None => String::new(),
             Some(lo) => format!(", log scale from {} N", number(lo)),
         };
-        format!("cable tension [N], largest {} N{scale}; grey dashed: slack", number(self.largest))
+        // The largest as the summary prints it (two decimals), so that the two agree.
+        format!("cable tension [N], largest {:.2} N{scale}; grey dashed: slack", self.largest)
     }
 
     /// The colour bar's ticks: (place on the bar, 0 to 1; label).
@@ -141,19 +142,20 @@ fn draw_frame(
         ys.iter().copied().fold(f64::INFINITY, f64::min) - pad,
         ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) + pad,
     );
+    let (x_axis, y_axis) = (Axis::new(x0, x1, false), Axis::new(y0, y1, false));
     let mut chart = ChartBuilder::on(area)
         .caption(format!("t = {:.2} s", f.time), ("sans-serif", 16))
         .margin(8)
         .x_label_area_size(30)
         .y_label_area_size(40)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(x_axis.range(), y_axis.range())
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
         .x_desc("x [m]")
         .y_desc("y [m]")
-        .x_labels(5)
-        .y_labels(5)
+        .x_label_formatter(&|v| x_axis.tick_label(v))
+        .y_label_formatter(&|v| y_axis.tick_label(v))
         .label_style(("sans-serif", 11))
         .light_line_style(WHITE)
         .draw()
@@ -265,7 +267,7 @@ mod tests {
         let calm: Vec<f64> = (0..1000).map(|k| 7.0 + 48.0 * (k as f64 / 999.0)).collect();
         let s = Scale::of(&[&calm]);
         assert_eq!((s.largest, s.lowest), (55.0, None));
-        assert_eq!(s.caption(), "cable tension [N], largest 55 N; grey dashed: slack");
+        assert_eq!(s.caption(), "cable tension [N], largest 55.00 N; grey dashed: slack");
         let labels: Vec<String> = s.ticks().into_iter().map(|t| t.1).collect();
         assert_eq!(labels, ["0", "10", "20", "30", "40", "50"]);
         // The rigid run: from a few newtons to 410830.99 N, decades on a log bar.
@@ -273,9 +275,9 @@ mod tests {
         let s = Scale::of(&[&wild]);
         assert_eq!(s.largest, 410_830.99);
         assert!(s.lowest.is_some_and(|lo| lo < 10.0), "{s:?}");
-        assert!(s.caption().starts_with("cable tension [N], largest 4.11e5 N, log scale from "), "{}", s.caption());
+        assert!(s.caption().starts_with("cable tension [N], largest 410830.99 N, log scale from "), "{}", s.caption());
         let labels: Vec<String> = s.ticks().into_iter().map(|t| t.1).collect();
-        assert!(labels.contains(&"10".to_string()) && labels.contains(&"1e5".to_string()), "{labels:?}");
+        assert_eq!(labels, ["1e1", "1e2", "1e3", "1e4", "1e5"], "decades, in one notation");
         assert!((s.fraction(410_830.99) - 1.0).abs() < 1e-12 && s.fraction(1000.0) > 0.4 && s.fraction(1000.0) < 0.6);
     }
 }
