@@ -608,4 +608,14 @@ fn plots_over_grids_with_draws_show_medians_and_an_interrupted_studys_say_so() {
     assert!(cut[0].text.title.ends_with(" (interrupted: 4 of 15 runs)"), "{}", cut[0].text.title);
     let whole = cablesim::study::plots::write_plots(&w.0, &plan, &rows, false).unwrap();
     assert!(!whole[0].text.title.contains("interrupted"), "{}", whole[0].text.title);
+
+    // A metric that spans more than 100x over the grid (b's stiffness 1 to 10^4 N/m: its largest excursion from
+    // about 0.5 m to under 1 mm) is coloured on a log scale, and the colour bar says so; the spec's own `log` is
+    // not needed for it.
+    let stiff = "[[parameter]]\nname = \"b.k\"\nvalues = [1.0, 100.0, 10000.0]\n[[parameter]]\nname = \"b.c\"\nvalues = [0.1, 1.0]\n";
+    let wide = format!("{PLOTTED}{stiff}[[plot]]\nkind = \"heatmap\"\nmetric = \"b_max\"\n");
+    let h = &plotted(&w.0, &wide)[0].text;
+    let (bar, ticks) = h.colour_bar.as_ref().unwrap();
+    assert_eq!(bar, "b_max [m], log scale");
+    assert!(ticks.iter().all(|t| t.contains('e')) && ticks.len() >= 2, "decades in one notation: {ticks:?}");
 }

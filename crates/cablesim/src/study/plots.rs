@@ -151,7 +151,10 @@ fn heatmap(
     };
     let range = value_range((0..nx).flat_map(|i| (0..ny).filter_map(move |j| value(i, j))), p.log);
     let (lo, hi) = range.unwrap_or((1.0, 10.0));
-    let colours = Axis::new(lo, hi, p.log);
+    // Values of one sign that span more than a factor of 100 get a log colour scale, said on the colour bar: on
+    // a linear one all but the largest cells look alike.
+    let wide = !p.log && lo > 0.0 && hi > 100.0 * lo;
+    let colours = Axis::new(lo, hi, p.log || wide);
     let sampled = plan.samples > 1;
     let note = if sampled {
         format!("cells: the median of {0} draws, k/{0} of them pass; white edge: all pass; grey: none reached the stop time (black edge: all did)", plan.samples)
@@ -159,6 +162,7 @@ fn heatmap(
         "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)".into()
     };
     let bar = if sampled { format!("median {}", label(&m.name, &m.unit)) } else { label(&m.name, &m.unit) };
+    let bar = if wide { format!("{bar}, log scale") } else { bar };
     let text = PlotText {
         title: format!("{name}: {}{status}", m.explain()),
         x_axis: parameter_label(plan, px),
