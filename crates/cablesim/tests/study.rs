@@ -491,7 +491,7 @@ fn the_plots_say_what_they_show_with_units_round_ticks_a_colour_bar_and_the_boun
     let l = &plotted(&w.0, &line)[0].text;
     assert_eq!((l.x_axis.as_str(), l.y_axis.as_str()), ("b.k [N/m]", "b_max [m]"));
     assert_eq!(l.legend, ["nominal", "pass: <= 0.1 m"]);
-    assert!(l.x_ticks.iter().all(|t| ["1", "2", "5", "10", "20", "50"].contains(&t.as_str())), "{:?}", l.x_ticks);
+    assert_eq!(l.x_ticks, ["1", "4", "16", "64"], "every grid value labelled, the ends too");
 }
 
 #[test]

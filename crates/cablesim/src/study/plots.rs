@@ -290,10 +290,12 @@ fn line(out: &Path, plan: &Plan, rows: &[RunRow], p: &PlotSpec, metric: usize, s
     let param = &plan.parameters[px];
     let xs = param.values.grid().expect("a grid parameter");
     let (x_lo, x_hi) = value_range(xs.iter().copied(), param.log).unwrap_or((1.0, 10.0));
-    let x_axis = Axis::new(x_lo, x_hi, param.log);
-    // The end points a little inside the frame, not on it.
-    let room = 0.03 * (x_axis.hi - x_axis.lo);
-    let x_axis = Axis { lo: x_axis.lo - room, hi: x_axis.hi + room, ..x_axis };
+    let round = Axis::new(x_lo, x_hi, param.log);
+    // Ticked at the grid's own values where there are few (every point labelled, the ends too, as a heatmap's
+    // axes are), else at round ones; the end points a little inside the frame, not on it.
+    let room = 0.03 * (round.hi - round.lo);
+    let (lo, hi) = (round.lo - room, round.hi + room);
+    let x_axis = if xs.len() <= 13 { Axis::at_values(lo, hi, xs, param.log) } else { Axis { lo, hi, ..round } };
     let bounds = bounds_of(plan, metric);
     let values = rows.iter().filter_map(|r| r.metric(metric)).chain(bounds.iter().map(|b| b.0));
     let (lo, hi) = value_range(values, p.log).unwrap_or((1.0, 10.0));
