@@ -176,11 +176,7 @@ impl Model for Passthrough {
     fn save_state(&self, _: &mut Vec<f64>) {}
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        if state.is_empty() {
-            Ok(())
-        } else {
-            Err(format!("the passthrough has no state, got {} numbers", state.len()))
-        }
+        stateless("the passthrough", state)
     }
 }
 
@@ -638,10 +634,15 @@ impl Model for WideIntegers {
     fn save_state(&self, _: &mut Vec<f64>) {}
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        if state.is_empty() {
-            Ok(())
-        } else {
-            Err(format!("the wide-integer model has no state, got {} numbers", state.len()))
-        }
+        stateless("the wide-integer model", state)
+    }
+}
+
+/// A model without internal state: its saved state is empty, and anything else is refused naming the model.
+fn stateless(model: &str, state: &[f64]) -> Result<(), String> {
+    if state.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{model} has no state, got {} numbers", state.len()))
     }
 }

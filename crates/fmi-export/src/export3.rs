@@ -16,7 +16,7 @@ use sys::{
 };
 
 use super::export::{c_str, guard, guard_for, null_array, null_arrays, slice, slice_mut};
-use super::fmi3::{type_name, Holds, Layout, Variable3};
+use super::fmi3::{Holds, Layout, Variable3};
 use super::instance::{states::*, Instance, Interface, LogFn, Status, Version};
 use super::variables::{Causality, Value, VarType};
 use super::Model;
@@ -161,7 +161,7 @@ fn check<M: Model>(
             Holds::Time | Holds::EventIndicators(_) => VarType::Real,
         };
         if Some(own) != ty {
-            return Err(format!("value reference {vr} ({}) is {}, not {ty_name}", v.name, type_name(own)));
+            return Err(format!("value reference {vr} ({}) is {}, not {ty_name}", v.name, own.fmi3_name()));
         }
         total += v.len();
     }
@@ -317,7 +317,7 @@ unsafe fn get_with<M: Model, T>(
                 }
             }
             let layout = layout_of(inst);
-            if let Err(message) = check(inst, &layout, refs, Some(ty), type_name(ty), n_values) {
+            if let Err(message) = check(inst, &layout, refs, Some(ty), ty.fmi3_name(), n_values) {
                 return inst.fail(function, &message);
             }
             let mut cache = if ty == VarType::String { std::mem::take(&mut inst.string_cache) } else { Vec::new() };
@@ -436,7 +436,7 @@ unsafe fn set_with<M: Model, T: Copy>(
                 }
             }
             let layout = layout_of(inst);
-            if let Err(message) = check(inst, &layout, refs, Some(ty), type_name(ty), n_values) {
+            if let Err(message) = check(inst, &layout, refs, Some(ty), ty.fmi3_name(), n_values) {
                 return inst.fail(function, &message);
             }
             if let Some(message) = vals.iter().find_map(|&v| read(v).err()) {

@@ -9,7 +9,7 @@
 use std::ops::Range;
 
 use super::description::{unit_and_range, write_units_categories_experiment, Xml};
-use super::variables::{Causality, Table, Value, VarType};
+use super::variables::{Causality, Table, VarType};
 use super::Model;
 
 /// What an FMI 3.0 variable holds.
@@ -168,15 +168,6 @@ impl Layout {
     }
 }
 
-/// The FMI 3.0 name of a type.
-pub fn type_name(ty: VarType) -> &'static str {
-    ty.fmi3_name()
-}
-
-fn value_text(v: &Value) -> String {
-    v.attribute()
-}
-
 /// Writes the FMI 3.0 description of model `M` with the given instantiation token.
 pub fn write<M: Model>(table: &Table, layout: &Layout, token: &str) -> String {
     let info = M::INFO;
@@ -253,13 +244,13 @@ fn write_variable(x: &mut Xml, table: &Table, layout: &Layout, v: &Variable3) {
             unit_and_range(first, &mut attrs);
             let with_start = !matches!(first.causality, Causality::Output | Causality::Local);
             if with_start && first.var_type() != VarType::String {
-                let starts: Vec<String> = elements.clone().map(|vr| value_text(&table[vr].start)).collect();
+                let starts: Vec<String> = elements.clone().map(|vr| table[vr].start.attribute()).collect();
                 attrs.push(("start", starts.join(" ")));
             }
             if let Some(state) = first.derivative_of {
                 attrs.push(("derivative", layout.owner(state).0.value_reference.to_string()));
             }
-            type_name(first.var_type())
+            first.var_type().fmi3_name()
         }
     };
     let string_starts: Vec<String> = match &v.holds {
@@ -267,7 +258,7 @@ fn write_variable(x: &mut Xml, table: &Table, layout: &Layout, v: &Variable3) {
             if table[elements.start].var_type() == VarType::String
                 && !matches!(table[elements.start].causality, Causality::Output | Causality::Local) =>
         {
-            elements.clone().map(|vr| value_text(&table[vr].start)).collect()
+            elements.clone().map(|vr| table[vr].start.attribute()).collect()
         }
         _ => vec![],
     };

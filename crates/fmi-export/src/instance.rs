@@ -602,7 +602,7 @@ impl<M: Model> Instance<M> {
         }
         .or_else(|| match value {
             Value::Real(x) if !x.is_finite() => Some(format!("{} = {x} is not finite", v.name)),
-            Value::Real(x) if v.min.is_some_and(|m| *x < m) || v.max.is_some_and(|m| *x > m) => {
+            Value::Real(x) if value.outside(v.min, v.max) => {
                 Some(format!("{} = {x} is outside {}", v.name, range_text(v.min, v.max)))
             }
             Value::Integer(_) | Value::Int64(_) | Value::UInt64(_) if value.outside(v.min, v.max) => {

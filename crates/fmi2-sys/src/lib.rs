@@ -6,8 +6,8 @@
 //! the standard's type at compile time, and a master can hold the functions it loads from an FMU's shared
 //! library in [`Fmi2Functions`] (and [`Fmi2CsFunctions`], [`Fmi2MeFunctions`]). It needs no bindgen, no libclang and no copy of the standard's headers.
 //!
-//! Beside the C declaration, [`scalar`] has the four scalar types as a Rust enum, which an FMU's and a master's
-//! code both use to carry values across the interface.
+//! Beside the C declaration, [`scalar`] has the four scalar types, the causalities and the variabilities as Rust
+//! enums, which an FMU's and a master's code both use.
 //!
 //! What it is not: no loading of shared libraries (give [`Fmi2Functions::load`] a resolver, for example one
 //! built on `libloading`), no safe wrappers.

@@ -1,5 +1,6 @@
-//! The four scalar types of FMI 2.0 and a value of one of them, as both sides of the interface use them
-//! (an Enumeration is an Integer on the C interface).
+//! The four scalar types of FMI 2.0, and the causalities and variabilities, as both sides of the interface use
+//! them (an Enumeration is an Integer on the C interface). Values are each side's own: the export crate's and the
+//! import crate's `Value` hold FMI 3.0's types too.
 
 /// The type of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,26 +18,6 @@ impl VarType {
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
             VarType::String => "String",
-        }
-    }
-}
-
-/// A value of one of the four types.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(String),
-}
-
-impl Value {
-    pub fn var_type(&self) -> VarType {
-        match self {
-            Value::Real(_) => VarType::Real,
-            Value::Integer(_) => VarType::Integer,
-            Value::Boolean(_) => VarType::Boolean,
-            Value::String(_) => VarType::String,
         }
     }
 }
