@@ -138,18 +138,24 @@ struct Marks {
     diverged_at: Option<f64>,
 }
 
+/// The range a panel's vertical axis shows: its finite values and 8 % of their span either side.
+fn shown_range(panel: &Panel) -> (f64, f64) {
+    let (lo, hi) = panel
+        .series
+        .iter()
+        .flat_map(|s| s.values.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.0 };
+    (lo - pad, hi + pad)
+}
+
 /// A panel's legend, in the order drawn: its series, then the marks.
 fn legend_entries(panel: &Panel, marks: &Marks) -> Vec<String> {
     let mut entries: Vec<String> = panel.series.iter().map(|s| s.label.clone()).collect();
     if let Some(b) = marks.bound {
-        let (lo, hi) = panel
-            .series
-            .iter()
-            .flat_map(|s| s.values.iter().copied())
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
-        let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.0 };
-        let beyond = if hi + pad < b && lo - pad > -b { " (beyond this range)" } else { "" };
+        let (lo, hi) = shown_range(panel);
+        let beyond = if hi < b && lo > -b { " (beyond this range)" } else { "" };
         entries.push(format!("|e| = {}: divergence{beyond}", cablesim::plot::number(b)));
     }
     if let Some(t) = marks.diverged_at {
@@ -169,13 +175,8 @@ fn draw(path: &Path, title: &str, times: &[f64], panels: &[(Panel, Marks)]) -> R
         let t_axis = Axis::new(t0, t1, false);
         for (area, (panel, marks)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
             let (plot_area, legend_area) = area.split_horizontally(860);
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for v in panel.series.iter().flat_map(|s| s.values.iter().copied()).filter(|v| v.is_finite()) {
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-            let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.0 };
-            let y_axis = Axis::new(lo - pad, hi + pad, false);
+            let (lo, hi) = shown_range(panel);
+            let y_axis = Axis::new(lo, hi, false);
             let mut chart = ChartBuilder::on(&plot_area)
                 .margin(12)
                 .x_label_area_size(40)
