@@ -143,8 +143,9 @@ impl InputTable {
                 let text = unquoted(cell);
                 // A cell of numbers, one or an array's separated by spaces, is not text.
                 let numbers_only = || text.split_whitespace().all(|part| number(part, reading).is_some());
-                let is_text = |first: bool| reading == Reading::Result && k > 0 && (!first || !numbers_only());
-                if widths.get(k) == Some(&0) || (widths.len() == k && is_text(true)) {
+                // A column is text from its first row on (width 0), where that cell is not numbers.
+                let starts_text = || reading == Reading::Result && k > 0 && !numbers_only();
+                if widths.get(k) == Some(&0) || (widths.len() == k && starts_text()) {
                     if widths.len() == k {
                         widths.push(0);
                     }

@@ -298,13 +298,11 @@ fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
         }
     };
     let (start, stop) = (finite_time("--start", start)?, finite_time("--stop", stop)?);
-    if stop < start {
-        return Err(Error::Invalid(format!("the stop time {stop} is before the start time {start}")));
-    }
     let step = match args.step.or(sys.and_then(|s| s.base_step)).or(de.step_size) {
         Some(step) => step,
-        // A run that starts where it stops records its start alone: no step is taken.
-        None if stop == start => 1.0,
+        // A run that starts where it stops records its start alone, and one that stops before it starts is
+        // refused as such by the system: neither takes a step.
+        None if stop <= start => 1.0,
         None => {
             let step = (stop - start) / 500.0;
             eprintln!("cablesim: no step given (--step, the SSP's baseStepSize or the DefaultExperiment's stepSize): (stop - start) / 500 = {step} s");
