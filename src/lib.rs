@@ -31,5 +31,6 @@ pub mod integrate;
 pub mod kinematics;
 pub mod plant;
 pub mod scenario;
+pub mod spatial;
 
 pub use error::ModelError;

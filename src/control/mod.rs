@@ -3,6 +3,7 @@
 
 pub mod distribution;
 pub mod pid;
+pub mod tension;
 pub mod trajectory;
 
 pub use distribution::{DistributionRule, TensionBounds, TensionInterval};
