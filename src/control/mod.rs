@@ -2,6 +2,7 @@
 //! plus the corrective term K_d (L1dot - L2dot) of eq. 12 that damps the fast (cable) subsystem.
 
 pub mod distribution;
+pub mod general;
 pub mod pid;
 pub mod tension;
 pub mod trajectory;
