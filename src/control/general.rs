@@ -14,8 +14,8 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use super::distribution::{DistributionRule, TensionBounds};
-use super::tension::{distribute, DistributionOutcome};
+use super::distribution::DistributionRule;
+use super::tension::{distribute, CableBounds, DistributionOutcome};
 use crate::error::{require_non_negative, require_positive, ModelError};
 use crate::geometry::Geometry;
 use crate::kinematics::Kinematics;
@@ -78,7 +78,8 @@ pub struct GeneralControllerParams<P: Platform<D, N>, const D: usize, const N: u
     pub ki: SVector<f64, D>,
     /// K_d of the corrective term, the same for every cable.
     pub kd: f64,
-    pub bounds: TensionBounds,
+    /// Each cable's [t_min, t_max].
+    pub bounds: CableBounds<N>,
     /// `MinLift`: the least tensions (nearest 0); `Centre`: nearest the middle of the bounds.
     pub rule: DistributionRule,
     /// Adds the corrective term of eq. 12; off gives the rigid law u_r alone.
@@ -98,7 +99,10 @@ impl<P: Platform<D, N>, const D: usize, const N: usize> GeneralControllerParams<
         require_non_negative("Kd", self.kd)?;
         self.bounds.validate()?;
         if self.rule == DistributionRule::Centre {
-            self.bounds.validate_for_centre()?;
+            for i in 0..N {
+                super::distribution::TensionBounds { min: self.bounds.min[i], max: self.bounds.max[i] }
+                    .validate_for_centre()?;
+            }
         }
         Ok(())
     }
@@ -179,7 +183,7 @@ impl<P: Platform<D, N>, const D: usize, const N: usize> GeneralController<P, D, 
         }
         let preferred = match p.rule {
             DistributionRule::MinLift => SVector::zeros(),
-            DistributionRule::Centre => SVector::repeat(0.5 * (p.bounds.min + p.bounds.max)),
+            DistributionRule::Centre => p.bounds.middle(),
         };
         let distribution = distribute(&jacobian, &required, &preferred, &p.bounds)?;
         let rigid_torques = -distribution.tensions * p.drum_radius;

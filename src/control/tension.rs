@@ -60,11 +60,50 @@ impl Bound {
         }
     }
     /// s(t) = n^T t - b >= 0 when the bound holds.
-    fn slack<const N: usize>(&self, t: &SVector<f64, N>, bounds: &TensionBounds) -> f64 {
+    fn slack<const N: usize>(&self, t: &SVector<f64, N>, bounds: &CableBounds<N>) -> f64 {
         match self.side {
-            Side::Lower => t[self.cable] - bounds.min,
-            Side::Upper => bounds.max - t[self.cable],
+            Side::Lower => t[self.cable] - bounds.min[self.cable],
+            Side::Upper => bounds.max[self.cable] - t[self.cable],
         }
+    }
+}
+
+/// Each cable's [t_min, t_max]; t_max may be infinite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CableBounds<const N: usize> {
+    pub min: SVector<f64, N>,
+    pub max: SVector<f64, N>,
+}
+
+impl<const N: usize> CableBounds<N> {
+    /// The same bounds for every cable.
+    pub fn uniform(bounds: &TensionBounds) -> Self {
+        CableBounds { min: SVector::repeat(bounds.min), max: SVector::repeat(bounds.max) }
+    }
+
+    /// These bounds without their upper limits.
+    fn lower_only(&self) -> Self {
+        CableBounds { min: self.min, max: SVector::repeat(f64::INFINITY) }
+    }
+
+    /// (t_min + t_max) / 2 for each cable (for finite bounds).
+    pub fn middle(&self) -> SVector<f64, N> {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Each cable's bounds as [`TensionBounds::validate`] checks them, naming the cable.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        for i in 0..N {
+            TensionBounds { min: self.min[i], max: self.max[i] }
+                .validate()
+                .map_err(|e| ModelError::InvalidGeometry(format!("cable {}: {e}", i + 1)))?;
+        }
+        Ok(())
+    }
+
+    /// Whether t is within the bounds, to `slack`.
+    pub fn contain(&self, t: &SVector<f64, N>, slack: f64) -> bool {
+        (0..N).all(|i| t[i] >= self.min[i] - slack && t[i] <= self.max[i] + slack)
     }
 }
 
@@ -129,14 +168,14 @@ fn project<const N: usize, const D: usize>(
 fn solve<const N: usize, const D: usize>(
     jacobian: &SMatrix<f64, N, D>,
     start: SVector<f64, N>,
-    bounds: &TensionBounds,
+    bounds: &CableBounds<N>,
     iterations: &mut usize,
 ) -> Result<SVector<f64, N>, Infeasible> {
     let mut t = start;
     let mut active = [Bound { cable: 0, side: Side::Lower }; N];
     let mut multipliers = [0.0; N];
     let mut count = 0;
-    let scale = t.amax().max(bounds.min).max(1.0);
+    let scale = t.amax().max(bounds.min.amax()).max(1.0);
     let tolerance = 1e-12 * scale;
     // Goldfarb-Idnani ends in finitely many steps; the cap only turns a rounding cycle into an answer.
     let cap = 8 * N * N + 16;
@@ -195,7 +234,7 @@ pub fn distribute<const N: usize, const D: usize>(
     jacobian: &SMatrix<f64, N, D>,
     required: &SVector<f64, D>,
     preferred: &SVector<f64, N>,
-    bounds: &TensionBounds,
+    bounds: &CableBounds<N>,
 ) -> Result<Distribution<N>, ModelError> {
     let pinv = pseudo_inverse(jacobian).ok_or_else(|| {
         ModelError::InvalidGeometry("the Jacobian J^T loses rank: no tensions give every wrench".into())
@@ -205,16 +244,11 @@ pub fn distribute<const N: usize, const D: usize>(
     if let Ok(tensions) = solve(jacobian, start, bounds, &mut iterations) {
         return Ok(Distribution { tensions, outcome: DistributionOutcome::WithinBounds, iterations });
     }
-    let lower_only = TensionBounds { min: bounds.min, max: f64::INFINITY };
-    if let Ok(tensions) = solve(jacobian, start, &lower_only, &mut iterations) {
+    if let Ok(tensions) = solve(jacobian, start, &bounds.lower_only(), &mut iterations) {
         return Ok(Distribution { tensions, outcome: DistributionOutcome::AboveMaximum, iterations });
     }
     let least_norm = pinv * required;
-    Ok(Distribution {
-        tensions: least_norm.map(|t| t.max(bounds.min)),
-        outcome: DistributionOutcome::WrenchNotMet,
-        iterations,
-    })
+    Ok(Distribution { tensions: least_norm.sup(&bounds.min), outcome: DistributionOutcome::WrenchNotMet, iterations })
 }
 
 #[cfg(test)]
@@ -242,7 +276,7 @@ mod tests {
     fn outside_the_wrench_closure_workspace_no_wrench_is_met_with_cables_taut() {
         let g = crate::spatial::kinematics::tests::box_geometry();
         let zero = SVector::<f64, 6>::zeros();
-        let lifted = TensionBounds { min: 1.0, max: f64::INFINITY };
+        let lifted = CableBounds::uniform(&TensionBounds { min: 1.0, max: f64::INFINITY });
         let kin = SpatialKinematics::at(&g, &inside()).unwrap();
         let d = distribute(&kin.jacobian, &zero, &SVector::zeros(), &lifted).unwrap();
         assert_eq!(d.outcome, DistributionOutcome::WithinBounds);
@@ -258,18 +292,18 @@ mod tests {
         j: &SMatrix<f64, N, D>,
         f: &SVector<f64, D>,
         d: &Distribution<N>,
-        b: &TensionBounds,
+        b: &CableBounds<N>,
     ) {
         let residual = (j.transpose() * d.tensions - f).amax();
         assert!(residual <= 1e-9 * f.amax().max(1.0), "J^T t - f = {residual:e}");
-        assert!(d.tensions.iter().all(|&t| t >= b.min - 1e-9 && t <= b.max + 1e-9), "{}", d.tensions);
+        assert!(b.contain(&d.tensions, 1e-9), "{}", d.tensions);
     }
 
     #[test]
     fn spatial_wrenches_are_met_within_bounds_where_feasible_and_the_rest_is_said() {
         let kin = ipanema_like();
         let j = kin.jacobian;
-        let bounds = TensionBounds { min: 10.0, max: 1000.0 };
+        let bounds = CableBounds::uniform(&TensionBounds { min: 10.0, max: 1000.0 });
         let mut seed = 12345u64;
         let mut rand = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -291,7 +325,7 @@ mod tests {
                             let dir = projector.column(k).into_owned() * 1e-4;
                             for s in [1.0, -1.0] {
                                 let moved = d.tensions + dir * s;
-                                if moved.iter().all(|&t| t >= bounds.min && t <= bounds.max) {
+                                if bounds.contain(&moved, 0.0) {
                                     assert!(
                                         (moved - preferred).norm() >= (d.tensions - preferred).norm() - 1e-9,
                                         "not the nearest"
@@ -302,7 +336,7 @@ mod tests {
                     }
                     DistributionOutcome::AboveMaximum => {
                         above += 1;
-                        assert_meets(&j, &f, &d, &TensionBounds { min: bounds.min, max: f64::INFINITY });
+                        assert_meets(&j, &f, &d, &bounds.lower_only());
                         // And truly infeasible within both: the lower-bounded optimum from t_ref = 0 exceeds t_max
                         // somewhere, which a feasible point would not need... checked by the sampled claim below.
                     }
@@ -318,7 +352,7 @@ mod tests {
         // A point that is feasible by construction (random tensions in bounds) gives its wrench back within
         // bounds, whatever the preferred tensions.
         let kin = ipanema_like();
-        let bounds = TensionBounds { min: 10.0, max: 200.0 };
+        let bounds = CableBounds::uniform(&TensionBounds { min: 10.0, max: 200.0 });
         let mut seed = 99u64;
         let mut rand = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -347,7 +381,7 @@ mod tests {
             let t_r = kin.pseudo_inverse().unwrap() * w;
             let null = kin.null_vector().unwrap();
             let lambda = TensionInterval::of(&t_r, &null, &bounds).choose(DistributionRule::MinLift).unwrap();
-            let d = distribute(&kin.jacobian, &w, &SVector::zeros(), &bounds).unwrap();
+            let d = distribute(&kin.jacobian, &w, &SVector::zeros(), &CableBounds::uniform(&bounds)).unwrap();
             assert_eq!(d.outcome, DistributionOutcome::WithinBounds);
             assert!((d.tensions - (t_r + null * lambda)).amax() < 1e-11, "{} vs {}", d.tensions, t_r + null * lambda);
         }

@@ -47,6 +47,14 @@ pub fn quaternion_to_euler_xyz(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     }
 }
 
+/// The angular velocity (world frame) of R = R_x(alpha) R_y(beta) R_z(gamma) whose angles change at `rates`:
+/// omega = alpha' e_x + beta' R_x(alpha) e_y + gamma' R_x(alpha) R_y(beta) e_z.
+pub fn euler_xyz_angular_velocity(angles: &Vector3<f64>, rates: &Vector3<f64>) -> Vector3<f64> {
+    let qx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angles.x);
+    let qxy = qx * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angles.y);
+    Vector3::x() * rates.x + qx * Vector3::y() * rates.y + qxy * Vector3::z() * rates.z
+}
+
 /// dq/dt = (0, omega) q / 2 for an angular velocity omega in the world frame, as a plain quaternion (its norm is
 /// not 1: it is a rate).
 pub fn quaternion_rate(q: &Quaternion<f64>, omega: &Vector3<f64>) -> Quaternion<f64> {
@@ -110,6 +118,17 @@ mod tests {
         assert!((fd.coords - rate.coords).abs().max() < 1e-9);
         // d|q|^2/dt = 0: the rate is orthogonal to q.
         assert!(q.coords.dot(&rate.coords).abs() < 1e-16);
+    }
+
+    #[test]
+    fn the_angular_velocity_of_changing_euler_angles_is_that_of_the_rotation() {
+        let (angles, rates) = (Vector3::new(0.4, -0.6, 1.1), Vector3::new(0.3, -0.8, 0.5));
+        let h = 1e-6;
+        let ahead = euler_xyz_to_quaternion(&(angles + rates * h));
+        let behind = euler_xyz_to_quaternion(&(angles - rates * h));
+        // exp([omega]x 2h) = R(t + h) R(t - h)^T
+        let fd = (ahead * behind.inverse()).scaled_axis() / (2.0 * h);
+        assert!((fd - euler_xyz_angular_velocity(&angles, &rates)).amax() < 1e-9);
     }
 
     #[test]

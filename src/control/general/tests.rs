@@ -20,7 +20,7 @@ fn in_the_plane_with_one_redundant_cable_it_is_the_paper_law() {
         kv: paper.kv,
         ki: paper.ki,
         kd: paper.kd,
-        bounds: paper.bounds,
+        bounds: CableBounds::uniform(&paper.bounds),
         rule: paper.rule,
         corrective: true,
         gravity_feedforward: None,
@@ -97,7 +97,7 @@ fn spatial_controller(corrective: bool, feedforward: bool) -> GeneralController<
         kv,
         ki: kp * 0.5,
         kd: 20.0,
-        bounds: TensionBounds { min: 10.0, max: 2000.0 },
+        bounds: CableBounds::uniform(&crate::control::TensionBounds { min: 10.0, max: 2000.0 }),
         rule: DistributionRule::MinLift,
         corrective,
         gravity_feedforward: feedforward.then_some((p.body, p.gravity)),
@@ -112,7 +112,8 @@ fn run(corrective: bool, feedforward: bool, target: &SpatialPose, seconds: f64) 
     // Start at rest at home under the tensions the controller itself commands there.
     let kin = SpatialKinematics::at(&plant.params().geometry, &SpatialPose::identity()).unwrap();
     let g = plant.params().body.gravity_load(&kin.rotation, &plant.params().gravity);
-    let start = distribute(&kin.jacobian, &(-g), &SVector::zeros(), &TensionBounds { min: 10.0, max: 2000.0 }).unwrap();
+    let bounds = CableBounds::uniform(&crate::control::TensionBounds { min: 10.0, max: 2000.0 });
+    let start = distribute(&kin.jacobian, &(-g), &SVector::zeros(), &bounds).unwrap();
     let (mut state, _) = plant.holding_state(&SpatialPose::identity(), &start.tensions).unwrap();
     let solver = Solver::DormandPrince { rtol: 1e-9, atol: 1e-11, max_step: f64::INFINITY };
     let mut memory = SolverMemory::default();

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3, Vector6};
 
 use super::*;
 use crate::control::distribution::TensionBounds;
-use crate::control::tension::{distribute, DistributionOutcome};
+use crate::control::tension::{distribute, CableBounds, DistributionOutcome};
 use crate::plant::{ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
 use crate::spatial::body::tests::body;
 use crate::spatial::kinematics::tests::box_geometry;
@@ -37,7 +37,13 @@ fn holding(plant: &SpatialElasticPlant<8>, pose: &SpatialPose) -> (SpatialState<
     let p = plant.params();
     let kin = SpatialKinematics::at(&p.geometry, pose).unwrap();
     let g = p.body.gravity_load(&kin.rotation, &p.gravity);
-    let d = distribute(&kin.jacobian, &(-g), &SVector::zeros(), &TensionBounds { min: 20.0, max: 2000.0 }).unwrap();
+    let d = distribute(
+        &kin.jacobian,
+        &(-g),
+        &SVector::zeros(),
+        &CableBounds::uniform(&TensionBounds { min: 20.0, max: 2000.0 }),
+    )
+    .unwrap();
     assert_eq!(d.outcome, DistributionOutcome::WithinBounds);
     plant.holding_state(pose, &d.tensions).unwrap()
 }
