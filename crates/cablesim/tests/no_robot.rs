@@ -42,8 +42,11 @@ fn words(text: &str) -> Vec<String> {
 fn the_master_names_nothing_of_the_robot() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let import = root.join("../fmi-import");
-    let mut files = vec![root.join("Cargo.toml"), import.join("Cargo.toml"), import.join("build.rs")];
+    let suggest = root.join("../suggest");
+    let mut files =
+        vec![root.join("Cargo.toml"), import.join("Cargo.toml"), import.join("build.rs"), suggest.join("Cargo.toml")];
     sources(&root.join("src"), &mut files);
+    sources(&suggest.join("src"), &mut files);
     sources(&import.join("src"), &mut files);
     sources(&import.join("examples"), &mut files);
     assert!(files.len() > 20, "{files:?}");

@@ -47,7 +47,7 @@ pub mod error;
 pub mod fmu;
 pub mod instance;
 pub mod interrupt;
-pub mod suggest;
+pub use suggest;
 pub mod value;
 pub mod xml;
 
