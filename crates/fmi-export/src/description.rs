@@ -97,7 +97,7 @@ impl Xml {
 /// `<UnitDefinitions>` (the units the table uses), `<LogCategories>` and `<DefaultExperiment>`: the same in
 /// FMI 2.0 and FMI 3.0.
 pub(crate) fn write_units_categories_experiment<M: Model>(x: &mut Xml, table: &Table, more_units: &[&'static str]) {
-    let info = M::INFO;
+    let info = M::info();
     let used: Vec<&str> = {
         let mut u: Vec<&str> = table.iter().filter_map(|v| v.unit).chain(more_units.iter().copied()).collect();
         u.sort_unstable();
@@ -150,7 +150,7 @@ pub(crate) fn unit_and_range(v: &Variable, attrs: &mut Vec<(&str, String)>) {
 
 /// Writes the description of model `M` with the given guid.
 pub fn write<M: Model>(table: &Table, guid: &str) -> String {
-    let info = M::INFO;
+    let info = M::info();
     let mut x = Xml::new();
     x.open(
         "fmiModelDescription",

@@ -11,7 +11,7 @@ pub fn escape(s: &str) -> String {
 
 /// The page for model `M`; `about_html` (already HTML) says what the model is for and how to connect it.
 pub fn html<M: Model>(definition: &Definition<M>, about_html: &str) -> String {
-    let info = M::INFO;
+    let info = M::info();
     let mut rows = String::new();
     for (vr, v) in definition.table.iter().enumerate() {
         let start = match (&v.start, v.causality) {

@@ -176,6 +176,23 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
+        let resources = match unsafe { c_str(resource_location) } {
+            None => None,
+            Some(uri) => {
+                let dir = resource_dir(uri);
+                if dir.is_none() {
+                    log(
+                        Status::Warning,
+                        "logStatusWarning",
+                        &format!("fmi2Instantiate: ignoring resource location {uri}: not a file: URI"),
+                    );
+                }
+                dir
+            }
+        };
+        if let Err(why) = M::configure(resources.as_deref()) {
+            return refuse(why);
+        }
         let definition = super::Definition::<M>::shared();
         if let Some(why) = definition.fmi2_refusal() {
             return refuse(why);
@@ -195,20 +212,6 @@ pub unsafe fn instantiate<M: Model>(
             sys::fmi2CoSimulation => Interface::CoSimulation,
             other => {
                 return refuse(format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
-            }
-        };
-        let resources = match unsafe { c_str(resource_location) } {
-            None => None,
-            Some(uri) => {
-                let dir = resource_dir(uri);
-                if dir.is_none() {
-                    log(
-                        Status::Warning,
-                        "logStatusWarning",
-                        &format!("fmi2Instantiate: ignoring resource location {uri}: not a file: URI"),
-                    );
-                }
-                dir
             }
         };
         let instance = Instance::<M>::new(definition, &name, interface, Version::Fmi2, logging_on != 0, resources, log);

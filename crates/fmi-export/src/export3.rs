@@ -71,6 +71,11 @@ pub unsafe fn instantiate<M: Model>(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
+        // FMI 3.0 passes the resource folder as a path, not a URI.
+        let resources = unsafe { c_str(resource_path) }.filter(|p| !p.is_empty()).map(PathBuf::from);
+        if let Err(why) = M::configure(resources.as_deref()) {
+            return refuse(why);
+        }
         let definition = super::Definition::<M>::shared();
         let expected = definition.instantiation_token();
         match unsafe { c_str(token) } {
@@ -82,8 +87,6 @@ pub unsafe fn instantiate<M: Model>(
             }
             None => return refuse("instantiationToken is NULL".into()),
         }
-        // FMI 3.0 passes the resource folder as a path, not a URI.
-        let resources = unsafe { c_str(resource_path) }.filter(|p| !p.is_empty()).map(PathBuf::from);
         let instance = Instance::<M>::new(definition, &name, interface, Version::Fmi3, logging_on, resources, log);
         Box::into_raw(Box::new(instance)) as fmi3Instance
     }))

@@ -170,7 +170,7 @@ impl Layout {
 
 /// Writes the FMI 3.0 description of model `M` with the given instantiation token.
 pub fn write<M: Model>(table: &Table, layout: &Layout, token: &str) -> String {
-    let info = M::INFO;
+    let info = M::info();
     let mut x = Xml::new();
     x.open(
         "fmiModelDescription",

@@ -164,10 +164,10 @@ impl<M: Model> Snapshot<M> {
             outputs_stale: true,
             derivatives_stale: true,
             model_stale: true,
-            time: M::INFO.start_time,
-            start_time: M::INFO.start_time,
+            time: M::info().start_time,
+            start_time: M::info().start_time,
             stop_time: None,
-            last_successful_time: M::INFO.start_time,
+            last_successful_time: M::info().start_time,
         }
     }
 }
@@ -205,7 +205,7 @@ impl<M: Model> Instance<M> {
         };
         instance.event(&format!(
             "fmi2Instantiate: instance {name} of {} for {}",
-            M::INFO.model_identifier,
+            M::info().model_identifier,
             interface.name()
         ));
         instance

@@ -108,6 +108,20 @@ pub trait Model: Sized + Clone + 'static {
 
     fn declare(table: &mut TableBuilder) -> Self::Vars;
 
+    /// The model's name, identifier and experiment: [`Model::INFO`] unless a configured model says otherwise.
+    fn info() -> ModelInfo {
+        Self::INFO
+    }
+
+    /// A model configured by a file in its FMU's resources (one binary serving many FMUs, each archive with
+    /// its own file) reads it here: instantiation calls this before anything else with the resource folder
+    /// (None where the master gave none), and an Err refuses the instantiation with its reason. What it reads
+    /// may shape [`Model::declare`] and [`Model::info`], so the description, GUID and instantiation token are
+    /// those of the configuration. Nothing by default.
+    fn configure(_resources: Option<&std::path::Path>) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Builds the model from the current parameter values (the start state of the simulation).
     fn build(values: &Values, vars: &Self::Vars) -> Result<Self, String>;
 
@@ -252,7 +266,7 @@ impl<M: Model> Definition<M> {
                 "{} is of type {}, which FMI 2.0 does not have: {} is an FMI 3.0 FMU only",
                 v.name,
                 v.var_type().fmi3_name(),
-                M::INFO.model_name
+                M::info().model_name
             )
         })
     }

@@ -47,7 +47,7 @@ pub fn vr<M: Model>(name: &str) -> u32 {
         .table
         .iter()
         .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("{} has no variable {name}", M::INFO.model_identifier)) as u32
+        .unwrap_or_else(|| panic!("{} has no variable {name}", M::info().model_identifier)) as u32
 }
 
 /// The current value of the Real variable `name`.
@@ -151,7 +151,7 @@ pub fn assert_derivative_units_are_state_units_per_second<M: Model>() {
             exponents(dx),
             per_second,
             "{}: {} is in {}, but its state {} is in {}",
-            M::INFO.model_identifier,
+            M::info().model_identifier,
             dx.name,
             dx.unit.unwrap_or("no unit"),
             x.name,
@@ -242,7 +242,7 @@ pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
     let (mut i, _) = instance::<M>();
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    assert_eq!(i.do_step(M::INFO.start_time, M::INFO.step_size), Status::Ok);
+    assert_eq!(i.do_step(M::info().start_time, M::info().step_size), Status::Ok);
     read(&mut i);
     for input in (0..table.len()).filter(|&vr| table[vr].causality == Causality::Input) {
         let changed = nudged(&i.get("get", &[input as u32], table[input].var_type()).expect("inputs can be read")[0]);
@@ -260,7 +260,7 @@ pub fn assert_outputs_depend_only_on_declared_inputs<M: Model>() {
             assert!(
                 same,
                 "{}: output {} changes with input {} ({a:?} kept, {b:?} recomputed) but does not declare it",
-                M::INFO.model_identifier,
+                M::info().model_identifier,
                 table[o as usize].name,
                 table[input].name
             );
@@ -319,7 +319,7 @@ pub fn assert_initial_unknowns_depend_only_on_declared_knowns<M: Model>() {
             assert!(
                 same || table.initial_dependencies(u, M::INITIALIZATION_READS_INPUTS).contains(&input),
                 "{}: initial unknown {} changes with input {} ({a:?}, then {b:?}) but <InitialUnknowns> does not declare it",
-                M::INFO.model_identifier,
+                M::info().model_identifier,
                 table[u].name,
                 table[input].name
             );

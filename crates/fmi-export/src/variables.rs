@@ -268,9 +268,21 @@ impl TableBuilder {
         &mut self,
         name: &str,
         description: &str,
-        mut declare: impl FnMut(&mut Self, &str, usize) -> usize,
+        declare: impl FnMut(&mut Self, &str, usize) -> usize,
     ) -> [usize; K] {
-        let vrs: [usize; K] = std::array::from_fn(|i| declare(self, &format!("{name}[{}]", i + 1), i));
+        let vrs = self.array_of(name, description, K, declare);
+        std::array::from_fn(|i| vrs[i])
+    }
+
+    /// [`TableBuilder::array`] with a length known only at run time (a configured model's).
+    pub fn array_of(
+        &mut self,
+        name: &str,
+        description: &str,
+        len: usize,
+        mut declare: impl FnMut(&mut Self, &str, usize) -> usize,
+    ) -> Vec<usize> {
+        let vrs: Vec<usize> = (0..len).map(|i| declare(self, &format!("{name}[{}]", i + 1), i)).collect();
         let first = &self.variables[vrs[0]];
         for (i, &vr) in vrs.iter().enumerate() {
             let v = &self.variables[vr];
@@ -285,7 +297,7 @@ impl TableBuilder {
                 "the elements of array {name} differ in causality, variability, type, unit or range"
             );
         }
-        self.arrays.push(Array { name: name.into(), description: description.into(), first: vrs[0], len: K });
+        self.arrays.push(Array { name: name.into(), description: description.into(), first: vrs[0], len });
         vrs
     }
 

@@ -16,7 +16,7 @@ mod robot;
 pub mod scenario;
 
 pub use file::{RobotError, SCHEMA};
-pub use robot::{Cable, ControllerSettings, Drum, Holding, Kind, Robot, Trajectory};
+pub use robot::{pose_of as robot_pose, Cable, ControllerSettings, Drum, Holding, Kind, Robot, Trajectory};
 
 /// The cable counts the FMUs are built for: planar robots with 3 to 8 cables, spatial ones with 6 to 12.
 pub const PLANAR_CABLES: std::ops::RangeInclusive<usize> = 3..=8;

@@ -4,6 +4,8 @@
 //!
 //! It is not an FMU and exports nothing; each FMU crate adapts its own model.
 
+pub mod robot;
+
 use nalgebra::Vector2;
 
 use cablerobot::geometry::Geometry;
