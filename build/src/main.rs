@@ -17,6 +17,7 @@ mod merge;
 mod paper;
 mod platform;
 mod robot;
+mod robots;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,13 +31,25 @@ use fmi_import::description::{parse, ModelDescription, VarType};
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
 const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];
 
+/// The robot-configured FMU crates: one binary each serves every spatial robot (`fmu --robot`).
+const ROBOT_FMUS: [&str; 2] = ["SpatialPlant", "SpatialController"];
+
+/// The shipped spatial robots, whose FMUs `fmu` packages beside the paper's.
+const SHIPPED_ROBOTS: [&str; 2] = ["robots/ipanema1.toml", "robots/cogiro.toml"];
+
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build the FMUs and the CableRobot.ssp and CableRobotWithDrives.ssp systems into target/fmu/
+  fmu --robot FILE...
+                build the FMUs of each robot file (plant and controller, FMI 2.0 and 3.0, and <robot>.ssp) into
+                target/fmu/<robot>/; the shipped spatial robots' are built by `fmu` itself
   fmu --merge DIR...
                 build them, then add the binaries of other platforms' target/fmu folders (each DIR, as the
                 release workflow uploads them) into one archive per FMU in target/fmu/merged/
   paper         the main job: build the FMUs, run the paper scenario (examples/paper/figures.toml) into out/paper
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
+  robot-from-caspr BODIES.xml CABLES.xml --rest REST.toml [--name NAME] --out ROBOT.toml
+                CASPR's model files as a robot file; REST.toml gives what CASPR does not (drums, cable
+                stiffness, controller, trajectory)
   descriptions  rewrite modelDescription/*.xml from the variable tables
   bench         build everything, then time cablesim against fmpy and libcosim (benches/compare.py)
   cross-check   build the FMUs and cablesim, then write the FMI cross-check vendor tree into target/cross-check/";
@@ -54,25 +67,38 @@ struct Packaged {
     /// The FMI 3.0 description of the same binary.
     description3: String,
     documentation: String,
+    /// Files under `resources/` (a robot-configured FMU's robot.toml).
+    resources: Vec<(String, Vec<u8>)>,
 }
 
 impl Packaged {
     /// A project FMU: `lib<id>.so` and what its describe example prints.
     fn project(id: &str, release_dir: &Path) -> Result<Self, String> {
-        let describe = release_dir.join("examples").join(format!("{id}-describe"));
+        Self::described(id, id, &[], release_dir)
+    }
+
+    /// The FMU `fmu_id` of the binary of crate `crate_id`, described by its describe example run with `args`
+    /// after what it is to print.
+    fn described(crate_id: &str, fmu_id: &str, args: &[&str], release_dir: &Path) -> Result<Self, String> {
+        let describe = release_dir.join("examples").join(format!("{crate_id}-describe"));
         let print = |what: &str| -> Result<String, String> {
-            let out = Command::new(&describe).arg(what).output().map_err(|e| format!("{}: {e}", describe.display()))?;
+            let out = Command::new(&describe)
+                .arg(what)
+                .args(args)
+                .output()
+                .map_err(|e| format!("{}: {e}", describe.display()))?;
             if !out.status.success() {
                 return Err(format!("{} {what} failed: {}", describe.display(), String::from_utf8_lossy(&out.stderr)));
             }
             String::from_utf8(out.stdout).map_err(|e| format!("{} {what}: {e}", describe.display()))
         };
         Ok(Packaged {
-            id: id.into(),
-            binary: release_dir.join(platform::library(id)),
+            id: fmu_id.into(),
+            binary: release_dir.join(platform::library(crate_id)),
             description: Some(print("model-description")?),
             description3: print("model-description-fmi3")?,
             documentation: print("documentation")?,
+            resources: vec![],
         })
     }
 
@@ -85,6 +111,7 @@ impl Packaged {
             description: definition.model_description().ok(),
             description3: definition.model_description_fmi3(),
             documentation: html(&definition, about_html),
+            resources: vec![],
         }
     }
 
@@ -107,14 +134,13 @@ impl Packaged {
         let binary = std::fs::read(&self.binary).map_err(|e| format!("{}: {e}", self.binary.display()))?;
         std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
         let fmu = out_dir.join(format!("{}.fmu", self.id));
-        write_zip(
-            &fmu,
-            vec![
-                ("modelDescription.xml".into(), description.as_bytes().to_vec()),
-                (format!("binaries/{platform}/{}{}", self.id, std::env::consts::DLL_SUFFIX), binary),
-                ("documentation/index.html".into(), self.documentation.clone().into_bytes()),
-            ],
-        )?;
+        let mut entries = vec![
+            ("modelDescription.xml".into(), description.as_bytes().to_vec()),
+            (format!("binaries/{platform}/{}{}", self.id, std::env::consts::DLL_SUFFIX), binary),
+            ("documentation/index.html".into(), self.documentation.clone().into_bytes()),
+        ];
+        entries.extend(self.resources.iter().map(|(name, bytes)| (format!("resources/{name}"), bytes.clone())));
+        write_zip(&fmu, entries)?;
         Ok(fmu)
     }
 
@@ -166,6 +192,8 @@ struct SystemPackage<'a> {
     /// (from component, from connector, to component, to connector).
     connections: Vec<(&'a str, String, &'a str, String)>,
     base_step: Option<f64>,
+    /// The default experiment's stop time (s).
+    stop: f64,
 }
 
 const OSP: &str = "com.opensimulationplatform";
@@ -190,6 +218,7 @@ impl SystemPackage<'_> {
             ],
             connections,
             base_step: None,
+            stop: 20.0,
         }
     }
 
@@ -217,6 +246,7 @@ impl SystemPackage<'_> {
             ],
             connections,
             base_step: Some(1e-4),
+            stop: 20.0,
         }
     }
 
@@ -262,9 +292,10 @@ impl SystemPackage<'_> {
             connections += &format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{}\" endElement=\"{b}\" endConnector=\"{}\"/>\n", escape(av), escape(bv));
         }
         let experiment = match self.base_step {
-            None => "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"20\"/>\n".to_string(),
+            None => format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{:?}\"/>\n", self.stop).replace(".0\"", "\""),
             Some(base) => format!(
-                "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"20\">\n    <ssd:Annotations><ssc:Annotation type=\"{OSP}\"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{base:?}\"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+                "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop}\">\n    <ssd:Annotations><ssc:Annotation type=\"{OSP}\"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{base:?}\"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>\n  </ssd:DefaultExperiment>\n",
+                stop = format!("{:?}", self.stop).trim_end_matches(".0")
             ),
         };
         format!(
@@ -369,7 +400,7 @@ fn cargo() -> PathBuf {
 /// the release folder.
 fn build_release() -> Result<PathBuf, String> {
     let mut args = vec!["build", "--release", "--lib", "--examples", "--package", "fmi-export"];
-    for id in FMUS {
+    for id in FMUS.iter().chain(&ROBOT_FMUS) {
         args.extend(["--package", id]);
     }
     run(&cargo(), &args, "cargo build of the FMU crates")?;
@@ -422,7 +453,9 @@ fn build_fmus() -> Result<PathBuf, String> {
         examples_written.extend(p.write(&examples)?);
         examples_written.push(p.write3(&fmi3.join("examples"))?);
     }
-    for f in fmus.iter().chain(&fmus3).chain([&ssp, &with_drives]).chain(&examples_written) {
+    let shipped: Vec<PathBuf> = SHIPPED_ROBOTS.iter().map(|f| workspace_root().join(f)).collect();
+    let robots_written = robots::package(&shipped, &release, &out_dir)?;
+    for f in fmus.iter().chain(&fmus3).chain([&ssp, &with_drives]).chain(&examples_written).chain(&robots_written) {
         println!("wrote {}", f.display());
     }
     Ok(out_dir)
@@ -484,6 +517,20 @@ fn paper(extra: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// `cargo xtask fmu --robot FILE...`: each robot file's FMUs and system, in target/fmu/<robot>/.
+fn robot_fmus(files: &[String]) -> Result<(), String> {
+    if files.is_empty() {
+        return Err("fmu --robot needs robot files (robots/<name>.toml)".into());
+    }
+    let release = build_release()?;
+    let out_dir = release.parent().expect("the release folder is inside the target folder").join("fmu");
+    let files: Vec<PathBuf> = files.iter().map(PathBuf::from).collect();
+    for written in robots::package(&files, &release, &out_dir)? {
+        println!("wrote {}", written.display());
+    }
+    Ok(())
+}
+
 /// `cargo xtask fmu --merge DIR...`: this platform's FMUs with the binaries of the other platforms' builds.
 fn merge_fmus(dirs: &[String]) -> Result<(), String> {
     if dirs.is_empty() {
@@ -531,8 +578,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") if args.get(1).map(String::as_str) == Some("--merge") => merge_fmus(&args[2..]),
+        Some("fmu") if args.get(1).map(String::as_str) == Some("--robot") => robot_fmus(&args[2..]),
         Some("fmu") => build_fmus().map(drop),
         Some("descriptions") => descriptions(),
+        Some("robot-from-caspr") => robots::from_caspr(&args[1..]).map(|p| println!("wrote {}", p.display())),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),
         Some("bench") => bench(&args[1..]),

@@ -72,3 +72,32 @@ def controller_fmu3():
 @pytest.fixture(scope="session")
 def drives_fmu3():
     return _fmu3("CableRobotDrives")
+
+
+# The shipped spatial robots, whose FMUs `cargo xtask fmu` builds from robots/<name>.toml: every robot's FMUs get
+# the cheap checks (they share two binaries); the shared binaries get the expensive ones once, through IPAnema 1.
+SPATIAL_ROBOTS = {"ipanema1": 12.0, "cogiro": 15.0}
+
+
+def robot_fmu(robot, part, fmi3=False):
+    return _built(f"{robot}/{'fmi3/' if fmi3 else ''}{robot}_{part}.fmu")
+
+
+@pytest.fixture(scope="session")
+def robot_plant_fmu():
+    return robot_fmu("ipanema1", "plant")
+
+
+@pytest.fixture(scope="session")
+def robot_controller_fmu():
+    return robot_fmu("ipanema1", "controller")
+
+
+@pytest.fixture(scope="session")
+def robot_plant_fmu3():
+    return robot_fmu("ipanema1", "plant", fmi3=True)
+
+
+@pytest.fixture(scope="session")
+def robot_controller_fmu3():
+    return robot_fmu("ipanema1", "controller", fmi3=True)

@@ -13,6 +13,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
+from conftest import SPATIAL_ROBOTS, robot_fmu
+
 FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
 EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean GetString SetReal
 SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize SerializeFMUstate
@@ -22,9 +24,13 @@ EnterEventMode NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep
 GetDerivatives GetEventIndicators GetContinuousStates GetNominalsOfContinuousStates""".split()
 
 
-@pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"])
+# The project's FMUs, and every shipped spatial robot's (built from its robot file).
+@pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"]
+                + [f"{r}_{p}" for r in SPATIAL_ROBOTS for p in ("plant", "controller")])
 def fmu(request):
-    return request.getfixturevalue(request.param)
+    if request.param.endswith("_fmu"):
+        return request.getfixturevalue(request.param)
+    return robot_fmu(*request.param.rsplit("_", 1))
 
 
 def test_fmpy_validation_finds_no_problem(fmu):
@@ -77,9 +83,11 @@ def test_binary_needs_only_the_c_library(fmu, tmp_path):
 def test_default_experiment_and_capabilities(fmu):
     md = read_model_description(fmu)
     de = md.defaultExperiment
-    # The drives' electrical time constant asks for a finer step than the mechanics.
-    step = 1e-4 if md.coSimulation.modelIdentifier == "CableRobotDrives" else 1e-3
-    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, step)
+    ident = md.coSimulation.modelIdentifier
+    # The drives' electrical time constant asks for a finer step than the mechanics; a robot file gives its own.
+    step = 1e-4 if ident == "CableRobotDrives" else 1e-3
+    stop = SPATIAL_ROBOTS.get(ident.rsplit("_", 1)[0], 20.0)
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, stop, step)
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canNotUseMemoryManagementFunctions

@@ -433,7 +433,7 @@ class MeRunner(Runner):
 
 
 @pytest.mark.parametrize("interface", ["CS", "ME"])
-@pytest.mark.parametrize("which", ["plant", "controller", "drives"])
+@pytest.mark.parametrize("which", ["plant", "controller", "drives", "robot_plant", "robot_controller"])
 def test_random_call_sequences_follow_the_reference_state_machine(which, interface, request, tmp_path):
     raw = RawFMU(request.getfixturevalue(f"{which}_fmu"), tmp_path / which)
     calls = 0

@@ -341,7 +341,7 @@ class Runner:
 
 
 @pytest.mark.parametrize("interface", ["CS", "ME"])
-@pytest.mark.parametrize("which", ["plant", "controller", "drives"])
+@pytest.mark.parametrize("which", ["plant", "controller", "drives", "robot_plant", "robot_controller"])
 def test_random_fmi3_call_sequences_follow_the_reference_state_machine(which, interface, request, tmp_path):
     raw = RawFMU3(request.getfixturevalue(f"{which}_fmu3"), tmp_path / which)
     kind = CO_SIMULATION if interface == "CS" else MODEL_EXCHANGE

@@ -1,0 +1,127 @@
+//! `cargo xtask fmu --robot FILE...`: a robot file's FMUs without Rust written for it. Each robot's plant and
+//! controller are the one SpatialPlant and SpatialController binaries, described by their describe examples
+//! for this robot and packaged with the robot file as `resources/robot.toml` (which the binary reads when it is
+//! instantiated), as FMI 2.0 and FMI 3.0 archives, and a `<robot>.ssp` that connects them. Every file is checked
+//! before anything is written, so a bad one leaves nothing behind.
+
+use std::path::{Path, PathBuf};
+
+use cablerobot_robots::{Kind, Robot};
+
+use crate::{shared_parameters, Element, Packaged, SystemPackage, ROBOT_FMUS};
+
+/// The plant outputs the controller reads, under the same names on both sides.
+fn measurements(cables: usize) -> Vec<String> {
+    let pose = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"];
+    let mut names: Vec<String> = pose.iter().map(|s| s.to_string()).collect();
+    for rate in ["L1dot", "L2dot"] {
+        names.extend((1..=cables).map(|i| format!("{rate}[{i}]")));
+    }
+    names
+}
+
+/// Writes target/fmu/<robot>/ for each robot file; returns what was written.
+pub fn package(files: &[PathBuf], release: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let robots: Vec<Robot> =
+        files.iter().map(|f| Robot::load(f).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;
+    for r in &robots {
+        if r.kind != Kind::Spatial {
+            return Err(format!(
+                "{}: a planar robot: the planar FMUs (`cargo xtask fmu`, CableRobotPlant and CableRobotController) take its geometry and masses as parameters; building planar robot files into FMUs is not done yet",
+                r.file.display()
+            ));
+        }
+    }
+    let mut written = vec![];
+    for (robot, file) in robots.iter().zip(files) {
+        written.extend(package_one(robot, file, release, &out_dir.join(&robot.name))?);
+    }
+    Ok(written)
+}
+
+fn package_one(robot: &Robot, file: &Path, release: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let text = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let file_arg = file.to_str().ok_or_else(|| format!("{}: not a UTF-8 path", file.display()))?;
+    let ids = [format!("{}_plant", robot.name), format!("{}_controller", robot.name)];
+    let packaged: Vec<Packaged> = ROBOT_FMUS
+        .iter()
+        .zip(&ids)
+        .map(|(crate_id, id)| {
+            let mut p = Packaged::described(crate_id, id, &[file_arg], release)?;
+            p.resources.push(("robot.toml".into(), text.clone()));
+            Ok(p)
+        })
+        .collect::<Result<_, String>>()?;
+    let fmus: Vec<PathBuf> = packaged.iter().filter_map(|p| p.write(dir).transpose()).collect::<Result<_, _>>()?;
+    let fmus3: Vec<PathBuf> = packaged.iter().map(|p| p.write3(&dir.join("fmi3"))).collect::<Result<_, _>>()?;
+    let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
+    let n = robot.cables.len();
+    let mut connections = vec![];
+    for m in measurements(n) {
+        connections.push(("plant", m.clone(), "controller", m));
+    }
+    for i in 1..=n {
+        connections.push(("controller", format!("u[{i}]"), "plant", format!("u[{i}]")));
+    }
+    let description = format!("{} under the composite controller; the plant is stepped first", robot.description);
+    let system = SystemPackage {
+        name: &robot.name,
+        description: &description,
+        elements: vec![
+            Element { name: "plant", id: &ids[0], shared: true, step: None },
+            Element { name: "controller", id: &ids[1], shared: true, step: None },
+        ],
+        connections,
+        base_step: None,
+        stop: robot.stop,
+    };
+    let ssp = system.write(&fmus, &shared, dir)?;
+    Ok(fmus.into_iter().chain(fmus3).chain([ssp]).collect())
+}
+
+/// `cargo xtask robot-from-caspr BODIES CABLES --rest FILE [--name NAME] --out FILE`: CASPR's model files as a
+/// robot file. What CASPR does not describe comes from the rest file (drums, `[cables]` stiffness, controller,
+/// trajectory, simulation). The result is checked as any robot file before it is written; a bad one writes
+/// nothing.
+pub fn from_caspr(args: &[String]) -> Result<PathBuf, String> {
+    const USAGE: &str = "robot-from-caspr BODIES.xml CABLES.xml --rest REST.toml [--name NAME] --out ROBOT.toml";
+    let mut positional = vec![];
+    let (mut rest, mut name, mut out) = (None, None, None);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = || it.next().cloned().ok_or_else(|| format!("{a} needs a value: {USAGE}"));
+        match a.as_str() {
+            "--rest" => rest = Some(PathBuf::from(value()?)),
+            "--name" => name = Some(value()?),
+            "--out" => out = Some(PathBuf::from(value()?)),
+            other if other.starts_with("--") => return Err(format!("unknown option {other}: {USAGE}")),
+            other => positional.push(PathBuf::from(other)),
+        }
+    }
+    let ([bodies, cables], Some(rest), Some(out)) =
+        (<[PathBuf; 2]>::try_from(positional).map_err(|_| USAGE.to_string())?, rest, out)
+    else {
+        return Err(USAGE.into());
+    };
+    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
+    let model = cablerobot_robots::caspr::read(&read(&bodies)?, &bodies, &read(&cables)?, &cables)
+        .map_err(|e| e.to_string())?;
+    let name = name.unwrap_or_else(|| {
+        let stem = bodies.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        stem.trim_end_matches("_bodies").to_lowercase().replace(|c: char| !c.is_ascii_alphanumeric(), "_")
+    });
+    let source = format!(
+        "CASPR model files {} and {} (cable set {}); what CASPR does not give, from {}",
+        bodies.display(),
+        cables.display(),
+        model.cable_set,
+        rest.display()
+    );
+    let text = model.to_robot_file(&name, &source, &read(&rest)?);
+    Robot::from_text(&text, &out)
+        .map_err(|e| format!("{e} (in the file written from CASPR's and {})", rest.display()))?;
+    let partial = out.with_extension("toml.partial");
+    std::fs::write(&partial, &text).map_err(|e| format!("{}: {e}", partial.display()))?;
+    std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(out)
+}
