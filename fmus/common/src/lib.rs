@@ -2,9 +2,13 @@
 //! declare (they must be given the same values), the conversion of those values into the core's
 //! [`Geometry`], and a helper that declares `name[1]..name[n]`.
 //!
+//! For the spatial FMUs: the robot a robot-configured binary serves ([`robot`]) and their shared geometry
+//! parameters ([`spatial`]).
+//!
 //! It is not an FMU and exports nothing; each FMU crate adapts its own model.
 
 pub mod robot;
+pub mod spatial;
 
 use nalgebra::Vector2;
 

@@ -2,13 +2,14 @@
 //! the integral at t_k. In co-simulation the step then samples the integral, I += h e; in model exchange the
 //! integral is a continuous state with dI/dt = e.
 
-use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, SVector, UnitQuaternion};
 
 use cablerobot::control::general::{GeneralController, GeneralControllerParams, GeneralInput, Platform};
 use cablerobot::control::tension::{CableBounds, DistributionOutcome};
 use cablerobot::control::DistributionRule;
 use cablerobot::spatial::{RigidBody, SpatialGeometry, SpatialPose};
 use cablerobot_fmu_common::robot::{configure, leak, robot};
+use cablerobot_fmu_common::spatial::{declare_spatial_geometry, real_vector, spatial_geometry, SpatialGeometryVars};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
 use cablerobot_robots::{Kind, Robot};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
@@ -40,8 +41,7 @@ pub struct SpatialControllerVars {
     ki: Vec<usize>,
     kd: usize,
     r: usize,
-    anchor: Vec<[usize; 3]>,
-    attachment: Vec<[usize; 3]>,
+    geometry: SpatialGeometryVars,
     tmin: Vec<usize>,
     tmax: Vec<usize>,
     distribution: usize,
@@ -88,10 +88,6 @@ fn the_robot() -> &'static Robot {
     robot(&ROBOT)
 }
 
-fn vector<const K: usize>(values: &Values, vrs: &[usize]) -> SVector<f64, K> {
-    SVector::from_fn(|i, _| values.real(vrs[i]))
-}
-
 /// The measured pose (the quaternion normalised: an importer's rounding must not change R).
 fn pose(values: &Values, v: &SpatialControllerVars) -> Result<SpatialPose, String> {
     let q = Quaternion::new(
@@ -103,17 +99,12 @@ fn pose(values: &Values, v: &SpatialControllerVars) -> Result<SpatialPose, Strin
     if !(q.norm() > 1e-9) || !q.coords.iter().all(|c| c.is_finite()) {
         return Err(format!("the input quaternion (qw, qx, qy, qz) = {:?} is not a rotation", [q.w, q.i, q.j, q.k]));
     }
-    Ok(SpatialPose { position: vector(values, &v.position), orientation: UnitQuaternion::new_normalize(q) })
+    Ok(SpatialPose { position: real_vector(values, &v.position), orientation: UnitQuaternion::new_normalize(q) })
 }
 
 impl<const N: usize> Inner<N> {
     fn build(values: &Values, v: &SpatialControllerVars) -> Result<Self, String> {
-        let point = |vr: &[usize; 3]| Vector3::new(values.real(vr[0]), values.real(vr[1]), values.real(vr[2]));
-        let platform = SpatialGeometry::new(
-            std::array::from_fn(|i| point(&v.anchor[i])),
-            std::array::from_fn(|i| point(&v.attachment[i])),
-        )
-        .map_err(|e| e.to_string())?;
+        let platform = spatial_geometry(values, &v.geometry)?;
         let rule = match values.string(v.distribution) {
             "min-lift" => DistributionRule::MinLift,
             "centre" | "center" => DistributionRule::Centre,
@@ -122,20 +113,20 @@ impl<const N: usize> Inner<N> {
         // The feed-forward's body: its weight and centre of mass (its inertia does not enter G).
         let body = RigidBody {
             mass: values.real(v.mass),
-            centre_of_mass: vector(values, &v.com),
+            centre_of_mass: real_vector(values, &v.com),
             inertia: the_robot().body.inertia,
         };
         let params = GeneralControllerParams {
             platform,
             drum_radius: values.real(v.r),
-            kp: vector(values, &v.kp),
-            kv: vector(values, &v.kv),
-            ki: vector(values, &v.ki),
+            kp: real_vector(values, &v.kp),
+            kv: real_vector(values, &v.kv),
+            ki: real_vector(values, &v.ki),
             kd: values.real(v.kd),
-            bounds: CableBounds { min: vector(values, &v.tmin), max: vector(values, &v.tmax) },
+            bounds: CableBounds { min: real_vector(values, &v.tmin), max: real_vector(values, &v.tmax) },
             rule,
             corrective: values.boolean(v.corrective),
-            gravity_feedforward: values.boolean(v.feedforward).then_some((body, vector(values, &v.gravity))),
+            gravity_feedforward: values.boolean(v.feedforward).then_some((body, real_vector(values, &v.gravity))),
         };
         Ok(Inner { controller: GeneralController::new(params).map_err(|e| e.to_string())? })
     }
@@ -146,8 +137,8 @@ impl<const N: usize> Inner<N> {
         Ok(GeneralInput {
             pose: pose(values, v)?,
             twist,
-            cable_length_rates: vector(values, &v.l1_dot),
-            motor_length_rates: vector(values, &v.l2_dot),
+            cable_length_rates: real_vector(values, &v.l1_dot),
+            motor_length_rates: real_vector(values, &v.l2_dot),
             reference_pose,
             reference_twist,
         })
@@ -285,20 +276,7 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
     let ki = gains(t, "KI", &c.ki, "integral gain K_I");
     let kd = t.parameter("Kd", c.kd, Some("N.s"), "K_d of the corrective term (eq. 12), the same for every cable");
     let r = t.parameter("r", robot.drum.radius, Some("m"), "drum radius");
-    let point = |t: &mut TableBuilder, name: &str, what: &str, frame: &str, i: usize, p: &Vector3<f64>| -> [usize; 3] {
-        std::array::from_fn(|k| {
-            t.parameter(
-                &format!("{name}[{}].{}", i + 1, POSITION[k]),
-                p[k],
-                Some("m"),
-                &format!("{what} of cable {} in the {frame} frame", i + 1),
-            )
-        })
-    };
-    let anchor = (0..n).map(|i| point(t, "anchor", "base anchor A", "world", i, &robot.cables[i].anchor)).collect();
-    let attachment = (0..n)
-        .map(|i| point(t, "attachment", "attachment point b", "platform", i, &robot.cables[i].attachment))
-        .collect();
+    let geometry = declare_spatial_geometry(t, robot);
     let tmin = t.array_of("tmin", "smallest commanded tension", n, |t, name, i| {
         t.parameter(
             name,
@@ -386,8 +364,7 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
         ki,
         kd,
         r,
-        anchor,
-        attachment,
+        geometry,
         tmin,
         tmax,
         distribution,

@@ -10,10 +10,9 @@ use cablerobot::integrate::{Solver, SolverMemory};
 use cablerobot::plant::CableModel;
 use cablerobot::spatial::plant::SpatialInput;
 use cablerobot::spatial::rotation::quaternion_to_euler_xyz;
-use cablerobot::spatial::{
-    RigidBody, SpatialElasticPlant, SpatialGeometry, SpatialKinematics, SpatialPlantParams, SpatialState,
-};
+use cablerobot::spatial::{RigidBody, SpatialElasticPlant, SpatialKinematics, SpatialPlantParams, SpatialState};
 use cablerobot_fmu_common::robot::{configure, leak, robot};
+use cablerobot_fmu_common::spatial::{declare_spatial_geometry, real_vector, spatial_geometry, SpatialGeometryVars};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
 use cablerobot_robots::{Kind, Robot};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
@@ -56,8 +55,7 @@ pub struct SpatialPlantVars {
     r: usize,
     im: usize,
     d: usize,
-    anchor: Vec<[usize; 3]>,
-    attachment: Vec<[usize; 3]>,
+    geometry: SpatialGeometryVars,
     home: Vec<usize>,
     tmin: Vec<usize>,
     tmax: Vec<usize>,
@@ -108,10 +106,6 @@ fn the_robot() -> &'static Robot {
     robot(&ROBOT)
 }
 
-fn vector<const K: usize>(values: &Values, vrs: &[usize]) -> SVector<f64, K> {
-    SVector::from_fn(|i, _| values.real(vrs[i]))
-}
-
 fn declare_derivatives(t: &mut TableBuilder, v: &SpatialPlantVars) {
     let n = v.q.len();
     let pose_and_angles: Vec<usize> = [v.position.as_slice(), &v.quaternion, &v.q].concat();
@@ -145,22 +139,17 @@ fn declare_derivatives(t: &mut TableBuilder, v: &SpatialPlantVars) {
 
 impl SpatialPlantFmu {
     fn input<const N: usize>(values: &Values, v: &SpatialPlantVars) -> SpatialInput<N> {
-        SpatialInput { torques: vector(values, &v.u), disturbance: vector::<6>(values, &v.td) }
+        SpatialInput { torques: real_vector(values, &v.u), disturbance: real_vector::<6>(values, &v.td) }
     }
 }
 
 impl<const N: usize> Inner<N> {
     fn build(values: &Values, v: &SpatialPlantVars) -> Result<Self, String> {
-        let point = |vr: &[usize; 3]| Vector3::new(values.real(vr[0]), values.real(vr[1]), values.real(vr[2]));
-        let geometry = SpatialGeometry::new(
-            std::array::from_fn(|i| point(&v.anchor[i])),
-            std::array::from_fn(|i| point(&v.attachment[i])),
-        )
-        .map_err(|e| e.to_string())?;
+        let geometry = spatial_geometry(values, &v.geometry)?;
         let i = |k: usize| values.real(v.inertia[k]);
         let body = RigidBody {
             mass: values.real(v.mass),
-            centre_of_mass: vector(values, &v.com),
+            centre_of_mass: real_vector(values, &v.com),
             inertia: Matrix3::new(i(0), i(3), i(4), i(3), i(1), i(5), i(4), i(5), i(2)),
         };
         let home_coordinates: Vec<f64> = v.home.iter().map(|&vr| values.real(vr)).collect();
@@ -168,9 +157,9 @@ impl<const N: usize> Inner<N> {
         let params = SpatialPlantParams {
             geometry,
             body,
-            gravity: vector(values, &v.gravity),
-            stiffness: vector(values, &v.stiffness),
-            cable_damping: vector(values, &v.damping),
+            gravity: real_vector(values, &v.gravity),
+            stiffness: real_vector(values, &v.stiffness),
+            cable_damping: real_vector(values, &v.damping),
             drum_radius: SVector::repeat(values.real(v.r)),
             motor_inertia: SVector::repeat(values.real(v.im)),
             motor_damping: SVector::repeat(values.real(v.d)),
@@ -188,7 +177,7 @@ impl<const N: usize> Inner<N> {
         solver.validate().map_err(|e| e.to_string())?;
         let plant = SpatialElasticPlant::new(params).map_err(|e| e.to_string())?;
         // At rest at home under the least tensions within the bounds that hold the platform there.
-        let bounds = CableBounds { min: vector(values, &v.tmin), max: vector(values, &v.tmax) };
+        let bounds = CableBounds { min: real_vector(values, &v.tmin), max: real_vector(values, &v.tmax) };
         bounds.validate().map_err(|e| e.to_string())?;
         let kin = SpatialKinematics::at(&params.geometry, &home).map_err(|e| e.to_string())?;
         let load = body.gravity_load(&kin.rotation, &params.gravity);
@@ -412,20 +401,7 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialPlantVars {
     let r = t.parameter("r", robot.drum.radius, Some("m"), "drum radius");
     let im = t.parameter("Im", robot.drum.inertia, Some("kg.m2"), "inertia of each drum and motor");
     let d = t.parameter("D", robot.drum.damping, Some("N.m.s/rad"), "viscous damping of each drum");
-    let point = |t: &mut TableBuilder, name: &str, what: &str, frame: &str, i: usize, p: &Vector3<f64>| -> [usize; 3] {
-        std::array::from_fn(|k| {
-            t.parameter(
-                &format!("{name}[{}].{}", i + 1, POSITION[k]),
-                p[k],
-                Some("m"),
-                &format!("{what} of cable {} in the {frame} frame", i + 1),
-            )
-        })
-    };
-    let anchor = (0..n).map(|i| point(t, "anchor", "base anchor A", "world", i, &robot.cables[i].anchor)).collect();
-    let attachment = (0..n)
-        .map(|i| point(t, "attachment", "attachment point b", "platform", i, &robot.cables[i].attachment))
-        .collect();
+    let geometry = declare_spatial_geometry(t, robot);
     let coordinates = Kind::Spatial.coordinates();
     let home = (0..6)
         .map(|k| {
@@ -499,8 +475,7 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialPlantVars {
         r,
         im,
         d,
-        anchor,
-        attachment,
+        geometry,
         home,
         tmin,
         tmax,
