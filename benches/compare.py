@@ -124,6 +124,29 @@ def fmpy_paper_loop():
     return elapsed
 
 
+def fmpy_robot_loop(robot, steps, cables):
+    """The same loop over a spatial robot's FMUs (built from robots/<robot>.toml): 13 + 2 m measurements, m torques."""
+    folder = FMU_DIR / robot
+    p = Slave(folder / f"{robot}_plant.fmu", "plant")
+    c = Slave(folder / f"{robot}_controller.fmu", "controller")
+    pose = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
+    meas = pose + [f"L{k}dot[{i}]" for k in (1, 2) for i in range(1, cables + 1)]
+    u = [f"u[{i}]" for i in range(1, cables + 1)]
+    pm, cm, cu, pu = [p.vr[n] for n in meas], [c.vr[n] for n in meas], [c.vr[n] for n in u], [p.vr[n] for n in u]
+    began = time.perf_counter()
+    for k in range(steps):
+        c.fmu.setReal(cm, p.fmu.getReal(pm))
+        p.fmu.setReal(pu, c.fmu.getReal(cu))
+        p.fmu.doStep(k * 1e-3, 1e-3)
+        c.fmu.doStep(k * 1e-3, 1e-3)
+    elapsed = time.perf_counter() - began
+    z = p.fmu.getReal([p.vr["z"]])[0]
+    assert abs(z - 1.0) < 1e-2, z
+    p.close()
+    c.close()
+    return elapsed
+
+
 def fmpy_pair_loop(steps):
     a, b = Slave(PASSTHROUGH, "a"), Slave(PASSTHROUGH, "b")
     u, y = [a.vr["u"]], [a.vr["y"]]
@@ -331,6 +354,13 @@ def main():
         one_step3 = best(startup_runs, lambda: process(paper_run(ssp3, 0.001, "one3.csv"), work)[0])
         through_step3 = (best(runs, lambda: process(paper_run(ssp3, 200, "long3.csv"), work)[0]) - one_step3) / 200000
         fmpy_paper = best(runs, fmpy_paper_loop)
+        # The spatial 8-cable robot through its FMUs (IPAnema 1, its 12 s scenario at 1 ms), beside the planar loop.
+        ipanema = FMU_DIR / "ipanema1" / "ipanema1.ssp"
+        process(["run", str(ipanema), "--stop", "0.001", "--outputs", "plant.z", "--csv", "ip1.csv"], work)
+        ipanema_one = best(startup_runs, lambda: process(["run", str(ipanema), "--stop", "0.001", "--outputs", "plant.z", "--csv", "ip1.csv"], work)[0])
+        cablesim_ipanema = best(runs, lambda: process(["run", str(ipanema), "--outputs", "plant.z", "--csv", "ip.csv"], work)[0])
+        ipanema_step = (cablesim_ipanema - ipanema_one) / 12000
+        fmpy_ipanema = best(min(runs, 3), lambda: fmpy_robot_loop("ipanema1", 12000, 8))
         cosim_paper = best(runs, libcosim_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
         # The slow ones twice: fmpy's loop takes about half a minute.
@@ -355,6 +385,8 @@ def main():
     print("|---|---|---|---|---|---|")
     print(f"| paper loop, 20 s at 1 ms (cablesim: whole process, one column) | {cablesim_paper:.3f} s | {fmpy_paper:.3f} s | "
           f"{cosim_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x |")
+    print(f"| spatial robot (IPAnema 1, 8 cables), 12 s at 1 ms | {cablesim_ipanema:.3f} s | {fmpy_ipanema:.3f} s | | "
+          f"{fmpy_ipanema / cablesim_ipanema:.1f}x | |")
     print(f"| drives system, 20 s: controller 1 ms, drives and plant 0.1 ms (fmpy: all at 0.1 ms) | {cablesim_drives:.3f} s | "
           f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | {cosim_drives / cablesim_drives:.1f}x |")
     print(f"| master's cost per step, two Passthrough FMUs, one Real each way | {cablesim_step * 1e6:.3f} us | {fmpy_step * 1e6:.2f} us | "
@@ -367,6 +399,8 @@ def main():
           f"FMI and master add {(through_step / physics_step - 1) * 100:.0f} % of the physics |")
     print(f"| the same through the FMI 3.0 FMUs, per step | {through_step3 * 1e6:.3f} us | "
           f"{(through_step3 / through_step - 1) * 100:+.0f} % against FMI 2.0 |")
+    print(f"| the spatial 8-cable loop through its FMUs in cablesim, per step | {ipanema_step * 1e6:.3f} us | "
+          f"{ipanema_step / through_step:.1f}x the planar loop's |")
     print(f"| `cablesim --version` (an empty process) | {version * 1e3:.2f} ms | |")
     print(f"| one-step run of CableRobot.ssp, unpack cache warm | {one_step_warm * 1e3:.2f} ms | "
           f"{(one_step_warm - version) * 1e3:.2f} ms more than an empty process |")
