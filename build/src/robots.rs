@@ -1,5 +1,6 @@
 //! `cargo xtask fmu --robot FILE...`: a robot file's FMUs without Rust written for it. Each robot's plant and
-//! controller are the one SpatialPlant and SpatialController binaries, described by their describe examples
+//! controller are the one SpatialPlant and SpatialController binaries (its drives, one per cable, the
+//! CableRobotDrives binary), described by their describe examples
 //! for this robot and packaged with the robot file as `resources/robot.toml` (which the binary reads when it is
 //! instantiated), as FMI 2.0 and FMI 3.0 archives, and a `<robot>.ssp` that connects them. Every file is checked
 //! before anything is written, so a bad one leaves nothing behind.
@@ -42,9 +43,11 @@ pub fn package(files: &[PathBuf], release: &Path, out_dir: &Path) -> Result<Vec<
 fn package_one(robot: &Robot, file: &Path, release: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let text = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let file_arg = file.to_str().ok_or_else(|| format!("{}: not a UTF-8 path", file.display()))?;
-    let ids = [format!("{}_plant", robot.name), format!("{}_controller", robot.name)];
+    let ids = [format!("{}_plant", robot.name), format!("{}_controller", robot.name), format!("{}_drives", robot.name)];
+    // The drives binary is the paper's, which takes one drive per cable of a robot file it is given.
     let packaged: Vec<Packaged> = ROBOT_FMUS
         .iter()
+        .chain(["CableRobotDrives"].iter())
         .zip(&ids)
         .map(|(crate_id, id)| {
             let mut p = Packaged::described(crate_id, id, &[file_arg], release)?;

@@ -26,7 +26,7 @@ GetDerivatives GetEventIndicators GetContinuousStates GetNominalsOfContinuousSta
 
 # The project's FMUs, and every shipped spatial robot's (built from its robot file).
 @pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"]
-                + [f"{r}_{p}" for r in SPATIAL_ROBOTS for p in ("plant", "controller")])
+                + [f"{r}_{p}" for r in SPATIAL_ROBOTS for p in ("plant", "controller", "drives")])
 def fmu(request):
     if request.param.endswith("_fmu"):
         return request.getfixturevalue(request.param)
@@ -85,7 +85,7 @@ def test_default_experiment_and_capabilities(fmu):
     de = md.defaultExperiment
     ident = md.coSimulation.modelIdentifier
     # The drives' electrical time constant asks for a finer step than the mechanics; a robot file gives its own.
-    step = 1e-4 if ident == "CableRobotDrives" else 1e-3
+    step = 1e-4 if ident == "CableRobotDrives" or ident.endswith("_drives") else 1e-3
     stop = SPATIAL_ROBOTS.get(ident.rsplit("_", 1)[0], 20.0)
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, stop, step)
     cs = md.coSimulation

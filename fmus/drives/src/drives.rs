@@ -4,18 +4,27 @@
 //! current command enter or leave their limits.
 
 use cablerobot::drives::{Drive, DriveParams, DriveState, REFERENCE_DRIVE};
-use cablerobot::scenario::CABLES;
+use cablerobot_fmu_common::robot::{leak, set_robot, ROBOT_FILE};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
+use cablerobot_robots::Robot;
+
+/// The paper robot's four drives.
+const PAPER_DRIVES: usize = 4;
+
+/// One drive per cable of the configured robot, or the paper's four.
+fn drive_count() -> usize {
+    crate::ROBOT.get().map_or(PAPER_DRIVES, |r| r.cables.len())
+}
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
 #[derive(Debug, Clone)]
 pub struct DrivesVars {
-    u_cmd: [usize; CABLES],
-    q_dot: [usize; CABLES],
-    u: [usize; CABLES],
-    current: [usize; CABLES],
-    voltage: [usize; CABLES],
-    saturated: [usize; CABLES],
+    u_cmd: Vec<usize>,
+    q_dot: Vec<usize>,
+    u: Vec<usize>,
+    current: Vec<usize>,
+    voltage: Vec<usize>,
+    saturated: Vec<usize>,
     kt: usize,
     r: usize,
     l: usize,
@@ -24,15 +33,15 @@ pub struct DrivesVars {
     imax: usize,
     steady_start: usize,
     solver_step: usize,
-    integral: [usize; CABLES],
+    integral: Vec<usize>,
 }
 
 #[derive(Debug, Clone)]
 pub struct DrivesFmu {
     drive: Drive,
-    states: [DriveState; CABLES],
+    states: Vec<DriveState>,
     /// Whether a limit was reached during the last step, per drive.
-    saturated: [bool; CABLES],
+    saturated: Vec<bool>,
     /// False until initialization ends: until then, with `steady_start`, the state follows the inputs.
     started: bool,
     steady_start: bool,
@@ -42,24 +51,25 @@ pub struct DrivesFmu {
 /// two event indicators per drive; and each output's dependencies on the states.
 fn declare_states(
     t: &mut TableBuilder,
-    u_cmd: [usize; CABLES],
-    q_dot: [usize; CABLES],
-    u: [usize; CABLES],
-    current: [usize; CABLES],
-    voltage: [usize; CABLES],
-    saturated: [usize; CABLES],
-) -> [usize; CABLES] {
-    let integral: [usize; CABLES] =
-        t.array("z", "integrals of the current errors i* - i of the drives (A.s)", |t, n, i| {
+    u_cmd: &[usize],
+    q_dot: &[usize],
+    u: &[usize],
+    current: &[usize],
+    voltage: &[usize],
+    saturated: &[usize],
+) -> Vec<usize> {
+    let drives = u_cmd.len();
+    let integral: Vec<usize> =
+        t.array_of("z", "integrals of the current errors i* - i of the drives (A.s)", drives, |t, n, i| {
             t.local(n, Some("A.s"), &format!("integral of the current error i* - i of drive {}", i + 1))
         });
-    for i in 0..CABLES {
+    for i in 0..drives {
         let loop_state = [u_cmd[i], current[i], integral[i]];
         t.dependencies(u[i], &[current[i]]);
         t.dependencies(voltage[i], &loop_state);
         t.dependencies(saturated[i], &loop_state);
     }
-    for i in 0..CABLES {
+    for i in 0..drives {
         let deps = [u_cmd[i], q_dot[i], current[i], integral[i]];
         t.state_derivative(
             current[i],
@@ -68,7 +78,7 @@ fn declare_states(
             &deps,
         );
     }
-    for i in 0..CABLES {
+    for i in 0..drives {
         let deps = [u_cmd[i], current[i], integral[i]];
         t.state_derivative(
             integral[i],
@@ -77,7 +87,7 @@ fn declare_states(
             &deps,
         );
     }
-    t.event_indicators(2 * CABLES);
+    t.event_indicators(2 * drives);
     integral
 }
 
@@ -89,7 +99,7 @@ impl DrivesFmu {
     /// Until initialization ends, with `steady_start`, the drives hold their current command at the current speed.
     fn settle_if_not_started(&mut self, values: &Values, v: &DrivesVars) {
         if !self.started && self.steady_start {
-            for i in 0..CABLES {
+            for i in 0..self.states.len() {
                 let (command, speed) = Self::inputs(values, v, i);
                 self.states[i] = self.drive.steady_state(command, speed);
             }
@@ -113,10 +123,39 @@ impl Model for DrivesFmu {
     /// inputs.
     const INITIALIZATION_READS_INPUTS: bool = true;
 
+    /// The paper's four drives, or one per cable of the robot in the FMU's resources/robot.toml (packaged by
+    /// `cargo xtask fmu --robot`), named `<robot>_drives`.
+    fn info() -> ModelInfo {
+        static INFO: std::sync::OnceLock<ModelInfo> = std::sync::OnceLock::new();
+        *INFO.get_or_init(|| match crate::ROBOT.get() {
+            None => Self::INFO,
+            Some(r) => ModelInfo {
+                model_name: leak(format!("{}_drives", r.name)),
+                model_identifier: leak(format!("{}_drives", r.name)),
+                description: leak(format!(
+                    "{} DC motor drives with PI current loops and voltage and current limits, for {}",
+                    r.cables.len(),
+                    r.description
+                )),
+                stop_time: r.stop,
+                ..Self::INFO
+            },
+        })
+    }
+
+    /// A robot file in the resources makes these its drives; without one they are the paper's four.
+    fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
+        match resources.map(|r| r.join(ROBOT_FILE)).filter(|f| f.is_file()) {
+            Some(file) => set_robot(&crate::ROBOT, Robot::load(&file).map_err(|e| e.to_string())?),
+            None => Ok(()),
+        }
+    }
+
     fn declare(t: &mut TableBuilder) -> DrivesVars {
         let p = REFERENCE_DRIVE;
-        let u_cmd: [usize; CABLES] =
-            t.array("u_cmd", "torque commands of the motors (the controller's u)", |t, n, i| {
+        let drives = drive_count();
+        let u_cmd: Vec<usize> =
+            t.array_of("u_cmd", "torque commands of the motors (the controller's u)", drives, |t, n, i| {
                 t.input(
                     n,
                     0.0,
@@ -124,14 +163,15 @@ impl Model for DrivesFmu {
                     &format!("torque command of motor {} (the controller's u[{}])", i + 1, i + 1),
                 )
             });
-        let q_dot: [usize; CABLES] = t.array("qdot", "motor speeds (the plant's qdot), for the back-EMF", |t, n, i| {
-            t.input(
-                n,
-                0.0,
-                Some("rad/s"),
-                &format!("speed of motor {} (the plant's qdot[{}]), for the back-EMF", i + 1, i + 1),
-            )
-        });
+        let q_dot: Vec<usize> =
+            t.array_of("qdot", "motor speeds (the plant's qdot), for the back-EMF", drives, |t, n, i| {
+                t.input(
+                    n,
+                    0.0,
+                    Some("rad/s"),
+                    &format!("speed of motor {} (the plant's qdot[{}]), for the back-EMF", i + 1, i + 1),
+                )
+            });
         let both = |i: usize| {
             let mut d = vec![u_cmd[i], q_dot[i]];
             d.sort_unstable();
@@ -139,23 +179,25 @@ impl Model for DrivesFmu {
         };
         // The torque and current follow the inputs only during initialization (the steady start): after it, they
         // are the current state's (the dependencies on the integral z are added with it, below).
-        let u = t.array("u", "torques k_t i delivered by the motors", |t, n, i| {
+        let u = t.array_of("u", "torques k_t i delivered by the motors", drives, |t, n, i| {
             t.output(n, Some("N.m"), &format!("torque k_t i delivered by motor {}", i + 1), &[])
         });
-        let current: [usize; CABLES] = t.array("current", "armature currents i of the motors", |t, n, i| {
+        let current: Vec<usize> = t.array_of("current", "armature currents i of the motors", drives, |t, n, i| {
             t.output(n, Some("A"), &format!("armature current i of motor {}", i + 1), &[])
         });
-        let voltage = t.array("voltage", "armature voltages: K_p (i* - i) + K_i z within Vmax", |t, n, i| {
-            t.output(
-                n,
-                Some("V"),
-                &format!("armature voltage of motor {}: K_p (i* - i) + K_i z within Vmax", i + 1),
-                &both(i),
-            )
-        });
-        let saturated = t.array(
+        let voltage =
+            t.array_of("voltage", "armature voltages: K_p (i* - i) + K_i z within Vmax", drives, |t, n, i| {
+                t.output(
+                    n,
+                    Some("V"),
+                    &format!("armature voltage of motor {}: K_p (i* - i) + K_i z within Vmax", i + 1),
+                    &both(i),
+                )
+            });
+        let saturated = t.array_of(
             "saturated",
             "each drive met its voltage or current limit during the last step (or does now)",
+            drives,
             |t, n, i| {
                 t.output_of(
                     n,
@@ -191,7 +233,7 @@ impl Model for DrivesFmu {
             "largest sub-step at which entering the voltage limit is checked (the loop is exact between)",
         );
         // Last, so that the value references of the co-simulation variables stay as they were.
-        let integral = declare_states(t, u_cmd, q_dot, u, current, voltage, saturated);
+        let integral = declare_states(t, &u_cmd, &q_dot, &u, &current, &voltage, &saturated);
         DrivesVars {
             integral,
             u_cmd,
@@ -224,8 +266,8 @@ impl Model for DrivesFmu {
         let drive = Drive::new(params).map_err(|e| e.to_string())?;
         Ok(DrivesFmu {
             drive,
-            states: [DriveState::default(); CABLES],
-            saturated: [false; CABLES],
+            states: vec![DriveState::default(); v.u.len()],
+            saturated: vec![false; v.u.len()],
             started: false,
             steady_start: values.boolean(v.steady_start),
         })
@@ -233,7 +275,7 @@ impl Model for DrivesFmu {
 
     fn update_outputs(&mut self, values: &mut Values, v: &DrivesVars, _time: f64) -> Result<(), String> {
         self.settle_if_not_started(values, v);
-        for i in 0..CABLES {
+        for i in 0..self.states.len() {
             let (command, _) = Self::inputs(values, v, i);
             let state = &self.states[i];
             let (voltage, voltage_clipped) = self.drive.voltage(state, command);
@@ -254,7 +296,7 @@ impl Model for DrivesFmu {
     }
 
     fn do_step(&mut self, values: &Values, v: &DrivesVars, time: f64, h: f64) -> Result<(), StepError> {
-        for i in 0..CABLES {
+        for i in 0..self.states.len() {
             let (command, speed) = Self::inputs(values, v, i);
             if !(command.is_finite() && speed.is_finite()) {
                 return Err(StepError::Error(format!(
@@ -274,21 +316,24 @@ impl Model for DrivesFmu {
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
+        let n = self.states.len();
         for (i, s) in self.states.iter().enumerate() {
-            (x[i], x[CABLES + i]) = (s.current, s.integral);
+            (x[i], x[n + i]) = (s.current, s.integral);
         }
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) {
+        let n = self.states.len();
         for (i, s) in self.states.iter_mut().enumerate() {
-            *s = DriveState { current: x[i], integral: x[CABLES + i] };
+            *s = DriveState { current: x[i], integral: x[n + i] };
         }
     }
 
     fn derivatives(&self, values: &Values, v: &DrivesVars, _time: f64, dx: &mut [f64]) -> Result<(), String> {
+        let n = self.states.len();
         for (i, s) in self.states.iter().enumerate() {
             let (command, speed) = Self::inputs(values, v, i);
-            (dx[i], dx[CABLES + i]) = self.drive.derivative(s, command, speed);
+            (dx[i], dx[n + i]) = self.drive.derivative(s, command, speed);
         }
         Ok(())
     }
@@ -307,8 +352,9 @@ impl Model for DrivesFmu {
         let p = self.drive.params();
         let current = if p.current_limit.is_finite() { p.current_limit } else { 1.0 };
         let omega_c = 2.0 * std::f64::consts::PI * p.bandwidth;
-        x[..CABLES].fill(current);
-        x[CABLES..].fill(current / omega_c);
+        let n = self.states.len();
+        x[..n].fill(current);
+        x[n..].fill(current / omega_c);
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
@@ -319,11 +365,12 @@ impl Model for DrivesFmu {
     }
 
     fn load_state(&mut self, state: &[f64]) -> Result<(), String> {
-        let n = 3 * CABLES + 1;
+        let drives = self.states.len();
+        let n = 3 * drives + 1;
         if state.len() != n {
             return Err(format!("the drives' state has {} numbers, expected {n}", state.len()));
         }
-        for (i, chunk) in state[..3 * CABLES].chunks_exact(3).enumerate() {
+        for (i, chunk) in state[..3 * drives].chunks_exact(3).enumerate() {
             self.states[i] = DriveState { current: chunk[0], integral: chunk[1] };
             self.saturated[i] = chunk[2] != 0.0;
         }

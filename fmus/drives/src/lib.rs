@@ -10,6 +10,9 @@ pub mod drives;
 
 pub use drives::DrivesFmu;
 
+/// The robot whose drives this loaded binary is, when its FMU carries a robot file (none: the paper's).
+pub static ROBOT: std::sync::OnceLock<cablerobot_robots::Robot> = std::sync::OnceLock::new();
+
 fmi_export::export_fmu!(DrivesFmu);
 fmi_export::export_fmu3!(DrivesFmu);
 
