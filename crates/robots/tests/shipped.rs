@@ -43,3 +43,24 @@ fn the_composite_law_holds_every_shipped_robot_and_the_rigid_law_alone_loses_the
         }
     }
 }
+
+/// robots/paper.toml is the paper's section IV preset of the core, number for number: the planar FMUs and the
+/// paper job take their defaults from that preset, so the file cannot drift from what they run.
+#[test]
+fn the_paper_robot_file_is_the_cores_paper_preset() {
+    use cablerobot::control::tension::CableBounds;
+    use cablerobot::scenario::{paper_controller_params, paper_plant_params, PAPER_STEP};
+    use cablerobot_robots::scenario::{planar_controller_params, planar_plant_params};
+    let r = load("paper");
+    assert_eq!(planar_plant_params::<4>(&r).unwrap(), paper_plant_params());
+    let (general, paper) = (planar_controller_params::<4>(&r).unwrap(), paper_controller_params());
+    assert_eq!(general.platform, paper.geometry);
+    assert_eq!((general.kp, general.kv, general.ki, general.kd), (paper.kp, paper.kv, paper.ki, paper.kd));
+    assert_eq!(
+        (general.drum_radius, general.rule, general.corrective),
+        (paper.pulley_radius, paper.rule, paper.corrective)
+    );
+    assert_eq!(general.bounds, CableBounds::uniform(&paper.bounds));
+    assert_eq!(general.gravity_feedforward, None);
+    assert_eq!((r.trajectory.clone(), r.step, r.stop), (cablerobot_robots::Trajectory::Paper, PAPER_STEP, 20.0));
+}
