@@ -55,7 +55,7 @@ def run_line(line, folder):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 12, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 13, CABLESIM_LINES
     assert any("target/fmu/fmi3/" in line and "--connect controller.u=plant.u" in line for line in CABLESIM_LINES)
     assert any("--model-exchange" in line for line in CABLESIM_LINES)
     assert any("--solver bdf" in line for line in CABLESIM_LINES)

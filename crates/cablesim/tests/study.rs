@@ -619,3 +619,43 @@ fn plots_over_grids_with_draws_show_medians_and_an_interrupted_studys_say_so() {
     assert_eq!(bar, "b_max [m], log scale");
     assert!(ticks.iter().all(|t| t.contains('e')) && ticks.len() >= 2, "decades in one notation: {ticks:?}");
 }
+
+#[test]
+fn a_pattern_varies_every_variable_it_matches_together() {
+    let w = scratch("study-pattern");
+    write_study(&w.0, "");
+    // `b.?0` is b's x0 and v0: both take each value.
+    let spec = "system = \"coupled\"\nstop = 1.0\nstep = 0.01\n[[parameter]]\nname = \"b.?0\"\nvalues = [0.5, 2.0]\n[[metric]]\nname = \"b_final\"\nvariables = [\"b.x\"]\nreduce = \"final\"\n";
+    std::fs::write(w.0.join("pattern.toml"), spec).unwrap();
+    let (code, stdout, stderr) = cablesim(&["sweep", "pattern.toml", "--out", "pattern"], &w.0);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let (header, table) = rows(&w.0.join("pattern/runs.csv"));
+    for (row, value) in table.iter().zip(["0.5", "2.0"]) {
+        let (x0, v0) = (format!("b.x0={value}"), format!("b.v0={value}"));
+        let args = [
+            "run",
+            "coupled",
+            "--stop",
+            "1",
+            "--step",
+            "0.01",
+            "--set",
+            &x0,
+            "--set",
+            &v0,
+            "--outputs",
+            "b.x",
+            "--csv",
+            "p.csv",
+        ];
+        let (code, _, stderr) = cablesim(&args, &w.0);
+        assert_eq!(code, 0, "{stderr}");
+        let last = std::fs::read_to_string(w.0.join("p.csv")).unwrap().lines().last().unwrap().to_owned();
+        assert_eq!(format!("1.0,{}", cell(&header, row, "b_final")), last, "b.x0 = b.v0 = {value}");
+    }
+    // A pattern that matches nothing is refused by name.
+    std::fs::write(w.0.join("none.toml"), spec.replace("b.?0", "b.*kk")).unwrap();
+    let (code, _, stderr) = cablesim(&["sweep", "none.toml", "--out", "none"], &w.0);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("parameter[0] (b.*kk)"), "{stderr}");
+}

@@ -63,3 +63,40 @@ fn the_shipped_spatial_robots_fmus_run_as_the_core_does() {
         assert!(worst < 1e-9, "{name}: FMUs and core differ by {worst:e}");
     }
 }
+
+/// The spatial robots' K-Kd studies (examples/robots/*_K_Kd.toml) read as written (every cable's K varied
+/// together, 9 x 10 runs), and their scenario at the nominal stiffness at two of their Kd factors: 0.01 of the
+/// file's Kd, next to the rigid law, diverges; the file's own holds the robot with every cable taut.
+#[test]
+fn the_spatial_k_kd_studies_lose_the_robot_near_the_rigid_law_and_keep_it_at_the_files_gains() {
+    for robot in ["ipanema1", "cogiro"] {
+        let w = scratch(&format!("kkd-{robot}"));
+        let study = workspace().join(format!("examples/robots/{robot}_K_Kd.toml"));
+        let system = fmu_dir().join(robot).join(format!("{robot}.ssp"));
+        let plan = cablesim::study::Plan::from_file(&study, Some(&system)).unwrap();
+        assert_eq!(plan.parameters[0].targets.len(), 8, "{robot}: plant.K[*] is every cable's K");
+        assert_eq!(plan.grid_sizes(), vec![9, 10]);
+        let scenario = workspace().join(format!("examples/robots/{robot}.toml"));
+        let spec = format!(
+            "include = {:?}\nsystem = {:?}\nstop = 4.0\nstop_when = \"diverged_at\"\n[[parameter]]\nname = \"plant.K[*]\"\nrelative = true\nvalues = [1.0]\n[[parameter]]\nname = \"controller.Kd\"\nrelative = true\nvalues = [0.01, 1.0]\n",
+            scenario.to_str().unwrap(),
+            system.to_str().unwrap()
+        );
+        std::fs::write(w.0.join("spec.toml"), spec).unwrap();
+        let (code, stdout, stderr) = cablesim(&["sweep", "spec.toml", "--out", "out"], &w.0);
+        assert_eq!(code, 0, "{robot}: {stdout}{stderr}");
+        let (names, rows) = {
+            let text = std::fs::read_to_string(w.0.join("out/runs.csv")).unwrap();
+            let mut lines = text.lines();
+            let names: Vec<String> = lines.next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
+            let rows: Vec<Vec<String>> =
+                lines.map(|l| l.split(',').map(|c| c.trim_matches('"').to_owned()).collect()).collect();
+            (names, rows)
+        };
+        let at = |row: &[String], name: &str| row[names.iter().position(|n| n == name).unwrap()].clone();
+        assert_eq!(rows.len(), 2, "{robot}");
+        assert!(!at(&rows[0], "diverged_at").is_empty(), "{robot}: Kd x 0.01 diverges: {:?}", rows[0]);
+        assert!(at(&rows[1], "diverged_at").is_empty(), "{robot}: the file's Kd holds it: {:?}", rows[1]);
+        assert!(at(&rows[1], "min_tension").parse::<f64>().unwrap() > 0.0);
+    }
+}

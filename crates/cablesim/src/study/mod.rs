@@ -557,9 +557,21 @@ impl Plan {
             } else {
                 p.components.iter().map(|c| format!("{c}.{}", p.name)).collect()
             };
-            let (mut scale, mut integer, mut unit, mut resolved) = (1.0, false, None, vec![]);
+            // A pattern (`plant.K[*]`) varies every variable it matches, together.
+            let mut expanded: Vec<(usize, ScalarVariable)> = vec![];
             for target in &targets {
-                let (i, var) = known.variable(target, &at)?;
+                if target.contains(['*', '?']) {
+                    for (name, _) in known.expand(target, &at)? {
+                        expanded.push(known.variable(&name, &at)?);
+                    }
+                } else {
+                    expanded.push(known.variable(target, &at)?);
+                }
+            }
+            let (mut scale, mut integer, mut unit, mut resolved) = (None::<f64>, false, None, vec![]);
+            for (i, var) in &expanded {
+                let (i, var) = (*i, var);
+                let target = &format!("{}.{}", known.names[i], var.name);
                 match var.var_type {
                     VarType::Real => {}
                     VarType::Integer => {
@@ -583,17 +595,26 @@ impl Plan {
                     }
                 }
                 if p.relative {
-                    scale = var
+                    let nominal: f64 = var
                         .start
                         .as_deref()
                         .and_then(|s| s.trim().parse().ok())
                         .ok_or_else(|| spec_error!(at, "{target} has no nominal start value to be relative to"))?;
-                    if scale == 0.0 {
+                    if nominal == 0.0 {
                         return Err(spec_error!(
                             at,
                             "{target}'s start value is 0: relative values would all be 0; give absolute values"
                         ));
                     }
+                    // One value goes to every target: relative to one nominal, so they must share it.
+                    if let Some(first) = scale.filter(|&first| first != nominal) {
+                        return Err(spec_error!(
+                            at,
+                            "relative values need one nominal start value, but {target} starts at {nominal} and {} at {first}: give absolute values",
+                            resolved.first().map(|(c, v): &(String, String)| format!("{c}.{v}")).unwrap_or_default()
+                        ));
+                    }
+                    scale = Some(nominal);
                 } else {
                     unit = unit.or(var.unit.clone());
                 }
@@ -601,6 +622,7 @@ impl Plan {
             }
             let label =
                 if p.components.is_empty() { p.name.clone() } else { format!("{}.{}", p.components.join("+"), p.name) };
+            let scale = scale.unwrap_or(1.0);
             parameters.push(Parameter { label, targets: resolved, scale, values, integer, unit, log: p.log });
         }
         Ok(parameters)
