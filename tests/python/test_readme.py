@@ -61,7 +61,7 @@ def test_the_readme_has_the_examples_this_test_runs():
     assert any("--solver bdf" in line for line in CABLESIM_LINES)
     assert any("--step-of" in line for line in CABLESIM_LINES)
     assert any("MassSpring.fmu target/fmu/examples/MassSpring.fmu" in line for line in CABLESIM_LINES)
-    assert sum(" sweep " in line for line in CABLESIM_LINES) == 2
+    assert sum(" sweep " in line for line in CABLESIM_LINES) == 3
     assert any(line.startswith("target/release/cablesim info ") for line in CABLESIM_LINES)
     assert len(blocks("python")) == 4
     # Every file a README line names is one the reader has (or builds with the two commands and the sensor script).
