@@ -19,6 +19,10 @@
 //! instantiationToken that is its fingerprint; [`export_fmu3!`] stamps the 75 `fmi3*` functions, checked against
 //! [`fmi3_sys`], on the same [`instance::Instance`] (which then logs FMI 3.0 names).
 //!
+//! A model may be configured by a file in its FMU's resources ([`Model::configure`], called first at
+//! instantiation): one binary then serves many FMUs, each archive with its own file and the description made
+//! from it ([`Model::info`] names it, [`TableBuilder::array_of`] sizes its arrays at run time).
+//!
 //! Types: FMI 2.0's Real, Integer, Boolean and String (FMI 3.0's Float64, Int32, Boolean, String), and FMI 3.0's
 //! Int64 and UInt64 ([`VarType`]); a model that declares one of these two is an FMI 3.0 FMU only
 //! ([`Definition::model_description`] and fmi2Instantiate refuse it, naming the variable). No Float32, 8-, 16- or
