@@ -31,6 +31,11 @@ pub struct SpatialControllerVars {
     omega: Vec<usize>,
     l1_dot: Vec<usize>,
     l2_dot: Vec<usize>,
+    /// The external reference: pose (xd, yd, zd, qwd, qxd, qyd, qzd) and twist (vxd ... wzd).
+    reference_pose_in: Vec<usize>,
+    reference_twist_in: Vec<usize>,
+    /// 1: the robot's trajectory; 2: the external reference.
+    reference_source: usize,
     u: Vec<usize>,
     error: Vec<usize>,
     reference: Vec<usize>,
@@ -88,22 +93,29 @@ fn the_robot() -> &'static Robot {
     robot(&ROBOT)
 }
 
-/// The measured pose (the quaternion normalised: an importer's rounding must not change R).
-fn pose(values: &Values, v: &SpatialControllerVars) -> Result<SpatialPose, String> {
-    let q = Quaternion::new(
-        values.real(v.quaternion[0]),
-        values.real(v.quaternion[1]),
-        values.real(v.quaternion[2]),
-        values.real(v.quaternion[3]),
-    );
+/// The pose at the position and quaternion inputs `position`, `quaternion` (the quaternion normalised: an
+/// importer's rounding must not change R).
+fn pose_of(values: &Values, position: &[usize], quaternion: &[usize], what: &str) -> Result<SpatialPose, String> {
+    let c = |k: usize| values.real(quaternion[k]);
+    let q = Quaternion::new(c(0), c(1), c(2), c(3));
     if !(q.norm() > 1e-9) || !q.coords.iter().all(|c| c.is_finite()) {
-        return Err(format!("the input quaternion (qw, qx, qy, qz) = {:?} is not a rotation", [q.w, q.i, q.j, q.k]));
+        return Err(format!("the {what} quaternion {:?} is not a rotation", [q.w, q.i, q.j, q.k]));
     }
-    Ok(SpatialPose { position: real_vector(values, &v.position), orientation: UnitQuaternion::new_normalize(q) })
+    Ok(SpatialPose { position: real_vector(values, position), orientation: UnitQuaternion::new_normalize(q) })
 }
+
+/// The reference selector's values.
+pub const REFERENCE_ROBOT: i32 = 1;
+pub const REFERENCE_EXTERNAL: i32 = 2;
 
 impl<const N: usize> Inner<N> {
     fn build(values: &Values, v: &SpatialControllerVars) -> Result<Self, String> {
+        let source = values.integer(v.reference_source);
+        if ![REFERENCE_ROBOT, REFERENCE_EXTERNAL].contains(&source) {
+            return Err(format!(
+                "parameter reference = {source}: use 1 (the robot's trajectory) or 2 (the external inputs)"
+            ));
+        }
         let platform = spatial_geometry(values, &v.geometry)?;
         let rule = match values.string(v.distribution) {
             "min-lift" => DistributionRule::MinLift,
@@ -132,10 +144,21 @@ impl<const N: usize> Inner<N> {
     }
 
     fn input(values: &Values, v: &SpatialControllerVars, time: f64) -> Result<GeneralInput<SpatialPose, 6, N>, String> {
-        let (reference_pose, reference_twist) = the_robot().reference(time);
+        let (reference_pose, reference_twist) = match values.integer(v.reference_source) {
+            REFERENCE_EXTERNAL => (
+                pose_of(
+                    values,
+                    &v.reference_pose_in[..3],
+                    &v.reference_pose_in[3..],
+                    "reference (qwd, qxd, qyd, qzd)",
+                )?,
+                real_vector(values, &v.reference_twist_in),
+            ),
+            _ => the_robot().reference(time),
+        };
         let twist = SVector::<f64, 6>::from_fn(|k, _| values.real(if k < 3 { v.velocity[k] } else { v.omega[k - 3] }));
         Ok(GeneralInput {
-            pose: pose(values, v)?,
+            pose: pose_of(values, &v.position, &v.quaternion, "input (qw, qx, qy, qz)")?,
             twist,
             cable_length_rates: real_vector(values, &v.l1_dot),
             motor_length_rates: real_vector(values, &v.l2_dot),
@@ -220,8 +243,32 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
     let l2_dot = t.array_of("L2dot", "dL2/dt = r qdot measured at the drums", n, |t, name, i| {
         t.input(name, 0.0, Some("m/s"), &format!("dL2/dt of drum {}", i + 1))
     });
-    let pose_inputs: Vec<usize> = [position.as_slice(), &quaternion].concat();
-    let motion_inputs: Vec<usize> = [pose_inputs.as_slice(), &velocity, &omega].concat();
+    // The external reference starts at rest at home (used when reference = 2).
+    let reference_pose_in: Vec<usize> = ["xd", "yd", "zd", "qwd", "qxd", "qyd", "qzd"]
+        .iter()
+        .zip(robot.home[..3].iter().chain(&[home_q.w, home_q.i, home_q.j, home_q.k]))
+        .enumerate()
+        .map(|(k, (name, &start))| {
+            let unit = if k < 3 { Some("m") } else { None };
+            input(t, name, start, unit, format!("external reference pose {name} (used when reference = 2)"))
+        })
+        .collect();
+    let reference_twist_in: Vec<usize> = ["vxd", "vyd", "vzd", "wxd", "wyd", "wzd"]
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let unit = if k < 3 { Some("m/s") } else { Some("rad/s") };
+            input(
+                t,
+                name,
+                0.0,
+                unit,
+                format!("external reference twist {name}, omega in the world frame (used when reference = 2)"),
+            )
+        })
+        .collect();
+    let pose_inputs: Vec<usize> = [position.as_slice(), &quaternion, &reference_pose_in].concat();
+    let motion_inputs: Vec<usize> = [pose_inputs.as_slice(), &velocity, &omega, &reference_twist_in].concat();
     let all_inputs: Vec<usize> = [motion_inputs.as_slice(), &l1_dot, &l2_dot].concat();
     let u = t.array_of("u", "drum torques u = u_r + Kd (L1dot - L2dot)", n, |t, name, i| {
         t.output(name, Some("N.m"), &format!("drum torque u_{}", i + 1), &all_inputs)
@@ -244,8 +291,8 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
             t.output(
                 &format!("{}_d", coordinates[k]),
                 Some(if k < 3 { "m" } else { "rad" }),
-                &format!("reference pose {} (XYZ Euler angles) of the robot's trajectory", coordinates[k]),
-                &[],
+                &format!("the reference pose {} (XYZ Euler angles) in use", coordinates[k]),
+                &reference_pose_in,
             )
         })
         .collect();
@@ -347,6 +394,12 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
     for (k, &state) in integral.iter().enumerate() {
         t.state_derivative(state, Some(ERRORS[k].1), &format!("dI/dt = e[{}]", k + 1), &pose_inputs);
     }
+    let reference_source = t.parameter_of(
+        "reference",
+        Value::Integer(REFERENCE_ROBOT),
+        "1: the robot file's trajectory; 2: the external inputs xd ... qzd and vxd ... wzd",
+    );
+    t.range(reference_source, Some(1.0), Some(2.0));
     SpatialControllerVars {
         position,
         quaternion,
@@ -354,6 +407,9 @@ fn declare_vars(t: &mut TableBuilder, robot: &Robot) -> SpatialControllerVars {
         omega,
         l1_dot,
         l2_dot,
+        reference_pose_in,
+        reference_twist_in,
+        reference_source,
         u,
         error,
         reference,

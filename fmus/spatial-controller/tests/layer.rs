@@ -72,3 +72,51 @@ fn at_home_at_rest_it_commands_the_tensions_that_hold_the_weight() {
     assert!(commanded.iter().all(|&t| (100.0 - 1e-9..=5000.0).contains(&t)), "{commanded:?}");
     assert_eq!(real(&mut i, "u[3]"), -0.1 * commanded[2]);
 }
+
+#[test]
+fn an_external_reference_equal_to_the_robots_trajectory_gives_the_same_torques() {
+    configure();
+    let r = robot();
+    let torques = |external: bool| {
+        let (mut i, _log) = instance::<SpatialControllerFmu>();
+        let set = |i: &mut fmi_export::instance::Instance<SpatialControllerFmu>, name: &str, value: f64| {
+            assert_eq!(i.set("fmi2SetReal", &[vr::<SpatialControllerFmu>(name)], vec![Value::Real(value)]), Status::Ok);
+        };
+        // Off the trajectory, so that the law has something to do.
+        set(&mut i, "x", 0.05);
+        set(&mut i, "vz", -0.1);
+        if external {
+            let (pose, twist) = r.reference(0.0);
+            let q = pose.orientation;
+            let reference = [
+                ("xd", pose.position.x),
+                ("yd", pose.position.y),
+                ("zd", pose.position.z),
+                ("qwd", q.w),
+                ("qxd", q.i),
+                ("qyd", q.j),
+                ("qzd", q.k),
+            ];
+            for (name, value) in reference {
+                set(&mut i, name, value);
+            }
+            for (k, name) in ["vxd", "vyd", "vzd", "wxd", "wyd", "wzd"].iter().enumerate() {
+                set(&mut i, name, twist[k]);
+            }
+            let source = vr::<SpatialControllerFmu>("reference");
+            assert_eq!(i.set("fmi2SetInteger", &[source], vec![Value::Integer(2)]), Status::Ok);
+        }
+        i.enter_initialization_mode();
+        i.exit_initialization_mode();
+        (1..=8).map(|k| real(&mut i, &format!("u[{k}]"))).collect::<Vec<f64>>()
+    };
+    let (own, external) = (torques(false), torques(true));
+    for (a, b) in own.iter().zip(&external) {
+        assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0), "{own:?} vs {external:?}");
+    }
+    // A reference selector other than 1 or 2 is refused.
+    let (mut i, log) = instance::<SpatialControllerFmu>();
+    let source = vr::<SpatialControllerFmu>("reference");
+    assert_eq!(i.set("fmi2SetInteger", &[source], vec![Value::Integer(3)]), Status::Error);
+    assert!(log.borrow().last().unwrap().2.contains("reference = 3 is outside"), "{:?}", log.borrow().last());
+}
