@@ -18,8 +18,8 @@ pub mod scenario;
 pub use file::{RobotError, SCHEMA};
 pub use robot::{pose_of as robot_pose, Cable, ControllerSettings, Drum, Holding, Kind, Robot, Trajectory};
 
-/// The cable counts the FMUs are built for: planar robots with 3 to 8 cables, spatial ones with 6 to 12.
-pub const PLANAR_CABLES: std::ops::RangeInclusive<usize> = 3..=8;
+/// The cable counts the FMUs are built for: planar robots with 4 to 8 cables, spatial ones with 6 to 12.
+pub const PLANAR_CABLES: std::ops::RangeInclusive<usize> = 4..=8;
 pub const SPATIAL_CABLES: std::ops::RangeInclusive<usize> = 6..=12;
 
 /// Runs `$body` with `const $n: usize` equal to `$count` (one of 3..=12), or evaluates `$otherwise`.

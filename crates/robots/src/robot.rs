@@ -395,6 +395,12 @@ fn check(f: RobotFile, r: &Refuse) -> Result<Robot, RobotError> {
         step,
     };
     robot.holding = holding(r, &robot)?;
+    if robot.kind == Kind::Planar && robot.holding == Holding::Suspended {
+        return Err(r.at(
+            "cable",
+            "a suspended planar robot: the planar model takes fully constrained robots only (its geometry check needs positive tensions in the null space of J^T); describe it as a spatial robot",
+        ));
+    }
     if robot.controller.rule == DistributionRule::Centre {
         if let Some(i) = robot.cables.iter().position(|c| !c.tension_max.is_finite()) {
             return Err(

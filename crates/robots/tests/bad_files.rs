@@ -124,4 +124,9 @@ fn a_missing_file_and_a_planar_robot_with_spatial_parts_are_refused() {
         "robots/bad.toml: trajectory.kind:",
         &["planar"],
     );
+    // The paper robot's lower anchors moved up beside the upper ones: gravity keeps all four cables taut.
+    let suspended = paper
+        .replace("anchor = [-1.12, -1.05]", "anchor = [-0.6, 1.05]")
+        .replace("anchor = [1.12, -1.05]", "anchor = [0.6, 1.05]");
+    expect(&suspended, "robots/bad.toml: cable:", &["a suspended planar robot"]);
 }
