@@ -557,7 +557,7 @@ impl Plan {
             } else {
                 p.components.iter().map(|c| format!("{c}.{}", p.name)).collect()
             };
-            // A pattern (`plant.K[*]`) varies every variable it matches, together.
+            // A pattern (`body.k[*]`) varies every variable it matches, together.
             let mut expanded: Vec<(usize, ScalarVariable)> = vec![];
             for target in &targets {
                 if target.contains(['*', '?']) {
