@@ -13,6 +13,7 @@ pub mod spatial;
 use nalgebra::Vector2;
 
 use cablerobot::geometry::Geometry;
+use cablerobot::integrate::Solver;
 use cablerobot::scenario::{paper_geometry, CABLES};
 use fmi_export::{TableBuilder, Values};
 
@@ -83,3 +84,21 @@ pub const ABOUT_HTML: &str = r#"<p>An FMI 2.0 and FMI 3.0 FMU (each archive co-s
 K<sub>d</sub> = 350) on the KNTU planar frame with a 0.5 m end-effector bar.</p>
 <p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>
 <p>Model exchange: the continuous states are the variables whose <code>der(&hellip;)</code> is listed below, in that order.</p>"#;
+
+/// The plants' internal solver from their `solver` selector (1: RK4 with `solver_step`; 2: Dormand-Prince with
+/// `rtol`, `atol`), checked.
+pub fn solver_of(
+    values: &Values,
+    solver: usize,
+    solver_step: usize,
+    rtol: usize,
+    atol: usize,
+) -> Result<Solver, String> {
+    let solver = match values.integer(solver) {
+        1 => Solver::Rk4 { step: values.real(solver_step) },
+        2 => Solver::DormandPrince { rtol: values.real(rtol), atol: values.real(atol), max_step: f64::INFINITY },
+        other => return Err(format!("parameter solver = {other}: use 1 (RK4) or 2 (Dormand-Prince)")),
+    };
+    solver.validate().map_err(|e| e.to_string())?;
+    Ok(solver)
+}

@@ -6,7 +6,8 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use cablerobot_robots::Robot;
+use cablerobot_robots::{Kind, Robot};
+use fmi_export::ModelInfo;
 
 /// The file name of the robot in an FMU's resources.
 pub const ROBOT_FILE: &str = "robot.toml";
@@ -65,4 +66,27 @@ pub fn describe_robot_main<M: fmi_export::Model>(slot: &OnceLock<Robot>, about_h
         return std::process::ExitCode::FAILURE;
     }
     fmi_export::documentation::describe_main::<M>(about_html)
+}
+
+/// [`configure`] for the spatial FMUs: a planar robot file is refused.
+pub fn configure_spatial(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(), String> {
+    configure(slot, resources)?;
+    let r = robot(slot);
+    if r.kind != Kind::Spatial {
+        return Err(format!("{} is a planar robot: its FMUs are the planar ones", r.name));
+    }
+    Ok(())
+}
+
+/// The [`ModelInfo`] of `robot`'s FMU `<robot>_<part>`: `base` named after the robot, with its description and
+/// its scenario's stop time.
+pub fn robot_info(base: ModelInfo, robot: &Robot, part: &str, description: String) -> ModelInfo {
+    let name = leak(format!("{}_{part}", robot.name));
+    ModelInfo {
+        model_name: name,
+        model_identifier: name,
+        description: leak(description),
+        stop_time: robot.stop,
+        ..base
+    }
 }

@@ -4,7 +4,7 @@
 //! current command enter or leave their limits.
 
 use cablerobot::drives::{Drive, DriveParams, DriveState, REFERENCE_DRIVE};
-use cablerobot_fmu_common::robot::{leak, set_robot, ROBOT_FILE};
+use cablerobot_fmu_common::robot::{robot_info, set_robot, ROBOT_FILE};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
 use cablerobot_robots::Robot;
 
@@ -129,17 +129,16 @@ impl Model for DrivesFmu {
         static INFO: std::sync::OnceLock<ModelInfo> = std::sync::OnceLock::new();
         *INFO.get_or_init(|| match crate::ROBOT.get() {
             None => Self::INFO,
-            Some(r) => ModelInfo {
-                model_name: leak(format!("{}_drives", r.name)),
-                model_identifier: leak(format!("{}_drives", r.name)),
-                description: leak(format!(
+            Some(r) => robot_info(
+                Self::INFO,
+                r,
+                "drives",
+                format!(
                     "{} DC motor drives with PI current loops and voltage and current limits, for {}",
                     r.cables.len(),
                     r.description
-                )),
-                stop_time: r.stop,
-                ..Self::INFO
-            },
+                ),
+            ),
         })
     }
 

@@ -8,7 +8,7 @@ use nalgebra::{SVector, Vector3};
 use cablerobot::integrate::{OdeState, Solver, SolverMemory};
 use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
 use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION, PAPER_SOLVER};
-use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
+use cablerobot_fmu_common::{array, declare_geometry, geometry, solver_of, GeometryVars, GENERATION_TOOL, VERSION};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
 /// |x| or |y| beyond which the platform is taken to have diverged (m): far outside any frame.
@@ -281,14 +281,7 @@ impl Model for PlantFmu {
             gravity: values.real(v.g),
             cable_model: if values.boolean(v.unilateral) { CableModel::Unilateral } else { CableModel::Bilateral },
         };
-        let solver = match values.integer(v.solver) {
-            1 => Solver::Rk4 { step: values.real(v.solver_step) },
-            2 => {
-                Solver::DormandPrince { rtol: values.real(v.rtol), atol: values.real(v.atol), max_step: f64::INFINITY }
-            }
-            other => return Err(format!("parameter solver = {other}: use 1 (RK4) or 2 (Dormand-Prince)")),
-        };
-        solver.validate().map_err(|e| e.to_string())?;
+        let solver = solver_of(values, v.solver, v.solver_step, v.rtol, v.atol)?;
         let plant = ElasticPlant::new(params).map_err(|e| e.to_string())?;
         let pose0 = Vector3::from(v.pose0.map(|vr| values.real(vr)));
         let start = plant.initial_state(pose0, values.real(v.pretension)).map_err(|e| e.to_string())?;

@@ -8,7 +8,7 @@ use cablerobot::control::general::{GeneralController, GeneralControllerParams, G
 use cablerobot::control::tension::{CableBounds, DistributionOutcome};
 use cablerobot::control::DistributionRule;
 use cablerobot::spatial::{RigidBody, SpatialGeometry, SpatialPose};
-use cablerobot_fmu_common::robot::{configure, leak, robot};
+use cablerobot_fmu_common::robot::{configure_spatial, leak, robot, robot_info};
 use cablerobot_fmu_common::spatial::{declare_spatial_geometry, real_vector, spatial_geometry, SpatialGeometryVars};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
 use cablerobot_robots::{Kind, Robot};
@@ -451,26 +451,22 @@ impl Model for SpatialControllerFmu {
         *INFO.get_or_init(|| {
             let r = the_robot();
             ModelInfo {
-                model_name: leak(format!("{}_controller", r.name)),
-                model_identifier: leak(format!("{}_controller", r.name)),
-                description: leak(format!(
-                    "{}: the composite controller (Khosravi & Taghirad, eqs. 3 and 12 for six degrees of freedom)",
-                    r.description
-                )),
-                stop_time: r.stop,
                 step_size: r.step,
-                ..Self::INFO
+                ..robot_info(
+                    Self::INFO,
+                    r,
+                    "controller",
+                    format!(
+                        "{}: the composite controller (Khosravi & Taghirad, eqs. 3 and 12 for six degrees of freedom)",
+                        r.description
+                    ),
+                )
             }
         })
     }
 
     fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
-        configure(&ROBOT, resources)?;
-        let r = the_robot();
-        if r.kind != Kind::Spatial {
-            return Err(format!("{} is a planar robot: its FMUs are the planar ones", r.name));
-        }
-        Ok(())
+        configure_spatial(&ROBOT, resources)
     }
 
     fn declare(t: &mut TableBuilder) -> SpatialControllerVars {

@@ -11,9 +11,9 @@ use cablerobot::plant::CableModel;
 use cablerobot::spatial::plant::SpatialInput;
 use cablerobot::spatial::rotation::quaternion_to_euler_xyz;
 use cablerobot::spatial::{RigidBody, SpatialElasticPlant, SpatialKinematics, SpatialPlantParams, SpatialState};
-use cablerobot_fmu_common::robot::{configure, leak, robot};
+use cablerobot_fmu_common::robot::{configure_spatial, robot, robot_info};
 use cablerobot_fmu_common::spatial::{declare_spatial_geometry, real_vector, spatial_geometry, SpatialGeometryVars};
-use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
+use cablerobot_fmu_common::{solver_of, GENERATION_TOOL, VERSION};
 use cablerobot_robots::{Kind, Robot};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
 
@@ -167,14 +167,7 @@ impl<const N: usize> Inner<N> {
             home,
             cable_model: if values.boolean(v.unilateral) { CableModel::Unilateral } else { CableModel::Bilateral },
         };
-        let solver = match values.integer(v.solver) {
-            1 => Solver::Rk4 { step: values.real(v.solver_step) },
-            2 => {
-                Solver::DormandPrince { rtol: values.real(v.rtol), atol: values.real(v.atol), max_step: f64::INFINITY }
-            }
-            other => return Err(format!("parameter solver = {other}: use 1 (RK4) or 2 (Dormand-Prince)")),
-        };
-        solver.validate().map_err(|e| e.to_string())?;
+        let solver = solver_of(values, v.solver, v.solver_step, v.rtol, v.atol)?;
         let plant = SpatialElasticPlant::new(params).map_err(|e| e.to_string())?;
         // At rest at home under the least tensions within the bounds that hold the platform there.
         let bounds = CableBounds { min: real_vector(values, &v.tmin), max: real_vector(values, &v.tmax) };
@@ -520,26 +513,22 @@ impl Model for SpatialPlantFmu {
         *INFO.get_or_init(|| {
             let r = the_robot();
             ModelInfo {
-                model_name: leak(format!("{}_plant", r.name)),
-                model_identifier: leak(format!("{}_plant", r.name)),
-                description: leak(format!(
-                    "{}: the elastic-cable plant (Khosravi & Taghirad, eqs. 10-11 for six degrees of freedom)",
-                    r.description
-                )),
-                stop_time: r.stop,
                 step_size: r.step,
-                ..Self::INFO
+                ..robot_info(
+                    Self::INFO,
+                    r,
+                    "plant",
+                    format!(
+                        "{}: the elastic-cable plant (Khosravi & Taghirad, eqs. 10-11 for six degrees of freedom)",
+                        r.description
+                    ),
+                )
             }
         })
     }
 
     fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
-        configure(&ROBOT, resources)?;
-        let r = the_robot();
-        if r.kind != Kind::Spatial {
-            return Err(format!("{} is a planar robot: its FMUs are the planar ones", r.name));
-        }
-        Ok(())
+        configure_spatial(&ROBOT, resources)
     }
 
     fn declare(t: &mut TableBuilder) -> SpatialPlantVars {
