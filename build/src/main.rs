@@ -31,17 +31,20 @@ use fmi_import::description::{parse, ModelDescription, VarType};
 /// The project's FMU crates; each crate's library is named after its FMU's modelIdentifier.
 const FMUS: [&str; 3] = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"];
 
+/// The paper's robot, from which the project FMUs are built.
+const PAPER_ROBOT_FILE: &str = "robots/paper.toml";
+
 /// The robot-configured FMU crates: one binary each serves every spatial robot (`fmu --robot`).
 const ROBOT_FMUS: [&str; 2] = ["SpatialPlant", "SpatialController"];
 
-/// The shipped spatial robots, whose FMUs `fmu` packages beside the paper's.
-const SHIPPED_ROBOTS: [&str; 2] = ["robots/ipanema1.toml", "robots/cogiro.toml"];
+/// The shipped robots, whose FMUs `fmu` packages beside the paper's.
+const SHIPPED_ROBOTS: [&str; 3] = ["robots/kntu_planar.toml", "robots/ipanema1.toml", "robots/cogiro.toml"];
 
 const USAGE: &str = "usage: cargo xtask <command>
   fmu           build the FMUs and the CableRobot.ssp and CableRobotWithDrives.ssp systems into target/fmu/
   fmu --robot FILE...
                 build the FMUs of each robot file (plant and controller, FMI 2.0 and 3.0, and <robot>.ssp) into
-                target/fmu/<robot>/; the shipped spatial robots' are built by `fmu` itself
+                target/fmu/<robot>/ (planar or spatial); the shipped robots' are built by `fmu` itself
   fmu --merge DIR...
                 build them, then add the binaries of other platforms' target/fmu folders (each DIR, as the
                 release workflow uploads them) into one archive per FMU in target/fmu/merged/
@@ -72,9 +75,19 @@ struct Packaged {
 }
 
 impl Packaged {
-    /// A project FMU: `lib<id>.so` and what its describe example prints.
+    /// A project FMU: `lib<id>.so` and what its describe example prints for the paper's robot file, which it
+    /// carries as `resources/robot.toml` and reads when it is instantiated.
     fn project(id: &str, release_dir: &Path) -> Result<Self, String> {
-        Self::described(id, id, &[], release_dir)
+        Self::of_robot(id, id, &workspace_root().join(PAPER_ROBOT_FILE), release_dir)
+    }
+
+    /// The FMU `fmu_id` of crate `crate_id`'s binary for the robot `file`, described for it and carrying it.
+    fn of_robot(crate_id: &str, fmu_id: &str, file: &Path, release_dir: &Path) -> Result<Self, String> {
+        let text = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let file_arg = file.to_str().ok_or_else(|| format!("{}: not a UTF-8 path", file.display()))?;
+        let mut p = Self::described(crate_id, fmu_id, &[file_arg], release_dir)?;
+        p.resources.push(("robot.toml".into(), text));
+        Ok(p)
     }
 
     /// The FMU `fmu_id` of the binary of crate `crate_id`, described by its describe example run with `args`

@@ -1,6 +1,7 @@
-//! `cargo xtask fmu --robot FILE...`: a robot file's FMUs without Rust written for it. Each robot's plant and
-//! controller are the one SpatialPlant and SpatialController binaries (its drives, one per cable, the
-//! CableRobotDrives binary), described by their describe examples
+//! `cargo xtask fmu --robot FILE...`: a robot file's FMUs without Rust written for it. A spatial robot's plant
+//! and controller are the one SpatialPlant and SpatialController binaries, a planar robot's the paper's
+//! CableRobotPlant and CableRobotController (its drives, one per cable, the CableRobotDrives binary), described by
+//! their describe examples
 //! for this robot and packaged with the robot file as `resources/robot.toml` (which the binary reads when it is
 //! instantiated), as FMI 2.0 and FMI 3.0 archives, and a `<robot>.ssp` that connects them. Every file is checked
 //! before anything is written, so a bad one leaves nothing behind.
@@ -12,8 +13,11 @@ use cablerobot_robots::{Kind, Robot};
 use crate::{shared_parameters, Element, Packaged, SystemPackage, ROBOT_FMUS};
 
 /// The plant outputs the controller reads, under the same names on both sides.
-fn measurements(cables: usize) -> Vec<String> {
-    let pose = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"];
+fn measurements(kind: Kind, cables: usize) -> Vec<String> {
+    let pose: &[&str] = match kind {
+        Kind::Planar => &["x", "y", "phi", "vx", "vy", "omega"],
+        Kind::Spatial => &["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"],
+    };
     let mut names: Vec<String> = pose.iter().map(|s| s.to_string()).collect();
     for rate in ["L1dot", "L2dot"] {
         names.extend((1..=cables).map(|i| format!("{rate}[{i}]")));
@@ -25,13 +29,8 @@ fn measurements(cables: usize) -> Vec<String> {
 pub fn package(files: &[PathBuf], release: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
     let robots: Vec<Robot> =
         files.iter().map(|f| Robot::load(f).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;
-    for r in &robots {
-        if r.kind != Kind::Spatial {
-            return Err(format!(
-                "{}: a planar robot: the planar FMUs (`cargo xtask fmu`, CableRobotPlant and CableRobotController) take its geometry and masses as parameters; building planar robot files into FMUs is not done yet",
-                r.file.display()
-            ));
-        }
+    for r in robots.iter().filter(|r| r.kind == Kind::Planar) {
+        cablerobot_fmu_common::robot::check_planar(r)?;
     }
     let mut written = vec![];
     for (robot, file) in robots.iter().zip(files) {
@@ -41,26 +40,25 @@ pub fn package(files: &[PathBuf], release: &Path, out_dir: &Path) -> Result<Vec<
 }
 
 fn package_one(robot: &Robot, file: &Path, release: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let text = std::fs::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let file_arg = file.to_str().ok_or_else(|| format!("{}: not a UTF-8 path", file.display()))?;
     let ids = [format!("{}_plant", robot.name), format!("{}_controller", robot.name), format!("{}_drives", robot.name)];
-    // The drives binary is the paper's, which takes one drive per cable of a robot file it is given.
-    let packaged: Vec<Packaged> = ROBOT_FMUS
+    // The drives binary is the paper's, which takes one drive per cable of a robot file it is given; a planar
+    // robot's plant and controller are the paper's binaries, a spatial robot's the spatial ones.
+    let binaries = match robot.kind {
+        Kind::Planar => ["CableRobotPlant", "CableRobotController"],
+        Kind::Spatial => ROBOT_FMUS,
+    };
+    let packaged: Vec<Packaged> = binaries
         .iter()
         .chain(["CableRobotDrives"].iter())
         .zip(&ids)
-        .map(|(crate_id, id)| {
-            let mut p = Packaged::described(crate_id, id, &[file_arg], release)?;
-            p.resources.push(("robot.toml".into(), text.clone()));
-            Ok(p)
-        })
+        .map(|(crate_id, id)| Packaged::of_robot(crate_id, id, file, release))
         .collect::<Result<_, String>>()?;
     let fmus: Vec<PathBuf> = packaged.iter().filter_map(|p| p.write(dir).transpose()).collect::<Result<_, _>>()?;
     let fmus3: Vec<PathBuf> = packaged.iter().map(|p| p.write3(&dir.join("fmi3"))).collect::<Result<_, _>>()?;
     let shared = shared_parameters(&packaged[0].read()?, &packaged[1].read()?);
     let n = robot.cables.len();
     let mut connections = vec![];
-    for m in measurements(n) {
+    for m in measurements(robot.kind, n) {
         connections.push(("plant", m.clone(), "controller", m));
     }
     for i in 1..=n {

@@ -74,9 +74,10 @@ def drives_fmu3():
     return _fmu3("CableRobotDrives")
 
 
-# The shipped spatial robots, whose FMUs `cargo xtask fmu` builds from robots/<name>.toml: every robot's FMUs get
-# the cheap checks (they share two binaries); the shared binaries get the expensive ones once, through IPAnema 1.
-SPATIAL_ROBOTS = {"ipanema1": 12.0, "cogiro": 15.0}
+# The shipped robots, whose FMUs `cargo xtask fmu` builds from robots/<name>.toml, with their stop times: every
+# robot's FMUs get the cheap checks (they share binaries: the planar robot the paper's, the spatial ones two); the
+# shared spatial binaries get the expensive ones once, through IPAnema 1, the paper's through the paper's FMUs.
+ROBOTS = {"kntu_planar": 20.0, "ipanema1": 12.0, "cogiro": 15.0}
 
 
 def robot_fmu(robot, part, fmi3=False):

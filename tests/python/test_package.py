@@ -13,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import SPATIAL_ROBOTS, robot_fmu
+from conftest import ROBOTS, robot_fmu
 
 FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
 EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean GetString SetReal
@@ -24,9 +24,9 @@ EnterEventMode NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep
 GetDerivatives GetEventIndicators GetContinuousStates GetNominalsOfContinuousStates""".split()
 
 
-# The project's FMUs, and every shipped spatial robot's (built from its robot file).
+# The project's FMUs, and every shipped robot's (built from its robot file).
 @pytest.fixture(params=["plant_fmu", "controller_fmu", "drives_fmu"]
-                + [f"{r}_{p}" for r in SPATIAL_ROBOTS for p in ("plant", "controller", "drives")])
+                + [f"{r}_{p}" for r in ROBOTS for p in ("plant", "controller", "drives")])
 def fmu(request):
     if request.param.endswith("_fmu"):
         return request.getfixturevalue(request.param)
@@ -86,7 +86,7 @@ def test_default_experiment_and_capabilities(fmu):
     ident = md.coSimulation.modelIdentifier
     # The drives' electrical time constant asks for a finer step than the mechanics; a robot file gives its own.
     step = 1e-4 if ident == "CableRobotDrives" or ident.endswith("_drives") else 1e-3
-    stop = SPATIAL_ROBOTS.get(ident.rsplit("_", 1)[0], 20.0)
+    stop = ROBOTS.get(ident.rsplit("_", 1)[0], 20.0)
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, stop, step)
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate

@@ -149,6 +149,16 @@ pub fn planar_controller_params<const N: usize>(
     })
 }
 
+/// The tensions a planar robot's scenario starts with, at rest at home: the least within bounds that hold it.
+pub fn planar_rest_tensions<const N: usize>(robot: &Robot) -> Result<SVector<f64, N>, String> {
+    let home = Vector3::from_column_slice(&robot.home);
+    let kin =
+        cablerobot::kinematics::Kinematics::at(&planar_geometry::<N>(robot)?, &home).map_err(|e| e.to_string())?;
+    let weight = Vector3::new(0.0, robot.body.mass * -robot.gravity.y, 0.0);
+    let held = distribute(&kin.jacobian, &(-weight), &SVector::zeros(), &robot.bounds()).map_err(|e| e.to_string())?;
+    Ok(held.tensions)
+}
+
 fn step_count(robot: &Robot, stop: f64) -> usize {
     (stop / robot.step).round() as usize
 }
@@ -164,15 +174,13 @@ fn run_planar<const N: usize>(
     params.corrective = corrective;
     let mut controller = GeneralController::new(params).map_err(|e| e.to_string())?;
     let home = Vector3::from_column_slice(&robot.home);
-    // At rest at home under the least tensions within bounds that hold it.
     let kin = cablerobot::kinematics::Kinematics::at(&params.platform, &home).map_err(|e| e.to_string())?;
-    let weight = Vector3::new(0.0, robot.body.mass * -robot.gravity.y, 0.0);
-    let held = distribute(&kin.jacobian, &(-weight), &SVector::zeros(), &robot.bounds()).map_err(|e| e.to_string())?;
+    let held = planar_rest_tensions::<N>(robot)?;
     let p = plant.params();
     let mut state = cablerobot::plant::ElasticState {
         pose: home,
         pose_rate: Vector3::zeros(),
-        motor_angles: (kin.cable_lengths - plant.home_lengths() - held.tensions / p.stiffness) / p.pulley_radius,
+        motor_angles: (kin.cable_lengths - plant.home_lengths() - held / p.stiffness) / p.pulley_radius,
         motor_rates: SVector::zeros(),
     };
     let mut summary = RobotSummary::new();

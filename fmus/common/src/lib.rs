@@ -14,7 +14,7 @@ use nalgebra::Vector2;
 
 use cablerobot::geometry::Geometry;
 use cablerobot::integrate::Solver;
-use cablerobot::scenario::{paper_geometry, CABLES};
+use cablerobot::scenario::CABLES;
 use fmi_export::{TableBuilder, Values};
 
 /// `version` of the FMUs' descriptions.
@@ -51,8 +51,8 @@ fn declare_points(
     })
 }
 
-pub fn declare_geometry(t: &mut TableBuilder) -> GeometryVars {
-    let g = paper_geometry();
+/// Declares the geometry parameters, starting at `g`.
+pub fn declare_geometry(t: &mut TableBuilder, g: &Geometry<CABLES>) -> GeometryVars {
     let anchor = declare_points(t, "anchor", "A", "base anchor", "world", g.anchors());
     let attachment = declare_points(t, "attachment", "b", "attachment point", "platform", g.attachments());
     GeometryVars { anchor, attachment }
@@ -80,8 +80,9 @@ pub const ABOUT_HTML: &str = r#"<p>An FMI 2.0 and FMI 3.0 FMU (each archive co-s
 (<code>CableRobotPlant</code>, <code>CableRobotController</code>) that any FMI 2.0 master composes: connect the plant's
 <code>x, y, phi, vx, vy, omega, L1dot[i], L2dot[i]</code> to the controller's inputs of the same name, and the controller's
 <code>u[i]</code> to the plant's <code>u[i]</code>. Give both FMUs the same geometry parameters.</p>
-<p>Defaults are the paper's section IV scenario (K = 1000 N/m, K<sub>P</sub> = 250, K<sub>V</sub> = 40, K<sub>I</sub> = 20,
-K<sub>d</sub> = 350) on the KNTU planar frame with a 0.5 m end-effector bar.</p>
+<p>Defaults are those of the robot file the FMU carries (<code>resources/robot.toml</code>): for the paper's robot, its section IV
+scenario (K = 1000 N/m, K<sub>P</sub> = 250, K<sub>V</sub> = 40, K<sub>I</sub> = 20, K<sub>d</sub> = 350) on the KNTU planar frame
+with a 0.5 m end-effector bar.</p>
 <p>Sign convention: holding cable i at tension &tau; takes u<sub>i</sub> = &minus;r &tau;.</p>
 <p>Model exchange: the continuous states are the variables whose <code>der(&hellip;)</code> is listed below, in that order.</p>"#;
 

@@ -5,12 +5,78 @@
 
 use nalgebra::{SVector, Vector3};
 
+use cablerobot::control::trajectory::CoordinateReference;
 use cablerobot::control::{
     CompositeController, ControllerInput, ControllerParams, DistributionRule, Reference, ReferenceSample, TensionBounds,
 };
 use cablerobot::scenario::{paper_controller_params, CABLES};
-use cablerobot_fmu_common::{declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
+use cablerobot_fmu_common::robot::{configure_planar, paper_or_robot_info, planar_controller_params};
+use cablerobot_fmu_common::{array, declare_geometry, geometry, GeometryVars, GENERATION_TOOL, VERSION};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
+
+use crate::ROBOT;
+
+/// The trajectory `reference = 1` follows: the paper's, or the robot file's.
+#[derive(Debug, Clone)]
+enum Trajectory {
+    Paper,
+    Hold(Vector3<f64>),
+    Data(CoordinateReference),
+}
+
+impl Trajectory {
+    fn of_robot() -> Self {
+        use cablerobot_robots::Trajectory as File;
+        match ROBOT.get().map(|r| (&r.trajectory, &r.home)) {
+            None | Some((File::Paper, _)) => Trajectory::Paper,
+            Some((File::Hold, home)) => Trajectory::Hold(Vector3::from_column_slice(home)),
+            Some((File::Data(data), _)) => Trajectory::Data(data.clone()),
+        }
+    }
+
+    fn sample(&self, time: f64) -> ReferenceSample {
+        match self {
+            Trajectory::Paper => Reference::Paper.sample(time),
+            Trajectory::Hold(home) => {
+                ReferenceSample { position: *home, velocity: Vector3::zeros(), acceleration: Vector3::zeros() }
+            }
+            Trajectory::Data(data) => {
+                let [position, velocity, acceleration] = data.sample::<3>(time);
+                ReferenceSample { position, velocity, acceleration }
+            }
+        }
+    }
+}
+
+/// The configured planar robot's controller parameters (checked by [`Model::configure`]), or the paper's.
+fn controller_params() -> ControllerParams<CABLES> {
+    ROBOT
+        .get()
+        .map_or_else(paper_controller_params, |r| planar_controller_params(r).expect("configure checked the robot"))
+}
+
+/// Declares a gain of every axis: one parameter `name` when the three are equal (the paper's `K = name I`),
+/// otherwise `name[1..3]`, one per axis.
+fn declare_gain(t: &mut TableBuilder, name: &str, values: &Vector3<f64>, what: &str) -> [usize; 3] {
+    if values.x == values.y && values.y == values.z {
+        [t.parameter(name, values.x, None, &format!("{what} ({} = {name} I)", what_symbol(name))); 3]
+    } else {
+        array(t, name, |t, n, k| t.parameter(n, values[k], None, &format!("{what} on {}", AXES[k].0)))
+    }
+}
+
+/// The `distribution` parameter's value of `rule`.
+fn rule_name(rule: DistributionRule) -> &'static str {
+    match rule {
+        DistributionRule::MinLift => "min-lift",
+        DistributionRule::Centre => "centre",
+    }
+}
+
+/// K_P for KP, and so on.
+fn what_symbol(name: &str) -> String {
+    format!("K_{}", &name[1..])
+}
 
 #[derive(Debug, Clone)]
 pub struct ControllerVars {
@@ -26,9 +92,10 @@ pub struct ControllerVars {
     commanded_tension: [usize; CABLES],
     lambda: usize,
     feasible: usize,
-    kp: usize,
-    kv: usize,
-    ki: usize,
+    /// K_P, K_V, K_I per axis: one parameter thrice (the paper's K_P = KP I) or KP[1..3].
+    kp: [usize; 3],
+    kv: [usize; 3],
+    ki: [usize; 3],
     kd: usize,
     tmin: usize,
     tmax: usize,
@@ -47,6 +114,7 @@ pub const REFERENCE_EXTERNAL: i32 = 2;
 #[derive(Debug, Clone)]
 pub struct ControllerFmu {
     controller: CompositeController<CABLES>,
+    trajectory: Trajectory,
     external_reference: bool,
     /// The paper trajectory's last sample and its time: a step at t reads the sample its outputs at t took.
     sampled: Option<(f64, ReferenceSample)>,
@@ -106,11 +174,11 @@ impl ControllerFmu {
                 acceleration: Vector3::zeros(),
             }
         } else {
-            Reference::Paper.sample(time)
+            self.trajectory.sample(time)
         }
     }
 
-    /// [`ControllerFmu::reference`], the paper trajectory sampled once per time.
+    /// [`ControllerFmu::reference`], the trajectory sampled once per time.
     fn reference_once(&mut self, values: &Values, v: &ControllerVars, time: f64) -> ReferenceSample {
         match self.sampled {
             Some((t, sample)) if t == time && !self.external_reference => sample,
@@ -136,8 +204,27 @@ impl Model for ControllerFmu {
         step_size: 1e-3,
     };
 
+    /// The paper's controller, or `<robot>_controller` for a planar robot file in the resources other than the
+    /// paper's.
+    fn info() -> ModelInfo {
+        static INFO: std::sync::OnceLock<ModelInfo> = std::sync::OnceLock::new();
+        *INFO.get_or_init(|| {
+            paper_or_robot_info(Self::INFO, &ROBOT, "controller", |r| {
+                format!(
+                    "{}: robust PID with internal force plus corrective term (Khosravi & Taghirad, eqs. 3, 4, 12)",
+                    r.description
+                )
+            })
+        })
+    }
+
+    /// A planar robot file in the resources makes this its controller; without one it is the paper's.
+    fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
+        configure_planar(&ROBOT, resources)
+    }
+
     fn declare(t: &mut TableBuilder) -> ControllerVars {
-        let c = paper_controller_params();
+        let c = controller_params();
         let pose: [usize; 3] = std::array::from_fn(|i| {
             t.input(AXES[i].0, 0.0, Some(AXES[i].2), &format!("measured platform {}", AXES[i].0))
         });
@@ -209,9 +296,9 @@ impl Model for ControllerFmu {
             "false when no lambda keeps every commanded tension within [tmin, tmax]",
             &all_pose_inputs,
         );
-        let kp = t.parameter("KP", c.kp.x, None, "proportional gain (K_P = KP I)");
-        let kv = t.parameter("KV", c.kv.x, None, "derivative gain (K_V = KV I)");
-        let ki = t.parameter("KI", c.ki.x, None, "integral gain (K_I = KI I)");
+        let kp = declare_gain(t, "KP", &c.kp, "proportional gain");
+        let kv = declare_gain(t, "KV", &c.kv, "derivative gain");
+        let ki = declare_gain(t, "KI", &c.ki, "integral gain");
         let kd = t.parameter("Kd", c.kd, None, "corrective-term gain (K_d = Kd I)");
         let tmin =
             t.parameter("tmin", c.bounds.min, Some("N"), "smallest tension the internal force keeps in every cable");
@@ -227,18 +314,23 @@ impl Model for ControllerFmu {
             "add the corrective term Kd (L1dot - L2dot) of eq. 12 (false: the rigid law u_r alone)",
         );
         // The gains, bounds and the corrective switch may be changed between steps; the integral is kept.
-        for vr in [kp, kv, ki, kd, tmin, tmax, corrective] {
+        let mut tunable = [kp.as_slice(), &kv, &ki, &[kd, tmin, tmax, corrective]].concat();
+        tunable.dedup();
+        for vr in tunable {
             t.tunable(vr);
         }
         let r = t.parameter("r", c.pulley_radius, Some("m"), "pulley radius");
-        let geometry = declare_geometry(t);
+        let geometry = declare_geometry(t, &c.geometry);
         let reference = t.parameter_of(
             "reference",
             Value::Integer(REFERENCE_PAPER),
-            "1: the paper's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad",
+            match Trajectory::of_robot() {
+                Trajectory::Paper => "1: the paper's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad",
+                _ => "1: the robot file's trajectory; 2: the external inputs xd, yd, phid, vxd, vyd, omegad",
+            },
         );
         t.range(reference, Some(1.0), Some(2.0));
-        let distribution = t.parameter_of("distribution", Value::String("min-lift".into()), "how lambda is chosen: \"min-lift\" (only when a cable would go below tmin) or \"centre\" (middle of the feasible interval)");
+        let distribution = t.parameter_of("distribution", Value::String(rule_name(c.rule).into()), "how lambda is chosen: \"min-lift\" (only when a cable would go below tmin) or \"centre\" (middle of the feasible interval)");
         // Last, so that the value references of the co-simulation variables stay as they were.
         let integral = declare_integral(
             t,
@@ -290,16 +382,16 @@ impl Model for ControllerFmu {
         let params = ControllerParams {
             geometry: geometry(values, &v.geometry)?,
             pulley_radius: values.real(v.r),
-            kp: Vector3::repeat(values.real(v.kp)),
-            kv: Vector3::repeat(values.real(v.kv)),
-            ki: Vector3::repeat(values.real(v.ki)),
+            kp: Vector3::from(v.kp.map(|vr| values.real(vr))),
+            kv: Vector3::from(v.kv.map(|vr| values.real(vr))),
+            ki: Vector3::from(v.ki.map(|vr| values.real(vr))),
             kd: values.real(v.kd),
             bounds: TensionBounds { min: values.real(v.tmin), max: values.real(v.tmax) },
             rule,
             corrective: values.boolean(v.corrective),
         };
         let controller = CompositeController::new(params).map_err(|e| e.to_string())?;
-        Ok(ControllerFmu { controller, external_reference, sampled: None })
+        Ok(ControllerFmu { controller, trajectory: Trajectory::of_robot(), external_reference, sampled: None })
     }
 
     fn update_outputs(&mut self, values: &mut Values, v: &ControllerVars, time: f64) -> Result<(), String> {

@@ -11,6 +11,10 @@ pub mod controller;
 
 pub use controller::ControllerFmu;
 
+/// The planar robot this loaded binary serves when its FMU carries a robot file (none: the paper's, from the
+/// core's preset).
+pub static ROBOT: std::sync::OnceLock<cablerobot_robots::Robot> = std::sync::OnceLock::new();
+
 fmi_export::export_fmu!(ControllerFmu);
 fmi_export::export_fmu3!(ControllerFmu);
 

@@ -4,9 +4,8 @@
 //! current command enter or leave their limits.
 
 use cablerobot::drives::{Drive, DriveParams, DriveState, REFERENCE_DRIVE};
-use cablerobot_fmu_common::robot::{robot_info, set_robot, ROBOT_FILE};
+use cablerobot_fmu_common::robot::{configure_optional, paper_or_robot_info};
 use cablerobot_fmu_common::{GENERATION_TOOL, VERSION};
-use cablerobot_robots::Robot;
 
 /// The paper robot's four drives.
 const PAPER_DRIVES: usize = 4;
@@ -124,30 +123,23 @@ impl Model for DrivesFmu {
     const INITIALIZATION_READS_INPUTS: bool = true;
 
     /// The paper's four drives, or one per cable of the robot in the FMU's resources/robot.toml (packaged by
-    /// `cargo xtask fmu --robot`), named `<robot>_drives`.
+    /// `cargo xtask fmu --robot`), named `<robot>_drives` (the paper's robot file: the paper's drives).
     fn info() -> ModelInfo {
         static INFO: std::sync::OnceLock<ModelInfo> = std::sync::OnceLock::new();
-        *INFO.get_or_init(|| match crate::ROBOT.get() {
-            None => Self::INFO,
-            Some(r) => robot_info(
-                Self::INFO,
-                r,
-                "drives",
+        *INFO.get_or_init(|| {
+            paper_or_robot_info(Self::INFO, &crate::ROBOT, "drives", |r| {
                 format!(
                     "{} DC motor drives with PI current loops and voltage and current limits, for {}",
                     r.cables.len(),
                     r.description
-                ),
-            ),
+                )
+            })
         })
     }
 
     /// A robot file in the resources makes these its drives; without one they are the paper's four.
     fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
-        match resources.map(|r| r.join(ROBOT_FILE)).filter(|f| f.is_file()) {
-            Some(file) => set_robot(&crate::ROBOT, Robot::load(&file).map_err(|e| e.to_string())?),
-            None => Ok(()),
-        }
+        configure_optional(&crate::ROBOT, resources)
     }
 
     fn declare(t: &mut TableBuilder) -> DrivesVars {

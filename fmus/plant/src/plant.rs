@@ -8,8 +8,11 @@ use nalgebra::{SVector, Vector3};
 use cablerobot::integrate::{OdeState, Solver, SolverMemory};
 use cablerobot::plant::{CableModel, ElasticPlant, ElasticState, Plant, PlantInput, PlantParams};
 use cablerobot::scenario::{paper_plant_params, CABLES, PAPER_PRETENSION, PAPER_SOLVER};
+use cablerobot_fmu_common::robot::{configure_planar, paper_or_robot_info, planar_plant_params};
 use cablerobot_fmu_common::{array, declare_geometry, geometry, solver_of, GeometryVars, GENERATION_TOOL, VERSION};
 use fmi_export::{Model, ModelInfo, StepError, TableBuilder, Value, Values};
+
+use crate::ROBOT;
 
 /// |x| or |y| beyond which the platform is taken to have diverged (m): far outside any frame.
 const DIVERGED: f64 = 1e3;
@@ -113,6 +116,16 @@ impl PlantFmu {
 const AXES: [(&str, &str, &str, &str); 3] =
     [("x", "vx", "m", "m/s"), ("y", "vy", "m", "m/s"), ("phi", "omega", "rad", "rad/s")];
 
+/// The configured planar robot's plant parameters (checked by [`Model::configure`]), or the paper's.
+fn plant_params() -> PlantParams<CABLES> {
+    ROBOT.get().map_or_else(paper_plant_params, |r| planar_plant_params(r).expect("configure checked the robot"))
+}
+
+/// The configured robot's home pose, or the paper's start at the origin.
+fn home_pose() -> [f64; 3] {
+    ROBOT.get().map_or([0.0; 3], |r| std::array::from_fn(|k| r.home[k]))
+}
+
 impl Model for PlantFmu {
     type Vars = PlantVars;
     const INFO: ModelInfo = ModelInfo {
@@ -126,8 +139,24 @@ impl Model for PlantFmu {
         step_size: 1e-3,
     };
 
+    /// The paper's plant, or `<robot>_plant` for a planar robot file in the resources other than the paper's.
+    fn info() -> ModelInfo {
+        static INFO: std::sync::OnceLock<ModelInfo> = std::sync::OnceLock::new();
+        *INFO.get_or_init(|| {
+            paper_or_robot_info(Self::INFO, &ROBOT, "plant", |r| {
+                format!("{}: the elastic plant (Khosravi & Taghirad, eqs. 10-11)", r.description)
+            })
+        })
+    }
+
+    /// A planar robot file in the resources makes this its plant; without one it is the paper's.
+    fn configure(resources: Option<&std::path::Path>) -> Result<(), String> {
+        configure_planar(&ROBOT, resources)
+    }
+
     fn declare(t: &mut TableBuilder) -> PlantVars {
-        let p = paper_plant_params();
+        let p = plant_params();
+        let home = home_pose();
         let u = t.array("u", "motor torques u (hold cable i at tension tau with u_i = -r tau)", |t, n, i| {
             t.input(
                 n,
@@ -197,9 +226,14 @@ impl Model for PlantFmu {
             )
         });
         let g = t.parameter("g", p.gravity, Some("m/s2"), "gravity along -y");
-        let geometry = declare_geometry(t);
+        let geometry = declare_geometry(t, &p.geometry);
         let pose0 = std::array::from_fn(|i| {
-            t.parameter(&format!("{}0", AXES[i].0), 0.0, Some(AXES[i].2), &format!("initial {} (at rest)", AXES[i].0))
+            t.parameter(
+                &format!("{}0", AXES[i].0),
+                home[i],
+                Some(AXES[i].2),
+                &format!("initial {} (at rest)", AXES[i].0),
+            )
         });
         let pretension = t.parameter(
             "pretension",

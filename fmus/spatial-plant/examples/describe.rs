@@ -4,5 +4,6 @@ fn main() -> std::process::ExitCode {
     cablerobot_fmu_common::robot::describe_robot_main::<SpatialPlant::SpatialPlantFmu>(
         &SpatialPlant::ROBOT,
         SpatialPlant::ABOUT_HTML,
+        cablerobot_fmu_common::robot::check_spatial,
     )
 }

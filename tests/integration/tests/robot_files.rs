@@ -64,6 +64,61 @@ fn the_shipped_spatial_robots_fmus_run_as_the_core_does() {
     }
 }
 
+/// A planar robot file's FMUs are the paper's binaries configured by it: KNTU's run as the core's scenario does,
+/// started from the same rest (the plant's `pretension`, the smallest of the scenario's initial tensions) and
+/// integrated at the scenario's tolerances. The controller FMU's internal force is the paper's rule, the core's
+/// scenario the general distribution: with one degree of redundancy they agree.
+#[test]
+fn a_planar_robot_files_fmus_run_as_the_core_does() {
+    let robot = Robot::load(&workspace().join("robots/kntu_planar.toml")).unwrap();
+    let seconds = 3.0;
+    let rest = cablerobot_robots::scenario::planar_rest_tensions::<4>(&robot).unwrap();
+    let ssp = fmu_dir().join("kntu_planar/kntu_planar.ssp");
+    let w = scratch("kntu_planar");
+    let (stop, pretension) = (seconds.to_string(), format!("plant.pretension={:e}", rest.min()));
+    let (code, _, stderr) = cablesim(
+        &[
+            "run",
+            ssp.to_str().unwrap(),
+            "--jacobi",
+            "--stop",
+            &stop,
+            "--set",
+            &pretension,
+            "--set",
+            "plant.rtol=1e-10",
+            "--set",
+            "plant.atol=1e-12",
+            "--csv",
+            "r.csv",
+        ],
+        &w.0,
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let (names, rows) = read_csv(&w.0.join("r.csv"));
+    let column = |n: &str| names.iter().position(|c| c == n).unwrap_or_else(|| panic!("no column {n} in {names:?}"));
+    let columns = ["plant.x", "plant.y", "plant.phi", "plant.tension[1]", "plant.tension[4]"].map(column);
+    let mut core = vec![];
+    let summary = cablerobot_robots::scenario::run(&robot, true, seconds, |s| core.push(s)).unwrap();
+    assert!(summary.diverged_at.is_none());
+    assert_eq!(core.len(), rows.len());
+    let mut worst: f64 = 0.0;
+    for (row, sample) in rows.iter().zip(&core) {
+        let expected = [sample.pose[0], sample.pose[1], sample.pose[2], sample.tensions[0], sample.tensions[3]];
+        for (&c, b) in columns.iter().zip(expected) {
+            worst = worst.max((row[c] - b).abs() / (1.0 + b.abs()));
+        }
+    }
+    assert!(worst < 1e-9, "kntu_planar: FMUs and core differ by {worst:e}");
+    // The controller is KNTU's: its gains per axis, as the file gives them (250, 250, 25).
+    let controller = fmu_dir().join("kntu_planar/kntu_planar_controller.fmu");
+    let (code, info, stderr) = cablesim(&["info", controller.to_str().unwrap()], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let kp: Vec<&str> = info.lines().filter(|l| l.starts_with("KP")).collect();
+    assert_eq!(kp.len(), 3, "{info}");
+    assert!(kp[2].starts_with("KP[3]") && kp[2].split_whitespace().nth(4) == Some("25"), "{kp:?}");
+}
+
 /// The spatial robots' K-Kd studies (examples/robots/*_K_Kd.toml) read as written (every cable's K varied
 /// together, 9 x 10 runs), and their scenario at the nominal stiffness at two of their Kd factors: 0.01 of the
 /// file's Kd, next to the rigid law, diverges; the file's own holds the robot with every cable taut.
