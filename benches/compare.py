@@ -94,7 +94,10 @@ class Slave:
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=0.0)
         for n, v in (parameters or {}).items():
-            self.fmu.setReal([self.vr[n]], [v])
+            if isinstance(v, int):
+                self.fmu.setInteger([self.vr[n]], [v])
+            else:
+                self.fmu.setReal([self.vr[n]], [v])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
 
@@ -124,10 +127,10 @@ def fmpy_paper_loop():
     return elapsed
 
 
-def fmpy_robot_loop(robot, steps, cables):
+def fmpy_robot_loop(robot, steps, cables, plant_parameters=None):
     """The same loop over a spatial robot's FMUs (built from robots/<robot>.toml): 13 + 2 m measurements, m torques."""
     folder = FMU_DIR / robot
-    p = Slave(folder / f"{robot}_plant.fmu", "plant")
+    p = Slave(folder / f"{robot}_plant.fmu", "plant", plant_parameters)
     c = Slave(folder / f"{robot}_controller.fmu", "controller")
     pose = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]
     meas = pose + [f"L{k}dot[{i}]" for k in (1, 2) for i in range(1, cables + 1)]
@@ -361,6 +364,12 @@ def main():
         cablesim_ipanema = best(runs, lambda: process(["run", str(ipanema), "--outputs", "plant.z", "--csv", "ip.csv"], work)[0])
         ipanema_step = (cablesim_ipanema - ipanema_one) / 12000
         fmpy_ipanema = best(min(runs, 3), lambda: fmpy_robot_loop("ipanema1", 12000, 8))
+        # The same with the plant's integration made cheap (RK4, one step per millisecond: stable, as the stiffest
+        # mode is near 250 rad/s), so that what is left is mostly the masters' own cost and the law's.
+        cheap = {"solver": 1, "solver_step": 1e-3}
+        cheap_args = [a for n, v in cheap.items() for a in ("--set", f"plant.{n}={v}")]
+        cablesim_cheap = best(runs, lambda: process(["run", str(ipanema), *cheap_args, "--outputs", "plant.z", "--csv", "ipc.csv"], work)[0])
+        fmpy_cheap = best(min(runs, 3), lambda: fmpy_robot_loop("ipanema1", 12000, 8, cheap))
         cosim_paper = best(runs, libcosim_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
         # The slow ones twice: fmpy's loop takes about half a minute.
@@ -387,6 +396,8 @@ def main():
           f"{cosim_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x |")
     print(f"| spatial robot (IPAnema 1, 8 cables), 12 s at 1 ms | {cablesim_ipanema:.3f} s | {fmpy_ipanema:.3f} s | | "
           f"{fmpy_ipanema / cablesim_ipanema:.1f}x | |")
+    print(f"| the same, the plant integrating by RK4 at 1 ms (the masters' and the law's cost) | {cablesim_cheap:.3f} s | "
+          f"{fmpy_cheap:.3f} s | | {fmpy_cheap / cablesim_cheap:.1f}x | |")
     print(f"| drives system, 20 s: controller 1 ms, drives and plant 0.1 ms (fmpy: all at 0.1 ms) | {cablesim_drives:.3f} s | "
           f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | {cosim_drives / cablesim_drives:.1f}x |")
     print(f"| master's cost per step, two Passthrough FMUs, one Real each way | {cablesim_step * 1e6:.3f} us | {fmpy_step * 1e6:.2f} us | "

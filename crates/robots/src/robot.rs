@@ -261,21 +261,27 @@ impl Robot {
         })
     }
 
-    /// The reference pose and twist at t (spatial coordinates for either kind).
+    /// The reference pose and twist at t (spatial coordinates for either kind). Allocates nothing: the
+    /// controller FMUs call it every step.
     pub fn reference(&self, t: f64) -> (SpatialPose, Vector6<f64>) {
-        let (coordinates, rates) = match &self.trajectory {
-            Trajectory::Hold => (self.home.clone(), vec![0.0; self.dof()]),
+        let (mut coordinates, mut rates) = ([0.0; 6], [0.0; 6]);
+        let dof = self.dof();
+        match &self.trajectory {
+            Trajectory::Hold => coordinates[..dof].copy_from_slice(&self.home),
             Trajectory::Paper => {
                 let s = cablerobot::control::Reference::Paper.sample(t);
-                (s.position.as_slice().to_vec(), s.velocity.as_slice().to_vec())
+                coordinates[..3].copy_from_slice(s.position.as_slice());
+                rates[..3].copy_from_slice(s.velocity.as_slice());
             }
             Trajectory::Data(r) if self.kind == Kind::Planar => {
                 let [p, v, _] = r.sample::<3>(t);
-                (p.as_slice().to_vec(), v.as_slice().to_vec())
+                coordinates[..3].copy_from_slice(p.as_slice());
+                rates[..3].copy_from_slice(v.as_slice());
             }
             Trajectory::Data(r) => {
                 let [p, v, _] = r.sample::<6>(t);
-                (p.as_slice().to_vec(), v.as_slice().to_vec())
+                coordinates.copy_from_slice(p.as_slice());
+                rates.copy_from_slice(v.as_slice());
             }
         };
         (pose_of(self.kind, &coordinates), twist_of(self.kind, &coordinates, &rates))
