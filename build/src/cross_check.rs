@@ -8,7 +8,8 @@
 //!
 //! Each FMU's input file is the history of its inputs in the start of the paper's composite run (the plant's
 //! torques and the controller's measurements from `CableRobot.ssp`, the drives' torque commands and motor speeds
-//! from `CableRobotWithDrives.ssp`) at every communication point; its reference is cablesim's run of the FMU
+//! from `CableRobotWithDrives.ssp`) at every communication point; the spatial robots' two binaries are in the
+//! tree once, as IPAnema 1's plant and controller fed from `ipanema1/ipanema1.ssp`; its reference is cablesim's run of the FMU
 //! alone fed that file, at the FMU's own step (co-simulation) or by cablesim's solver (model exchange). Each run
 //! is 1000 of the FMU's steps (1 s of the plant and the controller, 0.1 s of the drives): fmpy's cross-check
 //! harness, which gives no output interval, steps a co-simulation FMU at its default step only up to 1000 steps
@@ -22,13 +23,17 @@ use cablesim::input::InputTable;
 /// One FMU of the tree: the system run whose history feeds it, its inputs as the system names them and as the
 /// FMU does, what its reference records, and its step.
 struct Model {
-    id: &'static str,
+    id: String,
+    /// The FMI 2.0 archive and the system, under the FMU folder; the FMI 3.0 archive is in `fmi3/` beside it.
+    folder: &'static str,
     system: &'static str,
     /// (the system's column, the FMU's input).
     inputs: Vec<(String, String)>,
     reference: Vec<String>,
     /// The FMU's default step, the communication step of the reference run, and its stop time (1000 steps).
     step: f64,
+    /// The relative tolerance the options file asks of an importer's solver (the reference's own is 1e-10).
+    importer_rtol: f64,
 }
 
 impl Model {
@@ -38,7 +43,56 @@ impl Model {
 }
 
 fn indexed(prefix: &str, name: &str) -> Vec<String> {
-    (1..=4).map(|i| format!("{prefix}{name}[{i}]")).collect()
+    indexed_n(prefix, name, 4)
+}
+
+fn indexed_n(prefix: &str, name: &str, n: usize) -> Vec<String> {
+    (1..=n).map(|i| format!("{prefix}{name}[{i}]")).collect()
+}
+
+fn names(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// The importer's tolerance for the paper's FMUs: fmpy's CVODE at it passes.
+const PAPER_RTOL: f64 = 1e-6;
+
+/// The importer's tolerance for IPAnema 1's FMUs. Its cables are 40 times stiffer than the paper's (4e4 N/m): an
+/// importer's absolute error on a drum angle (rtol times the state's nominal, 1 rad) moves a tension by
+/// K r atol, and at 1e-6 fmpy's CVODE is 0.17 N off on tensions that vary by 0.2 N in the run (1e-8: 2e-3 N), and
+/// the controller's integral, 1e-4 m.s in size, is off by as much as it is large (its torques 1.3 N.m off on a
+/// range of 2.5 N.m; 1e-8: 0.09 N.m).
+const STIFF_CABLES_RTOL: f64 = 1e-8;
+
+/// The spatial robots' FMUs, once (every spatial robot's are the same two binaries): IPAnema 1's plant and
+/// controller, fed from its own system's run.
+fn spatial_models() -> Vec<Model> {
+    let cables = 8;
+    let pose = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"];
+    let measured: Vec<String> =
+        names(&pose).into_iter().chain(indexed_n("", "L1dot", cables)).chain(indexed_n("", "L2dot", cables)).collect();
+    let u = indexed_n("", "u", cables);
+    vec![
+        Model {
+            id: "ipanema1_plant".into(),
+            folder: "ipanema1",
+            system: "ipanema1/ipanema1.ssp",
+            inputs: indexed_n("controller.", "u", cables).into_iter().zip(u.clone()).collect(),
+            reference: names(&["x", "y", "z", "qz"]).into_iter().chain(indexed_n("", "tension", cables)).collect(),
+            step: 1e-3,
+            importer_rtol: STIFF_CABLES_RTOL,
+        },
+        Model {
+            id: "ipanema1_controller".into(),
+            folder: "ipanema1",
+            system: "ipanema1/ipanema1.ssp",
+            inputs: measured.iter().map(|m| (format!("plant.{m}"), m.clone())).collect(),
+            // e[3] alone: the error's components are scalars in FMI 3.0 too (their units differ).
+            reference: u.into_iter().chain(names(&["e[3]"])).collect(),
+            step: 1e-3,
+            importer_rtol: STIFF_CABLES_RTOL,
+        },
+    ]
 }
 
 fn models() -> Vec<Model> {
@@ -50,23 +104,28 @@ fn models() -> Vec<Model> {
         .collect();
     // x and phi stay at rounding noise in the paper's symmetric scenario: no signal to compare.
     let heave: Vec<String> = ["y", "vy"].iter().map(|s| s.to_string()).collect();
-    vec![
+    let paper = vec![
         Model {
-            id: "CableRobotPlant",
+            id: "CableRobotPlant".into(),
+            folder: "",
             system: "CableRobot.ssp",
             inputs: indexed("controller.", "u").into_iter().zip(indexed("", "u")).collect(),
             reference: heave.iter().cloned().chain(indexed("", "tension")).chain(indexed("", "L1")).collect(),
             step: 1e-3,
+            importer_rtol: PAPER_RTOL,
         },
         Model {
-            id: "CableRobotController",
+            id: "CableRobotController".into(),
+            folder: "",
             system: "CableRobot.ssp",
             inputs: measured.iter().map(|m| (format!("plant.{m}"), m.clone())).collect(),
             reference: indexed("", "u").into_iter().chain(["e_y", "lambda"].map(String::from)).collect(),
             step: 1e-3,
+            importer_rtol: PAPER_RTOL,
         },
         Model {
-            id: "CableRobotDrives",
+            id: "CableRobotDrives".into(),
+            folder: "",
             system: "CableRobotWithDrives.ssp",
             inputs: indexed("controller.", "u")
                 .into_iter()
@@ -79,8 +138,10 @@ fn models() -> Vec<Model> {
                 .chain(indexed("", "voltage"))
                 .collect(),
             step: 1e-4,
+            importer_rtol: PAPER_RTOL,
         },
-    ]
+    ];
+    paper.into_iter().chain(spatial_models()).collect()
 }
 
 /// The steps of each reference run, and the rows of its files (within the cross-check's 1 MB).
@@ -195,7 +256,7 @@ fn readme(model: &Model, interface: &str, version: &str) -> String {
     format!(
         "{id} (FMI {version}, {interface}) of the cablerobot project: an elastic cable-driven parallel robot after Khosravi & Taghirad,\n\
          \"Robust PID Control of Cable-Driven Robots with Elastic Cables\".\n\n\
-         {id}_in.csv: the history of its inputs in the first {stop} s of the paper's composite run (the system {system}, run by\n\
+         {id}_in.csv: the history of its inputs in the first {stop} s of the composite run of the system {system} (run by\n\
          cablesim at {step} s), a row at every step. Reals are meant to be interpolated linearly between rows.{arrays}\n\
          {id}_ref.csv: cablesim's run of this FMU alone, fed {id}_in.csv, {how}, step {step} s:\n\
          \n    cablesim run {id}.fmu --input {id}_in.csv --stop {stop} --step {step}{me} --outputs \"{outputs}\" --csv {id}_ref.csv\n\n\
@@ -225,8 +286,8 @@ pub fn vendor_tree(binary: &Path, fmu_dir: &Path, target: &Path) -> Result<PathB
     for model in models() {
         let input = input_file(binary, fmu_dir, &model, &scratch)?;
         for (fmi, platform, fmu) in [
-            ("2.0", "linux64", fmu_dir.join(format!("{}.fmu", model.id))),
-            ("3.0", "x86_64-linux", fmu_dir.join("fmi3").join(format!("{}.fmu", model.id))),
+            ("2.0", "linux64", fmu_dir.join(model.folder).join(format!("{}.fmu", model.id))),
+            ("3.0", "x86_64-linux", fmu_dir.join(model.folder).join("fmi3").join(format!("{}.fmu", model.id))),
         ] {
             for interface in ["cs", "me"] {
                 let dir = root.join(format!("fmus/{fmi}/{interface}/{platform}/cablerobot/{version}/{}", model.id));
@@ -249,7 +310,7 @@ pub fn vendor_tree(binary: &Path, fmu_dir: &Path, target: &Path) -> Result<PathB
                     dir.join(format!("{}_ref.csv", model.id)).display().to_string(),
                 ];
                 if interface == "me" {
-                    args.extend(["--model-exchange".into(), model.id.into(), "--tolerance".into(), "1e-10".into()]);
+                    args.extend(["--model-exchange".into(), model.id.clone(), "--tolerance".into(), "1e-10".into()]);
                 }
                 if fmi == "3.0" {
                     args.push("--array-columns".into());
@@ -259,9 +320,10 @@ pub fn vendor_tree(binary: &Path, fmu_dir: &Path, target: &Path) -> Result<PathB
                 write(
                     &dir.join(format!("{}_ref.opt", model.id)),
                     &format!(
-                        "StartTime, 0.0\nStopTime, {:?}\nStepSize, {:?}\nRelTol, 1e-06\n",
+                        "StartTime, 0.0\nStopTime, {:?}\nStepSize, {:?}\nRelTol, {:e}\n",
                         model.stop(),
-                        model.step
+                        model.step,
+                        model.importer_rtol
                     ),
                 )?;
                 write(&dir.join("ReadMe.txt"), &readme(&model, interface, fmi))?;

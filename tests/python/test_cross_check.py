@@ -21,7 +21,9 @@ from apart import simulate_apart
 
 TREE = TARGET / "cross-check"
 VERSION = "0.1.0"
-MODELS = ["CableRobotPlant", "CableRobotController", "CableRobotDrives"]
+# The paper's FMUs, and the spatial robots' two binaries once, as IPAnema 1's plant and controller.
+MODELS = ["CableRobotPlant", "CableRobotController", "CableRobotDrives", "ipanema1_plant", "ipanema1_controller"]
+CONTROLLERS = {"CableRobotController", "ipanema1_controller"}
 
 
 def model_dir(fmi, interface, model):
@@ -38,7 +40,7 @@ def tree():
 
 def test_fmpys_validator_finds_no_problem_in_the_vendor_tree(tree):
     fmu_count, result_count, problems = validate_repo(str(tree))
-    assert problems == [] and fmu_count == 12 and result_count == 0
+    assert problems == [] and fmu_count == 4 * len(MODELS) and result_count == 0
     for fmi in ("2.0", "3.0"):
         for interface in ("cs", "me"):
             for model in MODELS:
@@ -67,12 +69,12 @@ def flattened(table):
 
 
 # fmpy 0.3.32's Input stacks every continuous Float64 input's column into one table (np.stack), which fails where
-# scalar and array inputs are mixed, as the FMI 3.0 controller's are (x, y, ... beside the arrays L1dot, L2dot):
+# scalar and array inputs are mixed, as the FMI 3.0 controllers' are (x, y, ... beside the arrays L1dot, L2dot):
 # "all input arrays must have the same shape". Strict: should fmpy learn it, this test says so.
 FMPY_MIXED_INPUTS = pytest.mark.xfail(strict=True, raises=ValueError,
                                       reason="fmpy cannot take scalar and array Float64 inputs in one table")
 FMPY_CASES = [pytest.param(model, interface, fmi,
-                           marks=FMPY_MIXED_INPUTS if (fmi, model) == ("3.0", "CableRobotController") else ())
+                           marks=FMPY_MIXED_INPUTS if fmi == "3.0" and model in CONTROLLERS else ())
               for fmi in ("2.0", "3.0") for interface in ("cs", "me") for model in MODELS]
 
 
@@ -183,7 +185,7 @@ def test_cablesim_imports_our_own_tree_both_standards_and_writes_fmi3_arrays_who
     result = subprocess.run([cablesim, "cross-check", str(tree), "--out", str(tmp_path)], capture_output=True,
                             text=True)
     assert result.returncode == 0, result.stderr
-    assert "12 of 12 passed" in result.stdout, result.stdout
+    assert f"{4 * len(MODELS)} of {4 * len(MODELS)} passed" in result.stdout, result.stdout
     results = tmp_path / "results/3.0/cs/x86_64-linux/cablesim" / VERSION / "cablerobot" / VERSION / "CableRobotPlant"
     ours = read_csv(str(results / "CableRobotPlant_out.csv"))
     reference = read_csv(str(model_dir("3.0", "cs", "CableRobotPlant") / "CableRobotPlant_ref.csv"))
