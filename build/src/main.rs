@@ -17,6 +17,7 @@ mod merge;
 mod paper;
 mod platform;
 mod robot;
+mod robot_figures;
 mod robots;
 
 use std::io::Write;
@@ -50,6 +51,10 @@ const USAGE: &str = "usage: cargo xtask <command>
                 release workflow uploads them) into one archive per FMU in target/fmu/merged/
   paper         the main job: build the FMUs, run the paper scenario (examples/paper/figures.toml) into out/paper
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
+  robot-figures [--out DIR] [FILE...]
+                each robot file's scenario in the core under the rigid law alone and the composite law (Figs.
+                2-4's analogues): errors, tensions, CSVs and the robot drawn in 3-D, into DIR/<robot>/ (default
+                out/robots; the shipped spatial robots when no file is given)
   robot-from-caspr BODIES.xml CABLES.xml --rest REST.toml [--name NAME] --out ROBOT.toml
                 CASPR's model files as a robot file; REST.toml gives what CASPR does not (drums, cable
                 stiffness, controller, trajectory)
@@ -531,6 +536,33 @@ fn paper(extra: &[String]) -> Result<(), String> {
 }
 
 /// `cargo xtask fmu --robot FILE...`: each robot file's FMUs and system, in target/fmu/<robot>/.
+/// `robot-figures [--out DIR] [FILE...]`: see [`robot_figures::figures`].
+fn robot_figures(args: &[String]) -> Result<(), String> {
+    let mut out = PathBuf::from("out/robots");
+    let mut files = vec![];
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--out" => out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
+            other if other.starts_with("--") => {
+                return Err(format!("robot-figures: unknown option {other} (use --out DIR, then robot files)"))
+            }
+            file => files.push(PathBuf::from(file)),
+        }
+    }
+    if files.is_empty() {
+        files = robot_figures::DEFAULT_ROBOTS.iter().map(|f| workspace_root().join(f)).collect();
+    }
+    let (written, lines) = robot_figures::figures(&files, &out)?;
+    for line in lines {
+        println!("{line}");
+    }
+    for f in written {
+        println!("  wrote {}", f.display());
+    }
+    Ok(())
+}
+
 fn robot_fmus(files: &[String]) -> Result<(), String> {
     if files.is_empty() {
         return Err("fmu --robot needs robot files (robots/<name>.toml)".into());
@@ -595,6 +627,7 @@ fn main() -> ExitCode {
         Some("fmu") => build_fmus().map(drop),
         Some("descriptions") => descriptions(),
         Some("robot-from-caspr") => robots::from_caspr(&args[1..]).map(|p| println!("wrote {}", p.display())),
+        Some("robot-figures") => robot_figures(&args[1..]),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),
         Some("bench") => bench(&args[1..]),

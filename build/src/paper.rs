@@ -119,23 +119,23 @@ fn summarize(plan: &Plan, label: &str, corrective: bool, measured: &Measured) ->
     })
 }
 
-struct Series<'a> {
-    label: String,
-    values: &'a [f64],
-    color: RGBColor,
-    dashed: bool,
+pub(crate) struct Series<'a> {
+    pub label: String,
+    pub values: &'a [f64],
+    pub color: RGBColor,
+    pub dashed: bool,
 }
 
-struct Panel<'a> {
-    y_label: String,
-    series: Vec<Series<'a>>,
+pub(crate) struct Panel<'a> {
+    pub y_label: String,
+    pub series: Vec<Series<'a>>,
 }
 
 /// What an error panel marks beside its curve: the divergence bound (drawn at ±bound) and when the run passed it.
 #[derive(Debug, Clone, Copy, Default)]
-struct Marks {
-    bound: Option<f64>,
-    diverged_at: Option<f64>,
+pub(crate) struct Marks {
+    pub bound: Option<f64>,
+    pub diverged_at: Option<f64>,
 }
 
 /// The range a panel's vertical axis shows: its finite values and 8 % of their span either side.
@@ -166,7 +166,7 @@ fn legend_entries(panel: &Panel, marks: &Marks) -> Vec<String> {
 
 /// Draws stacked panels against time into a PNG: round ticks in one notation (no `-0.0`), each panel's legend
 /// beside it rather than over its curves, and the marks on the panels that carry them.
-fn draw(path: &Path, title: &str, times: &[f64], panels: &[(Panel, Marks)]) -> Result<PathBuf> {
+pub(crate) fn draw(path: &Path, title: &str, times: &[f64], panels: &[(Panel, Marks)]) -> Result<PathBuf> {
     let err = |e: &dyn fmt::Display| drawing_error(path, e);
     png(path, (1100, 300 * panels.len() as u32 + 60), |root| {
         let root = root.titled(title, ("sans-serif", 26)).map_err(|e| err(&e))?;

@@ -195,7 +195,7 @@ fn draw_frame(
 
 /// The tension scale along the bottom of `area`: the caption above a colour bar with its ticks under it, all
 /// inside the area (the caption was cut at the right edge, and the bar had no ticks).
-fn legend(area: &DrawingArea<BitMapBackend, Shift>, scale: &Scale, path: &Path) -> Result<()> {
+pub(crate) fn legend(area: &DrawingArea<BitMapBackend, Shift>, scale: &Scale, path: &Path) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
     let (w, h) = area.dim_in_pixel();
     let (x0, width) = (20i32, (w as i32 - 40).max(100));
