@@ -77,7 +77,98 @@ fn package_one(robot: &Robot, file: &Path, release: &Path, dir: &Path) -> Result
         stop: robot.stop,
     };
     let ssp = system.write(&fmus, &shared, dir)?;
-    Ok(fmus.into_iter().chain(fmus3).chain([ssp]).collect())
+    let mut specs = vec![];
+    for (file, text) in [
+        (format!("{}.toml", robot.name), scenario_spec(robot, &format!("{}.ssp", robot.name))),
+        (format!("{}_figures.toml", robot.name), figures_spec(robot)),
+    ] {
+        let path = dir.join(file);
+        cablesim::error::write_atomically(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+        specs.push(path);
+    }
+    Ok(fmus.into_iter().chain(fmus3).chain([ssp]).chain(specs).collect())
+}
+
+/// The robot's scenario as a cablesim spec (its system at `system`, relative to the spec): what a run of it
+/// measures, as the paper's own spec does. `examples/robots/<robot>.toml` are these, for the shipped robots.
+pub fn scenario_spec(robot: &Robot, system: &str) -> String {
+    let (errors, positions, angles): (&str, Vec<String>, Vec<String>) = match robot.kind {
+        Kind::Planar => ("controller.e_*", names("controller.e_", &["x", "y"]), names("controller.e_", &["phi"])),
+        Kind::Spatial => (
+            "controller.e[*]",
+            names("controller.e", &["[1]", "[2]", "[3]"]),
+            names("controller.e", &["[4]", "[5]", "[6]"]),
+        ),
+    };
+    let list = |v: &[String]| v.iter().map(|n| format!("{n:?}")).collect::<Vec<_>>().join(", ");
+    format!(
+        r#"# The {name} robot's own scenario (robots/{name}.toml: its trajectory from rest at home, {step} ms sampling) through its
+# FMUs, built by `cargo xtask fmu` from the robot file, and what it measures: when a run diverges (some pose
+# error above 0.1 m or 0.1 rad, the paper's divergence), the largest position and orientation errors after the
+# first second, and the cable tensions.
+system = "{system}"
+
+[[metric]]
+name = "diverged_at"
+variables = ["{errors}"]
+reduce = "first_time_past"
+bound = 0.1
+description = "first time some |e| > 0.1 (m or rad)"
+
+[[metric]]
+name = "max_e_position"
+variables = [{positions}]
+reduce = "max_abs"
+after = 1.0
+
+[[metric]]
+name = "max_e_angle"
+variables = [{angles}]
+reduce = "max_abs"
+after = 1.0
+
+[[metric]]
+name = "min_tension"
+variables = ["plant.tension[*]"]
+reduce = "min"
+description = "smallest cable tension"
+
+[[metric]]
+name = "max_tension"
+variables = ["plant.tension[*]"]
+reduce = "max"
+description = "largest cable tension"
+"#,
+        name = robot.name,
+        step = robot.step * 1e3,
+        positions = list(&positions),
+        angles = list(&angles),
+    )
+}
+
+fn names(prefix: &str, suffixes: &[&str]) -> Vec<String> {
+    suffixes.iter().map(|s| format!("{prefix}{s}")).collect()
+}
+
+/// The robot's two runs as the paper's figures spec has them: the rigid law alone and the composite law, each
+/// ended once it diverges; `cablesim sweep <robot>_figures.toml --out DIR` runs both.
+pub fn figures_spec(robot: &Robot) -> String {
+    format!(
+        r#"# The {name} robot's two runs, as the paper's (examples/paper/figures.toml): the rigid law alone (Fig. 2) and the
+# composite law (Figs. 3-4), each ended once it diverges.
+include = "{name}.toml"
+stop_when = "diverged_at"
+
+[[variant]]
+name = "rigid"
+fixed = {{ "controller.corrective" = false }}
+
+[[variant]]
+name = "composite"
+fixed = {{ "controller.corrective" = true }}
+"#,
+        name = robot.name
+    )
 }
 
 /// `cargo xtask robot-from-caspr BODIES CABLES --rest FILE [--name NAME] --out FILE`: CASPR's model files as a
@@ -125,4 +216,20 @@ pub fn from_caspr(args: &[String]) -> Result<PathBuf, String> {
     std::fs::write(&partial, &text).map_err(|e| format!("{}: {e}", partial.display()))?;
     std::fs::rename(&partial, &out).map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// examples/robots/<robot>.toml are what `fmu --robot` writes beside each shipped spatial robot's system.
+    #[test]
+    fn the_shipped_scenario_specs_are_the_generated_ones() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for name in ["ipanema1", "cogiro"] {
+            let robot = Robot::load(&root.join(format!("robots/{name}.toml"))).unwrap();
+            let shipped = std::fs::read_to_string(root.join(format!("examples/robots/{name}.toml"))).unwrap();
+            assert_eq!(scenario_spec(&robot, &format!("../../target/fmu/{name}/{name}.ssp")), shipped, "{name}");
+        }
+    }
 }

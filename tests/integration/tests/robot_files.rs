@@ -155,3 +155,25 @@ fn the_spatial_k_kd_studies_lose_the_robot_near_the_rigid_law_and_keep_it_at_the
         assert!(at(&rows[1], "min_tension").parse::<f64>().unwrap() > 0.0);
     }
 }
+
+/// `cargo xtask fmu --robot` writes each robot's scenario spec and its figures spec beside its system: the two
+/// laws run from them as written, the rigid law alone diverging and the composite law holding the robot.
+#[test]
+fn the_generated_figures_specs_run_the_rigid_and_the_composite_law() {
+    for name in ["kntu_planar", "ipanema1"] {
+        let w = scratch(&format!("figures-{name}"));
+        let spec = fmu_dir().join(name).join(format!("{name}_figures.toml"));
+        let (code, stdout, stderr) = cablesim(&["sweep", spec.to_str().unwrap(), "--out", "out"], &w.0);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+        let text = std::fs::read_to_string(w.0.join("out/runs.csv")).unwrap();
+        let mut lines = text.lines();
+        let names: Vec<String> = lines.next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
+        let rows: Vec<Vec<String>> =
+            lines.map(|l| l.split(',').map(|c| c.trim_matches('"').to_owned()).collect()).collect();
+        let at = |row: &[String], n: &str| row[names.iter().position(|c| c == n).unwrap()].clone();
+        assert_eq!(rows.iter().map(|r| at(r, "variant")).collect::<Vec<_>>(), ["rigid", "composite"], "{name}");
+        assert!(!at(&rows[0], "diverged_at").is_empty(), "{name}: the rigid law diverges: {:?}", rows[0]);
+        assert!(at(&rows[1], "diverged_at").is_empty(), "{name}: the composite law holds: {:?}", rows[1]);
+        assert!(at(&rows[1], "min_tension").parse::<f64>().unwrap() > 0.0, "{name}");
+    }
+}
