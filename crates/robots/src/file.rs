@@ -45,6 +45,9 @@ pub struct RobotFile {
     pub home: Vec<f64>,
     pub platform: PlatformFile,
     pub drums: DrumsFile,
+    /// The motor drives (one per cable, all alike): the drives FMU's defaults; without it, the project's
+    /// reference drive.
+    pub drives: Option<DrivesFile>,
     /// Values every `[[cable]]` takes unless it gives its own.
     #[serde(default)]
     pub cables: CableDefaults,
@@ -79,6 +82,24 @@ pub struct DrumsFile {
     /// D, viscous damping (N m s/rad).
     #[serde(default)]
     pub damping: f64,
+}
+
+/// A motor drive's data sheet, at the drum (after the gear): every key required, as one motor's.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrivesFile {
+    /// k_t = k_e at the drum (N.m/A and V.s/rad).
+    pub torque_constant: f64,
+    /// Armature resistance R (ohm).
+    pub resistance: f64,
+    /// Armature inductance L (H).
+    pub inductance: f64,
+    /// The current loop's bandwidth (Hz).
+    pub bandwidth: f64,
+    /// The power stage's |V| limit (V); `inf` for none.
+    pub voltage_limit: f64,
+    /// The current command's |i*| limit (A); `inf` for none.
+    pub current_limit: f64,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -198,7 +219,8 @@ fn field_at(text: &str, offset: usize) -> String {
     let mut table = String::new();
     let mut cable_count = 0;
     let mut term_count = 0;
-    for l in text[..line_start].lines() {
+    // Up to this line, itself included: a table's header names the table (a key missing from it).
+    for l in text[..line_start].lines().chain(std::iter::once(line)) {
         let l = l.trim();
         if l == "[[cable]]" {
             cable_count += 1;
@@ -210,9 +232,12 @@ fn field_at(text: &str, offset: usize) -> String {
             table = l.trim_matches(|c| c == '[' || c == ']').trim().to_owned();
         }
     }
+    let header = line.trim();
     match (key, table.is_empty()) {
         (Some(k), true) => format!("{k} (line {line_number})"),
         (Some(k), false) => format!("{table}.{k} (line {line_number})"),
+        // A table's own header (a key missing from it): the table.
+        (None, _) if header.starts_with('[') => format!("{table} (line {line_number})"),
         (None, _) => format!("line {line_number}"),
     }
 }

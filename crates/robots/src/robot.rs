@@ -10,6 +10,7 @@ use cablerobot::control::general::GeneralControllerParams;
 use cablerobot::control::tension::{distribute, CableBounds, DistributionOutcome};
 use cablerobot::control::trajectory::{CoordinateReference, SineTerm, Spline};
 use cablerobot::control::DistributionRule;
+use cablerobot::drives::{DriveParams, REFERENCE_DRIVE};
 use cablerobot::spatial::kinematics::pseudo_inverse;
 use cablerobot::spatial::rotation::euler_xyz_angular_velocity;
 use cablerobot::spatial::{RigidBody, SpatialGeometry, SpatialKinematics, SpatialPlantParams, SpatialPose};
@@ -123,6 +124,10 @@ pub struct Robot {
     pub home: Vec<f64>,
     pub body: RigidBody,
     pub drum: Drum,
+    /// The file's motor drives, or the project's reference drive (`cablerobot::drives::REFERENCE_DRIVE`).
+    pub drives: DriveParams,
+    /// Whether `drives` is the file's (false: the reference drive).
+    pub drives_given: bool,
     pub cables: Vec<Cable>,
     pub controller: ControllerSettings,
     pub trajectory: Trajectory,
@@ -310,6 +315,27 @@ fn twist_of(kind: Kind, c: &[f64], rates: &[f64]) -> Vector6<f64> {
     }
 }
 
+/// A limit: > 0, `inf` for none.
+fn limit(r: &Refuse, field: &str, value: f64) -> Result<f64, RobotError> {
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(r.at(field, format!("must be > 0 (inf: no limit), got {value}")))
+    }
+}
+
+fn drives(r: &Refuse, d: &crate::file::DrivesFile) -> Result<DriveParams, RobotError> {
+    Ok(DriveParams {
+        torque_constant: positive(r, "drives.torque_constant", d.torque_constant)?,
+        resistance: positive(r, "drives.resistance", d.resistance)?,
+        inductance: positive(r, "drives.inductance", d.inductance)?,
+        bandwidth: positive(r, "drives.bandwidth", d.bandwidth)?,
+        voltage_limit: limit(r, "drives.voltage_limit", d.voltage_limit)?,
+        current_limit: limit(r, "drives.current_limit", d.current_limit)?,
+        substep: REFERENCE_DRIVE.substep,
+    })
+}
+
 fn one_of<'a>(r: &Refuse, field: &str, value: &str, allowed: &[&'a str]) -> Result<&'a str, RobotError> {
     allowed.iter().copied().find(|a| *a == value).ok_or_else(|| {
         r.at(
@@ -362,6 +388,10 @@ fn check(f: RobotFile, r: &Refuse) -> Result<Robot, RobotError> {
         inertia: positive(r, "drums.inertia", f.drums.inertia)?,
         damping: non_negative(r, "drums.damping", f.drums.damping)?,
     };
+    let (drives, drives_given) = match &f.drives {
+        Some(d) => (drives(r, d)?, true),
+        None => (REFERENCE_DRIVE, false),
+    };
     let range = if kind == Kind::Planar { PLANAR_CABLES } else { SPATIAL_CABLES };
     if !range.contains(&f.cable.len()) {
         return Err(r.at(
@@ -393,6 +423,8 @@ fn check(f: RobotFile, r: &Refuse) -> Result<Robot, RobotError> {
         home,
         body,
         drum,
+        drives,
+        drives_given,
         cables,
         controller,
         trajectory,

@@ -58,6 +58,29 @@ fn bad_numbers_and_shapes_name_their_field() {
         &["not above tension_min = 10"],
     );
     expect(&ip.replace("radius = 0.04", "radius = 0.0"), "robots/bad.toml: drums.radius:", &["> 0"]);
+    let drives = "[drives]\ntorque_constant = 3.0\nresistance = 0.3\ninductance = 1e-4\nbandwidth = 1000.0\nvoltage_limit = 48.0\ncurrent_limit = inf\n\n[controller]";
+    let with_drives = ip.replacen("[controller]", drives, 1);
+    assert!(Robot::from_text(&with_drives, Path::new("robots/good.toml")).unwrap().drives_given);
+    expect(
+        &with_drives.replace("resistance = 0.3", "resistance = -0.3"),
+        "robots/bad.toml: drives.resistance:",
+        &["> 0", "-0.3"],
+    );
+    expect(
+        &with_drives.replace("voltage_limit = 48.0", "voltage_limit = 0.0"),
+        "robots/bad.toml: drives.voltage_limit:",
+        &["> 0 (inf: no limit)"],
+    );
+    expect(
+        &with_drives.replace("bandwidth = 1000.0\n", ""),
+        "robots/bad.toml: drives (line",
+        &["missing field `bandwidth`"],
+    );
+    expect(
+        &ip.replacen("attachment = [0.06, 0.06, 0.0]\n", "", 1),
+        "robots/bad.toml: cable[",
+        &["missing field `attachment`"],
+    );
 }
 
 #[test]

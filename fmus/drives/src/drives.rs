@@ -143,7 +143,8 @@ impl Model for DrivesFmu {
     }
 
     fn declare(t: &mut TableBuilder) -> DrivesVars {
-        let p = REFERENCE_DRIVE;
+        // A robot file's drives, or the reference drive.
+        let p = crate::ROBOT.get().map_or(REFERENCE_DRIVE, |r| r.drives);
         let drives = drive_count();
         let u_cmd: Vec<usize> =
             t.array_of("u_cmd", "torque commands of the motors (the controller's u)", drives, |t, n, i| {
