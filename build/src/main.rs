@@ -19,6 +19,7 @@ mod platform;
 mod robot;
 mod robot_figures;
 mod robots;
+mod wheel;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -51,6 +52,8 @@ const USAGE: &str = "usage: cargo xtask <command>
                 release workflow uploads them) into one archive per FMU in target/fmu/merged/
   paper         the main job: build the FMUs, run the paper scenario (examples/paper/figures.toml) into out/paper
   test          run every test: cargo test --workspace, then pytest on the FMUs (creates .venv)
+  wheel         build the FMUs, then target/wheels/cablerobot-<version>-cp39-abi3-<platform>.whl: the Python
+                packages cablesim (the master in-process) and cablerobot (the FMUs and systems)
   robot-figures [--out DIR] [FILE...]
                 each robot file's scenario in the core under the rigid law alone and the composite law (Figs.
                 2-4's analogues): errors, tensions, CSVs and the robot drawn in 3-D, into DIR/<robot>/ (default
@@ -536,6 +539,20 @@ fn paper(extra: &[String]) -> Result<(), String> {
 }
 
 /// `cargo xtask fmu --robot FILE...`: each robot file's FMUs and system, in target/fmu/<robot>/.
+/// `wheel`: see [`wheel::build`]; returns the wheel's path.
+fn wheel() -> Result<PathBuf, String> {
+    let fmu_dir = build_fmus()?;
+    let python = python_venv()?;
+    let maturin = python.parent().expect("the venv's bin folder").join("maturin");
+    let robots: Vec<String> = SHIPPED_ROBOTS
+        .iter()
+        .map(|f| Path::new(f).file_stem().expect("a robot file").to_string_lossy().into_owned())
+        .collect();
+    let robots: Vec<&str> = robots.iter().map(String::as_str).collect();
+    let target = fmu_dir.parent().expect("the fmu folder is inside the target folder");
+    wheel::build(&workspace_root(), &fmu_dir, target, &maturin, &robots)
+}
+
 /// `robot-figures [--out DIR] [FILE...]`: see [`robot_figures::figures`].
 fn robot_figures(args: &[String]) -> Result<(), String> {
     let mut out = PathBuf::from("out/robots");
@@ -628,6 +645,7 @@ fn main() -> ExitCode {
         Some("descriptions") => descriptions(),
         Some("robot-from-caspr") => robots::from_caspr(&args[1..]).map(|p| println!("wrote {}", p.display())),
         Some("robot-figures") => robot_figures(&args[1..]),
+        Some("wheel") => wheel().map(|w| println!("wrote {}", w.display())),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),
         Some("bench") => bench(&args[1..]),

@@ -29,6 +29,7 @@ pub mod input;
 pub mod interrupt;
 pub mod names;
 pub mod plot;
+pub mod run;
 pub mod sinks;
 pub mod ssp;
 pub mod study;

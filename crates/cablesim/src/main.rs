@@ -6,17 +6,15 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cablesim::cli::{check_component_name, component_name, finite_time, qualified, split_pair, step_of};
 use cablesim::error::{Error, Result};
-use cablesim::info::{is_system, listings, system_table, table};
+use cablesim::info::{listings, system_table, table};
+use cablesim::run::RunOptions;
 use cablesim::sinks::CsvWriter;
-use cablesim::ssp::SspSystem;
 use cablesim::study::output::{prepare_out, status_counts, write_runs, write_summary};
 use cablesim::study::plots::write_plots;
 use cablesim::study::{parse_range, Plan, RunStatus};
-use cablesim::system::{ComponentSpec, ConnectionSpec, Event, OnDiscard, Outputs, Schedule, System, SystemSpec};
+use cablesim::system::{Event, OnDiscard, Schedule};
 use clap::{Args, Parser, Subcommand};
-use fmi_import::fmu::{read_description, read_description_as};
 
 #[derive(Parser)]
 #[command(
@@ -238,150 +236,35 @@ fn preload(libs: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
-/// The components named on the command line, one per FMU.
-fn fmu_components(args: &RunArgs) -> Result<Vec<ComponentSpec>> {
-    if args.names.len() > args.inputs.len() {
-        return Err(Error::Invalid(format!(
-            "{} --name options for {} FMUs: give at most one per FMU, in the order of the FMUs",
-            args.names.len(),
-            args.inputs.len()
-        )));
-    }
-    let mut components: Vec<ComponentSpec> = vec![];
-    for (k, path) in args.inputs.iter().enumerate() {
-        if is_system(path) {
-            return Err(Error::Invalid(format!("{}: give one SSP system, or FMUs only", path.display())));
-        }
-        let name = match args.names.get(k) {
-            Some(name) => name.clone(),
-            None if args.identifier_names => {
-                let d = read_description(path)?;
-                let me = d.model_exchange.map(|m| m.model_identifier);
-                d.co_simulation.map(|c| c.model_identifier).or(me).unwrap_or(d.model_name)
-            }
-            None => component_name(path)?,
-        };
-        check_component_name(&name, &path.display().to_string())?;
-        if let Some(other) = components.iter().find(|c| c.name == name) {
-            return Err(Error::Invalid(format!(
-                "{} and {} would both be component \"{name}\": name each FMU with --name, in the order of the FMUs (e.g. --name {name} --name {name}2)",
-                other.fmu.display(),
-                path.display()
-            )));
-        }
-        components.push(ComponentSpec::new(&name, path));
-    }
-    Ok(components)
-}
-
-/// The system `run` runs: from its SSP or its FMUs, with the options' connections, values and outputs.
-fn run_spec(args: &RunArgs) -> Result<(SystemSpec, Option<SspSystem>)> {
-    let first = &args.inputs[0];
-    let (mut components, mut connections, system) = if is_system(first) {
-        if args.inputs.len() > 1 {
-            return Err(Error::Invalid("give one SSP system, or FMUs only".into()));
-        }
-        let system = SspSystem::open(first)?;
-        (system.component_specs(), system.connection_specs(), Some(system))
-    } else {
-        (fmu_components(args)?, vec![], None)
-    };
-    let description = read_description_as(&components[0].fmu, &components[0].shown)?;
-    let de = &description.default_experiment;
-    let sys = system.as_ref();
-    let start = args.start.or(sys.and_then(|s| s.start_time)).or(de.start_time).unwrap_or(0.0);
-    let stop = match args.stop.or(sys.and_then(|s| s.stop_time)).or(de.stop_time) {
-        Some(stop) => stop,
-        None => {
-            eprintln!("cablesim: no stop time given (--stop, the SSP's or the DefaultExperiment's): stopping at start + 1 s = {}", start + 1.0);
-            start + 1.0
-        }
-    };
-    let (start, stop) = (finite_time("--start", start)?, finite_time("--stop", stop)?);
-    let step = match args.step.or(sys.and_then(|s| s.base_step)).or(de.step_size) {
-        Some(step) => step,
-        // A run that starts where it stops records its start alone, and one that stops before it starts is
-        // refused as such by the system: neither takes a step.
-        None if stop <= start => 1.0,
-        None => {
-            let step = (stop - start) / 500.0;
-            eprintln!("cablesim: no step given (--step, the SSP's baseStepSize or the DefaultExperiment's stepSize): (stop - start) / 500 = {step} s");
-            step
-        }
-    };
-    if !(step > 0.0 && step.is_finite()) {
-        return Err(Error::option("--step", &step.to_string(), "the step must be a number of seconds > 0"));
-    }
-    let names: Vec<String> = components.iter().map(|c| c.name.clone()).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    for text in &args.step_of {
-        let (name, seconds) = step_of(text)?;
-        let component = components.iter_mut().find(|c| c.name == name).ok_or_else(|| {
-            Error::option(
-                "--step-of",
-                text,
-                format!("no component is named {name}{}", cablesim::names::did_you_mean(&name, names.iter().copied())),
-            )
-        })?;
-        component.step = Some(seconds);
-    }
-    for c in &args.connections {
-        let (from, to) = split_pair(c, "--connect")?;
-        let (a, b) = (qualified(&from, &names, "--connect", c)?, qualified(&to, &names, "--connect", c)?);
-        connections.push(ConnectionSpec::new((&a.0, &a.1), (&b.0, &b.1), &format!("--connect {c}")));
-    }
-    for v in &args.values {
-        let (target, value) = split_pair(v, "--set")?;
-        let (c, var) = qualified(&target, &names, "--set", v)?;
-        let component = components.iter_mut().find(|x| x.name == c).expect("qualified names a component");
-        component.set(&var, &value, &format!("--set {v}"));
-    }
-    for pattern in &args.model_exchange {
-        let pattern = pattern.trim();
-        let mut found = false;
-        for c in components.iter_mut().filter(|c| cablesim::names::matches(pattern, &c.name)) {
-            c.interface = fmi_import::instance::Interface::ModelExchange;
-            found = true;
-        }
-        if !found {
-            let hint = cablesim::names::did_you_mean(pattern, names.iter().copied());
-            return Err(Error::option("--model-exchange", pattern, format!("no component is named {pattern}{hint}")));
-        }
-    }
-    if let Some(t) = args.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
-        return Err(Error::option("--tolerance", &t.to_string(), "the tolerance must be in (0, 1)"));
-    }
-    let outputs = match &args.outputs {
-        None => None,
-        Some(list) => {
-            let qualify = |n: &String| qualified(n, &names, "--outputs", n.trim()).map(|(c, v)| format!("{c}.{v}"));
-            Some(Outputs { names: list.iter().map(qualify).collect::<Result<_>>()?, origin: "--outputs".into() })
-        }
-    };
-    let schedule = match (args.jacobi, args.sampled) {
-        (true, _) => Schedule::Jacobi,
-        (_, true) => Schedule::Sampled,
-        _ => Schedule::GaussSeidel,
-    };
-    let on_discard = if args.allow_discard { OnDiscard::HoldComponent } else { OnDiscard::EndRun };
-    let spec = SystemSpec {
-        components,
-        connections,
-        start,
-        stop,
-        step,
-        schedule,
-        outputs,
-        log_all: args.log,
+/// The command line's run options as the library takes them.
+fn run_options(args: &RunArgs) -> Result<RunOptions> {
+    Ok(RunOptions {
+        inputs: args.inputs.clone(),
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        step_of: args.step_of.clone(),
+        schedule: match (args.jacobi, args.sampled) {
+            (true, _) => Schedule::Jacobi,
+            (_, true) => Schedule::Sampled,
+            _ => Schedule::GaussSeidel,
+        },
+        connections: args.connections.clone(),
+        values: args.values.clone(),
+        input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
+        outputs: args.outputs.clone(),
         output_interval: args.output_interval,
-        on_discard,
+        log_all: args.log,
+        model_exchange: args.model_exchange.clone(),
         tolerance: args.tolerance,
         solver: args.solver,
-        input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
+        names: args.names.clone(),
+        identifier_names: args.identifier_names,
+        on_discard: if args.allow_discard { OnDiscard::HoldComponent } else { OnDiscard::EndRun },
         allow_nonfinite: args.allow_nonfinite,
         event_rows: args.event_rows,
-    };
-    Ok((spec, system))
+        option_names: cablesim::run::CLI_NAMES,
+    })
 }
 
 /// Prints discards and, on a terminal, a progress bar once a run takes over a second.
@@ -436,8 +319,7 @@ impl Reporter {
 
 fn run(args: RunArgs) -> Result<()> {
     preload(&args.preload)?;
-    let (spec, _system) = run_spec(&args)?;
-    let mut system = System::new(spec)?;
+    let (mut system, _ssp) = run_options(&args)?.system(&mut |note| eprintln!("cablesim: {note}"))?;
     let mut columns = system.recorded_names()?.len() + 1;
     // Rows stream to <csv>.partial, which becomes <csv> only once the run has succeeded. A run that an FMU
     // ends with an error or a discard keeps its rows as <stem>.incomplete.csv; an interrupted one keeps nothing.

@@ -13,6 +13,12 @@ pub fn request() {
     INTERRUPTED.store(true, Ordering::SeqCst);
 }
 
+/// Withdraws the request, for a caller that has handled it and goes on (a library in a long-lived process, such
+/// as the Python module after its KeyboardInterrupt). Every loop running in the process sees it withdrawn.
+pub fn clear() {
+    INTERRUPTED.store(false, Ordering::SeqCst);
+}
+
 /// Whether [`request`] has been called.
 pub fn is_set() -> bool {
     INTERRUPTED.load(Ordering::Relaxed)

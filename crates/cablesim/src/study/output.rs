@@ -25,6 +25,11 @@ fn quoted(text: &str) -> String {
 
 /// Writes runs.csv (one row per run, in index order) via a temporary file.
 pub fn write_runs(path: &Path, plan: &Plan, rows: &[RunRow]) -> Result<()> {
+    write_atomically(path, runs_text(plan, rows).as_bytes())
+}
+
+/// The text of runs.csv.
+pub fn runs_text(plan: &Plan, rows: &[RunRow]) -> String {
     let mut text = header(plan).iter().map(|h| quoted(h)).collect::<Vec<_>>().join(",") + "\n";
     let mut digits = zmij::Buffer::new();
     for r in rows {
@@ -45,7 +50,7 @@ pub fn write_runs(path: &Path, plan: &Plan, rows: &[RunRow]) -> Result<()> {
         }
         text += &format!(",{},{},{}\n", r.passes as u8, r.status.word(), quoted(&r.reason));
     }
-    write_atomically(path, text.as_bytes())
+    text
 }
 
 #[derive(Serialize)]
@@ -142,6 +147,11 @@ pub fn bound_text(bound: Bound, unit: &str) -> String {
 /// Writes summary.json: what was run, the metrics and criteria, and per variant the counts, the passing runs
 /// and each metric's quantiles.
 pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: bool, plots: &[PathBuf]) -> Result<()> {
+    write_atomically(path, summary_text(plan, rows, interrupted, plots).as_bytes())
+}
+
+/// The text of summary.json.
+pub fn summary_text(plan: &Plan, rows: &[RunRow], interrupted: bool, plots: &[PathBuf]) -> String {
     let mut variants = BTreeMap::new();
     for (vi, v) in plan.variants.iter().enumerate() {
         let mine: Vec<&RunRow> = rows.iter().filter(|r| r.variant == vi).collect();
@@ -184,8 +194,7 @@ pub fn write_summary(path: &Path, plan: &Plan, rows: &[RunRow], interrupted: boo
         variants,
         plots: plots.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect(),
     };
-    let text = serde_json::to_string_pretty(&summary).expect("a summary is plain data") + "\n";
-    write_atomically(path, text.as_bytes())
+    serde_json::to_string_pretty(&summary).expect("a summary is plain data") + "\n"
 }
 
 /// Makes `out` ready for the study of `spec`: created where missing; where it holds a study's results already
