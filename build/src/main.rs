@@ -621,6 +621,8 @@ fn test() -> Result<(), String> {
     // The FMUs first (the master's integration tests run them), and the cross-check tree made with them.
     cross_check_tree()?;
     run(&cargo(), &["test", "--workspace"], "cargo test")?;
+    // The wheel, which the Python tests install into a fresh venv of their own.
+    wheel()?;
     let python = python_venv()?;
     run(&python, &["-m", "pytest", "-q", "tests/python"], "pytest")
 }

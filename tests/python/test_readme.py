@@ -55,13 +55,13 @@ def run_line(line, folder):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 13, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 14, CABLESIM_LINES
     assert any("target/fmu/fmi3/" in line and "--connect controller.u=plant.u" in line for line in CABLESIM_LINES)
     assert any("--model-exchange" in line for line in CABLESIM_LINES)
     assert any("--solver bdf" in line for line in CABLESIM_LINES)
     assert any("--step-of" in line for line in CABLESIM_LINES)
     assert any("MassSpring.fmu target/fmu/examples/MassSpring.fmu" in line for line in CABLESIM_LINES)
-    assert sum(" sweep " in line for line in CABLESIM_LINES) == 3
+    assert sum(" sweep " in line for line in CABLESIM_LINES) == 4
     assert any(line.startswith("target/release/cablesim info ") for line in CABLESIM_LINES)
     assert len(blocks("python")) == 4
     # Every file a README line names is one the reader has (or builds with the two commands and the sensor script).
@@ -115,7 +115,7 @@ def test_the_paper_summary_is_what_the_readme_shows():
     result = subprocess.run([cargo, "xtask", "paper"], cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     packaging, summary = result.stdout.split("Fig. 2,", 1)
-    assert all(line.startswith("wrote ") and line.endswith((".fmu", ".ssp")) for line in packaging.splitlines()), packaging
+    assert all(line.startswith("wrote ") and line.endswith((".fmu", ".ssp", ".toml")) for line in packaging.splitlines()), packaging
     assert "Fig. 2," + summary == shown
     for line in shown.splitlines():
         if "wrote " in line:
