@@ -193,6 +193,17 @@ def physics_loop(runs, stop):
     return best(runs, once)
 
 
+def inprocess_paper():
+    """The paper loop through cablesim's library in this Python process (the cablerobot wheel's cablesim.run), the
+    run alone timed as libcosim's is: the system opened, run and recorded (plant.y)."""
+    import cablesim
+    began = time.perf_counter()
+    result, status = cablesim.run(str(SSP), outputs=["plant.y"])
+    elapsed = time.perf_counter() - began
+    assert status["complete"] and abs(result["plant.y"][-1] - 0.4) < 2e-3, result["plant.y"][-1]
+    return elapsed
+
+
 def libcosim_paper():
     from libcosimpy.CosimExecution import CosimExecution
     ex = CosimExecution.from_ssp_file(ssp_path=str(SSP), step_size=NS // 1000)
@@ -371,6 +382,7 @@ def main():
         cablesim_cheap = best(runs, lambda: process(["run", str(ipanema), *cheap_args, "--outputs", "plant.z", "--csv", "ipc.csv"], work)[0])
         fmpy_cheap = best(min(runs, 3), lambda: fmpy_robot_loop("ipanema1", 12000, 8, cheap))
         cosim_paper = best(runs, libcosim_paper)
+        inprocess = best(runs, inprocess_paper)
         cablesim_drives = best(runs, lambda: process(["run", str(DRIVES), "--outputs", "plant.y", "--csv", "drives.csv"], work)[0])
         # The slow ones twice: fmpy's loop takes about half a minute.
         fmpy_drives_time = best(min(runs, 2), fmpy_drives)
@@ -392,6 +404,8 @@ def main():
           f"{os.cpu_count()} cores, Python {platform.python_version()}, best of {runs}\n")
     print("| what | cablesim | fmpy | libcosim | fmpy / cablesim | libcosim / cablesim |")
     print("|---|---|---|---|---|---|")
+    print(f"| paper loop in Python's process, cablesim.run (the wheel) | {inprocess:.3f} s | {fmpy_paper:.3f} s | "
+          f"{cosim_paper:.3f} s | {fmpy_paper / inprocess:.1f}x | {cosim_paper / inprocess:.1f}x |")
     print(f"| paper loop, 20 s at 1 ms (cablesim: whole process, one column) | {cablesim_paper:.3f} s | {fmpy_paper:.3f} s | "
           f"{cosim_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x |")
     print(f"| spatial robot (IPAnema 1, 8 cables), 12 s at 1 ms | {cablesim_ipanema:.3f} s | {fmpy_ipanema:.3f} s | | "

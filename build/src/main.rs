@@ -629,10 +629,17 @@ fn test() -> Result<(), String> {
 
 /// The benchmark: the FMUs and cablesim in release mode, then benches/compare.py in the test venv.
 fn bench(extra: &[String]) -> Result<(), String> {
-    build_fmus()?;
+    // The FMUs, and the wheel for the in-process rows, installed into the bench's venv.
+    let wheel = wheel()?;
     run(&cargo(), &["build", "--release", "--package", "cablesim", "--bin", "cablesim"], "cargo build of cablesim")?;
     run(&cargo(), &["build", "--release", "--example", "physics_loop"], "cargo build of the physics loop")?;
     let python = python_venv()?;
+    let wheel = wheel.to_str().ok_or("the wheel's path is not UTF-8")?;
+    run(
+        &python,
+        &["-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps", wheel],
+        "pip install of the wheel",
+    )?;
     let mut args: Vec<&str> = vec!["benches/compare.py"];
     args.extend(extra.iter().map(String::as_str));
     run(&python, &args, "benches/compare.py")

@@ -1,9 +1,10 @@
 """The cablerobot wheel (`cargo xtask wheel`, built by the test command before pytest), installed into a fresh venv
-that has only it and fmpy (no checkout on its path, no Rust), used from a folder outside the checkout: the
+that has only it, fmpy and Dask (no checkout on its path, no Rust), used from a folder outside the checkout: the
 README's Python examples (its `py` blocks) run as written; `cablesim.run` equals the `cablesim run` command line
 to the last bit, co-simulated and as model exchange, and `cablesim.sweep` writes what `cablesim sweep` writes;
 bad input raises the exception class with its facts and writes nothing; the GIL is released while a run goes, its
-progress is reported, and Ctrl-C stops it cleanly."""
+progress is reported, and Ctrl-C stops it cleanly; a Dask sweep whose workers are sent the system's bytes (the
+client's copy removed before they run) equals the local one, and a worker of another version is refused."""
 
 import os
 import pathlib
@@ -31,7 +32,7 @@ def venv(tmp_path_factory):
     subprocess.run([sys.executable, "-m", "venv", str(root / "venv")], check=True)
     python = root / "venv" / "bin" / "python"
     subprocess.run([str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(wheels[0]),
-                    "fmpy>=0.3.32,<0.4"], check=True)
+                    "fmpy>=0.3.32,<0.4", "dask[distributed]>=2024.1"], check=True)
     return python
 
 
@@ -51,7 +52,7 @@ def python_in(venv, code, cwd, timeout=300):
 
 def test_the_readme_python_examples_run_in_a_fresh_venv_with_only_the_wheel(venv, outside):
     examples = blocks("py")
-    assert len(examples) == 4
+    assert len(examples) == 5
     where = python_in(venv, "import cablesim, cablerobot; print(cablesim.__file__); print(cablerobot.__file__)", outside)
     assert where.returncode == 0, where.stderr
     assert all("site-packages" in line for line in where.stdout.split()), where.stdout
@@ -192,8 +193,12 @@ def test_a_run_releases_the_gil_reports_progress_and_a_raising_callback_stops_it
 
 
 def test_ctrl_c_stops_a_run_cleanly_and_the_next_run_works(venv, outside):
+    # Python leaves SIGINT ignored where it was ignored when it started (a process started in the background by
+    # a non-interactive shell, as CI may start the tests): the script installs Python's own handler, as an
+    # interactive interpreter and a Jupyter kernel have it.
     code = """
-        import sys, cablesim, cablerobot
+        import signal, sys, cablesim, cablerobot
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         ssp = cablerobot.ssp("CableRobot")
         print("started", flush=True)
         try:
@@ -216,3 +221,44 @@ def test_ctrl_c_stops_a_run_cleanly_and_the_next_run_works(venv, outside):
     assert out.startswith("interrupted: interrupted"), out
     assert "again True 1001" in out, out
     assert time.monotonic() - began < 10, "the run stopped at its next check, not at its end"
+
+
+def test_a_dask_sweep_sends_the_system_to_workers_that_cannot_see_it_and_equals_the_local_one(venv, outside):
+    script = outside / "dask_sweep.py"
+    script.write_text(textwrap.dedent("""
+        import pathlib, shutil, sys, tempfile
+        import cablesim, cablesim.dask, cablerobot
+        from cablesim import _native
+        from dask.distributed import Client, LocalCluster
+
+        if __name__ == "__main__":
+            # The study and its system in a folder of the client's, which is removed once the job is prepared:
+            # no worker can open the path the spec names.
+            mine = pathlib.Path(tempfile.mkdtemp(prefix="client-only-"))
+            shutil.copy(cablerobot.ssp("kntu_planar"), mine / "kntu_planar.ssp")
+            for name in ("kntu_planar", "kntu_planar_figures"):
+                shutil.copy(cablerobot.spec(name), mine / f"{name}.toml")
+            spec = mine / "kntu_planar_figures.toml"
+            local, _ = _native.sweep(str(spec), threads=1)
+            workers = pathlib.Path(tempfile.mkdtemp(prefix="workers-"))
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, local_directory=str(workers),
+                              dashboard_address=None) as cluster, Client(cluster) as client:
+                job = cablesim.dask.prepare(spec, client, chunk_size=1)
+                again = cablesim.dask.prepare(spec, client, chunk_size=1)
+                assert job.shipped.key == again.shipped.key, "the same bytes, the same key"
+                shutil.rmtree(mine)
+                runs, runs_csv = job.run()
+                assert runs_csv == local, (runs_csv, local)
+                assert list(runs["variant"]) == ["rigid", "composite"]
+                client.run(lambda: setattr(__import__("cablesim"), "__version__", "0.0.0-other"))
+                try:
+                    again.run()
+                    raise AssertionError("a worker of another version ran the job")
+                except RuntimeError as e:
+                    assert "has cablesim 0.0.0-other, the client " + cablesim.__version__ in str(e), e
+            print("dask ok")
+    """))
+    result = subprocess.run([str(venv), str(script)], cwd=outside, capture_output=True, text=True, timeout=600,
+                            env={"PATH": os.environ["PATH"], "HOME": os.environ.get("HOME", str(outside))})
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert result.stdout.strip().endswith("dask ok"), result.stdout

@@ -301,6 +301,29 @@ fn sweep(
     Ok((runs_text(&plan, &rows), summary_text(&plan, &rows, false, &[])))
 }
 
+/// The text of a study spec as a worker gets it: what it includes merged in, its system's path absolute (or
+/// `system`).
+#[pyfunction]
+#[pyo3(signature = (spec, *, system=None))]
+fn resolved(py: Python<'_>, spec: PathBuf, system: Option<PathBuf>) -> PyResult<String> {
+    let mut resolved = cablesim::study::spec::StudySpec::from_file(&spec).map_err(|e| to_python(py, e))?;
+    if let Some(s) = system {
+        resolved.system = Some(s);
+    }
+    resolved.to_toml().map_err(|e| to_python(py, e))
+}
+
+/// What a study spec plans: {"system": the system's path, "runs": how many runs}.
+#[pyfunction]
+#[pyo3(signature = (spec, *, system=None))]
+fn plan(py: Python<'_>, spec: PathBuf, system: Option<PathBuf>) -> PyResult<Py<PyDict>> {
+    let plan = Plan::from_file(&spec, system.as_deref()).map_err(|e| to_python(py, e))?;
+    let info = PyDict::new(py);
+    info.set_item("system", plan.system.as_str())?;
+    info.set_item("runs", plan.runs())?;
+    Ok(info.unbind())
+}
+
 /// The variables of an FMU, or of a system's components and its connections, as `cablesim info` prints them.
 #[pyfunction]
 fn info(py: Python<'_>, path: PathBuf) -> PyResult<String> {
@@ -323,5 +346,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(info, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(resolved, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
     Ok(())
 }

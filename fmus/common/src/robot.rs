@@ -4,7 +4,7 @@
 //! generated from it, so no robot needs Rust compiled.
 
 use std::path::Path;
-use std::sync::OnceLock;
+use std::sync::Mutex;
 
 use nalgebra::Vector3;
 
@@ -17,10 +17,62 @@ use fmi_export::ModelInfo;
 /// The file name of the robot in an FMU's resources.
 pub const ROBOT_FILE: &str = "robot.toml";
 
+/// The robot a loaded FMU binary serves: set once (by its `configure` or its describe tool), read for the rest of
+/// the library's life, and freed when the library is unloaded ([`release_robot_at_unload`]), so that a master
+/// that loads and unloads an FMU again and again keeps nothing of it (a `OnceLock` static would never be
+/// dropped).
+pub struct RobotSlot(Mutex<Option<&'static Robot>>);
+
+impl RobotSlot {
+    pub const fn new() -> RobotSlot {
+        RobotSlot(Mutex::new(None))
+    }
+
+    /// The robot, once set. It lives until the library is unloaded, which no instance outlives.
+    pub fn get(&self) -> Option<&'static Robot> {
+        *self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Frees the robot (at unload).
+    pub fn release(&self) {
+        if let Some(robot) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            // SAFETY: the robot was leaked from a Box by `set_robot` and is released once, when the library
+            // is unloaded, after which nothing of the library runs.
+            drop(unsafe { Box::from_raw(robot as *const Robot as *mut Robot) });
+        }
+    }
+}
+
+impl Default for RobotSlot {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Registers `$slot.release()` as a destructor of the FMU's shared library, run at dlclose (ELF `.fini_array`,
+/// Mach-O `__mod_term_func`), beside the export crate's own release of its definitions.
+#[macro_export]
+macro_rules! release_robot_at_unload {
+    ($slot:path) => {
+        extern "C" fn release_robot() {
+            $slot.release();
+        }
+        #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
+        #[used]
+        #[unsafe(link_section = ".fini_array")]
+        static RELEASE_ROBOT: extern "C" fn() = release_robot;
+        #[cfg(target_vendor = "apple")]
+        #[used]
+        #[unsafe(link_section = "__DATA,__mod_term_func")]
+        static RELEASE_ROBOT: extern "C" fn() = release_robot;
+    };
+}
+
 /// Sets the robot of `slot`: the first robot stays; another one is refused (one loaded binary, one robot).
-pub fn set_robot(slot: &OnceLock<Robot>, robot: Robot) -> Result<(), String> {
+pub fn set_robot(slot: &RobotSlot, robot: Robot) -> Result<(), String> {
     let same = |a: &Robot, b: &Robot| Robot { file: b.file.clone(), ..a.clone() } == *b;
-    match slot.get() {
+    let mut held = slot.0.lock().unwrap_or_else(|e| e.into_inner());
+    match *held {
         Some(existing) if same(&robot, existing) => Ok(()),
         Some(existing) => Err(format!(
             "this binary already serves robot {} ({}), not {} ({})",
@@ -30,7 +82,7 @@ pub fn set_robot(slot: &OnceLock<Robot>, robot: Robot) -> Result<(), String> {
             robot.file.display()
         )),
         None => {
-            let _ = slot.set(robot);
+            *held = Some(Box::leak(Box::new(robot)));
             Ok(())
         }
     }
@@ -38,7 +90,7 @@ pub fn set_robot(slot: &OnceLock<Robot>, robot: Robot) -> Result<(), String> {
 
 /// [`fmi_export::Model::configure`] of a robot-configured FMU: reads `<resources>/robot.toml` (its errors name
 /// the file and the field), unless the robot was set before and the FMU has no such file.
-pub fn configure(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(), String> {
+pub fn configure(slot: &RobotSlot, resources: Option<&Path>) -> Result<(), String> {
     let file = resources.map(|r| r.join(ROBOT_FILE)).filter(|f| f.is_file());
     match (file, slot.get()) {
         (Some(file), _) => set_robot(slot, Robot::load(&file).map_err(|e| e.to_string())?),
@@ -51,7 +103,7 @@ pub fn configure(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(),
 }
 
 /// The robot of `slot`, set by [`configure`] or [`set_robot`] before any description is made.
-pub fn robot(slot: &OnceLock<Robot>) -> &Robot {
+pub fn robot(slot: &RobotSlot) -> &'static Robot {
     slot.get().expect("the FMU's robot is configured before its variables are declared")
 }
 
@@ -63,7 +115,7 @@ pub fn leak(text: String) -> &'static str {
 /// `describe_main` for a robot-configured FMU: `describe WHAT ROBOT_FILE`, the robot checked by `check` (what its
 /// `configure` checks).
 pub fn describe_robot_main<M: fmi_export::Model>(
-    slot: &OnceLock<Robot>,
+    slot: &RobotSlot,
     about_html: &str,
     check: fn(&Robot) -> Result<(), String>,
 ) -> std::process::ExitCode {
@@ -81,7 +133,7 @@ pub fn describe_robot_main<M: fmi_export::Model>(
 
 /// `describe_main` of an FMU that serves the paper's robot or the one of a robot file given after `WHAT`.
 pub fn describe_optional_robot_main<M: fmi_export::Model>(
-    slot: &OnceLock<Robot>,
+    slot: &RobotSlot,
     about_html: &str,
     check: fn(&Robot) -> Result<(), String>,
 ) -> std::process::ExitCode {
@@ -94,7 +146,7 @@ pub fn describe_optional_robot_main<M: fmi_export::Model>(
 
 /// [`fmi_export::Model::configure`] of an FMU that serves the paper's robot unless its resources carry a robot
 /// file: reads `<resources>/robot.toml` when there is one.
-pub fn configure_optional(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(), String> {
+pub fn configure_optional(slot: &RobotSlot, resources: Option<&Path>) -> Result<(), String> {
     match resources.map(|r| r.join(ROBOT_FILE)).filter(|f| f.is_file()) {
         Some(file) => set_robot(slot, Robot::load(&file).map_err(|e| e.to_string())?),
         None => Ok(()),
@@ -107,7 +159,7 @@ pub fn any_robot(_: &Robot) -> Result<(), String> {
 }
 
 /// [`configure`] for the spatial FMUs: a planar robot file is refused ([`check_spatial`]).
-pub fn configure_spatial(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(), String> {
+pub fn configure_spatial(slot: &RobotSlot, resources: Option<&Path>) -> Result<(), String> {
     configure(slot, resources)?;
     check_spatial(robot(slot))
 }
@@ -125,7 +177,7 @@ pub fn check_spatial(r: &Robot) -> Result<(), String> {
 pub const PAPER_ROBOT: &str = "paper";
 
 /// [`configure_optional`] for the planar FMUs: a robot file they cannot serve is refused ([`check_planar`]).
-pub fn configure_planar(slot: &OnceLock<Robot>, resources: Option<&Path>) -> Result<(), String> {
+pub fn configure_planar(slot: &RobotSlot, resources: Option<&Path>) -> Result<(), String> {
     configure_optional(slot, resources)?;
     slot.get().map_or(Ok(()), check_planar)
 }
@@ -189,7 +241,7 @@ pub fn planar_controller_params(robot: &Robot) -> Result<ControllerParams<CABLES
 /// file or with the paper's, otherwise `<robot>_<part>` described by `describe(robot)`.
 pub fn paper_or_robot_info(
     base: ModelInfo,
-    slot: &OnceLock<Robot>,
+    slot: &RobotSlot,
     part: &str,
     describe: impl FnOnce(&Robot) -> String,
 ) -> ModelInfo {

@@ -13,7 +13,8 @@ pub use controller::ControllerFmu;
 
 /// The planar robot this loaded binary serves when its FMU carries a robot file (none: the paper's, from the
 /// core's preset).
-pub static ROBOT: std::sync::OnceLock<cablerobot_robots::Robot> = std::sync::OnceLock::new();
+pub static ROBOT: cablerobot_fmu_common::robot::RobotSlot = cablerobot_fmu_common::robot::RobotSlot::new();
+cablerobot_fmu_common::release_robot_at_unload!(ROBOT);
 
 fmi_export::export_fmu!(ControllerFmu);
 fmi_export::export_fmu3!(ControllerFmu);

@@ -11,7 +11,8 @@ pub mod drives;
 pub use drives::DrivesFmu;
 
 /// The robot whose drives this loaded binary is, when its FMU carries a robot file (none: the paper's).
-pub static ROBOT: std::sync::OnceLock<cablerobot_robots::Robot> = std::sync::OnceLock::new();
+pub static ROBOT: cablerobot_fmu_common::robot::RobotSlot = cablerobot_fmu_common::robot::RobotSlot::new();
+cablerobot_fmu_common::release_robot_at_unload!(ROBOT);
 
 fmi_export::export_fmu!(DrivesFmu);
 fmi_export::export_fmu3!(DrivesFmu);

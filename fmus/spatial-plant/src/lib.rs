@@ -10,7 +10,8 @@ pub mod plant;
 pub use plant::SpatialPlantFmu;
 
 /// The robot this loaded binary serves.
-pub static ROBOT: std::sync::OnceLock<cablerobot_robots::Robot> = std::sync::OnceLock::new();
+pub static ROBOT: cablerobot_fmu_common::robot::RobotSlot = cablerobot_fmu_common::robot::RobotSlot::new();
+cablerobot_fmu_common::release_robot_at_unload!(ROBOT);
 
 fmi_export::export_fmu!(SpatialPlantFmu);
 fmi_export::export_fmu3!(SpatialPlantFmu);
