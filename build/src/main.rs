@@ -497,9 +497,14 @@ fn run(program: &Path, args: &[&str], what: &str) -> Result<(), String> {
 }
 
 /// The Python virtual environment of the tests (.venv at the workspace root), created on first use.
+/// The folder of a venv's executables: `bin`, or `Scripts` on Windows.
+fn venv_bin(venv: &Path) -> PathBuf {
+    venv.join(if cfg!(windows) { "Scripts" } else { "bin" })
+}
+
 fn python_venv() -> Result<PathBuf, String> {
     let root = workspace_root();
-    let python = root.join(".venv/bin/python");
+    let python = venv_bin(&root.join(".venv")).join(format!("python{}", std::env::consts::EXE_SUFFIX));
     if !python.exists() {
         let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
         run(Path::new(&system), &["-m", "venv", ".venv"], "creating the Python venv")?;
@@ -539,17 +544,33 @@ fn paper(extra: &[String]) -> Result<(), String> {
 }
 
 /// `cargo xtask fmu --robot FILE...`: each robot file's FMUs and system, in target/fmu/<robot>/.
+/// The wheel's build tool, in a venv of its own (`target/wheel-tools`) that has nothing else: the release
+/// workflow builds wheels where the test venv's packages may not install.
+const MATURIN: &str = "maturin>=1.16,<2";
+
+fn maturin(target: &Path) -> Result<PathBuf, String> {
+    let venv = target.join("wheel-tools");
+    let bin = venv_bin(&venv);
+    let python = bin.join(format!("python{}", std::env::consts::EXE_SUFFIX));
+    if !python.exists() {
+        let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        let venv_arg = venv.to_str().ok_or("the target folder's path is not UTF-8")?;
+        run(Path::new(&system), &["-m", "venv", venv_arg], "creating the wheel tools' venv")?;
+    }
+    run(&python, &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", MATURIN], "pip install maturin")?;
+    Ok(bin.join(format!("maturin{}", std::env::consts::EXE_SUFFIX)))
+}
+
 /// `wheel`: see [`wheel::build`]; returns the wheel's path.
 fn wheel() -> Result<PathBuf, String> {
     let fmu_dir = build_fmus()?;
-    let python = python_venv()?;
-    let maturin = python.parent().expect("the venv's bin folder").join("maturin");
+    let target = fmu_dir.parent().expect("the fmu folder is inside the target folder");
+    let maturin = maturin(target)?;
     let robots: Vec<String> = SHIPPED_ROBOTS
         .iter()
         .map(|f| Path::new(f).file_stem().expect("a robot file").to_string_lossy().into_owned())
         .collect();
     let robots: Vec<&str> = robots.iter().map(String::as_str).collect();
-    let target = fmu_dir.parent().expect("the fmu folder is inside the target folder");
     wheel::build(&workspace_root(), &fmu_dir, target, &maturin, &robots)
 }
 

@@ -89,3 +89,5 @@ def test_the_release_workflow_is_valid_against_githubs_workflow_schema():
     for platform in ("x86_64-linux", "x86_64-windows", "x86_64-darwin", "aarch64-darwin"):
         assert platform in text
     assert "cargo xtask fmu --merge" in text
+    # Each platform's build makes its wheel and runs the paper loop from it in a fresh venv (issue 29).
+    assert "cargo xtask wheel" in text and "wheel-${{ matrix.platform }}" in text and "cablesim.run(" in text

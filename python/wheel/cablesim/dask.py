@@ -27,7 +27,8 @@ __all__ = ["sweep", "prepare", "Job", "run_chunk"]
 
 def _system_file(digest, suffix, data):
     """The system's bytes as a file in this worker's temporary folder, written once per content."""
-    folder = pathlib.Path(tempfile.gettempdir()) / f"cablesim-systems-{os.getuid()}"
+    user = os.getuid() if hasattr(os, "getuid") else os.environ.get("USERNAME", "user")
+    folder = pathlib.Path(tempfile.gettempdir()) / f"cablesim-systems-{user}"
     folder.mkdir(exist_ok=True)
     path = folder / f"{digest}{suffix}"
     if not path.exists():
