@@ -89,13 +89,12 @@ def _input_csv(inputs):
 
 
 def _progress_callback(progress):
-    if progress is not None and progress is not True:
+    """A callable as it is, True as a tqdm bar (None without tqdm), None as no progress."""
+    if progress is not True:
         return progress
     try:
         from tqdm.auto import tqdm
     except ImportError:
-        return None
-    if progress is None:
         return None
     bar = tqdm(total=100, unit="%", leave=False)
 
@@ -129,7 +128,9 @@ def run(system, *, stop=None, start=None, step=None, outputs=None, parameters=No
             raise e
     if isinstance(outputs, str):
         outputs = [outputs]
-    as_list = lambda value, name: [value] if isinstance(value, str) else list(value or [])
+    def as_list(value):
+        return [value] if isinstance(value, str) else list(value or [])
+
     for name, value in (("stop", stop), ("start", start), ("step", step), ("tolerance", tolerance)):
         if value is not None and not (isinstance(value, numbers.Real) and not isinstance(value, bool)):
             raise _option_error(name, repr(value), "a number")
@@ -140,12 +141,12 @@ def run(system, *, stop=None, start=None, step=None, outputs=None, parameters=No
         step=None if step is None else float(step),
         step_of=[f"{c}={_value_text(c, s)}" for c, s in (step_of or {}).items()],
         schedule=schedule,
-        connections=as_list(connections, "connections"),
+        connections=as_list(connections),
         parameters=[f"{k}={_value_text(k, v)}" for k, v in (parameters or {}).items()],
         input_csv=None if inputs is None else _input_csv(inputs),
         outputs=None if outputs is None else list(outputs),
         output_interval=int(output_interval),
-        model_exchange=as_list(model_exchange, "model_exchange"),
+        model_exchange=as_list(model_exchange),
         tolerance=None if tolerance is None else float(tolerance),
         solver=solver,
         names=list(names or []),
