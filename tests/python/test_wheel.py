@@ -1,5 +1,5 @@
 """The cablerobot wheel (`cargo xtask wheel`, built by the test command before pytest), installed into a fresh venv
-that has only it, fmpy and Dask (no checkout on its path, no Rust), used from a folder outside the checkout: the
+that has only it, fmpy, Dask and tqdm (no checkout on its path, no Rust), used from a folder outside the checkout: the
 README's Python examples (its `py` blocks) run as written; `cablesim.run` equals the `cablesim run` command line
 to the last bit, co-simulated and as model exchange, and `cablesim.sweep` writes what `cablesim sweep` writes;
 bad input raises the exception class with its facts and writes nothing; the GIL is released while a run goes, its
@@ -32,7 +32,7 @@ def venv(tmp_path_factory):
     subprocess.run([sys.executable, "-m", "venv", str(root / "venv")], check=True)
     python = root / "venv" / "bin" / "python"
     subprocess.run([str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(wheels[0]),
-                    "fmpy>=0.3.32,<0.4", "dask[distributed]>=2024.1"], check=True)
+                    "fmpy>=0.3.32,<0.4", "dask[distributed]>=2024.1", "tqdm"], check=True)
     return python
 
 
@@ -262,3 +262,21 @@ def test_a_dask_sweep_sends_the_system_to_workers_that_cannot_see_it_and_equals_
                             env={"PATH": os.environ["PATH"], "HOME": os.environ.get("HOME", str(outside))})
     assert result.returncode == 0, result.stdout + result.stderr
     assert result.stdout.strip().endswith("dask ok"), result.stdout
+
+
+def test_progress_true_draws_a_tqdm_bar_and_a_sweep_reports_each_finished_run(venv, outside):
+    code = """
+        import cablesim, cablerobot
+        result, status = cablesim.run(cablerobot.ssp("CableRobot"), stop=100.0, outputs=["plant.y"], progress=True)
+        assert status["complete"]
+        seen = []
+        runs, summary = cablesim.sweep(cablerobot.spec("kntu_planar_figures"), threads=1,
+                                       progress=lambda done, total: seen.append((done, total)))
+        assert seen and seen[-1] == (2, 2) and all(t == 2 for _, t in seen), seen
+        assert [d for d, _ in seen] == sorted(d for d, _ in seen), seen
+        print("ok")
+    """
+    result = python_in(venv, code, outside)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "ok"
+    assert "%" in result.stderr and "t = " in result.stderr, result.stderr[-500:]

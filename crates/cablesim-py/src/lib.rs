@@ -265,24 +265,30 @@ fn sweep(
         let outcome = std::thread::scope(|scope| {
             let worker = scope.spawn(|| plan.execute(range, threads, &|n| done.store(n, Ordering::Relaxed)));
             let mut reported = 0;
+            // Reports the finished runs when their count changed; the last report follows the last run.
+            let mut report = |py: Python<'_>, raised: &mut Option<PyErr>| {
+                let now = done.load(Ordering::Relaxed);
+                if let (Some(callback), true, None) = (&progress, now != reported, &*raised) {
+                    reported = now;
+                    if let Err(e) = callback.call1(py, (now, total)) {
+                        *raised = Some(e);
+                        fmi_import::interrupt::request();
+                    }
+                }
+            };
             while !worker.is_finished() {
                 std::thread::sleep(std::time::Duration::from_millis(50));
                 Python::attach(|py| {
                     if py.check_signals().is_err() {
                         fmi_import::interrupt::request();
-                        return;
-                    }
-                    let now = done.load(Ordering::Relaxed);
-                    if let (Some(callback), true, None) = (&progress, now != reported, &raised) {
-                        reported = now;
-                        if let Err(e) = callback.call1(py, (now, total)) {
-                            raised = Some(e);
-                            fmi_import::interrupt::request();
-                        }
+                    } else {
+                        report(py, &mut raised);
                     }
                 });
             }
-            worker.join().expect("the study's thread returns its rows")
+            let rows = worker.join().expect("the study's thread returns its rows");
+            Python::attach(|py| report(py, &mut raised));
+            rows
         });
         let interrupted = fmi_import::interrupt::is_set();
         fmi_import::interrupt::clear();
