@@ -195,7 +195,7 @@ fn draw_frame(
 
 /// The tension scale along the bottom of `area`: the caption above a colour bar with its ticks under it, all
 /// inside the area (the caption was cut at the right edge, and the bar had no ticks).
-pub(crate) fn legend(area: &DrawingArea<BitMapBackend, Shift>, scale: &Scale, path: &Path) -> Result<()> {
+fn legend(area: &DrawingArea<BitMapBackend, Shift>, scale: &Scale, path: &Path) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| drawing_error(path, e);
     let (w, h) = area.dim_in_pixel();
     let (x0, width) = (20i32, (w as i32 - 40).max(100));
@@ -230,29 +230,50 @@ pub fn draw(out: &Path, stem: &str, title: &str, g: &Geometry, r: &Results) -> R
         })
         .collect::<Result<_>>()?;
     let top = Scale::of(&tensions);
+    let layout = Layout { title_font: 15, strip_height: 440 };
+    animate(out, stem, title, &all, &top, layout, |area, f, path| draw_frame(area, g, f, &top, path))
+}
+
+/// The sizes [`animate`] draws at: the GIF title's font, and the strip's height (its panels take all but 90 px).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Layout {
+    pub title_font: u32,
+    pub strip_height: u32,
+}
+
+/// `<stem>_robot.gif`, a frame per item of `frames` (at least one), and `<stem>_robot.png`, six of them spread
+/// over the run, the last at its end; each drawn by `draw` above the tension scale; returns their paths.
+pub(crate) fn animate<F>(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    frames: &[F],
+    scale: &Scale,
+    layout: Layout,
+    draw: impl Fn(&DrawingArea<BitMapBackend, Shift>, &F, &Path) -> Result<()>,
+) -> Result<Vec<PathBuf>> {
     let gif = write_via_partial(&out.join(format!("{stem}_robot.gif")), |partial| {
         let fail = |e: &dyn std::fmt::Display| drawing_error(partial, e);
         let root = BitMapBackend::gif(partial, (640, 600), 100).map_err(|e| fail(&e))?.into_drawing_area();
-        for f in &all {
+        for f in frames {
             root.fill(&WHITE).map_err(|e| fail(&e))?;
             let (main, bottom) = root.split_vertically(540);
-            let main = main.titled(title, ("sans-serif", 15)).map_err(|e| fail(&e))?;
-            draw_frame(&main, g, f, &top, partial)?;
-            legend(&bottom, &top, partial)?;
+            let main = main.titled(title, ("sans-serif", layout.title_font)).map_err(|e| fail(&e))?;
+            draw(&main, f, partial)?;
+            legend(&bottom, scale, partial)?;
             root.present().map_err(|e| fail(&e))?;
         }
         Ok(())
     })?;
-    // Six snapshots spread over the run, the last at its end.
-    let picks: Vec<&Frame> = (0..6).map(|k| &all[(k * (all.len() - 1)) / 5]).collect();
+    let picks: Vec<&F> = (0..6).map(|k| &frames[(k * (frames.len() - 1)) / 5]).collect();
     let strip = out.join(format!("{stem}_robot.png"));
-    png(&strip, (1800, 440), |root| {
+    png(&strip, (1800, layout.strip_height), |root| {
         let root = root.titled(title, ("sans-serif", 18)).map_err(|e| drawing_error(&strip, &e))?;
-        let (panels, bottom) = root.split_vertically(350);
+        let (panels, bottom) = root.split_vertically(layout.strip_height - 90);
         for (area, f) in panels.split_evenly((1, 6)).iter().zip(picks) {
-            draw_frame(area, g, f, &top, &strip)?;
+            draw(area, f, &strip)?;
         }
-        legend(&bottom, &top, &strip)
+        legend(&bottom, scale, &strip)
     })?;
     Ok(vec![gif, strip])
 }

@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 use cablerobot::spatial::SpatialPose;
 use cablerobot_robots::scenario::{run, RobotSample, RobotSummary, RUNAWAY};
 use cablerobot_robots::{robot_pose, Kind, Robot};
-use cablesim::error::{write_atomically, write_via_partial, Error, Result};
-use cablesim::plot::{drawing_error, png, register_font, viridis, COLORS};
+use cablesim::error::{write_atomically, Error, Result};
+use cablesim::plot::{drawing_error, register_font, viridis, COLORS};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::paper::{draw, Marks, Panel, Series};
-use crate::robot::{legend, Scale};
+use crate::robot::{animate, Layout, Scale};
 
 /// The shipped spatial robots, drawn when no file is given.
 pub const DEFAULT_ROBOTS: [&str; 2] = ["robots/ipanema1.toml", "robots/cogiro.toml"];
@@ -254,30 +254,8 @@ fn draw_robot(robot: &Robot, law: &LawRun, dir: &Path, stem: &str, title: &str) 
         .collect();
     let (lo, hi) = bounding_box(robot.cables.iter().map(|c| &c.anchor).chain(&attachments));
     let view = (&scale, &lo, &hi);
-    let gif = write_via_partial(&dir.join(format!("{stem}_robot.gif")), |partial| {
-        let fail = |e: &dyn std::fmt::Display| drawing_error(partial, e);
-        let root = BitMapBackend::gif(partial, (640, 600), 100).map_err(|e| fail(&e))?.into_drawing_area();
-        for f in &frames {
-            root.fill(&WHITE).map_err(|e| fail(&e))?;
-            let (main, bottom) = root.split_vertically(540);
-            let main = main.titled(title, ("sans-serif", 13)).map_err(|e| fail(&e))?;
-            draw_instant(&main, robot, f, view, partial)?;
-            legend(&bottom, &scale, partial)?;
-            root.present().map_err(|e| fail(&e))?;
-        }
-        Ok(())
-    })?;
-    let picks: Vec<&RobotSample> = (0..6).map(|k| frames[(k * (frames.len() - 1)) / 5]).collect();
-    let strip = dir.join(format!("{stem}_robot.png"));
-    png(&strip, (1800, 460), |root| {
-        let root = root.titled(title, ("sans-serif", 18)).map_err(|e| drawing_error(&strip, &e))?;
-        let (panels, bottom) = root.split_vertically(370);
-        for (area, f) in panels.split_evenly((1, 6)).iter().zip(picks) {
-            draw_instant(area, robot, f, view, &strip)?;
-        }
-        legend(&bottom, &scale, &strip)
-    })?;
-    Ok(vec![gif, strip])
+    let layout = Layout { title_font: 13, strip_height: 460 };
+    animate(dir, stem, title, &frames, &scale, layout, |area, f, path| draw_instant(area, robot, f, view, path))
 }
 
 #[cfg(test)]
