@@ -1,9 +1,10 @@
-"""`cargo xtask bench`: cablesim against fmpy and libcosim on the same FMUs, measured in one run on this machine.
+"""`cargo xtask bench`: cablesim against fmpy, libcosim and ecos on the same FMUs, measured in one run on this machine.
 
 1. The paper loop (the composite law, 20 s at 1 ms, CableRobot.ssp): cablesim as a whole process recording one
-   column; fmpy's Python loop as in the README (the loop only); libcosim on the SSP (simulate_until only).
+   column; fmpy's Python loop as in the README (the loop only); libcosim on the SSP (simulate_until only); ecos
+   (ecospy) on the SSP (step_until only).
    The drives system (CableRobotWithDrives.ssp: controller at 1 ms, drives and plant at 0.1 ms, 20 s): cablesim
-   and libcosim multi-rate from the file's annotations; fmpy's simulate_ssp, which has one rate, at 0.1 ms.
+   and libcosim multi-rate from the file's annotations; fmpy's simulate_ssp and ecos, which have one rate, at 0.1 ms.
 2. The master's own cost per step: two Passthrough FMUs (y = u, built with our export layer), one Real each way,
    200 000 steps: cablesim's per-step cost (from the difference of a 2 000 000- and a 200 000-step run, so that
    start-up does not count), fmpy's loop, libcosim's simulate_until.
@@ -220,6 +221,25 @@ def libcosim_drives():
     return time.perf_counter() - began
 
 
+def ecos_run(ssp, step):
+    """ecospy on an SSP at one step, step_until alone timed. Its libecosc.so links libtbb.so.12 without declaring
+    it: the bench's requirements install the tbb wheel, whose library is loaded here first for the loader to find."""
+    import ctypes
+    ctypes.CDLL(str(pathlib.Path(sys.prefix) / "lib" / "libtbb.so.12"), mode=ctypes.RTLD_GLOBAL)
+    from ecospy.EcosSimulation import EcosSimulation
+    from ecospy.lib import EcosLib
+    EcosLib.set_log_level("warn")
+    sim = EcosSimulation(step_size=step, ssp_path=str(ssp))
+    sim.init()
+    began = time.perf_counter()
+    sim.step_until(20.0)
+    elapsed = time.perf_counter() - began
+    y = sim.get_real("plant::y")
+    sim.terminate()
+    assert abs(y - 0.4) < 2e-3, y
+    return elapsed
+
+
 def fmpy_drives():
     from fmpy.ssp.simulation import simulate_ssp
     began = time.perf_counter()
@@ -387,6 +407,8 @@ def main():
         # The slow ones twice: fmpy's loop takes about half a minute.
         fmpy_drives_time = best(min(runs, 2), fmpy_drives)
         cosim_drives = best(min(runs, 2), libcosim_drives)
+        ecos_paper = best(runs, lambda: ecos_run(SSP, 1e-3))
+        ecos_drives = best(min(runs, 2), lambda: ecos_run(DRIVES, 1e-4))
         short, long = 200_000, 2_000_000
         t_short = best(runs, lambda: process(["run", *pair, "--stop", str(short / 1000)], work)[0])
         t_long = best(runs, lambda: process(["run", *pair, "--stop", str(long / 1000)], work)[0])
@@ -402,20 +424,23 @@ def main():
 
     print(f"cablesim benchmark, {time.strftime('%Y-%m-%d')}, {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, Python {platform.python_version()}, best of {runs}\n")
-    print("| what | cablesim | fmpy | libcosim | fmpy / cablesim | libcosim / cablesim |")
-    print("|---|---|---|---|---|---|")
+    print("| what | cablesim | fmpy | libcosim | ecos | fmpy / cablesim | libcosim / cablesim | ecos / cablesim |")
+    print("|---|---|---|---|---|---|---|---|")
     print(f"| paper loop in Python's process, cablesim.run (the wheel) | {inprocess:.3f} s | {fmpy_paper:.3f} s | "
-          f"{cosim_paper:.3f} s | {fmpy_paper / inprocess:.1f}x | {cosim_paper / inprocess:.1f}x |")
+          f"{cosim_paper:.3f} s | {ecos_paper:.3f} s | {fmpy_paper / inprocess:.1f}x | {cosim_paper / inprocess:.1f}x | "
+          f"{ecos_paper / inprocess:.1f}x |")
     print(f"| paper loop, 20 s at 1 ms (cablesim: whole process, one column) | {cablesim_paper:.3f} s | {fmpy_paper:.3f} s | "
-          f"{cosim_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x |")
-    print(f"| spatial robot (IPAnema 1, 8 cables), 12 s at 1 ms | {cablesim_ipanema:.3f} s | {fmpy_ipanema:.3f} s | | "
-          f"{fmpy_ipanema / cablesim_ipanema:.1f}x | |")
+          f"{cosim_paper:.3f} s | {ecos_paper:.3f} s | {fmpy_paper / cablesim_paper:.1f}x | {cosim_paper / cablesim_paper:.1f}x | "
+          f"{ecos_paper / cablesim_paper:.1f}x |")
+    print(f"| spatial robot (IPAnema 1, 8 cables), 12 s at 1 ms | {cablesim_ipanema:.3f} s | {fmpy_ipanema:.3f} s | | | "
+          f"{fmpy_ipanema / cablesim_ipanema:.1f}x | | |")
     print(f"| the same, the plant integrating by RK4 at 1 ms (the masters' and the law's cost) | {cablesim_cheap:.3f} s | "
-          f"{fmpy_cheap:.3f} s | | {fmpy_cheap / cablesim_cheap:.1f}x | |")
-    print(f"| drives system, 20 s: controller 1 ms, drives and plant 0.1 ms (fmpy: all at 0.1 ms) | {cablesim_drives:.3f} s | "
-          f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | {cosim_drives / cablesim_drives:.1f}x |")
+          f"{fmpy_cheap:.3f} s | | | {fmpy_cheap / cablesim_cheap:.1f}x | | |")
+    print(f"| drives system, 20 s: controller 1 ms, drives and plant 0.1 ms (fmpy, ecos: all at 0.1 ms) | {cablesim_drives:.3f} s | "
+          f"{fmpy_drives_time:.3f} s | {cosim_drives:.3f} s | {ecos_drives:.3f} s | {fmpy_drives_time / cablesim_drives:.1f}x | "
+          f"{cosim_drives / cablesim_drives:.1f}x | {ecos_drives / cablesim_drives:.1f}x |")
     print(f"| master's cost per step, two Passthrough FMUs, one Real each way | {cablesim_step * 1e6:.3f} us | {fmpy_step * 1e6:.2f} us | "
-          f"{cosim_step * 1e6:.2f} us | {fmpy_step / cablesim_step:.0f}x | {cosim_step / cablesim_step:.0f}x |")
+          f"{cosim_step * 1e6:.2f} us | | {fmpy_step / cablesim_step:.0f}x | {cosim_step / cablesim_step:.0f}x | |")
     print("\nthe cost over the physics, and start-up (cablesim alone):\n")
     print("| what | time | against |")
     print("|---|---|---|")

@@ -62,7 +62,7 @@ const USAGE: &str = "usage: cargo xtask <command>
                 CASPR's model files as a robot file; REST.toml gives what CASPR does not (drums, cable
                 stiffness, controller, trajectory)
   descriptions  rewrite modelDescription/*.xml from the variable tables
-  bench         build everything, then time cablesim against fmpy and libcosim (benches/compare.py)
+  bench         build everything, then time cablesim against fmpy, libcosim and ecos (benches/compare.py)
   cross-check   build the FMUs and cablesim, then write the FMI cross-check vendor tree into target/cross-check/";
 
 fn workspace_root() -> PathBuf {
@@ -660,6 +660,11 @@ fn bench(extra: &[String]) -> Result<(), String> {
         &python,
         &["-m", "pip", "install", "--quiet", "--force-reinstall", "--no-deps", wheel],
         "pip install of the wheel",
+    )?;
+    run(
+        &python,
+        &["-m", "pip", "install", "--quiet", "-r", "benches/requirements.txt"],
+        "pip install of the bench's peers",
     )?;
     let mut args: Vec<&str> = vec!["benches/compare.py"];
     args.extend(extra.iter().map(String::as_str));
