@@ -27,6 +27,7 @@ pub mod error;
 pub mod info;
 pub mod input;
 pub mod interrupt;
+pub mod linear;
 pub mod names;
 pub mod plot;
 pub mod run;

@@ -61,6 +61,64 @@ enum Command {
     /// (OUT/results/…/cablesim/<version>/<tool>/<version>/<Model>/: <Model>_out.csv, ReadMe.txt, and `passed` where
     /// the cross-check's rule passes the result against the reference).
     CrossCheck(CrossCheckArgs),
+    /// Linearize a system of model-exchange FMUs at an operating point (the state at --at, simulated there, or
+    /// the start): each component's A, B, C, D from its directional derivatives (else central differences),
+    /// coupled through the connections into the closed loop's, continuous or sampled (--sampled); prints the
+    /// modes and a verdict, and writes the matrices (CSV, JSON), a pole plot and a Bode plot into --out.
+    Linearize(LinearizeArgs),
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+struct LinearizeArgs {
+    /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// The operating point: the state the system reaches at this time (default: its start).
+    #[arg(long)]
+    at: Option<f64>,
+    /// Start time (default: the system's, else the first FMU's DefaultExperiment startTime, else 0).
+    #[arg(long)]
+    start: Option<f64>,
+    /// The base step of the run to the operating point (and of the components' steps).
+    #[arg(long)]
+    step: Option<f64>,
+    /// One component's own communication step, a multiple of the base step: a sampled component's period.
+    #[arg(long = "step-of", value_name = "COMPONENT=SECONDS")]
+    step_of: Vec<String>,
+    /// A connection between FMUs given on the command line: from_component.var=to_component.var.
+    #[arg(long = "connect", value_name = "A.OUT=B.IN")]
+    connections: Vec<String>,
+    /// A start value or parameter: component.var=value (or var=value with one FMU).
+    #[arg(long = "set", value_name = "C.VAR=VALUE")]
+    values: Vec<String>,
+    /// External inputs, the columns of B and D (comma separated component.var; an array's name takes every
+    /// element): inputs no connection feeds.
+    #[arg(long, value_delimiter = ',')]
+    inputs_of: Vec<String>,
+    /// Outputs, the rows of C and D (comma separated component.var).
+    #[arg(long, value_delimiter = ',')]
+    outputs: Vec<String>,
+    /// Components sampled at their communication step (comma separated names or patterns): the sampled loop,
+    /// their outputs held and their inputs read every period, the rest continuous in between.
+    #[arg(long, value_delimiter = ',')]
+    sampled: Vec<String>,
+    /// The frequency response to plot: INPUT,OUTPUT, one of --inputs-of and one of --outputs (default: the
+    /// first of each, when both are given).
+    #[arg(long, value_name = "INPUT,OUTPUT", value_delimiter = ',', num_args = 2)]
+    bode: Vec<String>,
+    /// The model-exchange solver's relative tolerance on the way to the operating point.
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// The model-exchange solver on the way there.
+    #[arg(long, value_enum, default_value_t = cablesim::continuous::Solver::DormandPrince)]
+    solver: cablesim::continuous::Solver,
+    /// The component name of each FMU, in the order of the FMUs.
+    #[arg(long = "name", value_name = "NAME")]
+    names: Vec<String>,
+    /// Folder for A.csv, B.csv, C.csv, D.csv, linearization.json, poles.png and bode.csv/bode.png.
+    #[arg(long, default_value = "linearization")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -365,6 +423,25 @@ fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
+fn linearize(args: LinearizeArgs) -> Result<()> {
+    let mut run = RunOptions::new(args.inputs.clone());
+    (run.start, run.step, run.tolerance, run.solver) = (args.start, args.step, args.tolerance, args.solver);
+    (run.step_of, run.connections, run.values, run.names) = (args.step_of, args.connections, args.values, args.names);
+    let options = cablesim::linear::LinearizeOptions {
+        at: args.at,
+        inputs: args.inputs_of,
+        outputs: args.outputs,
+        sampled: args.sampled,
+    };
+    let l = cablesim::linear::linearize(&run, &options, &mut |note| eprintln!("cablesim: {note}"))?;
+    let bode = cablesim::linear::output::bode_pair(&l, &args.bode)?;
+    print!("{}", cablesim::linear::output::summary(&l));
+    for path in cablesim::linear::output::write(&l, &args.out, bode)? {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 /// `--resolved`: the spec with what it includes merged in, the system's path absolute.
 fn print_resolved(args: &SweepArgs) -> Result<()> {
     let mut spec = cablesim::study::spec::StudySpec::from_file(&args.spec)?;
@@ -509,6 +586,7 @@ fn main() -> ExitCode {
         Command::Run(a) => run(a),
         Command::Info(a) => info(a),
         Command::CrossCheck(a) => cross_check(a),
+        Command::Linearize(a) => linearize(a),
         Command::Sweep(a) => match sweep(a) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(130),

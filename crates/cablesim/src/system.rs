@@ -1364,6 +1364,32 @@ impl System {
     /// component that asks to end the simulation ends it after a last row at the time it asked (the other
     /// components as that round of steps left them). The step loop allocates nothing.
     pub fn run(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
+        let (report, held) = self.run_steps(sink, observer)?;
+        for (s, held) in self.slaves.iter().zip(&held) {
+            if !held {
+                s.terminate()?;
+            }
+        }
+        Ok(report)
+    }
+
+    /// [`System::run`] without terminating: every instance is left where the run ended (the model-exchange
+    /// members at the stop time, in continuous-time mode, with their states and inputs there), for a caller
+    /// that goes on with them, such as [`crate::linear`]. A run that did not reach the stop time (a discard,
+    /// a component that asked to end) is an error naming why, since what is left is not the state at the stop.
+    pub fn run_open(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<RunReport> {
+        let (report, _) = self.run_steps(sink, observer)?;
+        if let Some(d) = report.discarded.first() {
+            return Err(fail!("{d}: the run did not reach t = {}", self.spec.stop));
+        }
+        if let Some(e) = &report.ended_by {
+            return Err(fail!("{e}: the run did not reach t = {}", self.spec.stop));
+        }
+        Ok(report)
+    }
+
+    /// The run's steps, the instances left as they are; which components were held (discarded).
+    fn run_steps(&mut self, sink: &mut impl Sink, observer: &mut dyn FnMut(&Event)) -> Result<(RunReport, Vec<bool>)> {
         let mut rec = self.recorder()?;
         let left_out = self.unrecorded();
         if !left_out.is_empty() {
@@ -1441,13 +1467,43 @@ impl System {
         if let Some(end) = &report.ended_by {
             observer(&Event::Ended(end));
         }
-        for (s, held) in self.slaves.iter().zip(&held) {
-            if !held {
-                s.terminate()?;
+        Ok((report, held))
+    }
+
+    /// Every Real connection, one per connected pair of scalars (an array connection is one per element), in
+    /// the order of the system's connections: what [`crate::linear`] couples the components' Jacobians with.
+    pub fn real_connections(&self) -> Result<Vec<RealConnection>> {
+        let mut out = vec![];
+        for c in &self.spec.connections {
+            for l in Self::links(&self.slaves, c, &self.decimation)? {
+                if l.src_var.var_type == VarType::Real {
+                    out.push(RealConnection {
+                        from: (l.src, l.src_var),
+                        to: (l.dst, l.dst_var),
+                        factor: c.linear.map_or(1.0, |t| t.factor),
+                        shown: format!("{c} ({})", c.origin),
+                    });
+                }
             }
         }
-        Ok(report)
+        Ok(out)
     }
+
+    /// The spec the system was made from.
+    pub fn spec(&self) -> &SystemSpec {
+        &self.spec
+    }
+}
+
+/// One Real scalar connection: `to = factor * from + offset` (1 and 0 without a linear transformation).
+#[derive(Debug, Clone)]
+pub struct RealConnection {
+    /// The source's component index and variable.
+    pub from: (usize, ScalarVariable),
+    pub to: (usize, ScalarVariable),
+    pub factor: f64,
+    /// The connection as written and where (for errors).
+    pub shown: String,
 }
 
 impl Rhs for System {
