@@ -2,6 +2,7 @@
 its Dask snippet, and the summary it says `cargo xtask paper` prints. The cablesim lines run in a scratch folder
 where `target` and `examples` link to the project's (the sensor system built there first, as the README says)."""
 
+import json
 import os
 import pathlib
 import subprocess
@@ -55,7 +56,8 @@ def run_line(line, folder):
 
 
 def test_the_readme_has_the_examples_this_test_runs():
-    assert len(CABLESIM_LINES) == 14, CABLESIM_LINES
+    assert len(CABLESIM_LINES) == 17, CABLESIM_LINES
+    assert sum(" linearize " in line for line in CABLESIM_LINES) == 3
     assert any("target/fmu/fmi3/" in line and "--connect controller.u=plant.u" in line for line in CABLESIM_LINES)
     assert any("--model-exchange" in line for line in CABLESIM_LINES)
     assert any("--solver bdf" in line for line in CABLESIM_LINES)
@@ -93,6 +95,15 @@ def test_each_cablesim_line_runs_as_written(scratch, line):
         # The controller at 2 ms: its error output moves only every 20 base steps.
         moved = np.nonzero(np.diff(rows[:, 1]))[0]
         assert len(moved) > 100 and np.all(moved % 20 == 0), moved[:5]
+    if " linearize " in line:
+        out = scratch / line.split("--out ")[1].split()[0]
+        summary = json.loads((out / "linearization.json").read_text())
+        # What the README says of each: the composite law stable, the rigid law alone not, the 20 ms loop inside.
+        assert summary["verdict"]["stable"] == ("corrective=false" not in line), summary["verdict"]
+        if "--bode" in line:
+            assert "verdict: stable" in result.stdout and (out / "bode.png").exists()
+        if "--sampled" in line:
+            assert summary["period"] == 0.02 and abs(summary["verdict"]["abscissa"] - 0.998372151) < 1e-8
     if "monte_carlo.toml" in line:
         runs = (scratch / "out" / "monte_carlo" / "runs.csv").read_text().splitlines()
         assert len(runs) == 1001

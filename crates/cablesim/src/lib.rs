@@ -10,7 +10,8 @@
 //! simulation is the run's normal end; [`study`] runs a system many times from a spec (grids, random draws,
 //! variants) and measures, judges and plots each run; [`cross_check`] runs an FMI cross-check vendor tree;
 //! [`names`] resolves the names and patterns users write; [`error`] keeps the facts of what failed, the
-//! import's errors whole; [`interrupt`] turns Ctrl-C into an error that cleans up.
+//! import's errors whole; [`interrupt`] turns Ctrl-C into an error that cleans up; [`linear`] linearizes a system
+//! at an operating point into its closed loop's matrices and modes.
 //!
 //! What it is not: no FMI 1.0, no scheduled execution, no exact Jacobian of several coupled model-exchange
 //! members in the stiff solver (finite differences; one member's own comes from its directional derivatives),

@@ -1,5 +1,6 @@
 //! cablesim: an FMI 2.0 and FMI 3.0 master (co-simulation, and model exchange it integrates itself). `cablesim run` runs one FMU, several connected FMUs or an SSP
-//! system; `cablesim sweep` runs a study spec; `cablesim info` lists an FMU's or a system's variables.
+//! system; `cablesim sweep` runs a study spec; `cablesim info` lists an FMU's or a system's variables; `cablesim linearize` gives a system's linear model
+//! and modes at an operating point.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -105,8 +106,8 @@ struct LinearizeArgs {
     sampled: Vec<String>,
     /// The frequency response to plot: INPUT,OUTPUT, one of --inputs-of and one of --outputs (default: the
     /// first of each, when both are given).
-    #[arg(long, value_name = "INPUT,OUTPUT", value_delimiter = ',', num_args = 2)]
-    bode: Vec<String>,
+    #[arg(long, value_name = "INPUT,OUTPUT")]
+    bode: Option<String>,
     /// The model-exchange solver's relative tolerance on the way to the operating point.
     #[arg(long)]
     tolerance: Option<f64>,
@@ -434,7 +435,7 @@ fn linearize(args: LinearizeArgs) -> Result<()> {
         sampled: args.sampled,
     };
     let l = cablesim::linear::linearize(&run, &options, &mut |note| eprintln!("cablesim: {note}"))?;
-    let bode = cablesim::linear::output::bode_pair(&l, &args.bode)?;
+    let bode = cablesim::linear::output::bode_pair(&l, args.bode.as_deref())?;
     print!("{}", cablesim::linear::output::summary(&l));
     for path in cablesim::linear::output::write(&l, &args.out, bode)? {
         println!("wrote {}", path.display());

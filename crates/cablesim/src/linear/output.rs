@@ -385,17 +385,21 @@ fn bode_plot(
 
 /// The pair `--bode INPUT,OUTPUT` names, as indices of the external inputs and outputs; none given: the first
 /// of each where there are both.
-pub fn bode_pair(l: &Linearization, names: &[String]) -> Result<Option<(usize, usize)>> {
+pub fn bode_pair(l: &Linearization, pair: Option<&str>) -> Result<Option<(usize, usize)>> {
+    let Some(text) = pair else {
+        return Ok((!l.inputs.is_empty() && !l.outputs.is_empty()).then_some((0, 0)));
+    };
     let find = |list: &[String], name: &str, what: &str| {
         list.iter().position(|n| n == name.trim()).ok_or_else(|| {
-            let hint = crate::names::did_you_mean(name, list.iter().map(String::as_str));
-            Error::option("--bode", &names.join(","), format!("{name} is not one of the {what}{hint}"))
+            let hint = crate::names::did_you_mean(name.trim(), list.iter().map(String::as_str));
+            Error::option("--bode", text, format!("{} is not one of the {what}{hint}", name.trim()))
         })
     };
-    match names {
-        [] if !l.inputs.is_empty() && !l.outputs.is_empty() => Ok(Some((0, 0))),
-        [] => Ok(None),
-        [input, output] => Ok(Some((find(&l.inputs, input, "external inputs")?, find(&l.outputs, output, "outputs")?))),
-        _ => Err(Error::option("--bode", &names.join(","), "give INPUT,OUTPUT")),
-    }
+    let Some((input, output)) = text.split_once(',') else {
+        return Err(Error::option("--bode", text, "give INPUT,OUTPUT"));
+    };
+    Ok(Some((
+        find(&l.inputs, input, "external inputs (--inputs-of)")?,
+        find(&l.outputs, output, "outputs (--outputs)")?,
+    )))
 }
