@@ -158,6 +158,28 @@ impl Drive {
         (di, if clipped { 0.0 } else { command - state.current })
     }
 
+    /// How [`Drive::derivative`] and the loop voltage move along a direction `d_state` of the state and
+    /// (`d_torque_command`, `d_speed`) of the inputs: (d(di/dt), d(dz/dt), dV). Exact on the side of each limit
+    /// the drive is on: a clipped current command or voltage does not move, and neither does z while the voltage
+    /// is clipped.
+    pub fn derivative_sensitivity(
+        &self,
+        state: &DriveState,
+        (torque_command, _speed): (f64, f64),
+        d_state: &DriveState,
+        (d_torque_command, d_speed): (f64, f64),
+    ) -> (f64, f64, f64) {
+        let p = &self.params;
+        let (_, command_clipped) = self.current_command(torque_command);
+        let d_command = if command_clipped { 0.0 } else { d_torque_command / p.torque_constant };
+        let (_, voltage_clipped) = self.voltage(state, torque_command);
+        let d_voltage =
+            if voltage_clipped { 0.0 } else { self.kp * (d_command - d_state.current) + self.ki * d_state.integral };
+        let d_di = (d_voltage - p.resistance * d_state.current - p.torque_constant * d_speed) / p.inductance;
+        let d_dz = if voltage_clipped { 0.0 } else { d_command - d_state.current };
+        (d_di, d_dz, d_voltage)
+    }
+
     /// How far the drive is from each limit: (Vmax - |K_p e + K_i z|, Imax - |u_cmd / k_t|), each changing sign
     /// exactly where the voltage or the current command enters or leaves its limit; 1 for a limit that is
     /// infinite (none).
@@ -364,6 +386,38 @@ mod tests {
             balance.abs() < 1e-6 * supplied.abs().max(lost),
             "supplied {supplied}, lost {lost}, work {work}, stored {stored}"
         );
+    }
+
+    #[test]
+    fn the_derivatives_sensitivity_is_their_central_difference_within_and_at_each_limit() {
+        let limited = DriveParams { voltage_limit: 24.0, current_limit: 10.0, ..params() };
+        let drive = Drive::new(limited).unwrap();
+        let limit = limited.current_limit * limited.torque_constant;
+        // Unsaturated; the current command clipped; the voltage clipped (a large error, the integral wound up).
+        let cases = [
+            (DriveState { current: 0.3, integral: 0.01 }, (0.2, 5.0)),
+            (DriveState { current: 0.3, integral: 0.01 }, (2.0 * limit, 5.0)),
+            (DriveState { current: -3.0, integral: 5.0 }, (0.5, 1.0)),
+        ];
+        for (state, (u, w)) in cases {
+            let direction = (DriveState { current: 0.7, integral: -0.4 }, (0.9, -1.3));
+            let (d_di, d_dz, d_v) = drive.derivative_sensitivity(&state, (u, w), &direction.0, direction.1);
+            let h = 1e-7;
+            let at = |s: f64| {
+                let moved = DriveState {
+                    current: state.current + s * direction.0.current,
+                    integral: state.integral + s * direction.0.integral,
+                };
+                let (u, w) = (u + s * direction.1 .0, w + s * direction.1 .1);
+                let (di, dz) = drive.derivative(&moved, u, w);
+                (di, dz, drive.voltage(&moved, u).0)
+            };
+            let (plus, minus) = (at(h), at(-h));
+            for (exact, p, m) in [(d_di, plus.0, minus.0), (d_dz, plus.1, minus.1), (d_v, plus.2, minus.2)] {
+                let difference = (p - m) / (2.0 * h);
+                assert!((exact - difference).abs() <= 1e-6 * (1.0 + difference.abs()), "{exact} against {difference}");
+            }
+        }
     }
 
     #[test]

@@ -134,6 +134,31 @@ impl<const N: usize> Kinematics<N> {
         }
     }
 
+    /// The derivatives of J^+ and of the null vector n along a pose direction `dpose` (J moves as
+    /// [`Kinematics::jacobian_dot`] says with `dpose` for the rate): d(J^+) = dJ G + J dG with G = (J^T J)^-1 and
+    /// dG = -G (dJ^T J + J^T dJ) G; n = m / |m| with m = 1 - J^+ J^T 1, so dn = (dm - n (n . dm)) / |m|. None where
+    /// J^+ or n is (see [`Kinematics::null_vector`]).
+    pub fn pseudo_inverse_and_null_derivatives(
+        &self,
+        dpose: &Vector3<f64>,
+    ) -> Option<(SMatrix<f64, N, 3>, SVector<f64, N>)> {
+        let g = self.gram_inverse()?;
+        let j = &self.jacobian;
+        let dj = self.jacobian_dot(dpose);
+        let dg = -g * (dj.transpose() * j + j.transpose() * dj) * g;
+        let pinv = j * g;
+        let d_pinv = dj * g + j * dg;
+        let ones = SVector::<f64, N>::repeat(1.0);
+        let m = ones - pinv * (j.transpose() * ones);
+        let norm = m.norm();
+        if !(norm > 1e-9) {
+            return None;
+        }
+        let dm = -(d_pinv * (j.transpose() * ones) + pinv * (dj.transpose() * ones));
+        let n = m / norm;
+        Some((d_pinv, (dm - n * n.dot(&dm)) / norm))
+    }
+
     /// The null vector, or an error naming the failed condition (rank of J, or a cable that cannot be kept taut).
     pub fn null_vector_checked(&self, pose: &Vector3<f64>) -> Result<SVector<f64, N>, ModelError> {
         let pose_arr = [pose.x, pose.y, pose.z];

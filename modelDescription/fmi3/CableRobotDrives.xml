@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{7290ddb7-406a-2520-c555-2abb54b6fa3c}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
-  <ModelExchange modelIdentifier="CableRobotDrives" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
-  <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
+<fmiModelDescription fmiVersion="3.0" modelName="CableRobotDrives" instantiationToken="{115b58df-677d-2f88-91fe-d7522bf8695a}" description="Four DC motor drives with PI current loops and voltage and current limits, for the elastic cable robot&apos;s motors" version="0.1.0" generationTool="cablerobot 0.1.0" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="CableRobotDrives" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true"/>
+  <CoSimulation modelIdentifier="CableRobotDrives" canHandleVariableCommunicationStepSize="true" hasEventMode="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true"/>
   <UnitDefinitions>
     <Unit name="A">
       <BaseUnit A="1"/>

@@ -83,6 +83,52 @@ impl TensionInterval {
         TensionInterval { lower, upper }
     }
 
+    /// How the interval's ends move along a direction (`d_commanded`, `d_null`) of its inputs: each end is one
+    /// cable's bound, (b - t_i) / n_i, whose derivative is -(dt_i + end dn_i) / n_i for the cable that sets it.
+    pub fn derivative<const N: usize>(
+        commanded: &SVector<f64, N>,
+        null: &SVector<f64, N>,
+        bounds: &TensionBounds,
+        d_commanded: &SVector<f64, N>,
+        d_null: &SVector<f64, N>,
+    ) -> (f64, f64) {
+        let (mut lower, mut upper) = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
+        for i in 0..N {
+            let (t, n) = (commanded[i], null[i]);
+            if n.abs() <= 1e-12 {
+                continue;
+            }
+            let end = |b: f64| {
+                let value = (b - t) / n;
+                (value, if value.is_finite() { -(d_commanded[i] + value * d_null[i]) / n } else { 0.0 })
+            };
+            let (a, b) = (end(bounds.min), end(bounds.max));
+            let (lo, hi) = if n > 0.0 { (a, b) } else { (b, a) };
+            if lo.0 > lower.0 {
+                lower = lo;
+            }
+            if hi.0 < upper.0 {
+                upper = hi;
+            }
+        }
+        (lower.1, upper.1)
+    }
+
+    /// How [`TensionInterval::choose`]'s lambda moves when the ends move by (`d_lower`, `d_upper`).
+    pub fn choose_derivative(&self, rule: DistributionRule, d_lower: f64, d_upper: f64) -> f64 {
+        match rule {
+            DistributionRule::MinLift if self.lower > 0.0 => d_lower,
+            DistributionRule::MinLift if self.upper < 0.0 => d_upper,
+            DistributionRule::MinLift => 0.0,
+            DistributionRule::Centre => match (self.lower.is_finite(), self.upper.is_finite()) {
+                (true, true) => 0.5 * (d_lower + d_upper),
+                (true, false) => d_lower,
+                (false, true) => d_upper,
+                (false, false) => 0.0,
+            },
+        }
+    }
+
     pub fn is_feasible(&self) -> bool {
         self.lower <= self.upper
     }

@@ -92,6 +92,6 @@ def test_the_rigid_law_is_unstable_and_the_composite_law_stable_in_the_linear_pi
     _, rigid = linearize(cablesim, tmp_path / "rigid", ssp, "--at", "1", "--set", "controller.corrective=false")
     assert composite["verdict"]["stable"] and not rigid["verdict"]["stable"]
     assert rigid["verdict"]["abscissa"] > 1.0 > 0 > composite["verdict"]["abscissa"]
-    methods = {c["name"]: c["method"] for c in composite["components"]}
-    assert methods == {"plant": "exact", "controller": "central differences"}
-    assert composite["components"][0]["agreement_with_central_differences"] < 1e-6
+    # The whole paper loop from the FMUs' own derivatives, each within 1e-6 of its central differences.
+    assert {c["name"]: c["method"] for c in composite["components"]} == {"plant": "exact", "controller": "exact"}
+    assert all(c["agreement_with_central_differences"] < 1e-6 for c in composite["components"])

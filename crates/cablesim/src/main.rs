@@ -572,6 +572,13 @@ fn cross_check(args: CrossCheckArgs) -> Result<()> {
 }
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, which makes a print to a closed pipe (`cablesim linearize ... | head`) panic; the
+    // default ends the process quietly, as every Unix tool does.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to its default before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     fmi_import::archive::set_limits(fmi_import::archive::Limits {
         max_unpacked: cli.max_unpacked,

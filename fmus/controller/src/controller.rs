@@ -105,6 +105,8 @@ pub struct ControllerVars {
     reference: usize,
     distribution: usize,
     integral: [usize; 3],
+    /// dI/dt, the derivatives of the integral.
+    integral_rate: [usize; 3],
 }
 
 /// Reference selector values of the `reference` parameter.
@@ -124,13 +126,14 @@ const AXES: [(&str, &str, &str, &str); 3] =
     [("x", "vx", "m", "m/s"), ("y", "vy", "m", "m/s"), ("phi", "omega", "rad", "rad/s")];
 
 /// The integral of the tracking error as a local variable per axis, the continuous state of model exchange with
-/// dI/dt = e = x_d - x; the outputs of the PID law (`pid_outputs`) depend on it.
+/// dI/dt = e = x_d - x; the outputs of the PID law (`pid_outputs`) depend on it. Returns the integrals and their
+/// derivatives.
 fn declare_integral(
     t: &mut TableBuilder,
     pose: [usize; 3],
     reference_position: [usize; 3],
     pid_outputs: Vec<usize>,
-) -> [usize; 3] {
+) -> ([usize; 3], [usize; 3]) {
     let integral: [usize; 3] = std::array::from_fn(|k| {
         t.local(&format!("I_{}", AXES[k].0), Some(["m.s", "m.s", "rad.s"][k]), &format!("integral of e_{}", AXES[k].0))
     });
@@ -139,11 +142,11 @@ fn declare_integral(
         deps.extend(integral);
         t.dependencies(vr, &deps);
     }
-    for k in 0..3 {
+    let rates = std::array::from_fn(|k| {
         let deps = [pose[k], reference_position[k]];
-        t.state_derivative(integral[k], Some(AXES[k].2), &format!("dI_{}/dt = e_{}", AXES[k].0, AXES[k].0), &deps);
-    }
-    integral
+        t.state_derivative(integral[k], Some(AXES[k].2), &format!("dI_{}/dt = e_{}", AXES[k].0, AXES[k].0), &deps)
+    });
+    (integral, rates)
 }
 
 impl ControllerFmu {
@@ -332,7 +335,7 @@ impl Model for ControllerFmu {
         t.range(reference, Some(1.0), Some(2.0));
         let distribution = t.parameter_of("distribution", Value::String(rule_name(c.rule).into()), "how lambda is chosen: \"min-lift\" (only when a cable would go below tmin) or \"centre\" (middle of the feasible interval)");
         // Last, so that the value references of the co-simulation variables stay as they were.
-        let integral = declare_integral(
+        let (integral, integral_rate) = declare_integral(
             t,
             pose,
             reference_position,
@@ -363,6 +366,7 @@ impl Model for ControllerFmu {
             reference,
             distribution,
             integral,
+            integral_rate,
         }
     }
 
@@ -441,6 +445,51 @@ impl Model for ControllerFmu {
     fn derivatives(&self, values: &Values, v: &ControllerVars, time: f64, dx: &mut [f64]) -> Result<(), String> {
         let input = self.input(values, v, time);
         dx.copy_from_slice((input.reference.position - input.pose).as_slice());
+        Ok(())
+    }
+
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// Exact: `CompositeController::sensitivity` along the seeded inputs and integral (the paper's trajectory,
+    /// when it is the reference, does not depend on them; checked against central differences in the core's
+    /// tests and through the FMU).
+    fn directional_derivative(
+        &self,
+        values: &Values,
+        v: &ControllerVars,
+        time: f64,
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let input = self.input(values, v, time);
+        let of = |vrs: &[usize; 3]| Vector3::from_fn(|k, _| seed[vrs[k]]);
+        let (reference_position, reference_velocity) = if self.external_reference {
+            (of(&v.reference_position), of(&v.reference_velocity))
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
+        let d = ControllerInput {
+            pose: of(&v.pose),
+            pose_rate: of(&v.pose_rate),
+            cable_length_rates: SVector::from_fn(|i, _| seed[v.l1_dot[i]]),
+            motor_length_rates: SVector::from_fn(|i, _| seed[v.l2_dot[i]]),
+            reference: ReferenceSample {
+                position: reference_position,
+                velocity: reference_velocity,
+                acceleration: Vector3::zeros(),
+            },
+        };
+        let s = self.controller.sensitivity(&input, &d, &of(&v.integral)).map_err(|e| format!("at t = {time}: {e}"))?;
+        for i in 0..CABLES {
+            out[v.u[i]] = s.torques[i];
+            out[v.commanded_tension[i]] = s.commanded_tensions[i];
+        }
+        for k in 0..3 {
+            out[v.error[k]] = s.error[k];
+            out[v.reference_out[k]] = reference_position[k];
+            out[v.integral_rate[k]] = s.error[k];
+        }
+        out[v.lambda] = s.internal_force;
         Ok(())
     }
 

@@ -33,6 +33,9 @@ pub struct DrivesVars {
     steady_start: usize,
     solver_step: usize,
     integral: Vec<usize>,
+    /// The derivatives di/dt and dz/dt of each drive's states.
+    current_rate: Vec<usize>,
+    integral_rate: Vec<usize>,
 }
 
 #[derive(Debug, Clone)]
@@ -47,7 +50,8 @@ pub struct DrivesFmu {
 }
 
 /// The model-exchange states, the currents then the loop integrals z (local variables), their derivatives and
-/// two event indicators per drive; and each output's dependencies on the states.
+/// two event indicators per drive; and each output's dependencies on the states. Returns the integrals, and the
+/// derivatives of the currents and of the integrals.
 fn declare_states(
     t: &mut TableBuilder,
     u_cmd: &[usize],
@@ -56,7 +60,7 @@ fn declare_states(
     current: &[usize],
     voltage: &[usize],
     saturated: &[usize],
-) -> Vec<usize> {
+) -> [Vec<usize>; 3] {
     let drives = u_cmd.len();
     let integral: Vec<usize> =
         t.array_of("z", "integrals of the current errors i* - i of the drives (A.s)", drives, |t, n, i| {
@@ -68,26 +72,28 @@ fn declare_states(
         t.dependencies(voltage[i], &loop_state);
         t.dependencies(saturated[i], &loop_state);
     }
+    let mut current_rate = vec![];
     for i in 0..drives {
         let deps = [u_cmd[i], q_dot[i], current[i], integral[i]];
-        t.state_derivative(
+        current_rate.push(t.state_derivative(
             current[i],
             Some("A/s"),
             &format!("di/dt of drive {}: (V - R i - k_e qdot) / L", i + 1),
             &deps,
-        );
+        ));
     }
+    let mut integral_rate = vec![];
     for i in 0..drives {
         let deps = [u_cmd[i], current[i], integral[i]];
-        t.state_derivative(
+        integral_rate.push(t.state_derivative(
             integral[i],
             Some("A"),
             &format!("dz/dt of drive {}: i* - i, 0 at the voltage limit", i + 1),
             &deps,
-        );
+        ));
     }
     t.event_indicators(2 * drives);
-    integral
+    [integral, current_rate, integral_rate]
 }
 
 impl DrivesFmu {
@@ -225,9 +231,12 @@ impl Model for DrivesFmu {
             "largest sub-step at which entering the voltage limit is checked (the loop is exact between)",
         );
         // Last, so that the value references of the co-simulation variables stay as they were.
-        let integral = declare_states(t, &u_cmd, &q_dot, &u, &current, &voltage, &saturated);
+        let [integral, current_rate, integral_rate] =
+            declare_states(t, &u_cmd, &q_dot, &u, &current, &voltage, &saturated);
         DrivesVars {
             integral,
+            current_rate,
+            integral_rate,
             u_cmd,
             q_dot,
             u,
@@ -326,6 +335,32 @@ impl Model for DrivesFmu {
         for (i, s) in self.states.iter().enumerate() {
             let (command, speed) = Self::inputs(values, v, i);
             (dx[i], dx[n + i]) = self.drive.derivative(s, command, speed);
+        }
+        Ok(())
+    }
+
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    /// Exact: `Drive::derivative_sensitivity` per drive, on the side of each limit the drive is on (checked
+    /// against central differences in the core's tests and through the FMU).
+    fn directional_derivative(
+        &self,
+        values: &Values,
+        v: &DrivesVars,
+        _time: f64,
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        for (i, state) in self.states.iter().enumerate() {
+            let d_state = DriveState { current: seed[v.current[i]], integral: seed[v.integral[i]] };
+            let d_inputs = (seed[v.u_cmd[i]], seed[v.q_dot[i]]);
+            let (d_di, d_dz, d_voltage) =
+                self.drive.derivative_sensitivity(state, Self::inputs(values, v, i), &d_state, d_inputs);
+            out[v.current_rate[i]] = d_di;
+            out[v.integral_rate[i]] = d_dz;
+            out[v.u[i]] = self.drive.params().torque_constant * d_state.current;
+            out[v.current[i]] = d_state.current;
+            out[v.voltage[i]] = d_voltage;
         }
         Ok(())
     }

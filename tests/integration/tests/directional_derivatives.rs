@@ -1,19 +1,23 @@
-//! The import crate's directional derivatives (`Slave::directional_derivative`) through the plant FMU, FMI 2.0
-//! and FMI 3.0 (whose knowns and unknowns are whole arrays), against central differences of the same FMU away
-//! from the home pose: d(derivatives, outputs) / d(states, inputs), every column.
+//! The import crate's directional derivatives (`Slave::directional_derivative`) through the plant, controller and
+//! drives FMUs, FMI 2.0 and FMI 3.0 (whose knowns and unknowns are whole arrays), against central differences of
+//! the same FMU away from rest: d(derivatives, outputs) / d(states, inputs), every column.
 
 use std::rc::Rc;
 
 use cablerobot_integration_tests::fmu_dir;
 use fmi_import::description::{Causality, ScalarVariable, VarType};
 use fmi_import::fmu::Fmu;
-use fmi_import::instance::{Experiment, Interface, Slave};
+use fmi_import::instance::{parse_value, Experiment, Interface, Slave};
 
-/// The plant as model exchange in continuous-time mode, its states moved off the home pose (nonzero velocities
-/// and angle, so that no column is trivially zero) and its inputs set to holding torques.
-fn plant(fmu: &std::path::Path) -> (Slave, Vec<ScalarVariable>, Vec<ScalarVariable>, Vec<f64>) {
-    let slave = Slave::instantiate(Rc::new(Fmu::open(fmu).unwrap()), "plant", false, Interface::ModelExchange).unwrap();
+/// An FMU as model exchange in continuous-time mode, its parameters set first; its states, Real inputs and
+/// state values.
+fn instance(fmu: &std::path::Path, parameters: &[(&str, &str)]) -> (Slave, Vec<ScalarVariable>, Vec<ScalarVariable>) {
+    let slave = Slave::instantiate(Rc::new(Fmu::open(fmu).unwrap()), "m", false, Interface::ModelExchange).unwrap();
     slave.setup_experiment(Experiment { start: 0.0, stop: Some(1.0), tolerance: None }).unwrap();
+    for (name, value) in parameters {
+        let v = slave.variable(name).unwrap().clone();
+        slave.set(&v, &parse_value(&v, value).unwrap()).unwrap();
+    }
     slave.enter_initialization_mode().unwrap();
     slave.exit_initialization_mode().unwrap();
     while slave.new_discrete_states().unwrap().new_discrete_states_needed {}
@@ -26,15 +30,22 @@ fn plant(fmu: &std::path::Path) -> (Slave, Vec<ScalarVariable>, Vec<ScalarVariab
         .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
         .cloned()
         .collect();
-    let mut x = vec![0.0; states.len()];
+    (slave, states, inputs)
+}
+
+/// Moves the states by `shift(k)` and sets each named input.
+fn move_to(slave: &Slave, shift: impl Fn(usize) -> f64, inputs: &[(&str, f64)]) {
+    let n = slave.fmu.description.model_structure.derivatives.len();
+    let mut x = vec![0.0; n];
     slave.get_continuous_states(&mut x).unwrap();
     for (k, xk) in x.iter_mut().enumerate() {
-        *xk += 0.01 * (k as f64 + 1.0) * if k % 2 == 0 { 1.0 } else { -1.0 };
+        *xk += shift(k);
     }
     slave.set_continuous_states(&x).unwrap();
-    let refs: Vec<u32> = inputs.iter().map(|v| v.value_reference).collect();
-    slave.set_real(&refs, &vec![-0.05 * 300.0; refs.len()]).unwrap();
-    (slave, states, inputs, x)
+    for (name, value) in inputs {
+        let v = slave.variable(name).unwrap();
+        slave.set_real(&[v.value_reference], &[*value]).unwrap();
+    }
 }
 
 /// The derivatives and the Real outputs, in that order.
@@ -49,8 +60,8 @@ fn unknowns_now(slave: &Slave, outputs: &[ScalarVariable]) -> Vec<f64> {
     dx
 }
 
-fn check(fmu: &std::path::Path) {
-    let (slave, states, inputs, x) = plant(fmu);
+/// Every column of the exact Jacobian against its central difference, to 1e-6 of each entry's size.
+fn check(shown: &str, slave: &Slave, states: &[ScalarVariable], inputs: &[ScalarVariable]) {
     let d = &slave.fmu.description;
     let derivatives: Vec<ScalarVariable> =
         d.model_structure.derivatives.iter().map(|u| d.variables[u.variable].clone()).collect();
@@ -61,7 +72,12 @@ fn check(fmu: &std::path::Path) {
         .cloned()
         .collect();
     let unknowns: Vec<&ScalarVariable> = derivatives.iter().chain(&outputs).collect();
-    let knowns: Vec<&ScalarVariable> = states.iter().chain(&inputs).collect();
+    let knowns: Vec<&ScalarVariable> = states.iter().chain(inputs).collect();
+    let mut x = vec![0.0; states.len()];
+    slave.get_continuous_states(&mut x).unwrap();
+    let mut u = vec![0.0; inputs.len()];
+    let refs: Vec<u32> = inputs.iter().map(|v| v.value_reference).collect();
+    slave.get_real(&refs, &mut u).unwrap();
     let mut worst = 0.0f64;
     for j in 0..knowns.len() {
         let mut seed = vec![0.0; knowns.len()];
@@ -69,22 +85,22 @@ fn check(fmu: &std::path::Path) {
         let mut exact = vec![0.0; unknowns.len()];
         slave.directional_derivative(&unknowns, &knowns, &seed, &mut exact).unwrap();
         // Central differences of the same column.
+        let base = if j < states.len() { x[j] } else { u[j - states.len()] };
+        let h = 1e-6 * (1.0 + base.abs());
         let at = |sign: f64| {
-            let h = 1e-6 * (1.0 + if j < states.len() { x[j].abs() } else { 15.0 });
             if j < states.len() {
                 let mut moved = x.clone();
                 moved[j] += sign * h;
                 slave.set_continuous_states(&moved).unwrap();
             } else {
-                slave.set_real(&[knowns[j].value_reference], &[-15.0 + sign * h]).unwrap();
+                slave.set_real(&[knowns[j].value_reference], &[base + sign * h]).unwrap();
             }
-            let values = unknowns_now(&slave, &outputs);
-            (values, h)
+            unknowns_now(slave, &outputs)
         };
-        let ((plus, h), (minus, _)) = (at(1.0), at(-1.0));
+        let (plus, minus) = (at(1.0), at(-1.0));
         slave.set_continuous_states(&x).unwrap();
         if j >= states.len() {
-            slave.set_real(&[knowns[j].value_reference], &[-15.0]).unwrap();
+            slave.set_real(&[knowns[j].value_reference], &[base]).unwrap();
         }
         for i in 0..unknowns.len() {
             let numeric = (plus[i] - minus[i]) / (2.0 * h);
@@ -93,8 +109,7 @@ fn check(fmu: &std::path::Path) {
             worst = worst.max(error);
             assert!(
                 error < 1e-6,
-                "{}: d {} / d {}: exact {} vs central difference {numeric}",
-                fmu.display(),
+                "{shown}: d {} / d {}: exact {} vs central difference {numeric}",
                 unknowns[i].name,
                 knowns[j].name,
                 exact[i]
@@ -102,23 +117,79 @@ fn check(fmu: &std::path::Path) {
         }
     }
     assert!(worst > 0.0 || knowns.is_empty());
-    // A seed of the wrong length, and an FMU that does not provide them, are refused, named.
+    // A seed of the wrong length is refused, named.
     let mut out = vec![0.0; unknowns.len()];
     let err = slave.directional_derivative(&unknowns, &knowns, &[1.0], &mut out).unwrap_err().to_string();
     assert!(err.contains("one seed per known"), "{err}");
 }
 
+/// The plant away from the home pose (nonzero velocities and angle, so that no column is trivially zero), its
+/// inputs holding torques.
+fn check_plant(fmu: &std::path::Path) {
+    let (slave, states, inputs) = instance(fmu, &[]);
+    let shift = |k: usize| 0.01 * (k as f64 + 1.0) * if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+    let torques: Vec<(String, f64)> = inputs.iter().map(|v| (v.name.clone(), -15.0)).collect();
+    let torques: Vec<(&str, f64)> = torques.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    move_to(&slave, shift, &torques);
+    check(&fmu.display().to_string(), &slave, &states, &inputs);
+}
+
+/// The controller off the centre, moving, following its external reference (so that its columns are not zero),
+/// with its smallest tension lifting a cable; for each rule of the internal force.
+fn check_controller(fmu: &std::path::Path) {
+    for distribution in ["min-lift", "centre"] {
+        let parameters = [("reference", "2"), ("tmin", "20"), ("distribution", distribution)];
+        let (slave, states, inputs) = instance(fmu, &parameters);
+        let at = [
+            ("x", 0.02),
+            ("y", 0.3),
+            ("phi", 0.04),
+            ("vx", 0.1),
+            ("vy", -0.2),
+            ("omega", 0.05),
+            ("L1dot[1]", 0.01),
+            ("L1dot[2]", -0.02),
+            ("L1dot[3]", 0.03),
+            ("L2dot[2]", 0.01),
+            ("L2dot[4]", 0.02),
+            ("xd", 0.05),
+            ("yd", 0.35),
+            ("phid", 0.05),
+            ("vyd", 0.1),
+        ];
+        move_to(&slave, |k| [0.1, 0.4, -0.2][k], &at);
+        check(&format!("{} ({distribution})", fmu.display()), &slave, &states, &inputs);
+    }
+}
+
+/// The drives with currents and integrals away from rest and unequal commands and speeds.
+fn check_drives(fmu: &std::path::Path) {
+    let (slave, states, inputs) = instance(fmu, &[]);
+    let commands = [("u_cmd[1]", -5.0), ("u_cmd[2]", -3.0), ("u_cmd[3]", 2.0), ("u_cmd[4]", -8.0)];
+    let speeds = [("qdot[1]", 3.0), ("qdot[2]", -1.0), ("qdot[3]", 0.5), ("qdot[4]", 6.0)];
+    move_to(&slave, |k| 0.1 * (k as f64 + 1.0), &[commands, speeds].concat());
+    check(&fmu.display().to_string(), &slave, &states, &inputs);
+}
+
 #[test]
 fn the_plants_directional_derivatives_are_its_central_differences_in_fmi2_and_fmi3() {
-    check(&fmu_dir().join("CableRobotPlant.fmu"));
-    check(&fmu_dir().join("fmi3/CableRobotPlant.fmu"));
-    let controller = fmu_dir().join("CableRobotController.fmu");
+    check_plant(&fmu_dir().join("CableRobotPlant.fmu"));
+    check_plant(&fmu_dir().join("fmi3/CableRobotPlant.fmu"));
+    // An FMU that does not provide them is refused, named.
+    let example = fmu_dir().join("examples/MassSpring.fmu");
     let slave =
-        Slave::instantiate(Rc::new(Fmu::open(&controller).unwrap()), "controller", false, Interface::CoSimulation)
-            .unwrap();
+        Slave::instantiate(Rc::new(Fmu::open(&example).unwrap()), "m", false, Interface::ModelExchange).unwrap();
     let v = slave.fmu.description.variables.iter().find(|v| v.var_type == VarType::Real).unwrap().clone();
     let err = slave.directional_derivative(&[&v], &[&v], &[1.0], &mut [0.0]).unwrap_err().to_string();
     assert!(err.contains("does not provide directional derivatives"), "{err}");
+}
+
+#[test]
+fn the_controllers_and_drives_directional_derivatives_are_their_central_differences_in_fmi2_and_fmi3() {
+    for dir in ["", "fmi3/"] {
+        check_controller(&fmu_dir().join(format!("{dir}CableRobotController.fmu")));
+        check_drives(&fmu_dir().join(format!("{dir}CableRobotDrives.fmu")));
+    }
 }
 
 /// The plant alone as model exchange under the BDF solver, 0.5 s from rest with holding torques from an input

@@ -26,10 +26,12 @@ use crate::cli::qualified;
 use crate::error::{fail, Context, Error, Result};
 use crate::names::{did_you_mean, matches};
 use crate::run::RunOptions;
-use crate::system::{open_fmus, System};
+use crate::system::{open_fmus, System, SystemSpec};
 use closed::{Block, LinearModel, Stack, Wire};
+use fmi_import::fmu::Fmu;
 use jacobian::Method;
 use modes::{Mode, Verdict};
+use std::rc::Rc;
 
 /// What to linearize, beside the run's options.
 #[derive(Debug, Clone, Default)]
@@ -103,7 +105,14 @@ pub fn linearize(run: &RunOptions, options: &LinearizeOptions, note: &mut dyn Fn
     let mut run = run.clone();
     // The run goes to the operating point; a stop time given for it would be a question this does not answer.
     run.stop = Some(options.at.or(run.start).unwrap_or(0.0));
-    let (mut spec, _ssp) = run.system_spec(note)?;
+    let (spec, _ssp) = run.system_spec(note)?;
+    let fmus = open_fmus(&spec)?;
+    linearize_spec(spec, &fmus, options)
+}
+
+/// [`linearize`] for a system spec whose FMUs are open (`fmus[i]` for `spec.components[i]`): a fresh instance of
+/// each, as model exchange, simulated from the spec's start to the operating point.
+pub fn linearize_spec(mut spec: SystemSpec, fmus: &[Rc<Fmu>], options: &LinearizeOptions) -> Result<Linearization> {
     let at = options.at.unwrap_or(spec.start);
     if !(at >= spec.start) || !at.is_finite() {
         return Err(Error::option(
@@ -113,8 +122,7 @@ pub fn linearize(run: &RunOptions, options: &LinearizeOptions, note: &mut dyn Fn
         ));
     }
     spec.stop = at;
-    let fmus = open_fmus(&spec)?;
-    for (c, fmu) in spec.components.iter_mut().zip(&fmus) {
+    for (c, fmu) in spec.components.iter_mut().zip(fmus) {
         if fmu.model_exchange.is_none() {
             return Err(fail!(
                 "component {} ({}): linearize needs each component's states and derivatives, and this FMU has no model exchange",
@@ -130,7 +138,7 @@ pub fn linearize(run: &RunOptions, options: &LinearizeOptions, note: &mut dyn Fn
     // the way to the operating point every component is model exchange, which takes no step of its own.
     let steps: Vec<f64> = spec.components.iter_mut().map(|c| c.step.take().unwrap_or(spec.step)).collect();
     let period = sampled_period(&names, &steps, &sampled)?;
-    let mut system = System::with_fmus(spec, &fmus)?;
+    let mut system = System::with_fmus(spec, fmus)?;
     system.run_open(&mut (), &mut |_| {}).context(|| format!("reaching the operating point at t = {at}"))?;
     Linearizer::new(&system, options)?.finish(at, &sampled, period)
 }

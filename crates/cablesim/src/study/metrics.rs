@@ -38,6 +38,10 @@ impl Metric {
         }
         let vars = self.variables.join(", ");
         let what = match self.reduce {
+            Reduction::LinearAbscissa => {
+                return "the largest real part of the linearized loop's eigenvalues (largest |z| where sampled)".into()
+            }
+            Reduction::LinearDamping => return "the smallest damping ratio of the linearized loop's modes".into(),
             Reduction::MaxAbs => format!("max |{vars}|"),
             Reduction::FirstTimePast => format!("first time |{vars}| > {}", self.bound.unwrap_or(f64::NAN)),
             other => format!("{} of {vars}", other.word()),
@@ -135,6 +139,8 @@ impl Sink for Measure<'_> {
                     r.value = Some(0.0);
                 }
                 Reduction::Final => r.value = columns.last().map(|&c| values[c].as_f64()),
+                // Of the linearization, not of the rows (filled in by the plan).
+                Reduction::LinearAbscissa | Reduction::LinearDamping => {}
                 Reduction::FirstTimePast => {
                     let bound = m.bound.unwrap_or(f64::INFINITY);
                     if r.value.is_none() && columns.iter().any(|&c| values[c].as_f64().abs() > bound) {

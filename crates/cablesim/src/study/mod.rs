@@ -637,6 +637,10 @@ impl Plan {
             if metrics.iter().any(|other| other.name == m.name) || ["index", "variant"].contains(&m.name.as_str()) {
                 return Err(spec_error!(at, "the name {} is taken", m.name));
             }
+            if m.reduce.is_linear() {
+                metrics.push(Self::linear_metric(spec, m, &at)?);
+                continue;
+            }
             if m.variables.is_empty() {
                 return Err(spec_error!(format!("{at}.variables"), "is empty"));
             }
@@ -691,6 +695,35 @@ impl Plan {
             });
         }
         Ok((metrics, recorded))
+    }
+
+    /// A metric of the linearization: it reads no variables and has no window or bound.
+    fn linear_metric(spec: &StudySpec, m: &spec::MetricSpec, at: &str) -> Result<Metric> {
+        let word = m.reduce.word();
+        if !m.variables.is_empty() {
+            return Err(spec_error!(
+                format!("{at}.variables"),
+                "{word} reads no variables: it is the linearized loop's"
+            ));
+        }
+        if m.bound.is_some() || m.after.is_some() || m.before.is_some() {
+            return Err(spec_error!(at, "{word} takes no bound, after or before (the operating point is [linear] at)"));
+        }
+        let sampled = spec.linear.as_ref().is_some_and(|l| !l.sampled.is_empty());
+        let unit = match m.reduce {
+            Reduction::LinearAbscissa if !sampled => "1/s",
+            _ => "",
+        };
+        Ok(Metric {
+            name: m.name.clone(),
+            reduce: m.reduce,
+            variables: vec![],
+            bound: None,
+            after: None,
+            before: None,
+            unit: m.unit.clone().unwrap_or_else(|| unit.into()),
+            description: m.description.clone(),
+        })
     }
 
     /// A window must lie within the run: a metric over times the run never reaches would always be empty.
@@ -777,6 +810,17 @@ impl Plan {
                 spec::PlotKind::Line => grids == 1,
                 spec::PlotKind::Histogram => random,
             };
+            if let Some(name) = &p.linear_boundary {
+                let field = format!("plot[{k}].linear_boundary");
+                let m = Self::metric_index(metrics, name, &field)?;
+                if metrics[m].reduce != Reduction::LinearAbscissa || p.kind != spec::PlotKind::Heatmap {
+                    return Err(spec_error!(
+                        field,
+                        "outlines a linear_abscissa metric on a heatmap; {name} is {}",
+                        metrics[m].reduce.word()
+                    ));
+                }
+            }
             if !fits {
                 let random = parameters.len() - grids;
                 let (g, r) = (plural(grids, "grid parameter"), plural(random, "random one"));
@@ -880,10 +924,41 @@ impl Plan {
         values: &[f64],
         sink: &mut impl Sink,
     ) -> Result<(RunReport, Measured)> {
-        let mut system = System::with_fmus(self.system_spec(variant, values)?, fmus)?;
-        let mut both = (Measure::new(&self.metrics, &self.metric_columns, self.stop_when), sink);
-        let report = system.run(&mut both, &mut |_| {})?;
-        Ok((report, both.0.finish()))
+        let spec = self.system_spec(variant, values)?;
+        let linear = match self.metrics.iter().any(|m| m.reduce.is_linear()) {
+            true => Some(self.linearization(spec.clone(), fmus)?),
+            false => None,
+        };
+        // A study of linear metrics alone runs nothing but the linearizations.
+        let simulated = self.stop_when.is_some() || self.metrics.iter().any(|m| !m.reduce.is_linear());
+        let (report, mut measured) = if simulated {
+            let mut system = System::with_fmus(spec, fmus)?;
+            let mut both = (Measure::new(&self.metrics, &self.metric_columns, self.stop_when), sink);
+            let report = system.run(&mut both, &mut |_| {})?;
+            (report, both.0.finish())
+        } else {
+            let at = self.spec.linear.as_ref().and_then(|l| l.at).unwrap_or(self.start);
+            let report = RunReport { complete: true, end_time: at, ..RunReport::default() };
+            (report, Measured { values: vec![None; self.metrics.len()], end_time: at, stopped_at: None })
+        };
+        if let Some(l) = &linear {
+            for (m, value) in self.metrics.iter().zip(&mut measured.values) {
+                *value = match m.reduce {
+                    Reduction::LinearAbscissa => Some(l.verdict.abscissa),
+                    Reduction::LinearDamping => l.modes.iter().map(|m| m.damping).reduce(f64::min),
+                    _ => *value,
+                };
+            }
+        }
+        Ok((report, measured))
+    }
+
+    /// This run's system linearized as `[linear]` says.
+    fn linearization(&self, spec: SystemSpec, fmus: &[Rc<Fmu>]) -> Result<crate::linear::Linearization> {
+        let linear = self.spec.linear.clone().unwrap_or_default();
+        let options = crate::linear::LinearizeOptions { at: linear.at, sampled: linear.sampled, ..Default::default() };
+        crate::linear::linearize_spec(spec, fmus, &options)
+            .map_err(|e| e.within(format!("{}: the linearization of the linear metrics", self.file.display())))
     }
 
     /// Whether a run that ended so, having measured `measured`, passes.

@@ -161,6 +161,19 @@ fn heatmap(
     } else {
         "white dot: the run passes (white edge around them); grey: it did not reach the stop time (black edge)".into()
     };
+    // The linear picture: the cells whose every run's linearized loop is stable, outlined.
+    let linear_edge = p.linear_boundary.as_ref().map(|name| {
+        let k = plan.metrics.iter().position(|m| &m.name == name).expect("checked by Plan::new");
+        let limit = if plan.spec.linear.as_ref().is_some_and(|l| !l.sampled.is_empty()) { 1.0 } else { 0.0 };
+        let stable = |i: usize, j: usize| {
+            !cell_runs[i][j].is_empty() && cell_runs[i][j].iter().all(|r| r.metric(k).is_some_and(|v| v < limit))
+        };
+        boundary(&ex, &ey, &stable)
+    });
+    let linear_note = p.linear_boundary.as_ref().map(|name| {
+        let limit = if plan.spec.linear.as_ref().is_some_and(|l| !l.sampled.is_empty()) { 1 } else { 0 };
+        format!("red edge: the linearized loop is stable inside ({name} < {limit})")
+    });
     let bar = if sampled { format!("median {}", label(&m.name, &m.unit)) } else { label(&m.name, &m.unit) };
     let bar = if wide { format!("{bar}, log scale") } else { bar };
     let text = PlotText {
@@ -170,11 +183,12 @@ fn heatmap(
         x_ticks: ticks(&x_axis),
         y_ticks: ticks(&y_axis),
         colour_bar: Some((bar, ticks(&colours))),
-        legend: vec![note],
+        legend: std::iter::once(note).chain(linear_note).collect(),
     };
     let err = |e: &dyn std::fmt::Display| drawing_error(&path, e);
     let path = png(&path, (1000, 800), |root| {
-        let (top, bottom) = root.split_vertically(770);
+        // A line of words below the chart for each legend note.
+        let (top, bottom) = root.split_vertically(800 - 12 - 18 * text.legend.len() as u32);
         let (plot_area, bar_area) = top.split_horizontally(860);
         let mut chart = axes_chart(&plot_area, &text, (&x_axis, &y_axis), false, &path)?;
         let colour_of = |i: usize, j: usize| {
@@ -199,6 +213,11 @@ fn heatmap(
                 .draw_series(segments.into_iter().map(|s| PathElement::new(s, colour.stroke_width(width))))
                 .map_err(|e| err(&e))?;
         }
+        if let Some(edge) = &linear_edge {
+            chart
+                .draw_series(edge.iter().map(|s| PathElement::new(s.clone(), COLORS[1].stroke_width(3))))
+                .map_err(|e| err(&e))?;
+        }
         // With draws, each cell's count of passing runs says it (a dot would cover it).
         let dots = (0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).filter(|&(i, j)| !sampled && passes(i, j));
         let centre = |i: usize, j: usize| ((ex[i] + ex[i + 1]) / 2.0, (ey[j] + ey[j + 1]) / 2.0);
@@ -215,9 +234,10 @@ fn heatmap(
             });
             chart.draw_series(counts).map_err(|e| err(&e))?;
         }
-        bottom
-            .draw(&Text::new(text.legend[0].as_str(), (100, 5), ("sans-serif", 14).into_font()))
-            .map_err(|e| err(&e))?;
+        for (k, line) in text.legend.iter().enumerate() {
+            let at = (100, 5 + 18 * k as i32);
+            bottom.draw(&Text::new(line.as_str(), at, ("sans-serif", 14).into_font())).map_err(|e| err(&e))?;
+        }
         colour_bar(&bar_area, &colours, &text.colour_bar.as_ref().expect("a heatmap's").0, &path)
     })?;
     Ok(Plotted { path, text })

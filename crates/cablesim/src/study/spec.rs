@@ -88,6 +88,20 @@ pub struct StudySpec {
     pub pass: Vec<CriterionSpec>,
     #[serde(default, rename = "plot", skip_serializing_if = "Vec::is_empty")]
     pub plots: Vec<PlotSpec>,
+    /// Where `linear_abscissa` metrics linearize each run's system.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear: Option<LinearSpec>,
+}
+
+/// The linearization of `linear_abscissa` metrics: at the state reached at `at` (default: the start), the
+/// components `sampled` (names or patterns) sampled at their step, the others continuous.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearSpec {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at: Option<f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sampled: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -153,6 +167,19 @@ pub enum Reduction {
     Final,
     /// The first time some |value| exceeds `bound`; not measured if none ever does.
     FirstTimePast,
+    /// Not of a run: the system linearized at `[linear] at` (`cablesim linearize`), the largest real part of its
+    /// eigenvalues (1/s; below 0: stable), or for a sampled loop the largest modulus (below 1: stable).
+    LinearAbscissa,
+    /// Not of a run either: the smallest damping ratio among the linearized loop's modes (below 0: a growing
+    /// oscillation; small: a ringing one).
+    LinearDamping,
+}
+
+impl Reduction {
+    /// Of the linearization, not of a run's rows.
+    pub fn is_linear(self) -> bool {
+        matches!(self, Reduction::LinearAbscissa | Reduction::LinearDamping)
+    }
 }
 
 impl Reduction {
@@ -165,6 +192,8 @@ impl Reduction {
             Reduction::Mean => "mean",
             Reduction::Final => "final",
             Reduction::FirstTimePast => "first_time_past",
+            Reduction::LinearAbscissa => "linear_abscissa",
+            Reduction::LinearDamping => "linear_damping",
         }
     }
 }
@@ -174,7 +203,8 @@ impl Reduction {
 pub struct MetricSpec {
     /// Its column in runs.csv.
     pub name: String,
-    /// `component.variable` names or patterns (`*` any run of characters, `?` one).
+    /// `component.variable` names or patterns (`*` any run of characters, `?` one); none for `linear_abscissa`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub variables: Vec<String>,
     pub reduce: Reduction,
     /// For `first_time_past`: the bound on |value|.
@@ -237,6 +267,10 @@ pub struct PlotSpec {
     /// The file name (default: `<kind>_<metric>.png`, with the variant for heatmaps).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
+    /// Heatmaps: a `linear_abscissa` metric whose stable region (below 0, or below 1 for a sampled loop) is
+    /// outlined over the map, the linear picture beside the simulated one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear_boundary: Option<String>,
 }
 
 impl StudySpec {
@@ -318,6 +352,7 @@ impl StudySpec {
         }
         self.tolerance = own.tolerance.or(self.tolerance);
         self.solver = own.solver.or(self.solver);
+        self.linear = own.linear.or(self.linear);
         self
     }
 
