@@ -12,6 +12,7 @@
 // `!(x > 0.0)` is deliberate: unlike `x <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod conditions;
 mod cross_check;
 mod merge;
 mod paper;
@@ -58,6 +59,10 @@ const USAGE: &str = "usage: cargo xtask <command>
                 each robot file's scenario in the core under the rigid law alone and the composite law (Figs.
                 2-4's analogues): errors, tensions, CSVs and the robot drawn in 3-D, into DIR/<robot>/ (default
                 out/robots; the shipped spatial robots when no file is given)
+  paper-conditions [--out DIR]
+                the paper's sufficient conditions (Lemma 1, Theorem 1, Lemma 2, Theorem 3) for its robot and
+                gains, every quantity printed, and over study 2's K-Kd grid beside the simulated and linear
+                verdicts: DIR/conditions.csv and DIR/conditions_K_Kd.png (default out/paper_conditions)
   robot-from-caspr BODIES.xml CABLES.xml --rest REST.toml [--name NAME] --out ROBOT.toml
                 CASPR's model files as a robot file; REST.toml gives what CASPR does not (drums, cable
                 stiffness, controller, trajectory)
@@ -680,6 +685,7 @@ fn main() -> ExitCode {
         Some("descriptions") => descriptions(),
         Some("robot-from-caspr") => robots::from_caspr(&args[1..]).map(|p| println!("wrote {}", p.display())),
         Some("robot-figures") => robot_figures(&args[1..]),
+        Some("paper-conditions") => conditions::paper_conditions(&args[1..]),
         Some("wheel") => wheel().map(|w| println!("wrote {}", w.display())),
         Some("test") => test(),
         Some("paper") => paper(&args[1..]),

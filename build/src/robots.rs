@@ -222,11 +222,11 @@ pub fn from_caspr(args: &[String]) -> Result<PathBuf, String> {
 mod tests {
     use super::*;
 
-    /// examples/robots/<robot>.toml are what `fmu --robot` writes beside each shipped spatial robot's system.
+    /// examples/robots/<robot>.toml are what `fmu --robot` writes beside each shipped robot's system.
     #[test]
     fn the_shipped_scenario_specs_are_the_generated_ones() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        for name in ["ipanema1", "cogiro"] {
+        for name in ["kntu_planar", "ipanema1", "cogiro"] {
             let robot = Robot::load(&root.join(format!("robots/{name}.toml"))).unwrap();
             let shipped = std::fs::read_to_string(root.join(format!("examples/robots/{name}.toml"))).unwrap();
             assert_eq!(scenario_spec(&robot, &format!("../../target/fmu/{name}/{name}.ssp")), shipped, "{name}");

@@ -66,8 +66,15 @@ impl<const N: usize> SpatialPlantParams<N> {
     }
 }
 
+/// How fast a quaternion off unit norm is pulled back (1/s): dq/dt gains k (1 - |q|^2) q, which is zero on the unit
+/// sphere, so the motion is unchanged. Without it |q| is a conserved quantity of the equations (every use
+/// normalises q, so nothing depends on it): a zero eigenvalue of every linearization, which no stability verdict
+/// could get past. With it that direction decays at 2k = 100 1/s: faster than the motion's slow modes (so it never
+/// decides a verdict) and slower than the cable-drum modes (so it adds no stiffness).
+pub const QUATERNION_NORM_RATE: f64 = 50.0;
+
 /// (p, q, v, omega, motor angles, motor rates). The quaternion is kept as integrated (its norm drifts only by
-/// rounding and the solver's error); every use normalises it.
+/// rounding and the solver's error, and is pulled back at [`QUATERNION_NORM_RATE`]); every use normalises it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpatialState<const N: usize> {
     pub position: Vector3<f64>,
@@ -193,7 +200,8 @@ impl<const N: usize> SpatialElasticPlant<N> {
         .component_div(&p.motor_inertia);
         Ok(SpatialState {
             position: state.velocity,
-            orientation: quaternion_rate(&state.orientation, &state.angular_velocity),
+            orientation: quaternion_rate(&state.orientation, &state.angular_velocity)
+                + state.orientation * (QUATERNION_NORM_RATE * (1.0 - state.orientation.norm_squared())),
             velocity: accel.fixed_rows::<3>(0).into_owned(),
             angular_velocity: accel.fixed_rows::<3>(3).into_owned(),
             motor_angles: state.motor_rates,

@@ -215,6 +215,30 @@ fn the_closed_form_checks_a_single_run_study() {
     assert!((x - exact).abs() < 1e-10, "{x} vs {exact}");
 }
 
+/// Linear metrics over a grid of the damping c of `b` (never a's 0.5: equal modes coupled one way make a defective
+/// A, whose eigenvalues no algorithm finds to better than the root of the rounding), with no simulation: a drives
+/// b one way, so the loop's modes are each mass-spring's own, s^2 + c s + k = 0 (m = 1); the largest real part is -min(c_a, c_b) / 2 while
+/// both are underdamped, and the smallest damping ratio c / (2 sqrt(k)) of the lighter-damped one.
+#[test]
+fn linear_metrics_of_a_study_are_the_closed_form_of_its_modes_without_a_run() {
+    let w = scratch("linear-study");
+    let study = "system = \"coupled\"\nstop = 3.0\nstep = 0.001\n[linear]\nat = 0.0\n[[parameter]]\nname = \"b.c\"\nvalues = [0.1, 1.0, 2.0]\n[[metric]]\nname = \"abscissa\"\nreduce = \"linear_abscissa\"\n[[metric]]\nname = \"damping\"\nreduce = \"linear_damping\"\n";
+    let spec = write_study(&w.0, study);
+    let (code, _, stderr) = cablesim(&["sweep", path(&spec), "--out", "out", "--no-plots"], &w.0);
+    assert_eq!(code, 0, "{stderr}");
+    let (header, table) = rows(&w.0.join("out/runs.csv"));
+    assert_eq!(table.len(), 3);
+    for (row, c_b) in table.iter().zip([0.1f64, 1.0, 2.0]) {
+        let abscissa: f64 = cell(&header, row, "abscissa").parse().unwrap();
+        let damping: f64 = cell(&header, row, "damping").parse().unwrap();
+        let c = c_b.min(0.5);
+        assert!((abscissa + c / 2.0).abs() < 1e-9, "c_b = {c_b}: {abscissa}");
+        assert!((damping - c / 4.0).abs() < 1e-9, "c_b = {c_b}: {damping}");
+        // Nothing was simulated: the row ends at the operating point.
+        assert_eq!(cell(&header, row, "end_time"), "0.0");
+    }
+}
+
 #[test]
 fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
     let w = scratch("study-bad");
@@ -230,6 +254,18 @@ fn a_spec_that_cannot_be_right_is_refused_naming_the_file_and_the_field() {
         (
             "[[metric]]\nname = \"m\"\nvariables = [\"b.xx\"]\nreduce = \"max\"\n".into(),
             "metric[0] (m).variables[0]: b has no variable xx (did you mean x, x0?)",
+        ),
+        (
+            "[[metric]]\nname = \"m\"\nvariables = [\"b.x\"]\nreduce = \"linear_abscissa\"\n".into(),
+            "metric[0] (m).variables: linear_abscissa reads no variables: it is the linearized loop's",
+        ),
+        (
+            "[[metric]]\nname = \"m\"\nreduce = \"linear_damping\"\nafter = 0.5\n".into(),
+            "linear_damping takes no bound, after or before",
+        ),
+        (
+            format!("{metric}[[plot]]\nkind = \"heatmap\"\nmetric = \"m\"\nlinear_boundary = \"m\"\n"),
+            "plot[0].linear_boundary: outlines a linear_abscissa metric on a heatmap; m is max_abs",
         ),
         (
             "[[metric]]\nname = \"m\"\nvariables = [\"b.x\"]\nreduce = \"first_time_past\"\n".into(),

@@ -358,9 +358,9 @@ proptest! {
     }
 
     #[test]
-    fn sweep_specs(seed in any::<u64>(), which in 0usize..5) {
+    fn sweep_specs(seed in any::<u64>(), which in 0usize..6) {
         thread_local! { static DIR: PathBuf = scratch("fuzz-sweep"); }
-        let specs = ["monte_carlo", "stability_K_Kd", "stability_KP_Kd", "drives_bandwidth_voltage", "sensors_resolution_delay"];
+        let specs = ["monte_carlo", "stability_K_Kd", "stability_KP_Kd", "drives_bandwidth_voltage", "sensors_resolution_delay", "linear_K_Kd"];
         let text = std::fs::read_to_string(root().join(format!("examples/sweeps/{}.toml", specs[which]))).unwrap();
         // Every spec runs against the extracted CableRobot.ssp (the others' systems are not built here).
         // The paper spec they include is found where it is.

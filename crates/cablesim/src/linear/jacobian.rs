@@ -25,6 +25,9 @@ pub enum Method {
 impl Method {
     pub fn describe(&self) -> String {
         match self {
+            Method::Exact { agreement } if *agreement > KINK => format!(
+                "exact (the FMU's directional derivatives), but central differences differ by {agreement:.1e}: the model is not differentiable at this operating point (a switch, a limit or a tie there), and the exact derivative is one side's"
+            ),
             Method::Exact { agreement } => {
                 format!("exact (the FMU's directional derivatives; central differences agree to {agreement:.1e})")
             }
@@ -32,6 +35,10 @@ impl Method {
         }
     }
 }
+
+/// Exact and central differences further apart than this (relative) say the model has a kink at the point: their
+/// rounding and truncation errors are 1e-10 or so where it is smooth.
+pub const KINK: f64 = 1e-4;
 
 /// A component's A, B, C, D and how they were found.
 #[derive(Debug, Clone)]
