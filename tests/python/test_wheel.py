@@ -6,6 +6,7 @@ bad input raises the exception class with its facts and writes nothing; the GIL 
 progress is reported, and Ctrl-C stops it cleanly; a Dask sweep whose workers are sent the system's bytes (the
 client's copy removed before they run) equals the local one, and a worker of another version is refused."""
 
+import json
 import os
 import pathlib
 import signal
@@ -107,6 +108,36 @@ def test_cablesim_sweep_gives_what_the_command_line_writes(venv, outside, cables
                          text=True)
     assert cli.returncode == 0, cli.stderr
     assert (outside / "runs.csv").read_bytes() == (outside / "out" / "runs.csv").read_bytes()
+
+
+def test_cablesim_linearize_gives_what_the_command_line_writes(venv, outside, cablesim):
+    """The paper loop linearized in-process equals `cablesim linearize`'s linearization.json (every matrix to the
+    bit), its matrices numpy arrays named as the JSON names them; a wrong input name raises OptionError."""
+    code = """
+        import json, numpy as np, cablesim, cablerobot
+        l = cablesim.linearize(cablerobot.ssp("CableRobot"), at=2.0, inputs=["plant.Td"], outputs=["plant.y"],
+                               sampled=["controller"])
+        assert l["A"].shape == (17, 17) and l["B"].shape == (17, 3) and l["C"].shape == (1, 17), l["A"].shape
+        assert l["verdict"]["stable"] and l["period"] == 1e-3 and "verdict: stable" in l["summary"]
+        assert np.all(np.abs(l["eigenvalues"]) < 1), l["eigenvalues"]
+        np.save("A.npy", l["A"]); np.save("B.npy", l["B"])
+        try:
+            cablesim.linearize(cablerobot.ssp("CableRobot"), outputs=["plant.yy"])
+        except cablesim.OptionError as e:
+            assert e.option == "--outputs" and "did you mean" in str(e), str(e)
+        else:
+            raise AssertionError("no error")
+        print(cablerobot.ssp("CableRobot"))
+    """
+    result = python_in(venv, code, outside)
+    assert result.returncode == 0, result.stderr
+    ssp = result.stdout.strip().splitlines()[-1]
+    cli = subprocess.run([cablesim, "linearize", ssp, "--at", "2", "--inputs-of", "plant.Td", "--outputs", "plant.y",
+                          "--sampled", "controller", "--out", str(outside / "cli")], capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    written = json.loads((outside / "cli" / "linearization.json").read_text())
+    assert np.array_equal(np.load(outside / "A.npy"), np.array(written["A"]))
+    assert np.array_equal(np.load(outside / "B.npy"), np.array(written["B"]))
 
 
 def test_bad_input_raises_the_class_that_keeps_the_facts_and_writes_nothing(venv, outside):

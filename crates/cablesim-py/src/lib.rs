@@ -330,6 +330,41 @@ fn plan(py: Python<'_>, spec: PathBuf, system: Option<PathBuf>) -> PyResult<Py<P
     Ok(info.unbind())
 }
 
+/// Linearizes a system (one SSP, or FMUs) at an operating point, as `cablesim linearize` does; returns the
+/// linearization as `linearization.json` holds it (text) and the summary `cablesim linearize` prints. The run to
+/// the operating point releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (system, *, at=None, start=None, step=None, step_of=vec![], connections=vec![],
+    parameters=vec![], inputs=vec![], outputs=vec![], sampled=vec![], tolerance=None, solver="dormand-prince",
+    names=vec![]))]
+#[allow(clippy::too_many_arguments)]
+fn linearize(
+    py: Python<'_>,
+    system: Vec<PathBuf>,
+    at: Option<f64>,
+    start: Option<f64>,
+    step: Option<f64>,
+    step_of: Vec<String>,
+    connections: Vec<String>,
+    parameters: Vec<String>,
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+    sampled: Vec<String>,
+    tolerance: Option<f64>,
+    solver: &str,
+    names: Vec<String>,
+) -> PyResult<(String, String)> {
+    let mut run = RunOptions::new(system);
+    (run.start, run.step, run.tolerance, run.solver) = (start, step, tolerance, self::solver(solver)?);
+    (run.step_of, run.connections, run.values, run.names) = (step_of, connections, parameters, names);
+    run.option_names = PYTHON_NAMES;
+    let options = cablesim::linear::LinearizeOptions { at, inputs, outputs, sampled };
+    let l = py.detach(|| cablesim::linear::linearize(&run, &options, &mut |_| {})).map_err(|e| to_python(py, e))?;
+    let json = serde_json::to_string(&cablesim::linear::output::json(&l))
+        .map_err(|e| CablesimError::new_err(format!("the linearization as JSON: {e}")))?;
+    Ok((json, cablesim::linear::output::summary(&l)))
+}
+
 /// The variables of an FMU, or of a system's components and its connections, as `cablesim info` prints them.
 #[pyfunction]
 fn info(py: Python<'_>, path: PathBuf) -> PyResult<String> {
@@ -354,5 +389,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(resolved, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(linearize, m)?)?;
     Ok(())
 }

@@ -4,7 +4,9 @@
     result, status = cablesim.run(cablerobot.ssp("CableRobot"), stop=20.0, outputs=["plant.y", "controller.e_*"])
     result["plant.y"]          # a numpy structured array: "time", then one field per recorded variable
 
-`run` takes what `cablesim run` takes, as keywords; it equals the command line's run to the last bit. Errors are
+`run` takes what `cablesim run` takes, as keywords; it equals the command line's run to the last bit. `linearize`
+gives the system's linear model at an operating point (A, B, C, D as numpy arrays, the eigenvalues, the modes and
+the verdict), as `cablesim linearize` does. Errors are
 `CablesimError` and its subclasses, which keep the facts: `FmuError` (`instance`, `function`, `status`, `log`),
 `OptionError` (`option`, `value`), `SpecError` (`file`, `field`), `FileError` (`path`); every one has `headline`.
 The run releases the GIL; Ctrl-C stops it cleanly and raises KeyboardInterrupt.
@@ -21,7 +23,7 @@ import numpy as np
 from ._native import CablesimError, FileError, FmuError, OptionError, SpecError, __version__
 from . import _native
 
-__all__ = ["run", "sweep", "info", "CablesimError", "FmuError", "OptionError", "SpecError", "FileError", "__version__"]
+__all__ = ["run", "sweep", "info", "linearize", "CablesimError", "FmuError", "OptionError", "SpecError", "FileError", "__version__"]
 
 
 def _option_error(option, value, message):
@@ -218,3 +220,53 @@ def sweep(spec, *, system=None, threads=0, runs=None, progress=None):
                                            threads=int(threads), runs=None if runs is None else tuple(runs),
                                            progress=callback)
     return _runs_table(runs_csv), json.loads(summary_json)
+
+
+def linearize(system, *, at=None, inputs=(), outputs=(), sampled=(), parameters=None, start=None, step=None,
+              step_of=None, connections=None, tolerance=None, solver="dormand-prince", names=None):
+    """Linearizes `system` (an SSP path, or FMU paths) at the state it reaches at `at` (default: its start), as
+    `cablesim linearize` does, and returns a dict:
+
+    A, B, C, D: numpy arrays of the closed loop (x[k+1] = A x[k] + ... where `sampled` names components, sampled
+    at their step); states, inputs, outputs: their names (component.variable); eigenvalues: a complex array;
+    modes: each with re, im, pair, frequency_hz, damping and its dominant states; verdict: stable, abscissa (the
+    largest real part, or |z|), margin and its text; components: how each was linearized; operating_point;
+    period (None: continuous); summary: what `cablesim linearize` prints.
+
+    inputs: external inputs (the columns of B and D), outputs: the rows of C and D, each component.variable.
+    """
+    paths = [os.fspath(p) for p in (system if isinstance(system, (list, tuple)) else [system])]
+    for path in paths:
+        if not os.path.exists(path):
+            e = FileError(f"{path}: no such file or folder")
+            e.path, e.headline = path, f"{path}: no such file or folder"
+            raise e
+
+    def as_list(value):
+        return [value] if isinstance(value, str) else list(value or [])
+
+    for name, value in (("at", at), ("start", start), ("step", step), ("tolerance", tolerance)):
+        if value is not None and not (isinstance(value, numbers.Real) and not isinstance(value, bool)):
+            raise _option_error(name, repr(value), "a number")
+    text, summary = _native.linearize(
+        paths,
+        at=None if at is None else float(at),
+        start=None if start is None else float(start),
+        step=None if step is None else float(step),
+        step_of=[f"{c}={_value_text(c, s)}" for c, s in (step_of or {}).items()],
+        connections=as_list(connections),
+        parameters=[f"{k}={_value_text(k, v)}" for k, v in (parameters or {}).items()],
+        inputs=as_list(inputs),
+        outputs=as_list(outputs),
+        sampled=as_list(sampled),
+        tolerance=None if tolerance is None else float(tolerance),
+        solver=solver,
+        names=list(names or []),
+    )
+    result = json.loads(text)
+    for key, rows, columns in (("A", "states", "states"), ("B", "states", "inputs"), ("C", "outputs", "states"),
+                               ("D", "outputs", "inputs")):
+        result[key] = np.array(result[key], dtype=float).reshape(len(result[rows]), len(result[columns]))
+    result["eigenvalues"] = np.array([complex(e["re"], e["im"]) for e in result["eigenvalues"]])
+    result["summary"] = summary
+    return result
