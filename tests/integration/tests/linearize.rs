@@ -98,6 +98,9 @@ fn an_algebraic_loop_is_refused_naming_its_connections_and_bad_names_name_the_op
         .unwrap_err()
         .to_string();
     assert!(err.contains("--sampled pp") && err.contains("did you mean p"), "{err}");
+    let before = LinearizeOptions { at: Some(-1.0), ..Default::default() };
+    let err = linearize(&open, &before, &mut |_| {}).unwrap_err().to_string();
+    assert!(err.starts_with("--at -1: the operating point must be at or after the start"), "{err}");
     // Through a feedthrough with no loop: the spring closed by y = u, x'' = x - k x - c v.
     let l = linearized(&open, &LinearizeOptions::default());
     assert_close(&eigenvalues(&l), &oscillator_roots(1.0, 0.5, &[3.0]), 1e-9);

@@ -106,6 +106,10 @@ pub fn linearize(run: &RunOptions, options: &LinearizeOptions, note: &mut dyn Fn
     // The run goes to the operating point; a stop time given for it would be a question this does not answer.
     run.stop = Some(options.at.or(run.start).unwrap_or(0.0));
     let (spec, _ssp) = run.system_spec(note)?;
+    if let Some(at) = options.at.filter(|at| !(*at >= spec.start && at.is_finite())) {
+        let why = format!("the operating point must be at or after the start, t = {}", spec.start);
+        return Err(Error::option("--at", &at.to_string(), why));
+    }
     let fmus = open_fmus(&spec)?;
     linearize_spec(spec, &fmus, options)
 }
@@ -115,11 +119,7 @@ pub fn linearize(run: &RunOptions, options: &LinearizeOptions, note: &mut dyn Fn
 pub fn linearize_spec(mut spec: SystemSpec, fmus: &[Rc<Fmu>], options: &LinearizeOptions) -> Result<Linearization> {
     let at = options.at.unwrap_or(spec.start);
     if !(at >= spec.start) || !at.is_finite() {
-        return Err(Error::option(
-            "--at",
-            &at.to_string(),
-            format!("the operating point must be at or after the start, t = {}", spec.start),
-        ));
+        return Err(fail!("the operating point t = {at} is not at or after the start, t = {}", spec.start));
     }
     spec.stop = at;
     for (c, fmu) in spec.components.iter_mut().zip(fmus) {
