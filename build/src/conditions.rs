@@ -5,9 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use cablerobot::control::conditions::{bounds, evaluate, Bounds, Conditions, Gains};
-use cablerobot::control::{Reference, ReferenceSample};
-use cablerobot::scenario::{paper_controller_params, paper_plant_params};
+use cablerobot::control::conditions::{evaluate, paper_case, Bounds, Conditions, Gains};
+use cablerobot::scenario::paper_plant_params;
 use cablesim::plot::{drawing_error, legend_row, png, Axis, Swatch};
 use cablesim::study::{Plan, RunRow};
 use plotters::prelude::*;
@@ -32,11 +31,7 @@ pub fn paper_conditions(args: &[String]) -> Result<(), String> {
     };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let plant = paper_plant_params();
-    let c = paper_controller_params();
-    // The reference the conditions bound: the paper's, over its 20 s.
-    let reference: Vec<ReferenceSample> = (0..=2000).map(|k| Reference::Paper.sample(k as f64 * 0.01)).collect();
-    let b = bounds(&plant, &reference, 0.0).map_err(|e| e.to_string())?;
-    let gains = Gains { kp: c.kp[0], kv: c.kv[0], ki: c.ki[0], kd: c.kd };
+    let (b, gains) = paper_case().map_err(|e| e.to_string())?;
     let at = |g: &Gains, stiffness: f64| evaluate(&b, g, stiffness, plant.motor_inertia, plant.pulley_radius);
     let paper = at(&gains, plant.stiffness);
     print!("{}", quantities(&b, &gains, &paper));
@@ -235,10 +230,7 @@ mod tests {
     #[test]
     fn the_paper_gains_meet_the_lemmas_and_neither_theorem() {
         let plant = paper_plant_params();
-        let c = paper_controller_params();
-        let reference: Vec<ReferenceSample> = (0..=2000).map(|k| Reference::Paper.sample(k as f64 * 0.01)).collect();
-        let b = bounds(&plant, &reference, 0.0).unwrap();
-        let gains = Gains { kp: c.kp[0], kv: c.kv[0], ki: c.ki[0], kd: c.kd };
+        let (b, gains) = paper_case().unwrap();
         let at = |g: &Gains| evaluate(&b, g, plant.stiffness, plant.motor_inertia, plant.pulley_radius);
         let paper = at(&gains);
         assert!(paper.lemma1 && paper.lemma2 && !paper.rigid_holds() && !paper.elastic_holds(), "{paper:?}");

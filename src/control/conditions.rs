@@ -131,6 +131,16 @@ fn spectral_norm<const N: usize>(a: &nalgebra::SMatrix<f64, N, 3>) -> f64 {
     (a.transpose() * a).symmetric_eigenvalues().max().max(0.0).sqrt()
 }
 
+/// The paper's case: the bounds of its robot over its reference (section IV's trajectory, 20 s sampled every
+/// 10 ms, no disturbance) and its gains.
+pub fn paper_case() -> Result<(Bounds, Gains), ModelError> {
+    let c = crate::scenario::paper_controller_params();
+    let reference: Vec<ReferenceSample> =
+        (0..=2000).map(|k| crate::control::Reference::Paper.sample(k as f64 * 0.01)).collect();
+    let b = bounds(&crate::scenario::paper_plant_params(), &reference, 0.0)?;
+    Ok((b, Gains { kp: c.kp[0], kv: c.kv[0], ki: c.ki[0], kd: c.kd }))
+}
+
 /// The conditions at one mu.
 pub fn at_mu(b: &Bounds, g: &Gains, plant_stiffness: f64, motor_inertia: f64, r: f64, mu: f64) -> Conditions {
     let (kp, kv, ki, m_up, m_lo) = (g.kp, g.kv, g.ki, b.m_upper, b.m_lower);
@@ -208,12 +218,10 @@ pub fn evaluate(b: &Bounds, g: &Gains, plant_stiffness: f64, motor_inertia: f64,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::Reference;
     use crate::scenario::paper_plant_params;
 
     fn paper_bounds() -> Bounds {
-        let reference: Vec<ReferenceSample> = (0..=2000).map(|k| Reference::Paper.sample(k as f64 * 0.01)).collect();
-        bounds(&paper_plant_params(), &reference, 0.0).unwrap()
+        paper_case().unwrap().0
     }
 
     #[test]

@@ -57,6 +57,16 @@ pub enum DistributionRule {
 }
 
 /// The lambdas for which t_min <= t_r + lambda n <= t_max holds for every cable.
+/// One cable's bounds on lambda, [lower, upper]: the lambdas (b - t) / n that bring its tension t + lambda n to
+/// t_min and t_max, ordered by the sign of n; None for a cable lambda cannot move (|n| <= 1e-12).
+fn cable_ends(t: f64, n: f64, bounds: &TensionBounds) -> Option<[f64; 2]> {
+    if n.abs() <= 1e-12 {
+        return None;
+    }
+    let (a, b) = ((bounds.min - t) / n, (bounds.max - t) / n);
+    Some(if n > 0.0 { [a, b] } else { [b, a] })
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TensionInterval {
     pub lower: f64,
@@ -67,18 +77,14 @@ impl TensionInterval {
     pub fn of<const N: usize>(commanded: &SVector<f64, N>, null: &SVector<f64, N>, bounds: &TensionBounds) -> Self {
         let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
         for i in 0..N {
-            let (t, n) = (commanded[i], null[i]);
-            if n.abs() <= 1e-12 {
+            match cable_ends(commanded[i], null[i], bounds) {
+                Some([lo, hi]) => (lower, upper) = (lower.max(lo), upper.min(hi)),
                 // lambda cannot move this cable: the interval is empty unless it already is within bounds.
-                if t < bounds.min || t > bounds.max {
-                    return TensionInterval { lower: f64::INFINITY, upper: f64::NEG_INFINITY };
+                None if commanded[i] < bounds.min || commanded[i] > bounds.max => {
+                    return TensionInterval { lower: f64::INFINITY, upper: f64::NEG_INFINITY }
                 }
-                continue;
+                None => {}
             }
-            let (a, b) = ((bounds.min - t) / n, (bounds.max - t) / n);
-            let (lo, hi) = if n > 0.0 { (a, b) } else { (b, a) };
-            lower = lower.max(lo);
-            upper = upper.min(hi);
         }
         TensionInterval { lower, upper }
     }
@@ -94,21 +100,13 @@ impl TensionInterval {
     ) -> (f64, f64) {
         let (mut lower, mut upper) = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
         for i in 0..N {
-            let (t, n) = (commanded[i], null[i]);
-            if n.abs() <= 1e-12 {
-                continue;
+            let Some([lo, hi]) = cable_ends(commanded[i], null[i], bounds) else { continue };
+            let slope = |end: f64| if end.is_finite() { -(d_commanded[i] + end * d_null[i]) / null[i] } else { 0.0 };
+            if lo > lower.0 {
+                lower = (lo, slope(lo));
             }
-            let end = |b: f64| {
-                let value = (b - t) / n;
-                (value, if value.is_finite() { -(d_commanded[i] + value * d_null[i]) / n } else { 0.0 })
-            };
-            let (a, b) = (end(bounds.min), end(bounds.max));
-            let (lo, hi) = if n > 0.0 { (a, b) } else { (b, a) };
-            if lo.0 > lower.0 {
-                lower = lo;
-            }
-            if hi.0 < upper.0 {
-                upper = hi;
+            if hi < upper.0 {
+                upper = (hi, slope(hi));
             }
         }
         (lower.1, upper.1)

@@ -89,8 +89,9 @@ struct LawPoint<const N: usize> {
     tensions_r: SVector<f64, N>,
     internal_force: f64,
     tensions_feasible: bool,
-    /// The bounds lambda was chosen within: the controller's, or t_min alone where those cannot be met.
-    chosen_in: TensionBounds,
+    /// The interval lambda was chosen in and its bounds: the controller's, or t_min alone where those cannot be
+    /// met.
+    chosen_in: (TensionInterval, TensionBounds),
 }
 
 /// The derivatives of the outputs along a direction of the inputs and integral
@@ -151,12 +152,12 @@ impl<const N: usize> CompositeController<N> {
         let tensions_r = -(pinv * wrench) / p.pulley_radius;
         let interval = TensionInterval::of(&tensions_r, &null, &p.bounds);
         let (internal_force, tensions_feasible, chosen_in) = match interval.choose(p.rule) {
-            Ok(lambda) => (lambda, true, p.bounds),
+            Ok(lambda) => (lambda, true, (interval, p.bounds)),
             // Slack cables are the worse failure: keep t_min and accept exceeding t_max.
             Err(_) => {
                 let lift_bounds = TensionBounds { min: p.bounds.min, max: f64::INFINITY };
                 let lift = TensionInterval::of(&tensions_r, &null, &lift_bounds);
-                (if lift.lower.is_finite() { lift.lower.max(0.0) } else { 0.0 }, false, lift_bounds)
+                (if lift.lower.is_finite() { lift.lower.max(0.0) } else { 0.0 }, false, (lift, lift_bounds))
             }
         };
         Ok(LawPoint {
@@ -221,10 +222,11 @@ impl<const N: usize> CompositeController<N> {
         let (d_pinv, d_null) =
             law.kinematics.pseudo_inverse_and_null_derivatives(&d.pose).ok_or(ModelError::SingularJacobian { pose })?;
         let d_tensions_r = -(d_pinv * law.wrench + law.pinv * d_wrench) / p.pulley_radius;
+        let (interval, bounds) = &law.chosen_in;
         let (d_lower, d_upper) =
-            TensionInterval::derivative(&law.tensions_r, &law.null, &law.chosen_in, &d_tensions_r, &d_null);
+            TensionInterval::derivative(&law.tensions_r, &law.null, bounds, &d_tensions_r, &d_null);
         let d_internal_force = if law.tensions_feasible {
-            TensionInterval::of(&law.tensions_r, &law.null, &p.bounds).choose_derivative(p.rule, d_lower, d_upper)
+            interval.choose_derivative(p.rule, d_lower, d_upper)
         } else if law.internal_force > 0.0 {
             d_lower
         } else {

@@ -69,22 +69,22 @@ enum Command {
     Linearize(LinearizeArgs),
 }
 
+/// The system and how it is set up: what `run` and `linearize` take alike.
 #[derive(Args)]
-#[command(allow_negative_numbers = true)]
-struct LinearizeArgs {
+struct SystemArgs {
     /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
     #[arg(required = true)]
     inputs: Vec<PathBuf>,
-    /// The operating point: the state the system reaches at this time (default: its start).
-    #[arg(long)]
-    at: Option<f64>,
-    /// Start time (default: the system's, else the first FMU's DefaultExperiment startTime, else 0).
+    /// Start time (default: the system's DefaultExperiment startTime, else the first FMU's, else 0).
     #[arg(long)]
     start: Option<f64>,
-    /// The base step of the run to the operating point (and of the components' steps).
+    /// Communication step, the base step of a multi-rate system (default: the system's osp:FixedStepAlgorithm
+    /// baseStepSize, else the first FMU's DefaultExperiment stepSize, else (stop - start) / 500, said when it
+    /// applies).
     #[arg(long)]
     step: Option<f64>,
-    /// One component's own communication step, a multiple of the base step: a sampled component's period.
+    /// One component's own communication step, a multiple of the base step (overrides its osp:StepSizeHint;
+    /// in `linearize`, a sampled component's period).
     #[arg(long = "step-of", value_name = "COMPONENT=SECONDS")]
     step_of: Vec<String>,
     /// A connection between FMUs given on the command line: from_component.var=to_component.var.
@@ -93,6 +93,40 @@ struct LinearizeArgs {
     /// A start value or parameter: component.var=value (or var=value with one FMU).
     #[arg(long = "set", value_name = "C.VAR=VALUE")]
     values: Vec<String>,
+    /// The relative tolerance: the model-exchange solver's (its absolute tolerance is this times each state's
+    /// nominal; default: the strictest DefaultExperiment tolerance of the model-exchange components, else 1e-8), and the one given to each co-simulation FMU's own solver (default: the FMU's
+    /// DefaultExperiment tolerance, as fmpy gives it).
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// The model-exchange solver: dormand-prince (explicit, for models that are not stiff) or bdf (implicit,
+    /// orders 1 to 5, for stiff models such as chemical kinetics or very stiff springs).
+    #[arg(long, value_enum, default_value_t = cablesim::continuous::Solver::DormandPrince)]
+    solver: cablesim::continuous::Solver,
+    /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
+    /// folder name of an extracted FMU).
+    #[arg(long = "name", value_name = "NAME")]
+    names: Vec<String>,
+}
+
+impl SystemArgs {
+    /// These options as the library takes them, every other one at its default.
+    fn run_options(&self) -> RunOptions {
+        let mut o = RunOptions::new(self.inputs.clone());
+        (o.start, o.step, o.step_of) = (self.start, self.step, self.step_of.clone());
+        (o.connections, o.values) = (self.connections.clone(), self.values.clone());
+        (o.tolerance, o.solver, o.names) = (self.tolerance, self.solver, self.names.clone());
+        o
+    }
+}
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+struct LinearizeArgs {
+    #[command(flatten)]
+    system: SystemArgs,
+    /// The operating point: the state the system reaches at this time (default: its start).
+    #[arg(long)]
+    at: Option<f64>,
     /// External inputs, the columns of B and D (comma separated component.var; an array's name takes every
     /// element): inputs no connection feeds.
     #[arg(long, value_delimiter = ',')]
@@ -108,15 +142,6 @@ struct LinearizeArgs {
     /// first of each, when both are given).
     #[arg(long, value_name = "INPUT,OUTPUT")]
     bode: Option<String>,
-    /// The model-exchange solver's relative tolerance on the way to the operating point.
-    #[arg(long)]
-    tolerance: Option<f64>,
-    /// The model-exchange solver on the way there.
-    #[arg(long, value_enum, default_value_t = cablesim::continuous::Solver::DormandPrince)]
-    solver: cablesim::continuous::Solver,
-    /// The component name of each FMU, in the order of the FMUs.
-    #[arg(long = "name", value_name = "NAME")]
-    names: Vec<String>,
     /// Folder for A.csv, B.csv, C.csv, D.csv, linearization.json, poles.png and bode.csv/bode.png.
     #[arg(long, default_value = "linearization")]
     out: PathBuf,
@@ -186,24 +211,12 @@ struct SweepArgs {
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
 struct RunArgs {
-    /// An .ssp/.ssd/system folder, or one or more .fmu files (or extracted FMU folders).
-    #[arg(required = true)]
-    inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
     /// Stop time (default: the system's DefaultExperiment stopTime, else the first FMU's, else start + 1 s, said
     /// when it applies).
     #[arg(long)]
     stop: Option<f64>,
-    /// Start time (default: the system's DefaultExperiment startTime, else the first FMU's, else 0).
-    #[arg(long)]
-    start: Option<f64>,
-    /// Communication step, the base step of a multi-rate system (default: the system's osp:FixedStepAlgorithm
-    /// baseStepSize, else the first FMU's DefaultExperiment stepSize, else (stop - start) / 500, said when it
-    /// applies).
-    #[arg(long)]
-    step: Option<f64>,
-    /// One component's own communication step, a multiple of the base step (overrides its osp:StepSizeHint).
-    #[arg(long = "step-of", value_name = "COMPONENT=SECONDS")]
-    step_of: Vec<String>,
     /// Jacobi stepping instead of Gauss-Seidel.
     #[arg(long, conflicts_with = "sampled")]
     jacobi: bool,
@@ -211,12 +224,6 @@ struct RunArgs {
     /// feedthrough does not settle (to reproduce their runs).
     #[arg(long)]
     sampled: bool,
-    /// A connection between FMUs given on the command line: from_component.var=to_component.var.
-    #[arg(long = "connect", value_name = "A.OUT=B.IN")]
-    connections: Vec<String>,
-    /// A start value or parameter: component.var=value (or var=value with one FMU).
-    #[arg(long = "set", value_name = "C.VAR=VALUE")]
-    values: Vec<String>,
     /// Input signals over time, the FMI cross-check's <Model>_in.csv: a "time" column, then one column per input
     /// (component.var, or var with one FMU). Continuous Reals are interpolated linearly; discrete Reals, Integers
     /// and Booleans held; both ends held. Set at every communication point, before the step from it.
@@ -245,19 +252,6 @@ struct RunArgs {
     /// states together with its own variable-step solver, locating their events; the others co-simulate.
     #[arg(long = "model-exchange", value_name = "COMPONENTS", value_delimiter = ',')]
     model_exchange: Vec<String>,
-    /// The relative tolerance: the model-exchange solver's (its absolute tolerance is this times each state's
-    /// nominal; default: the strictest DefaultExperiment tolerance of the model-exchange components, else 1e-8), and the one given to each co-simulation FMU's own solver (default: the FMU's
-    /// DefaultExperiment tolerance, as fmpy gives it).
-    #[arg(long)]
-    tolerance: Option<f64>,
-    /// The model-exchange solver: dormand-prince (explicit, for models that are not stiff) or bdf (implicit,
-    /// orders 1 to 5, for stiff models such as chemical kinetics or very stiff springs).
-    #[arg(long, value_enum, default_value_t = cablesim::continuous::Solver::DormandPrince)]
-    solver: cablesim::continuous::Solver,
-    /// The component name of each FMU, in the order of the FMUs (default: the file name without `.fmu`, or the
-    /// folder name of an extracted FMU).
-    #[arg(long = "name", value_name = "NAME")]
-    names: Vec<String>,
     /// Name components after their FMU's modelIdentifier instead of their file.
     #[arg(long)]
     identifier_names: bool,
@@ -298,31 +292,23 @@ fn preload(libs: &[PathBuf]) -> Result<()> {
 /// The command line's run options as the library takes them.
 fn run_options(args: &RunArgs) -> Result<RunOptions> {
     Ok(RunOptions {
-        inputs: args.inputs.clone(),
-        start: args.start,
         stop: args.stop,
-        step: args.step,
-        step_of: args.step_of.clone(),
         schedule: match (args.jacobi, args.sampled) {
             (true, _) => Schedule::Jacobi,
             (_, true) => Schedule::Sampled,
             _ => Schedule::GaussSeidel,
         },
-        connections: args.connections.clone(),
-        values: args.values.clone(),
         input: args.input.as_deref().map(cablesim::input::InputTable::read).transpose()?,
         outputs: args.outputs.clone(),
         output_interval: args.output_interval,
         log_all: args.log,
         model_exchange: args.model_exchange.clone(),
-        tolerance: args.tolerance,
-        solver: args.solver,
-        names: args.names.clone(),
         identifier_names: args.identifier_names,
         on_discard: if args.allow_discard { OnDiscard::HoldComponent } else { OnDiscard::EndRun },
         allow_nonfinite: args.allow_nonfinite,
         event_rows: args.event_rows,
         option_names: cablesim::run::CLI_NAMES,
+        ..args.system.run_options()
     })
 }
 
@@ -425,9 +411,7 @@ fn run(args: RunArgs) -> Result<()> {
 }
 
 fn linearize(args: LinearizeArgs) -> Result<()> {
-    let mut run = RunOptions::new(args.inputs.clone());
-    (run.start, run.step, run.tolerance, run.solver) = (args.start, args.step, args.tolerance, args.solver);
-    (run.step_of, run.connections, run.values, run.names) = (args.step_of, args.connections, args.values, args.names);
+    let run = args.system.run_options();
     let options = cablesim::linear::LinearizeOptions {
         at: args.at,
         inputs: args.inputs_of,

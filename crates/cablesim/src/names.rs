@@ -50,6 +50,16 @@ pub fn select(text: &str, components: &[(&str, &ModelDescription)]) -> Result<Ve
     Ok(found)
 }
 
+/// The indices of the component `names` that `pattern` ([`matches`]) names, or, where it names none, why: "no
+/// component is named P (did you mean Q?)", for the caller to put beside its option or field.
+pub fn matching_components(pattern: &str, names: &[&str]) -> std::result::Result<Vec<usize>, String> {
+    let found: Vec<usize> = (0..names.len()).filter(|&k| matches(pattern, names[k])).collect();
+    if found.is_empty() {
+        return Err(format!("no component is named {pattern}{}", did_you_mean(pattern, names.iter().copied())));
+    }
+    Ok(found)
+}
+
 /// An FMI 3.0 Clock: no value to read between its ticks, so never recorded.
 pub fn is_clock(v: &ScalarVariable) -> bool {
     Kind::of(v) == Kind::Clock

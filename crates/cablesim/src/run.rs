@@ -11,6 +11,7 @@ use crate::cli::{check_component_name, component_name, finite_time, qualified, s
 use crate::error::{Error, Result};
 use crate::info::is_system;
 use crate::input::InputTable;
+use crate::names::matching_components;
 use crate::ssp::SspSystem;
 use crate::system::{ComponentSpec, ConnectionSpec, OnDiscard, Outputs, Schedule, System, SystemSpec};
 
@@ -175,14 +176,10 @@ impl RunOptions {
         }
         for pattern in &self.model_exchange {
             let pattern = pattern.trim();
-            let mut found = false;
-            for c in components.iter_mut().filter(|c| crate::names::matches(pattern, &c.name)) {
-                c.interface = fmi_import::instance::Interface::ModelExchange;
-                found = true;
-            }
-            if !found {
-                let hint = crate::names::did_you_mean(pattern, names.iter().copied());
-                return Err(Error::option(o.model_exchange, pattern, format!("no component is named {pattern}{hint}")));
+            let found =
+                matching_components(pattern, &names).map_err(|why| Error::option(o.model_exchange, pattern, why))?;
+            for k in found {
+                components[k].interface = fmi_import::instance::Interface::ModelExchange;
             }
         }
         if let Some(t) = self.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {

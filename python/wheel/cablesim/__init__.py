@@ -90,6 +90,35 @@ def _input_csv(inputs):
     return "\n".join(lines) + "\n"
 
 
+def _system_paths(system):
+    """The system's paths (one SSP, or one FMU or a list of them), each refused as FileError if it is not there."""
+    paths = [os.fspath(p) for p in (system if isinstance(system, (list, tuple)) else [system])]
+    for path in paths:
+        if not os.path.exists(path):
+            e = FileError(f"{path}: no such file or folder")
+            e.path, e.headline = path, f"{path}: no such file or folder"
+            raise e
+    return paths
+
+
+def _as_list(value):
+    return [value] if isinstance(value, str) else list(value or [])
+
+
+def _numbers(**values):
+    """Each keyword as a float (None kept), refused as OptionError where it is no number."""
+    for name, value in values.items():
+        if value is not None and not (isinstance(value, numbers.Real) and not isinstance(value, bool)):
+            raise _option_error(name, repr(value), "a number")
+    return {name: None if value is None else float(value) for name, value in values.items()}
+
+
+def _settings(step_of, parameters):
+    """step_of and parameters as the `component=seconds` and `component.var=value` texts cablesim reads."""
+    return ([f"{c}={_value_text(c, s)}" for c, s in (step_of or {}).items()],
+            [f"{k}={_value_text(k, v)}" for k, v in (parameters or {}).items()])
+
+
 def _progress_callback(progress):
     """A callable as it is, True as a tqdm bar (None without tqdm), None as no progress."""
     if progress is not True:
@@ -122,34 +151,25 @@ def run(system, *, stop=None, start=None, step=None, outputs=None, parameters=No
     schedule: "gauss-seidel", "jacobi" or "sampled"; step_of: {"controller": 0.01}; connections:
     ["a.y=b.u", ...]; progress: a callable(time, fraction), or True for a tqdm bar (when tqdm is installed).
     """
-    inputs_list = [os.fspath(p) for p in (system if isinstance(system, (list, tuple)) else [system])]
-    for path in inputs_list:
-        if not os.path.exists(path):
-            e = FileError(f"{path}: no such file or folder")
-            e.path, e.headline = path, f"{path}: no such file or folder"
-            raise e
+    inputs_list = _system_paths(system)
     if isinstance(outputs, str):
         outputs = [outputs]
-    def as_list(value):
-        return [value] if isinstance(value, str) else list(value or [])
-
-    for name, value in (("stop", stop), ("start", start), ("step", step), ("tolerance", tolerance)):
-        if value is not None and not (isinstance(value, numbers.Real) and not isinstance(value, bool)):
-            raise _option_error(name, repr(value), "a number")
+    times = _numbers(start=start, stop=stop, step=step, tolerance=tolerance)
+    step_of, parameters = _settings(step_of, parameters)
     names_out, data, status = _native.run(
         inputs_list,
-        start=None if start is None else float(start),
-        stop=None if stop is None else float(stop),
-        step=None if step is None else float(step),
-        step_of=[f"{c}={_value_text(c, s)}" for c, s in (step_of or {}).items()],
+        start=times["start"],
+        stop=times["stop"],
+        step=times["step"],
+        step_of=step_of,
         schedule=schedule,
-        connections=as_list(connections),
-        parameters=[f"{k}={_value_text(k, v)}" for k, v in (parameters or {}).items()],
+        connections=_as_list(connections),
+        parameters=parameters,
         input_csv=None if inputs is None else _input_csv(inputs),
         outputs=None if outputs is None else list(outputs),
         output_interval=int(output_interval),
-        model_exchange=as_list(model_exchange),
-        tolerance=None if tolerance is None else float(tolerance),
+        model_exchange=_as_list(model_exchange),
+        tolerance=times["tolerance"],
         solver=solver,
         names=list(names or []),
         allow_discard=bool(allow_discard),
@@ -235,31 +255,21 @@ def linearize(system, *, at=None, inputs=(), outputs=(), sampled=(), parameters=
 
     inputs: external inputs (the columns of B and D), outputs: the rows of C and D, each component.variable.
     """
-    paths = [os.fspath(p) for p in (system if isinstance(system, (list, tuple)) else [system])]
-    for path in paths:
-        if not os.path.exists(path):
-            e = FileError(f"{path}: no such file or folder")
-            e.path, e.headline = path, f"{path}: no such file or folder"
-            raise e
-
-    def as_list(value):
-        return [value] if isinstance(value, str) else list(value or [])
-
-    for name, value in (("at", at), ("start", start), ("step", step), ("tolerance", tolerance)):
-        if value is not None and not (isinstance(value, numbers.Real) and not isinstance(value, bool)):
-            raise _option_error(name, repr(value), "a number")
+    paths = _system_paths(system)
+    times = _numbers(at=at, start=start, step=step, tolerance=tolerance)
+    step_of, parameters = _settings(step_of, parameters)
     text, summary = _native.linearize(
         paths,
-        at=None if at is None else float(at),
-        start=None if start is None else float(start),
-        step=None if step is None else float(step),
-        step_of=[f"{c}={_value_text(c, s)}" for c, s in (step_of or {}).items()],
-        connections=as_list(connections),
-        parameters=[f"{k}={_value_text(k, v)}" for k, v in (parameters or {}).items()],
-        inputs=as_list(inputs),
-        outputs=as_list(outputs),
-        sampled=as_list(sampled),
-        tolerance=None if tolerance is None else float(tolerance),
+        at=times["at"],
+        start=times["start"],
+        step=times["step"],
+        step_of=step_of,
+        connections=_as_list(connections),
+        parameters=parameters,
+        inputs=_as_list(inputs),
+        outputs=_as_list(outputs),
+        sampled=_as_list(sampled),
+        tolerance=times["tolerance"],
         solver=solver,
         names=list(names or []),
     )

@@ -211,12 +211,7 @@ impl Stack {
         let [ac, bc, cc, dc] = self.diagonal(|b| !b.sampled);
         let inner = self.wiring(|w| !is_sampled_output(w.output) && is_continuous_input(w.input));
         let from_held = self.wiring(|w| is_sampled_output(w.output) && is_continuous_input(w.input));
-        let mut e_cont = self.entry();
-        for (r, mut row) in e_cont.row_iter_mut().enumerate() {
-            if !is_continuous_input(r) {
-                row.fill(0.0);
-            }
-        }
+        let e_cont = rows_where(self.entry(), is_continuous_input);
         let l_inner = (DMatrix::identity(p, p) - &dc * &inner).lu();
         let singular = || fail!("the continuous part's algebraic equations are singular");
         let y_of_x = l_inner.solve(&cc).ok_or_else(singular)?;
@@ -228,8 +223,7 @@ impl Stack {
         // The sampled blocks between samples: their own equations, their inputs held.
         let [asm, bsm, _, _] = self.diagonal(|b| b.sampled);
         // One exponential for both parts: x' = A x + B_held v + B_w w + B_s u_s, with v, w, u_s held.
-        let mut a_all = DMatrix::zeros(n, n);
-        a_all += &a_between + &asm;
+        let a_all = &a_between + &asm;
         let mut b_all = DMatrix::zeros(n, p + nw + m);
         b_all.view_mut((0, 0), (n, p)).copy_from(&b_held);
         b_all.view_mut((0, p), (n, nw)).copy_from(&b_w);
@@ -239,24 +233,11 @@ impl Stack {
         // blocks' inputs, both from there.
         let (y, yw) = self.settled()?;
         let (wiring, e) = (self.wiring(|_| true), self.entry());
-        let mut held_y = y.clone();
-        let mut held_yw = yw.clone();
-        for r in 0..p {
-            if !is_sampled_output(r) {
-                held_y.row_mut(r).fill(0.0);
-                held_yw.row_mut(r).fill(0.0);
-            }
-        }
-        let u_of_x = &wiring * &y;
-        let u_of_w = &wiring * &yw + &e;
-        let mut held_u = u_of_x.clone();
-        let mut held_uw = u_of_w.clone();
-        for r in 0..m {
-            if is_continuous_input(r) {
-                held_u.row_mut(r).fill(0.0);
-                held_uw.row_mut(r).fill(0.0);
-            }
-        }
+        let held_y = rows_where(y.clone(), is_sampled_output);
+        let held_yw = rows_where(yw.clone(), is_sampled_output);
+        let is_sampled_input = |u: usize| !is_continuous_input(u);
+        let held_u = rows_where(&wiring * &y, is_sampled_input);
+        let held_uw = rows_where(&wiring * &yw + &e, is_sampled_input);
         let g_held = gamma.view((0, 0), (n, p)).into_owned();
         let g_w = gamma.view((0, p), (n, nw)).into_owned();
         let g_s = gamma.view((0, p + nw), (n, m)).into_owned();
@@ -269,6 +250,16 @@ impl Stack {
             period: Some(h),
         })
     }
+}
+
+/// `m` with every row that `keep` refuses set to zero.
+fn rows_where(mut m: DMatrix<f64>, keep: impl Fn(usize) -> bool) -> DMatrix<f64> {
+    for (r, mut row) in m.row_iter_mut().enumerate() {
+        if !keep(r) {
+            row.fill(0.0);
+        }
+    }
+    m
 }
 
 /// x(t + h) = Phi x(t) + Gamma u for dx/dt = A x + B u with u held: the exponential of [[A, B], [0, 0]] h.

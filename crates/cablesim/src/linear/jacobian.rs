@@ -82,8 +82,7 @@ pub fn linearize(slave: &Slave, inputs: &[ScalarVariable], outputs: &[ScalarVari
 fn relative_difference(exact: &DMatrix<f64>, other: &DMatrix<f64>) -> f64 {
     let mut worst: f64 = 0.0;
     for (e, o) in exact.column_iter().zip(other.column_iter()) {
-        let scale = e.amax().max(f64::MIN_POSITIVE);
-        let scale = if e.amax() == 0.0 { 1.0 } else { scale };
+        let scale = if e.amax() == 0.0 { 1.0 } else { e.amax() };
         worst = worst.max((e - o).amax() / scale);
     }
     worst

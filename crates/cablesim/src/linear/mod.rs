@@ -24,7 +24,7 @@ use fmi_import::instance::Interface;
 
 use crate::cli::qualified;
 use crate::error::{fail, Context, Error, Result};
-use crate::names::{did_you_mean, matches};
+use crate::names::matching_components;
 use crate::run::RunOptions;
 use crate::system::{open_fmus, System, SystemSpec};
 use closed::{Block, LinearModel, Stack, Wire};
@@ -145,14 +145,12 @@ pub fn linearize_spec(mut spec: SystemSpec, fmus: &[Rc<Fmu>], options: &Lineariz
 
 /// The indices of the components the patterns name (each pattern must name one).
 fn sampled_components(patterns: &[String], names: &[String]) -> Result<Vec<usize>> {
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let mut chosen = vec![];
     for pattern in patterns {
-        let found: Vec<usize> = (0..names.len()).filter(|&k| matches(pattern.trim(), &names[k])).collect();
-        if found.is_empty() {
-            let hint = did_you_mean(pattern, names.iter().map(String::as_str));
-            return Err(Error::option("--sampled", pattern, format!("no component is named {pattern}{hint}")));
-        }
-        chosen.extend(found);
+        chosen.extend(
+            matching_components(pattern.trim(), &names).map_err(|why| Error::option("--sampled", pattern, why))?,
+        );
     }
     chosen.sort_unstable();
     chosen.dedup();

@@ -21,7 +21,7 @@ pub struct Mode {
     pub dominant: Vec<(usize, f64)>,
 }
 
-/// Whether a model is stable, and how far from the boundary.
+/// Whether a model is stable, and how far from the boundary: decided by the first of the modes (the least stable).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
     pub stable: bool,
@@ -29,8 +29,6 @@ pub struct Verdict {
     pub abscissa: f64,
     /// Distance to the boundary: -abscissa (continuous) or 1 - abscissa (sampled); negative when unstable.
     pub margin: f64,
-    /// The index in the modes of the one that decides it.
-    pub critical: usize,
 }
 
 /// How many states each mode names.
@@ -87,14 +85,14 @@ pub fn modes(model: &LinearModel) -> Vec<Mode> {
 /// rounding of the eigenvalues' own size.
 pub fn verdict(model: &LinearModel, modes: &[Mode]) -> Verdict {
     let Some(first) = modes.first() else {
-        return Verdict { stable: true, abscissa: f64::NEG_INFINITY, margin: f64::INFINITY, critical: 0 };
+        return Verdict { stable: true, abscissa: f64::NEG_INFINITY, margin: f64::INFINITY };
     };
     let scale = modes.iter().map(|m| m.eigenvalue.norm()).fold(0.0, f64::max);
     let (abscissa, margin, tolerance) = match model.period {
         None => (first.eigenvalue.re, -first.eigenvalue.re, 1e-9 * scale.max(1e-300)),
         Some(_) => (first.eigenvalue.norm(), 1.0 - first.eigenvalue.norm(), 1e-12),
     };
-    Verdict { stable: margin > tolerance, abscissa, margin, critical: 0 }
+    Verdict { stable: margin > tolerance, abscissa, margin }
 }
 
 /// The states that take part most in the mode of eigenvalue `l`: p_k = |v_k w_k| / sum |v_j w_j|, v and w its

@@ -74,7 +74,8 @@ pub fn verdict_text(l: &Linearization) -> String {
     if l.modes.is_empty() {
         return "no states: nothing to be unstable".into();
     }
-    let critical = &l.modes[v.critical];
+    // The modes are the least stable first: the first decides.
+    let critical = &l.modes[0];
     let named = critical.dominant.first().map(|&(k, _)| format!(", mostly {}", l.states[k])).unwrap_or_default();
     match (l.model.period, v.stable) {
         (None, true) => format!(

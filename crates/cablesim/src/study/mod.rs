@@ -455,15 +455,13 @@ impl Plan {
 
     /// Marks the components `model_exchange` names (each name or pattern must match one) and checks `tolerance`.
     fn model_exchange(spec: &StudySpec, components: &mut [ComponentSpec]) -> Result<()> {
+        let names: Vec<String> = components.iter().map(|c| c.name.clone()).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
         for (k, pattern) in spec.model_exchange.iter().enumerate() {
-            let mut found = false;
-            for c in components.iter_mut().filter(|c| crate::names::matches(pattern, &c.name)) {
-                c.interface = fmi_import::instance::Interface::ModelExchange;
-                found = true;
-            }
-            if !found {
-                let hint = crate::names::did_you_mean(pattern, components.iter().map(|c| c.name.as_str()));
-                return Err(spec_error!(format!("model_exchange[{k}]"), "no component is named {pattern}{hint}"));
+            let found = crate::names::matching_components(pattern, &names)
+                .map_err(|why| spec_error!(format!("model_exchange[{k}]"), "{why}"))?;
+            for c in found {
+                components[c].interface = fmi_import::instance::Interface::ModelExchange;
             }
         }
         if let Some(t) = spec.tolerance {
